@@ -1,0 +1,8 @@
+"""floquet-breathers: Floquet breathers in space-time modulated nonlinear lattices."""
+
+from importlib.metadata import PackageNotFoundError, version
+
+try:
+    __version__ = version("floquet-breathers")
+except PackageNotFoundError:  # running from a source tree without installation
+    __version__ = "0.0.0+unknown"

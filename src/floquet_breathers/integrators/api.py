@@ -1,0 +1,236 @@
+"""Entry points of the integrator layer.
+
+* :func:`evolve` - advance a state over an interval (no sampling), returns the end state.
+* :func:`propagate_tangent` - the same with tangent columns; :func:`monodromy` builds
+  the Jacobian of the numerical map over an interval (2N x 2N, or (2N+2) x (2N+2) for the
+  extended autonomous system with ``t`` and ``E``).
+* :func:`integrate` - a sampled trajectory with H and K, as a :class:`Trajectory`.
+
+Phase-space ordering of matrices: ``(u_0..u_{N-1}, p_0..p_{N-1})``; extended:
+``(u_0..u_{N-1}, t, p_0..p_{N-1}, E)``, i.e. coordinates first, then their momenta, so
+the symplectic form is ``J = [[0, I], [-I, 0]]`` in both cases.
+"""
+
+from __future__ import annotations
+
+import math
+import time as _time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from floquet_breathers.integrators import kernels
+from floquet_breathers.integrators.schemes import DEFAULT_SCHEME, Scheme, get_scheme
+from floquet_breathers.integrators.trajectory import Trajectory
+from floquet_breathers.model.energy import site_phases
+from floquet_breathers.model.params import LatticeParams
+
+
+class IntegrationBlowUp(RuntimeError):
+    """The state became non-finite; the message gives the time and what to try."""
+
+    def __init__(self, message: str, time: float):
+        super().__init__(message)
+        self.time = time
+
+
+@dataclass(frozen=True)
+class _Compiled:
+    """Arguments of the kernels for one (params, scheme) pair."""
+
+    kick: np.ndarray
+    drift: np.ndarray
+    stage_time: np.ndarray
+    fsal: bool
+    model: tuple
+
+    @classmethod
+    def build(cls, params: LatticeParams, scheme: Scheme) -> _Compiled:
+        kick, drift, stage_time = scheme.arrays()
+        a, b0, b1 = params.onsite_coefficients
+        alpha = site_phases(params)
+        model = (float(a), float(b0), float(b1), float(params.d0), float(params.kappa),
+                 float(params.Omega), bool(params.is_linear), np.cos(alpha), np.sin(alpha))
+        return cls(kick, drift, stage_time, scheme.first_same_as_last, model)
+
+
+def _state(params: LatticeParams, u0: np.ndarray, p0: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    u = np.array(u0, dtype=np.float64, copy=True).reshape(-1)
+    p = np.array(p0, dtype=np.float64, copy=True).reshape(-1)
+    for name, x in (("u0", u), ("p0", p)):
+        if x.shape != (params.N,):
+            raise ValueError(f"{name} must have N = {params.N} entries, got {x.shape[0]}")
+        if not np.all(np.isfinite(x)):
+            bad = int(np.flatnonzero(~np.isfinite(x))[0])
+            raise ValueError(f"{name} has a non-finite value at site {bad}; pass finite numbers")
+    return u, p
+
+
+def _check_steps(duration: float, n_steps: int) -> None:
+    if not (isinstance(n_steps, int | np.integer) and n_steps >= 1):
+        raise ValueError(f"n_steps must be a positive integer, got {n_steps!r}")
+    if not math.isfinite(duration):
+        raise ValueError(f"duration must be finite, got {duration!r}")
+
+
+def _blow_up_advice(params: LatticeParams) -> str:
+    hint = "try a smaller dt"
+    if params.Omega > 0:
+        n = 2 * params.omega0 / params.Omega
+        hint += ("; Omega = 2 omega0 / n with n near "
+                 f"{n:.2f} is a parametric resonance of the lattice (choose Omega away from it)")
+    return hint
+
+
+def evolve(params: LatticeParams, u0, p0, t0: float, duration: float, n_steps: int,
+           scheme: str | Scheme = DEFAULT_SCHEME) -> tuple[np.ndarray, np.ndarray, float]:
+    """Advance (u, p) from ``t0`` by ``duration`` in ``n_steps`` equal steps.
+
+    Returns ``(u, p, E)`` at ``t0 + duration`` with ``E`` the accumulated
+    extended-phase-space momentum (``H(end) + E = H(start)`` up to the scheme's error).
+    """
+    _check_steps(duration, n_steps)
+    u, p = _state(params, u0, p0)
+    c = _Compiled.build(params, get_scheme(scheme))
+    energy = np.zeros(1)
+    kernels.evolve(u, p, energy, float(t0), duration / n_steps, int(n_steps), c.kick, c.drift,
+                   c.stage_time, c.fsal, *c.model)
+    return u, p, float(energy[0])
+
+
+def propagate_tangent(params: LatticeParams, u0, p0, t0: float, duration: float, n_steps: int,
+                      tangent: np.ndarray | None = None, extended: bool = False,
+                      scheme: str | Scheme = DEFAULT_SCHEME
+                      ) -> tuple[np.ndarray, np.ndarray, float, np.ndarray]:
+    """Advance the state and tangent columns; returns ``(u, p, E, tangent_end)``.
+
+    ``tangent`` has ``2N`` rows (``2N + 2`` when ``extended``) in the ordering of the
+    module docstring; ``None`` means the identity, so ``tangent_end`` is the monodromy.
+    """
+    _check_steps(duration, n_steps)
+    u, p = _state(params, u0, p0)
+    n = params.N
+    dim = 2 * n + 2 if extended else 2 * n
+    if tangent is None:
+        tangent = np.eye(dim)
+    tangent = np.asarray(tangent, dtype=np.float64)
+    if tangent.ndim != 2 or tangent.shape[0] != dim:
+        raise ValueError(f"tangent must have {dim} rows, got shape {tangent.shape}")
+    m = tangent.shape[1]
+    if extended:
+        du = np.ascontiguousarray(tangent[:n])
+        dt_row = tangent[n].copy()
+        dp = np.ascontiguousarray(tangent[n + 1:2 * n + 1])
+        de_row = tangent[2 * n + 1].copy()
+    else:
+        du = np.ascontiguousarray(tangent[:n])
+        dp = np.ascontiguousarray(tangent[n:])
+        dt_row = np.zeros(m)
+        de_row = np.zeros(m)
+    c = _Compiled.build(params, get_scheme(scheme))
+    energy = np.zeros(1)
+    kernels.evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, float(t0),
+                           duration / n_steps, int(n_steps), c.kick, c.drift, c.stage_time,
+                           c.fsal, *c.model)
+    if extended:
+        out = np.vstack([du, dt_row[None, :], dp, de_row[None, :]])
+    else:
+        out = np.vstack([du, dp])
+    return u, p, float(energy[0]), out
+
+
+def monodromy(params: LatticeParams, u0, p0, t0: float, duration: float, n_steps: int,
+              extended: bool = False, scheme: str | Scheme = DEFAULT_SCHEME
+              ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Jacobian of the numerical map over ``[t0, t0 + duration]``; returns ``(M, u, p)``."""
+    u, p, _, matrix = propagate_tangent(params, u0, p0, t0, duration, n_steps,
+                                        extended=extended, scheme=scheme)
+    return matrix, u, p
+
+
+def symplectic_form(dim: int) -> np.ndarray:
+    """J = [[0, I], [-I, 0]] of size ``dim`` (coordinates first, then momenta)."""
+    half = dim // 2
+    j = np.zeros((dim, dim))
+    j[:half, half:] = np.eye(half)
+    j[half:, :half] = -np.eye(half)
+    return j
+
+
+def symplecticity_error(matrix: np.ndarray) -> float:
+    """max |M^T J M - J|."""
+    j = symplectic_form(matrix.shape[0])
+    return float(np.max(np.abs(matrix.T @ j @ matrix - j)))
+
+
+def integrate(params: LatticeParams, u0, p0, t_final: float, dt: float,
+              scheme: str | Scheme = DEFAULT_SCHEME, sample_every: int = 1, t0: float = 0.0,
+              progress: bool | Callable[[float], None] = False,
+              stop_on_blow_up: bool = True) -> Trajectory:
+    """Integrate from ``t0`` to ``t_final`` with step ``dt``, sampling every ``sample_every``.
+
+    The number of steps is ``round((t_final - t0) / dt)`` (so ``dt`` is adjusted by at
+    most half a step to land on ``t_final``).  Samples include the initial state.
+
+    Raises :class:`IntegrationBlowUp` with the time of the first non-finite sample and
+    what to try when the state blows up (unless ``stop_on_blow_up`` is false, in which
+    case the trajectory is cut there and ``Trajectory.status`` says so).
+    """
+    if not (dt > 0 and math.isfinite(dt)):
+        raise ValueError(f"dt must be a positive number, got {dt!r}")
+    if not t_final > t0:
+        raise ValueError(f"t_final = {t_final} must be larger than t0 = {t0}")
+    if not (isinstance(sample_every, int | np.integer) and sample_every >= 1):
+        raise ValueError(f"sample_every must be a positive integer, got {sample_every!r}")
+    chosen = get_scheme(scheme)
+    u, p = _state(params, u0, p0)
+    n_steps = max(1, round((t_final - t0) / dt))
+    dt_used = (t_final - t0) / n_steps
+    n_samples = n_steps // sample_every
+    if n_samples < 1:
+        raise ValueError(f"sample_every = {sample_every} exceeds the {n_steps} steps of the run")
+    c = _Compiled.build(params, chosen)
+    u_out = np.empty((n_samples + 1, params.N))
+    p_out = np.empty((n_samples + 1, params.N))
+    e_out = np.empty(n_samples + 1)
+    u_out[0], p_out[0], e_out[0] = u, p, 0.0
+    energy = np.zeros(1)
+    bar = None
+    if progress is True:
+        from tqdm import tqdm
+
+        bar = tqdm(total=n_samples, unit="sample", desc="integrating", leave=False)
+    chunk = max(1, min(n_samples, n_samples // 100 if (bar or callable(progress)) else n_samples))
+    written = 0
+    wall = _time.perf_counter()
+    status = "ok"
+    while written < n_samples:
+        todo = min(chunk, n_samples - written)
+        t_start = t0 + written * sample_every * dt_used
+        got = kernels.evolve_sampled(u, p, energy, t_start, dt_used, sample_every, todo, c.kick,
+                                     c.drift, c.stage_time, c.fsal, *c.model,
+                                     u_out[written + 1:], p_out[written + 1:],
+                                     e_out[written + 1:])
+        written += got
+        if bar is not None:
+            bar.update(got)
+        elif callable(progress):
+            progress(written / n_samples)
+        if got < todo:
+            t_bad = t0 + written * sample_every * dt_used
+            status = f"blow-up: non-finite state at t = {t_bad:.6g}; {_blow_up_advice(params)}"
+            if stop_on_blow_up:
+                if bar is not None:
+                    bar.close()
+                raise IntegrationBlowUp(status, t_bad)
+            break
+    if bar is not None:
+        bar.close()
+    wall = _time.perf_counter() - wall
+    rows = written + 1
+    times = t0 + np.arange(rows) * sample_every * dt_used
+    return Trajectory.from_samples(params, times, u_out[:rows], p_out[:rows], e_out[:rows],
+                                   scheme=chosen.name, dt=dt_used, n_steps=written * sample_every,
+                                   wall_time=wall, status=status)
+

@@ -1,0 +1,108 @@
+"""The :class:`Trajectory` result object: sampled states with H(t), K and local energies."""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from floquet_breathers.io import read_result, write_result
+from floquet_breathers.model.energy import hamiltonian, local_energies
+from floquet_breathers.model.params import LatticeParams
+
+KIND = "Trajectory"
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """Samples of a run of the modulated lattice.
+
+    Attributes
+    ----------
+    params : LatticeParams
+    times : (S,) array
+    u, p : (S, N) arrays
+    energy_momentum : (S,) array
+        Extended-phase-space momentum E(t); ``K = H + E`` is conserved by the exact flow.
+    hamiltonian : (S,) array
+        H(u, p, t) at the samples.
+    scheme, dt, n_steps, wall_time, status
+        How the run was made; ``status`` is ``"ok"`` or says what went wrong.
+    metadata : dict
+        Free-form run information (seed, initial condition, ...), saved as attributes.
+    """
+
+    params: LatticeParams
+    times: np.ndarray
+    u: np.ndarray
+    p: np.ndarray
+    energy_momentum: np.ndarray
+    hamiltonian: np.ndarray
+    scheme: str
+    dt: float
+    n_steps: int
+    wall_time: float = 0.0
+    status: str = "ok"
+    metadata: dict = field(default_factory=dict)
+
+    @classmethod
+    def from_samples(cls, params: LatticeParams, times, u, p, energy_momentum, **run) -> Trajectory:
+        h = hamiltonian(params, u, p, times)
+        return cls(params, np.asarray(times), np.asarray(u), np.asarray(p),
+                   np.asarray(energy_momentum), np.asarray(h), **run)
+
+    @property
+    def conserved(self) -> np.ndarray:
+        """K(t) = H(t) + E(t)."""
+        return self.hamiltonian + self.energy_momentum
+
+    @property
+    def max_relative_k_error(self) -> float:
+        """max |K(t) - K(0)| / max(|K(0)|, tiny)."""
+        k = self.conserved
+        scale = max(abs(k[0]), np.finfo(float).tiny)
+        return float(np.max(np.abs(k - k[0])) / scale)
+
+    def local_energies(self) -> np.ndarray:
+        """e_n(t) at the samples, shape (S, N)."""
+        return local_energies(self.params, self.u, self.p, self.times)
+
+    def summary(self) -> dict:
+        return {
+            "steps": int(self.n_steps),
+            "samples": int(self.times.size),
+            "dt": float(self.dt),
+            "scheme": self.scheme,
+            "t_final": float(self.times[-1]),
+            "wall_time_s": float(self.wall_time),
+            "max_relative_K_error": self.max_relative_k_error,
+            "H_initial": float(self.hamiltonian[0]),
+            "H_final": float(self.hamiltonian[-1]),
+            "status": self.status,
+        }
+
+    def save(self, path: str | os.PathLike[str]) -> Path:
+        """Write an HDF5 file: times, u, p, local energies, H, K, parameters, run info."""
+        run = {"scheme": self.scheme, "dt": self.dt, "n_steps": int(self.n_steps),
+               "wall_time": self.wall_time, "status": self.status}
+        return write_result(
+            path, KIND,
+            arrays={"times": self.times, "u": self.u, "p": self.p,
+                    "local_energies": self.local_energies(), "H": self.hamiltonian,
+                    "K": self.conserved, "E": self.energy_momentum},
+            parameters=self.params.to_dict(),
+            extra_attrs={**{f"run_{k}": v for k, v in run.items()},
+                         **{f"meta_{k}": v for k, v in self.metadata.items()}},
+        )
+
+    @classmethod
+    def load(cls, path: str | os.PathLike[str]) -> Trajectory:
+        arrays, parameters, attrs = read_result(path, KIND)
+        params = LatticeParams.from_dict(parameters)
+        meta = {k[5:]: v for k, v in attrs.items() if k.startswith("meta_")}
+        return cls(params, arrays["times"], arrays["u"], arrays["p"], arrays["E"], arrays["H"],
+                   scheme=str(attrs["run_scheme"]), dt=float(attrs["run_dt"]),
+                   n_steps=int(attrs["run_n_steps"]), wall_time=float(attrs["run_wall_time"]),
+                   status=str(attrs["run_status"]), metadata=meta)

@@ -1,0 +1,5 @@
+"""Result files: self-describing HDF5 written atomically (a base utility, imports no physics)."""
+
+from floquet_breathers.io.hdf5 import ResultFileError, read_result, write_result
+
+__all__ = ["ResultFileError", "read_result", "write_result"]

@@ -1,0 +1,120 @@
+"""Self-describing result files (HDF5), written atomically; no pickle anywhere.
+
+A result file holds named arrays (datasets) and attributes.  Every file carries the
+attributes ``kind`` (what object it stores), ``package_version``, ``created`` and the
+parameters as individual attributes and as one JSON string ``parameters_json`` so any
+HDF5 or netCDF reader sees them.  Files are written to a temporary name in the same
+folder and renamed into place, so a crash never leaves a half-written result.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import json
+import os
+import tempfile
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import h5py
+import numpy as np
+
+
+class ResultFileError(ValueError):
+    """A result file that cannot be read as the expected kind of object."""
+
+
+def _version() -> str:
+    from floquet_breathers import __version__
+
+    return __version__
+
+
+def _attr_value(value: Any) -> Any:
+    if value is None:
+        return "None"
+    if isinstance(value, bool | int | float | str | np.number):
+        return value
+    return json.dumps(value, default=float)
+
+
+def write_result(path: str | os.PathLike[str], kind: str, arrays: Mapping[str, Any],
+                 parameters: Mapping[str, Any], extra_attrs: Mapping[str, Any] | None = None,
+                 groups: Mapping[str, Mapping[str, Any]] | None = None) -> Path:
+    """Write arrays and attributes to ``path`` atomically.
+
+    Parameters
+    ----------
+    path : path-like
+        Destination (``.h5``); parent folders are created.
+    kind : str
+        Name of the stored object, checked by :func:`read_result`.
+    arrays : mapping
+        Dataset name -> array.
+    parameters : mapping
+        Model and run parameters; stored as attributes and as ``parameters_json``.
+    extra_attrs : mapping, optional
+        Further scalar or JSON-able attributes.
+    groups : mapping, optional
+        Group name -> mapping of dataset name -> array.
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp_name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    os.close(fd)
+    try:
+        with h5py.File(tmp_name, "w") as handle:
+            handle.attrs["kind"] = kind
+            handle.attrs["package_version"] = _version()
+            handle.attrs["created"] = _dt.datetime.now(_dt.timezone.utc).isoformat()
+            handle.attrs["parameters_json"] = json.dumps(dict(parameters), default=float)
+            for key, value in parameters.items():
+                handle.attrs[f"param_{key}"] = _attr_value(value)
+            for key, value in (extra_attrs or {}).items():
+                handle.attrs[key] = _attr_value(value)
+            for name, array in arrays.items():
+                handle.create_dataset(name, data=np.asarray(array))
+            for group_name, members in (groups or {}).items():
+                group = handle.create_group(group_name)
+                for name, array in members.items():
+                    group.create_dataset(name, data=np.asarray(array))
+        os.replace(tmp_name, path)
+    except BaseException:
+        if os.path.exists(tmp_name):
+            os.unlink(tmp_name)
+        raise
+    return path
+
+
+def read_result(path: str | os.PathLike[str], kind: str | None = None
+                ) -> tuple[dict[str, np.ndarray], dict[str, Any], dict[str, Any]]:
+    """Read a file written by :func:`write_result`.
+
+    Returns ``(arrays, parameters, attrs)``; groups appear in ``arrays`` as
+    ``"group/name"`` keys.  Raises :class:`ResultFileError` naming the problem when
+    the file is missing, not HDF5, or of another kind.
+    """
+    path = Path(path)
+    if not path.exists():
+        raise ResultFileError(f"{path}: no such file")
+    try:
+        handle = h5py.File(path, "r")
+    except OSError as exc:
+        raise ResultFileError(f"{path}: not an HDF5 result file ({exc})") from exc
+    with handle:
+        found = handle.attrs.get("kind")
+        if kind is not None and found != kind:
+            raise ResultFileError(
+                f"{path}: holds a {found!r}, expected a {kind!r}; pass a file written by the "
+                f"matching command")
+        arrays: dict[str, np.ndarray] = {}
+
+        def visit(name: str, obj: Any) -> None:
+            if isinstance(obj, h5py.Dataset):
+                arrays[name] = obj[()]
+
+        handle.visititems(visit)
+        parameters = json.loads(handle.attrs.get("parameters_json", "{}"))
+        attrs = {k: (v.decode() if isinstance(v, bytes) else v) for k, v in handle.attrs.items()}
+    return arrays, parameters, attrs

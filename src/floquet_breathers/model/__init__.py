@@ -1,0 +1,28 @@
+"""Model layer: parameters, lab-to-scaled conversion, forces, energies (no time stepping)."""
+
+from floquet_breathers.model.energy import (
+    force,
+    hamiltonian,
+    hamiltonian_time_derivative,
+    local_energies,
+    onsite_potential,
+    phonon_frequency,
+)
+from floquet_breathers.model.lab import LabParameters, ScaledModel, compare_with_paper, scale
+from floquet_breathers.model.params import LatticeParams, ParameterError, linear_lattice
+
+__all__ = [
+    "LabParameters",
+    "LatticeParams",
+    "ParameterError",
+    "ScaledModel",
+    "compare_with_paper",
+    "force",
+    "hamiltonian",
+    "hamiltonian_time_derivative",
+    "linear_lattice",
+    "local_energies",
+    "onsite_potential",
+    "phonon_frequency",
+    "scale",
+]
