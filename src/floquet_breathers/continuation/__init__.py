@@ -1,0 +1,1 @@
+"""continuation layer (see DESIGN.md)."""

@@ -1,0 +1,1 @@
+"""One module per paper figure (compute -> data, plot(data) -> Figure) and ``reproduce``."""

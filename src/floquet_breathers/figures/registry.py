@@ -1,0 +1,53 @@
+"""Registry of the paper's figures: each one computes data, then plots it from the data.
+
+A figure module ``figures/<label>.py`` defines ``SPEC = FigureSpec(...)``:
+
+* ``compute(quick: bool) -> dict[str, array or scalar]``: the numbers behind the figure
+  (``quick`` selects a smaller run that still shows the physics, for the Quickstart);
+* ``plot(data) -> matplotlib.figure.Figure``: draws only from that dict.
+
+:func:`floquet_breathers.figures.reproduce.reproduce` saves each data dict to
+``<out>/<label>.h5`` (skipped when the file exists, so an interrupted run resumes) and
+the picture to ``<out>/<label>.png``.
+"""
+
+from __future__ import annotations
+
+import importlib
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+#: Figure modules, by the paper's LaTeX label.  Add yours here.
+FIGURE_MODULES: list[str] = []
+
+
+@dataclass(frozen=True)
+class FigureSpec:
+    """How to make one paper figure.
+
+    Attributes
+    ----------
+    label : str
+        The paper's LaTeX label, e.g. ``"fig_mod_spt"``.
+    title : str
+        One line saying what it shows and with which parameters.
+    compute : callable
+        ``compute(quick) -> dict`` of numpy arrays and scalars (str, int, float, bool).
+    plot : callable
+        ``plot(data) -> matplotlib.figure.Figure``.
+    """
+
+    label: str
+    title: str
+    compute: Callable[[bool], dict[str, Any]]
+    plot: Callable[[dict[str, Any]], Any]
+
+
+def figure_specs() -> dict[str, FigureSpec]:
+    """All registered figures by label."""
+    specs = {}
+    for name in FIGURE_MODULES:
+        spec = importlib.import_module(f"floquet_breathers.figures.{name}").SPEC
+        specs[spec.label] = spec
+    return specs

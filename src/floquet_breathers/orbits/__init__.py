@@ -1,0 +1,1 @@
+"""orbits layer (see DESIGN.md)."""

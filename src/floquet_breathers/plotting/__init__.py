@@ -1,0 +1,1 @@
+"""plotting layer (see DESIGN.md)."""

@@ -1,0 +1,1 @@
+"""thermal layer (see DESIGN.md)."""
