@@ -119,13 +119,13 @@ def propagate_tangent(params: LatticeParams, u0, p0, t0: float, duration: float,
         raise ValueError(f"tangent must have {dim} rows, got shape {tangent.shape}")
     m = tangent.shape[1]
     if extended:
-        du = np.ascontiguousarray(tangent[:n])
+        du = np.array(tangent[:n], order="C", copy=True)
         dt_row = tangent[n].copy()
-        dp = np.ascontiguousarray(tangent[n + 1:2 * n + 1])
+        dp = np.array(tangent[n + 1:2 * n + 1], order="C", copy=True)
         de_row = tangent[2 * n + 1].copy()
     else:
-        du = np.ascontiguousarray(tangent[:n])
-        dp = np.ascontiguousarray(tangent[n:])
+        du = np.array(tangent[:n], order="C", copy=True)
+        dp = np.array(tangent[n:], order="C", copy=True)
         dt_row = np.zeros(m)
         de_row = np.zeros(m)
     c = _Compiled.build(params, get_scheme(scheme))

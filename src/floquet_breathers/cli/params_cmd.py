@@ -1,0 +1,66 @@
+"""``floquet-breathers params``: the scaled model from the cantilever array's lab parameters."""
+
+from __future__ import annotations
+
+import argparse
+import math
+from dataclasses import asdict
+
+from floquet_breathers.cli.common import print_json
+from floquet_breathers.model.lab import LabParameters, compare_with_paper, scale
+
+_LAB_HELP = {
+    "omega_00": "natural angular frequency of a cantilever [rad/s]",
+    "d0": "distance tip - electromagnet [m]",
+    "chi0": "chi0 [m^3 s^-2]",
+    "chi1": "chi1 [m^3 s^-2 A^-1]",
+    "C": "coupling constant [s^-2]",
+    "I_DC": "DC current [A]",
+    "I_AC": "AC current amplitude [A]",
+}
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser(
+        "params", help="scaled model from lab parameters (paper Sec. 2)",
+        description="Compute the scaled model (omega_phys, tau, sigma, d0bar, kappa, delta, d1, "
+                    "d2, phonon band edges) from the lab parameters; the paper's values are the "
+                    "defaults. The paper's quoted scaled numbers are printed beside ours.")
+    defaults = LabParameters()
+    for name, text in _LAB_HELP.items():
+        parser.add_argument(f"--{name.replace('_', '-')}", dest=name, type=float,
+                            default=getattr(defaults, name),
+                            help=f"{text} (default {getattr(defaults, name):.6g})")
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    lab = LabParameters(**{name: getattr(args, name) for name in _LAB_HELP})
+    model = scale(lab)
+    rows = compare_with_paper(model)
+    if args.json:
+        print_json({"lab": asdict(lab), "scaled": asdict(model), "paper_comparison": rows})
+        return 0
+    print("Scaled model (paper Sec. 2 formulas)")
+    hz = model.omega_phys / (2 * math.pi)
+    print(f"  omega_phys  = {model.omega_phys:.6g} rad/s   ({hz:.5g} Hz)")
+    print(f"  tau         = {model.tau * 1e3:.6g} ms")
+    print(f"  sigma       = {model.sigma * 1e3:.6g} mm")
+    print(f"  d0bar       = {model.d0bar:.6g}")
+    print(f"  kappa       = {model.kappa:.6g}")
+    print(f"  delta       = {model.delta:.6g}")
+    print(f"  d1          = {model.d1:.6g}")
+    print(f"  d2          = {model.d2:.6g}")
+    print(f"  phonon band = [{model.band_bottom:.6g}, {model.band_top:.6g}] scaled, "
+          f"[{model.band_bottom_hz:.5g}, {model.band_top_hz:.5g}] Hz")
+    print("\nBeside the paper's quoted numbers:")
+    print(f"  {'quantity':10s} {'ours':>12s} {'paper':>12s} {'rel. diff':>10s}")
+    for row in rows:
+        mark = "  differs" if row["differs"] else ""
+        print(f"  {row['name']:10s} {row['ours']:12.6g} {row['paper']:12.6g} "
+              f"{row['relative_difference']:10.2e}{mark}")
+    tau_without_chi0 = 1e3 / math.sqrt(lab.omega_00**2 + abs(lab.chi1) * lab.I_DC / lab.d0**3)
+    print(f"\nNote: leaving chi0 out of omega_phys gives tau = {tau_without_chi0:.4g} ms; the "
+          "paper's tau seems computed that way, while its sigma, d0bar and d2 include chi0.")
+    return 0
