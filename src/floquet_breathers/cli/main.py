@@ -13,6 +13,7 @@ from floquet_breathers import __version__
 COMMAND_MODULES = [
     "params",
     "simulate",
+    "reproduce",
 ]
 
 

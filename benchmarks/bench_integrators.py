@@ -1,0 +1,198 @@
+"""Speed of the lattice integrators, as ratios against named baselines in one process.
+
+(a) Time to integrate N = 160 to t = 1000 with K = H + E within 1e-9 relative at the end:
+    our best scheme (srkn14a, the largest dt meeting the target) against scipy
+    ``solve_ivp(DOP853)`` on the same equations (rtol tightened until it meets the target)
+    and a plain numpy leapfrog (its dt for the target, timed on a segment and extrapolated).
+(b) Site-steps per second of our leapfrog kernel at N = 16, 160, 1600 against a
+    hand-written minimal numba leapfrog (the compiled limit) and the numpy leapfrog.
+
+Run: ``.venv/bin/python benchmarks/bench_integrators.py [--json] [--quick]``
+(about a minute; ``--quick`` shortens (a) to t = 200).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import time
+
+import numpy as np
+from numba import njit
+from scipy.integrate import solve_ivp
+
+from floquet_breathers.integrators import evolve
+from floquet_breathers.integrators.kernels import warm_up
+from floquet_breathers.model import LatticeParams, force, hamiltonian, hamiltonian_time_derivative
+
+PARAMS = LatticeParams(N=160, Omega=0.05, h=0.5)
+TARGET = 1e-9
+
+
+def initial_state(n: int, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    rng = np.random.default_rng(seed)
+    return rng.uniform(-0.5, 0.5, n), np.zeros(n)
+
+
+def k_error(params, u0, p0, u, p, energy, t) -> float:
+    h0 = float(hamiltonian(params, u0, p0, 0.0))
+    return abs(float(hamiltonian(params, u, p, t)) + energy - h0) / abs(h0)
+
+
+def ours(params, u0, p0, t_final):
+    """Largest dt (from 1.0, shrinking by 1.5) meeting the target at t_final.
+
+    Returns (seconds, dt, error)."""
+    dt = 1.0
+    while True:
+        n = round(t_final / dt)
+        start = time.perf_counter()
+        u, p, energy = evolve(params, u0, p0, 0.0, t_final, n, "srkn14a")
+        seconds = time.perf_counter() - start
+        error = k_error(params, u0, p0, u, p, energy, t_final)
+        if error < TARGET or dt < 1e-3:
+            return seconds, t_final / n, error
+        dt /= 1.5
+
+
+def dop853(params, u0, p0, t_final):
+    """solve_ivp(DOP853) on (u, p, E); rtol tightened by 10x until K meets the target."""
+    n = params.N
+
+    def rhs(t, y):
+        u = y[:n]
+        return np.concatenate([y[n:2 * n], force(params, u, t),
+                               [-hamiltonian_time_derivative(params, u, t)]])
+
+    y0 = np.concatenate([u0, p0, [0.0]])
+    for rtol in (1e-9, 1e-10, 1e-11, 1e-12, 1e-13):
+        start = time.perf_counter()
+        sol = solve_ivp(rhs, (0.0, t_final), y0, method="DOP853", rtol=rtol, atol=rtol * 1e-2)
+        seconds = time.perf_counter() - start
+        y = sol.y[:, -1]
+        error = k_error(params, u0, p0, y[:n], y[n:2 * n], y[-1], t_final)
+        if error < TARGET:
+            return seconds, rtol, error
+    return seconds, rtol, error
+
+
+def numpy_leapfrog(params, u0, p0, dt, n_steps):
+    """Plain vectorized numpy kick-drift-kick with E, for reference."""
+    u, p, energy = u0.copy(), p0.copy(), 0.0
+    t = 0.0
+    for _ in range(n_steps):
+        p += 0.5 * dt * force(params, u, t)
+        energy -= 0.5 * dt * float(hamiltonian_time_derivative(params, u, t))
+        u += dt * p
+        t += dt
+        p += 0.5 * dt * force(params, u, t)
+        energy -= 0.5 * dt * float(hamiltonian_time_derivative(params, u, t))
+    return u, p, energy
+
+
+@njit(cache=True)
+def minimal_leapfrog(u, p, dt, n_steps, a, b1, d0, kappa, omega, cos_alpha, sin_alpha):
+    """The compiled limit: cantilever leapfrog with FSAL, no energy bookkeeping."""
+    n = u.shape[0]
+    d0sq = d0 * d0
+    f = np.empty(n)
+    for step in range(n_steps + 1):
+        t = step * dt
+        c_om, s_om = math.cos(omega * t), math.sin(omega * t)
+        for i in range(n):
+            r2 = u[i] * u[i] + d0sq
+            inv_r = 1.0 / math.sqrt(r2)
+            left = u[i - 1] if i > 0 else u[n - 1]
+            right = u[i + 1] if i + 1 < n else u[0]
+            cos_th = cos_alpha[i] * c_om + sin_alpha[i] * s_om
+            f[i] = (-a * u[i] - (1.0 + b1 * cos_th) * u[i] * inv_r * inv_r * inv_r
+                    + kappa * (left + right - 2.0 * u[i]))
+        w = 0.5 * dt if (step == 0 or step == n_steps) else dt
+        for i in range(n):
+            p[i] += w * f[i]
+        if step < n_steps:
+            for i in range(n):
+                u[i] += dt * p[i]
+
+
+def site_steps_per_second(n_sites: int, budget: float = 0.3) -> dict[str, float]:
+    params = PARAMS.with_(N=n_sites)
+    u0, p0 = initial_state(n_sites)
+    a, _, b1 = params.onsite_coefficients
+    alpha = params.h * np.arange(n_sites) + params.phi
+    ca, sa = np.cos(alpha), np.sin(alpha)
+    steps = max(1000, int(2e7 / n_sites))
+    result = {}
+
+    def rate(fn, n_steps):
+        best = math.inf
+        for _ in range(3):
+            start = time.perf_counter()
+            fn(n_steps)
+            best = min(best, time.perf_counter() - start)
+        return n_sites * n_steps / best
+
+    result["ours_leapfrog"] = rate(
+        lambda k: evolve(params, u0, p0, 0.0, 0.05 * k, k, "leapfrog"), steps)
+    result["minimal_numba_leapfrog"] = rate(
+        lambda k: minimal_leapfrog(u0.copy(), p0.copy(), 0.05, k, a, b1, params.d0,
+                                   params.kappa, params.Omega, ca, sa), steps)
+    result["numpy_leapfrog"] = rate(
+        lambda k: numpy_leapfrog(params, u0, p0, 0.05, k), max(50, steps // 200))
+    result["ours_over_minimal"] = result["ours_leapfrog"] / result["minimal_numba_leapfrog"]
+    result["ours_over_numpy"] = result["ours_leapfrog"] / result["numpy_leapfrog"]
+    return result
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--json", action="store_true")
+    parser.add_argument("--quick", action="store_true")
+    args = parser.parse_args()
+    warm_up()
+    minimal_leapfrog(np.zeros(3), np.zeros(3), 0.1, 1, 1.0, 0.5, 2.0, 0.1, 0.1, np.ones(3),
+                     np.zeros(3))
+    t_final = 200.0 if args.quick else 1000.0
+    u0, p0 = initial_state(PARAMS.N)
+    ours_s, ours_dt, ours_err = ours(PARAMS, u0, p0, t_final)
+    dop_s, dop_rtol, dop_err = dop853(PARAMS, u0, p0, t_final)
+    # numpy leapfrog: dt for the target from the observed second-order K error, extrapolated
+    probe_dt, probe_steps = 0.02, 2000
+    u, p, e = numpy_leapfrog(PARAMS, u0, p0, probe_dt, probe_steps)
+    probe_err = k_error(PARAMS, u0, p0, u, p, e, probe_dt * probe_steps)
+    start = time.perf_counter()
+    numpy_leapfrog(PARAMS, u0, p0, probe_dt, probe_steps)
+    per_step = (time.perf_counter() - start) / probe_steps
+    dt_needed = probe_dt * math.sqrt(TARGET / max(probe_err, 1e-300))
+    numpy_s = per_step * t_final / dt_needed
+    report = {
+        "a_keep_K_1e-9": {
+            "N": PARAMS.N, "t_final": t_final,
+            "ours_srkn14a": {"seconds": ours_s, "dt": ours_dt, "K_error": ours_err},
+            "scipy_DOP853": {"seconds": dop_s, "rtol": dop_rtol, "K_error": dop_err},
+            "numpy_leapfrog_extrapolated": {"seconds": numpy_s, "dt": dt_needed},
+            "speedup_vs_DOP853": dop_s / ours_s,
+            "speedup_vs_numpy_leapfrog": numpy_s / ours_s,
+        },
+        "b_site_steps_per_second": {str(n): site_steps_per_second(n) for n in (16, 160, 1600)},
+    }
+    if args.json:
+        print(json.dumps(report, indent=2))
+        return
+    a = report["a_keep_K_1e-9"]
+    print(f"(a) N={PARAMS.N}, t={t_final:g}, |K error| < {TARGET:g}:")
+    print(f"    ours srkn14a dt={ours_dt:.3g}: {ours_s:.3f} s (K err {ours_err:.1e})")
+    print(f"    DOP853 rtol={dop_rtol:g}: {dop_s:.2f} s (K err {dop_err:.1e})"
+          f"  -> ours {a['speedup_vs_DOP853']:.0f}x faster")
+    print(f"    numpy leapfrog dt={dt_needed:.2g} (extrapolated): {numpy_s:.1f} s"
+          f"  -> ours {a['speedup_vs_numpy_leapfrog']:.0f}x faster")
+    print("(b) site-steps per second (leapfrog):")
+    for n, row in report["b_site_steps_per_second"].items():
+        print(f"    N={n:>5s}: ours {row['ours_leapfrog']:.3g}, minimal numba "
+              f"{row['minimal_numba_leapfrog']:.3g} (ratio {row['ours_over_minimal']:.2f}), "
+              f"numpy {row['numpy_leapfrog']:.3g} (ours {row['ours_over_numpy']:.0f}x)")
+
+
+if __name__ == "__main__":
+    main()
