@@ -1,0 +1,119 @@
+"""Natural continuation of a breather in the coupling kappa, from the anticontinuous limit.
+
+At ``kappa = 0`` the anticontinuous seed is an exact orbit (:mod:`.seeds`).  The
+coupling is raised in steps ``kappa_{k+1} = kappa_k + dk``; each step starts Newton
+(:func:`.shooting.newton_shooting`) from the secant prediction
+``x_{k+1} = x_k + (x_k - x_{k-1}) dk / dk_prev``; a failed step is retried with ``dk``
+halved, a good one lets ``dk`` grow by 1.5 (capped at the initial step).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+
+from floquet_breathers.orbits.problem import BreatherProblem
+from floquet_breathers.orbits.seeds import anticontinuous_seed
+from floquet_breathers.orbits.shooting import (
+    ShootingOptions,
+    ShootingResult,
+    newton_shooting,
+    resolve_form,
+    steps_per_period,
+)
+from floquet_breathers.orbits.status import SolverStatus
+
+
+def continue_in_kappa(problem: BreatherProblem, form: str = "auto",
+                      options: ShootingOptions | None = None, initial_steps: int = 4,
+                      max_halvings: int = 8, start: tuple[np.ndarray, np.ndarray] | None = None
+                      ) -> ShootingResult:
+    """Continue the anticontinuous breather from ``kappa = 0`` to ``problem.params.kappa``.
+
+    Parameters
+    ----------
+    problem : BreatherProblem
+        Target problem (its kappa is the end of the path).
+    form : {"auto", "reduced", "full"}
+        Shooting form, see :func:`.shooting.newton_shooting`.
+    options : ShootingOptions, optional
+    initial_steps : int
+        The first step is ``kappa / initial_steps``.
+    max_halvings : int
+        A step is halved at most this many times in a row before giving up.
+    start : (u0, p0), optional
+        The kappa = 0 orbit; default the anticontinuous seed on the same time grid.
+
+    Returns
+    -------
+    ShootingResult
+        The last Newton result; ``kappa_path`` lists the kappas reached.  On failure the
+        status says where the continuation stopped.
+    """
+    options = options or ShootingOptions()
+    chosen = resolve_form(problem, form)
+    target = problem.params.kappa
+    n_steps = steps_per_period(problem, options)
+    if start is None:
+        start = anticontinuous_seed(problem.with_(kappa=0.0), dt_max=options.dt_max,
+                                    n_half=n_steps // 2)
+    current = newton_shooting(problem.with_(kappa=0.0), *start, form=chosen, options=options)
+    path = [0.0]
+    if not current.status.converged or target == 0.0:
+        return replace(current, kappa_path=tuple(path))
+    previous = None
+    first = target / max(1, int(initial_steps))
+    dk = first
+    dk_prev = None
+    kappa = 0.0
+    halvings = 0
+    jac_evals = current.jacobian_evaluations
+    iterations = current.iterations
+    while kappa < target:
+        step = min(dk, target - kappa)
+        guess_u, guess_p = current.u0.copy(), current.p0.copy()
+        if previous is not None and dk_prev:
+            scale = step / dk_prev
+            guess_u += scale * (current.u0 - previous.u0)
+            guess_p += scale * (current.p0 - previous.p0)
+        trial = newton_shooting(problem.with_(kappa=kappa + step), guess_u, guess_p,
+                                form=chosen, options=options)
+        jac_evals += trial.jacobian_evaluations
+        iterations += trial.iterations
+        if trial.status.converged and _keeps_coding(problem, current, trial):
+            previous, current = current, trial
+            kappa += step
+            path.append(kappa)
+            dk_prev = step
+            dk = min(first, 1.5 * step)
+            halvings = 0
+            continue
+        halvings += 1
+        if halvings > max_halvings or step < 1e-6 * target:
+            status = SolverStatus(
+                False,
+                f"continuation in kappa stopped at kappa = {kappa:.6g} (target {target:.6g}): "
+                f"Newton failed with steps down to {step:.3g} ({trial.status.reason})",
+                ("the breather may not exist at the target kappa with this coding / family: "
+                 "try a smaller kappa, another wb, or the other family",
+                 *trial.status.advice))
+            return replace(current, status=status, kappa_path=tuple(path),
+                           jacobian_evaluations=jac_evals, iterations=iterations)
+        dk = 0.5 * step
+    return replace(current, kappa_path=tuple(path), jacobian_evaluations=jac_evals,
+                   iterations=iterations)
+
+
+def _keeps_coding(problem: BreatherProblem, before: ShootingResult, after: ShootingResult
+                  ) -> bool:
+    """A continuation step must not jump to another branch: coded amplitudes stay close."""
+    sites = problem.sites
+    a = np.hypot(before.u0[sites], before.p0[sites])
+    b = np.hypot(after.u0[sites], after.p0[sites])
+    scale = max(float(np.max(a)), 1e-300)
+    return bool(np.max(np.abs(a - b)) < 0.5 * scale and math.isfinite(after.residual))
+
+
+__all__ = ["continue_in_kappa"]

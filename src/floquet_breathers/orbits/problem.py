@@ -1,0 +1,344 @@
+"""The periodic-orbit problem of a Floquet breather: what is sought, not how.
+
+A :class:`BreatherProblem` fixes the lattice, the breather frequency ``wb``, the
+commensurate ratio ``wb/Omega = m_b/m_m`` (which sets ``Omega``), the symmetric family
+and the anticontinuous coding of the sites.
+
+Families (DESIGN.md, "In phase / in quadrature"), for ``h = 0`` and ``phi`` in {0, pi}
+the equations are invariant under ``t -> -t``, and the two reversors are
+
+* ``"in"`` (in phase): ``(u, p, t) -> (u, -p, -t)``; the orbit has ``p_n(0) = 0``,
+  ``u_n(-t) = u_n(t)`` (cosine series in t);
+* ``"quad"`` (in quadrature): ``(u, p, t) -> (-u, p, -t)``; the orbit has
+  ``u_n(0) = 0``, ``u_n(-t) = -u_n(t)`` (sine series in t).
+
+``phi = 0`` puts a modulation maximum at ``t = 0``, ``phi = pi`` a minimum: the four
+families (in | quad) x (phi 0 | pi).  With ``h != 0`` the modulation
+``cos(h n - Omega t)`` is mapped by ``t -> -t`` to ``cos(h n + Omega t)``, a different
+system, so no reversor exists and only the full (non-symmetric) solver applies.
+
+A breather frequency inside the phonon band or one of its replicas
+``|omega_q + m Omega|`` is allowed but flagged (:attr:`BreatherProblem.resonances`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+
+from floquet_breathers.model.params import LatticeParams, ParameterError
+from floquet_breathers.orbits.ratio import FrequencyRatio
+
+#: Named codings of the anticontinuous limit (site amplitudes in units of the
+#: single-oscillator orbit, placed around site N // 2).
+MODES: dict[str, tuple[int, ...]] = {
+    "st": (1,),
+    "page-in": (1, 1),
+    "page-anti": (1, -1),
+}
+
+FAMILIES = ("in", "quad")
+Family = Literal["in", "quad"]
+
+_PHASE_TOL = 1e-12
+
+
+class ProblemError(ValueError):
+    """An ill-posed breather problem; the message says which input and how to fix it."""
+
+
+def parse_coding(value: str | tuple[int, ...] | list[int]) -> tuple[int, ...]:
+    """A coding from a mode name (``"st"``, ``"page-in"``, ``"page-anti"``), a string
+    like ``"1,0,-1"`` or a sequence of ints in {-1, 0, 1}.
+
+    Raises :class:`ProblemError` listing the valid modes when the input is unknown.
+    """
+    valid = ", ".join(MODES)
+    if isinstance(value, str):
+        text = value.strip()
+        if text in MODES:
+            return MODES[text]
+        try:
+            entries = [int(x) for x in text.replace(" ", "").split(",") if x != ""]
+        except ValueError:
+            raise ProblemError(
+                f"unknown mode {value!r}; use one of {valid} or a coding of site amplitudes "
+                "in {-1, 0, 1} such as '1,0,-1'") from None
+    else:
+        try:
+            entries = [int(x) for x in value]
+        except (TypeError, ValueError):
+            raise ProblemError(f"coding must be a sequence of ints, got {value!r}") from None
+        if any(int(x) != x for x in value):
+            raise ProblemError(f"coding entries must be integers in {{-1, 0, 1}}, got {value!r}")
+    if not entries:
+        raise ProblemError(f"empty coding {value!r}; use one of {valid} or e.g. '1,0,-1'")
+    if any(x not in (-1, 0, 1) for x in entries):
+        raise ProblemError(
+            f"coding {value!r} has entries outside {{-1, 0, 1}}; each entry is the sign of the "
+            "site's anticontinuous oscillation (0 = at rest)")
+    if all(x == 0 for x in entries):
+        raise ProblemError(f"coding {value!r} excites no site; put at least one 1 or -1")
+    return tuple(entries)
+
+
+def mode_name(coding: tuple[int, ...]) -> str:
+    """The mode name of a coding (``"st"`` ...) or its comma form (``"1,0,-1"``)."""
+    for name, code in MODES.items():
+        if code == tuple(coding):
+            return name
+    return ",".join(str(x) for x in coding)
+
+
+@dataclass(frozen=True)
+class Resonance:
+    """``s wb = omega_q + m Omega`` for some q of the unmodulated band (``s = +-1``)."""
+
+    m: int
+    sign: int
+    detuning: float
+
+    def describe(self) -> str:
+        """E.g. ``"wb + 1 Omega = 1.0045 inside the phonon band (replica m = -1)"``."""
+        if self.m == 0 and self.sign == 1:
+            return "wb inside the phonon band"
+        lhs = "wb" if self.sign == 1 else "-wb"
+        op = "+" if self.m < 0 else "-"
+        return (f"{lhs} {op} {abs(self.m)} Omega = omega_q inside the phonon band "
+                f"(replica m = {self.m}, {self.detuning:.2e} from its edge)")
+
+
+def phonon_resonances(params: LatticeParams, wb: float, Omega: float) -> tuple[Resonance, ...]:
+    """All integer ``m`` and signs ``s`` with ``s wb - m Omega`` in ``[omega_min, omega_max]``.
+
+    That is, ``wb = |omega_q + m Omega|`` for a phonon ``omega_q`` of the unmodulated band
+    ``omega_q^2 = omega0^2 + 2 kappa (1 - cos q)`` (first-order replicas, DESIGN.md).
+    ``detuning`` is the distance of ``s wb - m Omega`` to the nearest band edge.
+    """
+    lo, hi = params.band_edges
+    found = []
+    for sign in (1, -1):
+        target = sign * wb
+        if Omega == 0:
+            candidates = [0]
+        else:
+            candidates = range(math.ceil((target - hi) / Omega), math.floor((target - lo) / Omega)
+                               + 1)
+        for m in candidates:
+            w = target - m * Omega
+            if lo - 1e-15 <= w <= hi + 1e-15:
+                found.append(Resonance(int(m), sign, float(min(w - lo, hi - w))))
+    return tuple(found)
+
+
+@dataclass(frozen=True)
+class BreatherProblem:
+    """A breather to find: lattice, frequency, ratio, family and coding.
+
+    Build it with :meth:`create` (which sets ``Omega`` from ``wb`` and the ratio).
+
+    Attributes
+    ----------
+    params : LatticeParams
+        The lattice, with ``Omega = wb m_m / m_b``.
+    wb : float
+        Breather frequency, > 0.
+    ratio : FrequencyRatio
+        ``wb / Omega = m_b / m_m``.
+    family : {"in", "quad"}
+        In phase (``p(0) = 0``) or in quadrature (``u(0) = 0``); see the module docstring.
+    coding : tuple of int
+        Anticontinuous amplitudes (signs in {-1, 0, 1}) of consecutive sites starting at
+        :attr:`first_site`.
+    first_site : int or None
+        Site of the first coded entry; ``None`` centres the coding:
+        ``N // 2 - (len(coding) - 1) // 2`` (ST at ``N // 2``, Page on ``N//2, N//2 + 1``).
+    """
+
+    params: LatticeParams
+    wb: float
+    ratio: FrequencyRatio
+    family: Family = "in"
+    coding: tuple[int, ...] = (1,)
+    first_site: int | None = field(default=None)
+
+    def __post_init__(self) -> None:
+        try:
+            wb = float(self.wb)
+        except (TypeError, ValueError):
+            raise ProblemError(f"wb must be a positive number, got {self.wb!r}") from None
+        if not (math.isfinite(wb) and wb > 0):
+            raise ProblemError(f"the breather frequency wb must be > 0, got {self.wb!r}")
+        object.__setattr__(self, "wb", wb)
+        object.__setattr__(self, "ratio", FrequencyRatio.parse(self.ratio))
+        if self.family not in FAMILIES:
+            raise ProblemError(
+                f"unknown family {self.family!r}; use 'in' (in phase, p(0) = 0) or 'quad' "
+                "(in quadrature, u(0) = 0)")
+        object.__setattr__(self, "coding", parse_coding(self.coding))
+        if not isinstance(self.params, LatticeParams):
+            raise ProblemError(f"params must be a LatticeParams, got {type(self.params).__name__}")
+        omega = self.ratio.omega_for(wb)
+        given = self.params.Omega
+        if given != 0 and abs(given - omega) > 1e-12 * omega:
+            raise ProblemError(
+                f"params.Omega = {given} contradicts wb/Omega = {self.ratio}: Omega is set by wb "
+                f"and the ratio (here {omega:.15g}); leave Omega at 0 or change the ratio")
+        object.__setattr__(self, "params", self.params.with_(Omega=omega))
+        n = self.params.N
+        length = len(self.coding)
+        if length > n:
+            raise ProblemError(
+                f"coding {mode_name(self.coding)!r} has {length} sites but the lattice has "
+                f"N = {n}; use N >= {length} (a few more sites so the tails can decay)")
+        first = self.first_site
+        if first is None:
+            first = n // 2 - (length - 1) // 2
+        if isinstance(first, bool) or int(first) != first:
+            raise ProblemError(f"first_site must be an integer, got {first!r}")
+        object.__setattr__(self, "first_site", int(first) % n)
+
+    # -- construction ---------------------------------------------------------------------
+    @classmethod
+    def create(cls, wb: float, ratio: str | int | FrequencyRatio, family: Family = "in",
+               mode: str | tuple[int, ...] = "st", params: LatticeParams | None = None,
+               first_site: int | None = None, **param_fields: Any) -> BreatherProblem:
+        """A problem from ``wb``, the ratio, family, mode/coding and lattice fields.
+
+        ``params`` (default: paper values, N = 16) may be changed by keyword fields such
+        as ``N=32, kappa=0.01, phi=math.pi``; ``Omega`` is always set from ``wb`` and
+        the ratio.  ``N < 3`` and other bad fields raise :class:`ParameterError`.
+        """
+        base = params if params is not None else LatticeParams()
+        if "Omega" in param_fields:
+            raise ProblemError("Omega is set by wb and the ratio; do not pass it")
+        try:
+            base = base.with_(Omega=0.0, **param_fields)
+        except TypeError as exc:
+            raise ProblemError(f"unknown lattice field: {exc}") from None
+        return cls(base, wb, FrequencyRatio.parse(ratio), family, parse_coding(mode), first_site)
+
+    # -- derived quantities ---------------------------------------------------------------
+    @property
+    def Omega(self) -> float:  # noqa: N802 - physics name
+        return self.params.Omega
+
+    @property
+    def period(self) -> float:
+        """Common period ``T = m_b 2 pi / wb``."""
+        return self.ratio.common_period(self.wb)
+
+    @property
+    def breather_period(self) -> float:
+        """``T_b = 2 pi / wb``."""
+        return 2.0 * math.pi / self.wb
+
+    @property
+    def mode(self) -> str:
+        return mode_name(self.coding)
+
+    @property
+    def modulation_phase_kind(self) -> str | None:
+        """``"max"`` for phi = 0, ``"min"`` for phi = pi (mod 2 pi), else ``None``."""
+        phi = math.remainder(self.params.phi, 2 * math.pi)
+        if abs(phi) < _PHASE_TOL:
+            return "max"
+        if abs(abs(phi) - math.pi) < _PHASE_TOL:
+            return "min"
+        return None
+
+    @property
+    def is_reversible(self) -> bool:
+        """True when ``t -> -t`` is a symmetry: ``h = 0`` and ``phi`` in {0, pi}."""
+        return self.params.h == 0 and self.modulation_phase_kind is not None
+
+    def require_reversible(self) -> None:
+        """Raise :class:`ProblemError` explaining why the symmetric solver cannot be used."""
+        if self.params.h != 0:
+            raise ProblemError(
+                f"the symmetric (reduced) solver needs h = 0: with h = {self.params.h} the "
+                "time reversal t -> -t maps cos(h n - Omega t) to cos(h n + Omega t), a "
+                "different system, so no time-reversible breather exists; use the full "
+                "solver (form='full')")
+        if self.modulation_phase_kind is None:
+            raise ProblemError(
+                f"the symmetric (reduced) solver needs phi = 0 or pi (got {self.params.phi}): "
+                "only then is t = 0 a turning point of the modulation; use phi = 0 / pi or "
+                "the full solver (form='full')")
+
+    @property
+    def sites(self) -> np.ndarray:
+        """Indices of the coded sites (``len(coding)`` consecutive sites, periodic)."""
+        return (self.first_site + np.arange(len(self.coding))) % self.params.N
+
+    @property
+    def site_signs(self) -> np.ndarray:
+        """Length-N array of the coding signs (zeros off the coded sites)."""
+        signs = np.zeros(self.params.N)
+        signs[self.sites] = self.coding
+        return signs
+
+    @property
+    def center_site(self) -> int:
+        """First excited site of the coding (the breather centre for ST)."""
+        first_nonzero = next(i for i, c in enumerate(self.coding) if c != 0)
+        return int(self.sites[first_nonzero])
+
+    @property
+    def resonances(self) -> tuple[Resonance, ...]:
+        """Phonon band / replica coincidences of ``wb`` (see :func:`phonon_resonances`)."""
+        return phonon_resonances(self.params, self.wb, self.Omega)
+
+    @property
+    def in_band(self) -> bool:
+        """wb inside the unmodulated phonon band."""
+        return any(r.m == 0 and r.sign == 1 for r in self.resonances)
+
+    @property
+    def in_replica(self) -> bool:
+        """wb = |omega_q + m Omega| for some m != 0 (or the negative band)."""
+        return any(not (r.m == 0 and r.sign == 1) for r in self.resonances)
+
+    @property
+    def flags(self) -> dict[str, Any]:
+        """Warnings about the problem: band / replica coincidences (allowed, but flagged)."""
+        return {"in_band": self.in_band, "in_replica": self.in_replica,
+                "resonances": [r.describe() for r in self.resonances]}
+
+    def with_(self, **changes: Any) -> BreatherProblem:
+        """A copy with problem fields (``wb``, ``ratio``, ``family``, ``coding``) or
+        lattice fields (``kappa``, ``N``, ...) changed; ``Omega`` follows wb and ratio."""
+        own = {k: changes.pop(k) for k in ("wb", "ratio", "family", "coding", "first_site")
+               if k in changes}
+        if "mode" in changes:
+            own["coding"] = parse_coding(changes.pop("mode"))
+        params = self.params.with_(Omega=0.0, **changes)
+        fields = dict(params=params, wb=self.wb, ratio=self.ratio, family=self.family,
+                      coding=self.coding, first_site=self.first_site)
+        if ("coding" in own or "N" in changes) and "first_site" not in own:
+            fields["first_site"] = None  # re-centre on the new lattice / coding
+        fields.update(own)
+        return BreatherProblem(**fields)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Problem fields as plain values (for result files and JSON)."""
+        return {"wb": self.wb, "ratio": str(self.ratio), "m_b": self.ratio.m_b,
+                "m_m": self.ratio.m_m, "family": self.family, "mode": self.mode,
+                "coding": list(self.coding), "first_site": self.first_site,
+                "Omega": self.Omega, "period": self.period}
+
+    @classmethod
+    def from_dict(cls, params: LatticeParams, data: dict[str, Any]) -> BreatherProblem:
+        coding = data["coding"]
+        if isinstance(coding, str):
+            coding = parse_coding(coding)
+        return cls(params, float(data["wb"]), FrequencyRatio.parse(str(data["ratio"])),
+                   str(data["family"]), tuple(int(x) for x in coding),
+                   int(data["first_site"]))
+
+
+__all__ = ["FAMILIES", "MODES", "BreatherProblem", "ParameterError", "ProblemError", "Resonance",
+           "mode_name", "parse_coding", "phonon_resonances"]

@@ -1,0 +1,264 @@
+"""Seeds from the anticontinuous limit (kappa = 0).
+
+At ``kappa = 0`` every site is the single modulated oscillator (paper eq.
+``nonlinearcondensed`` without coupling)
+
+.. math::
+
+    \\ddot u = -a u - (b_0 + b_1 \\cos(\\phi - \\Omega t))\\, g(u),
+
+and a breather with coding ``sigma_n`` in {-1, 0, 1} is ``u_n(t) = sigma_n U(t)`` with
+``U`` a ``T``-periodic orbit of fundamental frequency ``wb``.  ``U`` is found by
+one-degree-of-freedom shooting with the package's integrator (a ring of N = 3
+uncoupled sites, site 0 carrying the orbit), exact to round-off:
+
+* in phase: ``U(0) = A, U'(0) = 0`` and ``U'(T/2) = 0``;
+* in quadrature: ``U(0) = 0, U'(0) = P`` and ``U(T/2) = 0``.
+
+Among the orbits with that symmetry the one with fundamental frequency ``wb`` is the one
+whose phase-plane angle ``theta = atan2(-U', U)`` turns by exactly ``m_b pi`` in
+``[0, T/2]`` (``theta`` increases monotonically because the force is restoring).  The
+amplitude is bracketed around the unmodulated oscillator's amplitude-frequency relation
+
+.. math::
+
+    \\frac{2\\pi}{\\omega(A)} = 4 \\int_0^A \\frac{du}{\\sqrt{2 (V(A) - V(u))}},
+    \\qquad V(u) = \\tfrac12 a u^2 + b_0 G(u),
+
+and the winding condition is solved with Brent's method.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import brentq
+
+from floquet_breathers.integrators import evolve, integrate
+from floquet_breathers.model.energy import shape_function
+from floquet_breathers.model.params import LatticeParams
+from floquet_breathers.orbits.problem import BreatherProblem
+
+#: Gauss-Legendre rule for the period integral (the integrand is smooth after u = A sin s).
+_GL_NODES, _GL_WEIGHTS = np.polynomial.legendre.leggauss(96)
+
+
+class SeedError(ValueError):
+    """No anticontinuous orbit could be built; the message says why and what to try."""
+
+
+def _mean_potential(params: LatticeParams, u: np.ndarray) -> np.ndarray:
+    a, b0, _ = params.onsite_coefficients
+    return 0.5 * a * u * u + b0 * shape_function(params, u)
+
+
+def oscillator_frequency(params: LatticeParams, amplitude: float | np.ndarray
+                         ) -> float | np.ndarray:
+    """Frequency ``omega(A)`` of the unmodulated on-site oscillator of amplitude ``A``.
+
+    Implements ``2 pi / omega = 4 int_0^A du / sqrt(2 (V(A) - V(u)))`` with
+    ``V = a u^2/2 + b0 G(u)`` (modulation averaged out), by Gauss-Legendre quadrature
+    after the substitution ``u = A sin s``.
+    """
+    amp = np.atleast_1d(np.asarray(amplitude, dtype=float))
+    s = 0.25 * math.pi * (_GL_NODES + 1.0)  # nodes on (0, pi/2)
+    w = 0.25 * math.pi * _GL_WEIGHTS
+    u = amp[:, None] * np.sin(s)[None, :]
+    drop = _mean_potential(params, amp)[:, None] - _mean_potential(params, u)
+    period = 4.0 * np.sum(w * amp[:, None] * np.cos(s) / np.sqrt(2.0 * drop), axis=1)
+    out = 2.0 * math.pi / period
+    return out if np.ndim(amplitude) else float(out[0])
+
+
+def frequency_range(params: LatticeParams) -> tuple[float, float]:
+    """(omega at infinite amplitude, omega at zero amplitude) of the unmodulated oscillator."""
+    a, b0, _ = params.onsite_coefficients
+    small = math.sqrt(a + b0 / params.d0**3)
+    return math.sqrt(a), small
+
+
+def amplitude_for_frequency(params: LatticeParams, wb: float) -> float:
+    """Amplitude ``A`` with ``omega(A) = wb`` for the unmodulated soft oscillator.
+
+    Raises :class:`SeedError` for the linear potential (no amplitude dependence) and when
+    ``wb`` is outside ``(sqrt(a), omega0)``, the frequencies of the soft oscillator.
+    """
+    if params.is_linear:
+        raise SeedError("the linear lattice has no anticontinuous breathers (its frequency does "
+                        "not depend on the amplitude); use potential='cantilever'")
+    low, high = frequency_range(params)
+    if not low < wb < high:
+        raise SeedError(
+            f"wb = {wb} is outside ({low:.6g}, {high:.6g}), the frequencies of the soft on-site "
+            "oscillator, so the anticontinuous limit has no such orbit; choose wb below the "
+            "phonon band, or continue a breather in wb from there (continuation layer)")
+    def mismatch(x: float) -> float:
+        return oscillator_frequency(params, x) - wb
+
+    small = 1e-3 * params.d0  # below this the quadrature loses digits to cancellation
+    if mismatch(small) <= 0:
+        raise SeedError(f"wb = {wb} is too close to the small-amplitude frequency {high:.8g}; "
+                        "the breather would be too weak to seed, choose a lower wb")
+    grow = params.d0
+    while mismatch(grow) > 0:
+        grow *= 2.0
+        if grow > 1e8:
+            raise SeedError(f"no amplitude gives frequency {wb}; choose wb farther from "
+                            f"{low:.6g}")
+    return float(brentq(mismatch, small, grow, xtol=1e-14, rtol=1e-14))
+
+
+@dataclass(frozen=True)
+class SingleOscillatorOrbit:
+    """The ``T``-periodic symmetric orbit of the modulated single oscillator.
+
+    Attributes
+    ----------
+    family : {"in", "quad"}
+    amplitude : float
+        ``U(0)`` (in phase) or ``U'(0)`` (in quadrature), > 0.
+    u0, p0 : float
+        Initial state of the orbit.
+    residual : float
+        ``|U'(T/2)|`` (in phase) or ``|U(T/2)|`` (in quadrature).
+    periodicity_error : float
+        ``max |x(T) - x(0)|`` of the orbit.
+    guess : float
+        Amplitude (or velocity) of the unmodulated oscillator used to bracket.
+    """
+
+    family: str
+    amplitude: float
+    u0: float
+    p0: float
+    residual: float
+    periodicity_error: float
+    guess: float
+
+
+def _single_site_params(problem: BreatherProblem, phi: float) -> LatticeParams:
+    return problem.params.with_(N=3, kappa=0.0, h=0.0, phi=phi)
+
+
+def _half_steps(problem: BreatherProblem, dt_max: float) -> int:
+    return max(8, math.ceil(0.5 * problem.period / dt_max))
+
+
+def single_oscillator_orbit(problem: BreatherProblem, dt_max: float = 0.05,
+                            n_half: int | None = None, phi: float | None = None
+                            ) -> SingleOscillatorOrbit:
+    """Shoot the single modulated oscillator's orbit with frequency ``wb`` (module docstring).
+
+    Parameters
+    ----------
+    problem : BreatherProblem
+        Supplies the potential, ``wb``, the ratio (``T``) and the family.
+    dt_max : float
+        Largest time step; the half period is split into ``ceil(T / (2 dt_max))`` steps.
+    n_half : int, optional
+        Steps per half period (overrides ``dt_max``), to match a lattice shooting grid.
+    phi : float, optional
+        Modulation phase; default the problem's (0 when it is not 0 or pi).
+    """
+    if phi is None:
+        phi = problem.params.phi if problem.modulation_phase_kind is not None else 0.0
+    params = _single_site_params(problem, phi)
+    half = 0.5 * problem.period
+    steps = int(n_half) if n_half is not None else _half_steps(problem, dt_max)
+    target = problem.ratio.m_b * math.pi
+    quad = problem.family == "quad"
+    a_guess = amplitude_for_frequency(params, problem.wb)
+    if quad:
+        guess = math.sqrt(2.0 * float(_mean_potential(params, np.array(a_guess))))
+    else:
+        guess = a_guess
+
+    def start(x: float) -> tuple[np.ndarray, np.ndarray]:
+        u0 = np.zeros(3)
+        p0 = np.zeros(3)
+        if quad:
+            p0[0] = x
+        else:
+            u0[0] = x
+        return u0, p0
+
+    def winding_error(x: float) -> float:
+        u0, p0 = start(x)
+        traj = integrate(params, u0, p0, half, half / steps, stop_on_blow_up=False)
+        if traj.times.size != steps + 1:
+            return math.nan
+        theta = np.unwrap(np.arctan2(-traj.p[:, 0], traj.u[:, 0]))
+        return float(theta[-1] - theta[0] - target)
+
+    root = _bracket_root(winding_error, guess, problem)
+    u0, p0 = start(root)
+    u_half, p_half, _ = evolve(params, u0, p0, 0.0, half, steps)
+    residual = abs(u_half[0]) if quad else abs(p_half[0])
+    u_end, p_end, _ = evolve(params, u_half, p_half, half, half, steps)
+    periodicity = float(max(abs(u_end[0] - u0[0]), abs(p_end[0] - p0[0])))
+    return SingleOscillatorOrbit(problem.family, float(root), float(u0[0]), float(p0[0]),
+                                 float(residual), periodicity, float(guess))
+
+
+def _bracket_root(func, guess: float, problem: BreatherProblem) -> float:
+    """Root of the winding error nearest (in log) to ``guess``, from a grid scan + Brent."""
+    for span in (3.0, 12.0):
+        grid = guess * np.geomspace(1.0 / span, span, 33)
+        values = np.array([func(x) for x in grid])
+        roots = []
+        for i in range(grid.size - 1):
+            f0, f1 = values[i], values[i + 1]
+            if not (np.isfinite(f0) and np.isfinite(f1)):
+                continue
+            # a jump of 2 pi or more between grid points is a branch change, not a root
+            if f0 == 0.0:
+                roots.append(grid[i])
+            elif f0 * f1 < 0 and abs(f1 - f0) < 2 * math.pi:
+                roots.append(brentq(func, grid[i], grid[i + 1], xtol=1e-15 * guess,
+                                    rtol=4 * np.finfo(float).eps, maxiter=200))
+        if roots:
+            return float(min(roots, key=lambda r: abs(math.log(r / guess))))
+    raise SeedError(
+        f"the single modulated oscillator has no {problem.family}-family orbit with frequency "
+        f"wb = {problem.wb} and ratio {problem.ratio} near amplitude {guess:.4g}; the "
+        "modulation may be too strong or wb too close to a parametric resonance: try another "
+        "wb, the other family, or modulation phase pi")
+
+
+def anticontinuous_seed(problem: BreatherProblem, dt_max: float = 0.05,
+                        n_half: int | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Initial state ``(u0, p0)`` of the kappa = 0 breather with the problem's coding.
+
+    Coded sites get ``sigma_n (U(0), U'(0))``, the others rest.  When the problem is not
+    reversible (``h != 0`` or ``phi`` not 0 / pi), site ``n`` sees the modulation phase
+    ``phi_n = h n + phi``; its orbit is the ``phi = 0`` orbit delayed by
+    ``t_n = phi_n / Omega`` (``u_n(t) = U(t - t_n)``), so ``u_n(0) = U(T - t_n)``.
+    """
+    orbit = single_oscillator_orbit(problem, dt_max=dt_max, n_half=n_half)
+    signs = problem.site_signs
+    n = problem.params.N
+    u0 = np.zeros(n)
+    p0 = np.zeros(n)
+    if problem.is_reversible:
+        u0[:] = signs * orbit.u0
+        p0[:] = signs * orbit.p0
+        return u0, p0
+    params = _single_site_params(problem, 0.0)
+    period = problem.period
+    for site in problem.sites:
+        if signs[site] == 0:
+            continue
+        phase = (problem.params.h * site + problem.params.phi) % (2.0 * math.pi)
+        duration = (period - phase / problem.Omega) % period
+        u_s, p_s = np.array([orbit.u0, 0.0, 0.0]), np.array([orbit.p0, 0.0, 0.0])
+        if duration > 0:
+            u_s, p_s, _ = evolve(params, u_s, p_s, 0.0, duration,
+                                 max(1, math.ceil(duration / dt_max)))
+        u0[site], p0[site] = signs[site] * u_s[0], signs[site] * p_s[0]
+    return u0, p0
+
+
+__all__ = ["SeedError", "SingleOscillatorOrbit", "amplitude_for_frequency", "anticontinuous_seed",
+           "frequency_range", "oscillator_frequency", "single_oscillator_orbit"]
