@@ -1,0 +1,418 @@
+"""Thermalization runs and noisy systems: the :class:`ThermalRun` result object.
+
+A run (paper App. ``app:numericaldispersion_obtention``) starts from a random or given
+state, evolves for ``t_therm`` (the path to equilibrium, sampled for P(t)), then records
+``t_record`` more with sampling interval ``sample_dt``.  The record gives the energy
+density e_n(t), the local-energy distribution, and the XTDFT (numerical dispersion
+relation).  With a breather core (noisy system, paper App. ``app:thermal``) the
+diagnostics are also taken on the sites outside the core.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import time as _time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from floquet_breathers.integrators import DEFAULT_SCHEME, get_scheme, integrate
+from floquet_breathers.io import read_result, write_result
+from floquet_breathers.model.energy import local_energies
+from floquet_breathers.model.params import LatticeParams
+from floquet_breathers.spectral.xtdft import DispersionMap, site_summed_spectrum, xtdft
+from floquet_breathers.thermal.initial import (
+    InitialRecord,
+    noisy_breather_state,
+    random_state,
+)
+from floquet_breathers.thermal.observables import (
+    EnergyHistogram,
+    ExponentialTest,
+    energy_histogram,
+    exponential_test,
+    participation,
+    temperature,
+)
+
+KIND = "ThermalRun"
+
+
+class ThermalSetupError(ValueError):
+    """Inconsistent run times or steps; the message names the field and the fix."""
+
+
+@dataclass(frozen=True)
+class ThermalSetup:
+    """Times and steps of a thermalization run.
+
+    Attributes
+    ----------
+    t_therm : float
+        Thermalization time before the record (>= 0).
+    t_record : float
+        Length of the record (> 0).
+    sample_dt : float
+        Sampling interval of the record; a multiple of the step actually used.
+    dt : float
+        Largest integration step; the step used is ``sample_dt / ceil(sample_dt / dt)``.
+    therm_sample_dt : float
+        Sampling interval of P(t) during thermalization.
+    scheme : str
+        Integrator scheme (see :mod:`floquet_breathers.integrators.schemes`).
+    """
+
+    t_therm: float = 5000.0
+    t_record: float = 5000.0
+    sample_dt: float = 0.5
+    dt: float = 0.1
+    therm_sample_dt: float = 1.0
+    scheme: str = DEFAULT_SCHEME
+
+    def __post_init__(self) -> None:
+        for name in ("t_therm", "t_record", "sample_dt", "dt", "therm_sample_dt"):
+            value = getattr(self, name)
+            if not (isinstance(value, int | float | np.floating) and math.isfinite(value)):
+                raise ThermalSetupError(f"{name} must be a finite number, got {value!r}")
+            object.__setattr__(self, name, float(value))
+        if self.t_therm < 0:
+            raise ThermalSetupError(f"t_therm must be >= 0, got {self.t_therm}")
+        for name in ("t_record", "sample_dt", "dt", "therm_sample_dt"):
+            if getattr(self, name) <= 0:
+                raise ThermalSetupError(f"{name} must be > 0, got {getattr(self, name)}")
+        if self.n_record < 2:
+            raise ThermalSetupError(f"t_record = {self.t_record} holds fewer than 2 samples "
+                                    f"of sample_dt = {self.sample_dt}; record longer")
+        get_scheme(self.scheme)
+
+    @property
+    def n_record(self) -> int:
+        """Record samples used by the transforms, ``round(t_record / sample_dt)``."""
+        return int(round(self.t_record / self.sample_dt))
+
+    def steps_per_sample(self, sample_dt: float) -> tuple[int, float]:
+        """(steps per sample, step used) for a sampling interval, the step <= dt."""
+        every = max(1, math.ceil(sample_dt / self.dt - 1e-9))
+        return every, sample_dt / every
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+
+@dataclass(frozen=True)
+class ThermalRun:
+    """A thermalization run (or noisy system) and its record.
+
+    Attributes
+    ----------
+    params : LatticeParams
+    setup : ThermalSetup
+    initial : InitialRecord
+        How the initial state was made (seed included).
+    u0, p0 : (N,) arrays
+        Initial state at t = 0.
+    core : (N,) bool array
+        Breather core sites (all False without a breather).
+    therm_times, therm_participation, therm_participation_outside : (T,) arrays
+        P(t) during thermalization, whole lattice and outside the core (NaN without core).
+    times : (S,) array
+        Record sample times, from ``t_therm``.
+    u, p : (S, N) arrays
+        Record samples.
+    max_relative_k_error : float
+        Largest relative error of the conserved K = H + E over both phases.
+    wall_time : float
+    status : str
+        ``"ok"`` or what went wrong.
+    """
+
+    params: LatticeParams
+    setup: ThermalSetup
+    initial: InitialRecord
+    u0: np.ndarray
+    p0: np.ndarray
+    core: np.ndarray
+    therm_times: np.ndarray
+    therm_participation: np.ndarray
+    therm_participation_outside: np.ndarray
+    times: np.ndarray
+    u: np.ndarray
+    p: np.ndarray
+    max_relative_k_error: float
+    wall_time: float = 0.0
+    status: str = "ok"
+    metadata: dict = field(default_factory=dict)
+
+    # -- derived quantities ------------------------------------------------------------------
+    @property
+    def has_core(self) -> bool:
+        return bool(self.core.any())
+
+    @property
+    def outside(self) -> np.ndarray:
+        """Mask of the sites outside the core (all sites without a breather)."""
+        return ~self.core
+
+    def local_energies(self) -> np.ndarray:
+        """e_n(t) over the record, shape (S, N)."""
+        return local_energies(self.params, self.u, self.p, self.times)
+
+    def _select(self, outside_core: bool) -> np.ndarray:
+        return self.outside if outside_core else np.ones(self.params.N, dtype=bool)
+
+    def participation(self, outside_core: bool = False) -> np.ndarray:
+        """P(t) over the record (on the sites outside the core when asked)."""
+        return participation(self.local_energies()[:, self._select(outside_core)])
+
+    def participation_path(self, outside_core: bool = False) -> tuple[np.ndarray, np.ndarray]:
+        """(t, P(t)) from t = 0 through thermalization and record."""
+        therm = self.therm_participation_outside if outside_core else self.therm_participation
+        return (np.concatenate([self.therm_times, self.times]),
+                np.concatenate([therm, self.participation(outside_core)]))
+
+    def equilibrium_participation(self, outside_core: bool = False) -> float:
+        """N_sites / 2 of the sites considered."""
+        return 0.5 * float(self._select(outside_core).sum())
+
+    def mu(self, outside_core: bool = False) -> float:
+        """mu = <p_n^2> over the record (twice the mean kinetic energy)."""
+        return temperature(self.p[:, self._select(outside_core)])
+
+    def energy_histogram(self, outside_core: bool = False, bins: int = 40,
+                         e_max: float | None = None) -> EnergyHistogram:
+        """Histogram of e_n over the record against exp(-e/mu)/mu, first bin discarded."""
+        e = self.local_energies()[:, self._select(outside_core)]
+        return energy_histogram(e, self.mu(outside_core), bins=bins, e_max=e_max)
+
+    def exponential_test(self, outside_core: bool = False, method: str = "ks",
+                         mu: float | None = None, bins: int = 40,
+                         thin_time: int | None = None,
+                         thin_sites: int | None = None) -> ExponentialTest:
+        """Goodness of fit above the first histogram bin (see :func:`exponential_test`)."""
+        e = self.local_energies()[:, self._select(outside_core)]
+        mu_run = self.mu(outside_core)
+        hist_cut = 6 * mu_run / bins
+        return exponential_test(e, mu_run if mu is None else mu, e_cut=hist_cut,
+                                thin_time=thin_time, thin_sites=thin_sites, method=method)
+
+    def record_samples(self) -> int:
+        """Samples entering the transforms: ``round(t_record / sample_dt)``."""
+        return min(self.times.size, self.setup.n_record)
+
+    def dispersion(self, window: str | None = None) -> DispersionMap:
+        """XTDFT of the record (paper eq. ``XTDFTdef``)."""
+        n = self.record_samples()
+        return xtdft(self.u[:n], self.setup.sample_dt, params=self.params, window=window,
+                     metadata={"seed": self.initial.seed, "init": self.initial.kind,
+                               "t_therm": self.setup.t_therm})
+
+    def site_summed_spectrum(self, window: str | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """(w, S(w)): time spectra added over sites (:func:`site_summed_spectrum`)."""
+        n = self.record_samples()
+        return site_summed_spectrum(self.u[:n], self.setup.sample_dt, params=self.params,
+                                    window=window)
+
+    def diagnose(self, outside_core: bool | None = None) -> ThermalDiagnosis:
+        """Is the record (outside the core) near thermal equilibrium?"""
+        outside_core = self.has_core if outside_core is None else outside_core
+        target = self.equilibrium_participation(outside_core)
+        mean_p = float(np.mean(self.participation(outside_core)))
+        try:
+            test = self.exponential_test(outside_core)
+        except ValueError as exc:
+            test = None
+            test_note = str(exc)
+        else:
+            test_note = ""
+        return ThermalDiagnosis.build(mean_p, target, test, self.max_relative_k_error,
+                                      self.status, test_note)
+
+    def summary(self) -> dict[str, Any]:
+        diagnosis = self.diagnose()
+        return {"N": self.params.N, "core_sites": int(self.core.sum()),
+                "seed": self.initial.seed, "init": self.initial.kind,
+                "t_therm": self.setup.t_therm, "t_record": self.setup.t_record,
+                "sample_dt": self.setup.sample_dt, "mu": self.mu(self.has_core),
+                "wall_time_s": self.wall_time, **diagnosis.summary()}
+
+    # -- files -------------------------------------------------------------------------------
+    def save(self, path: str | os.PathLike[str]) -> Path:
+        """Write the run (initial state, P(t) path, record) atomically to HDF5."""
+        return write_result(
+            path, KIND,
+            arrays={"u0": self.u0, "p0": self.p0, "core": self.core.astype(np.int8),
+                    "therm_times": self.therm_times,
+                    "therm_participation": self.therm_participation,
+                    "therm_participation_outside": self.therm_participation_outside,
+                    "times": self.times, "u": self.u, "p": self.p},
+            parameters=self.params.to_dict(),
+            extra_attrs={**{f"setup_{k}": v for k, v in self.setup.to_dict().items()},
+                         **{f"init_{k}": v for k, v in self.initial.to_dict().items()},
+                         "max_relative_k_error": self.max_relative_k_error,
+                         "wall_time": self.wall_time, "status": self.status,
+                         **{f"meta_{k}": v for k, v in self.metadata.items()}})
+
+    @classmethod
+    def load(cls, path: str | os.PathLike[str]) -> ThermalRun:
+        arrays, parameters, attrs = read_result(path, KIND)
+
+        def group(prefix: str) -> dict[str, Any]:
+            out = {k[len(prefix):]: v for k, v in attrs.items() if k.startswith(prefix)}
+            return {k: (v.item() if isinstance(v, np.generic) else v) for k, v in out.items()}
+
+        setup = ThermalSetup(**group("setup_"))
+        initial = InitialRecord.from_dict(group("init_"))
+        return cls(LatticeParams.from_dict(parameters), setup, initial, arrays["u0"],
+                   arrays["p0"], arrays["core"].astype(bool), arrays["therm_times"],
+                   arrays["therm_participation"], arrays["therm_participation_outside"],
+                   arrays["times"], arrays["u"], arrays["p"],
+                   float(attrs["max_relative_k_error"]), float(attrs["wall_time"]),
+                   str(attrs["status"]), group("meta_"))
+
+
+@dataclass(frozen=True)
+class ThermalDiagnosis:
+    """Verdict on approximate equilibrium, with what to try when it is not reached.
+
+    ``thermalized`` requires the mean P within ``P_TOLERANCE`` (10 %) of N/2 and the
+    Kolmogorov-Smirnov distance of the thinned energies to the exponential law at most
+    ``KS_DISTANCE_TOLERANCE`` (0.05).  The distance, not the p-value, decides because the
+    exponential law is itself approximate for coupled sites (``e_n`` holds half of two bond
+    energies): in the canonical ensemble of the harmonic chain with omega0 = 1 the exact
+    local-energy law is a generalized chi-square whose KS distance to the exponential is
+    about 0.002, 0.019 and 0.032 for kappa = 0.0052, 0.05 and 0.1, so a long enough record
+    always "rejects" it.  The p-value is reported alongside.
+    """
+
+    mean_participation: float
+    target: float
+    relative_deviation: float
+    test: ExponentialTest | None
+    max_relative_k_error: float
+    thermalized: bool
+    message: str
+
+    P_TOLERANCE = 0.1
+    KS_DISTANCE_TOLERANCE = 0.05
+
+    @classmethod
+    def build(cls, mean_p: float, target: float, test: ExponentialTest | None,
+              k_error: float, status: str, test_note: str = "") -> ThermalDiagnosis:
+        deviation = mean_p / target - 1
+        p_ok = abs(deviation) <= cls.P_TOLERANCE
+        fit_ok = (test is not None and test.method == "ks"
+                  and test.statistic <= cls.KS_DISTANCE_TOLERANCE)
+        problems, notes = [], []
+        if status != "ok":
+            problems.append(status)
+        if not p_ok:
+            problems.append(f"mean P = {mean_p:.4g} is {100 * deviation:+.1f} % from N/2 = "
+                            f"{target:g}; thermalize longer (t_therm) or record longer")
+        if test is None:
+            problems.append(f"no distribution test: {test_note}")
+        elif not fit_ok:
+            problems.append(f"local energies far from the exponential law (KS distance "
+                            f"{test.statistic:.3f}, p = {test.p_value:.2g}): increase t_therm, "
+                            "or for a nearly integrable (linear, weakly coupled) lattice "
+                            "start from random velocities")
+        elif test.rejected(0.01):
+            notes.append(f"KS p = {test.p_value:.2g} with {test.n_samples} samples, but the "
+                         f"distance {test.statistic:.3f} is within the deviation expected from "
+                         "the bond energies")
+        message = "; ".join(problems) if problems else "; ".join(
+            ["near thermal equilibrium", *notes])
+        return cls(mean_p, target, deviation, test, k_error, p_ok and fit_ok and status == "ok",
+                   message)
+
+    def summary(self) -> dict[str, Any]:
+        return {"mean_participation": self.mean_participation,
+                "equilibrium_participation": self.target,
+                "participation_relative_deviation": self.relative_deviation,
+                "exponential_test": self.test.summary() if self.test else None,
+                "max_relative_K_error": self.max_relative_k_error,
+                "thermalized": self.thermalized, "message": self.message}
+
+
+# -- running -----------------------------------------------------------------------------------
+def run_from_state(params: LatticeParams, u0: Any, p0: Any, setup: ThermalSetup, *,
+                   initial: InitialRecord | None = None, core: Any = None,
+                   progress: bool = False) -> ThermalRun:
+    """Thermalize from ``(u0, p0)`` at t = 0 for ``t_therm``, then record ``t_record``.
+
+    Uses :func:`floquet_breathers.integrators.integrate` for both phases (the clock runs
+    on, so the modulation phase is continuous).  ``core`` is a boolean mask of breather
+    sites left out of the "outside the core" diagnostics.
+    """
+    wall = _time.perf_counter()
+    n = params.N
+    u0 = np.asarray(u0, dtype=float).reshape(-1)
+    p0 = np.asarray(p0, dtype=float).reshape(-1)
+    core = np.zeros(n, dtype=bool) if core is None else np.asarray(core, dtype=bool)
+    if core.shape != (n,):
+        raise ThermalSetupError(f"core mask must have N = {n} entries, got {core.shape}")
+    if core.all():
+        raise ThermalSetupError("the core covers every site; leave sites outside it")
+    initial = initial or InitialRecord("given")
+    k_errors = []
+    u_start, p_start = u0, p0
+    if setup.t_therm > 0:
+        # t_therm is a whole number of (adjusted) sampling intervals, so the last sample
+        # is the state at t_therm.
+        interval = setup.t_therm / max(1, round(setup.t_therm / setup.therm_sample_dt))
+        every, dt = setup.steps_per_sample(interval)
+        therm = integrate(params, u0, p0, setup.t_therm, dt, scheme=setup.scheme,
+                          sample_every=every, progress=progress)
+        e = therm.local_energies()
+        therm_times = therm.times[:-1]
+        therm_p = participation(e[:-1])
+        therm_p_out = participation(e[:-1, ~core]) if core.any() else np.full(therm_p.shape,
+                                                                               np.nan)
+        k_errors.append(therm.max_relative_k_error)
+        u_start, p_start = therm.u[-1], therm.p[-1]
+    else:
+        therm_times = therm_p = therm_p_out = np.zeros(0)
+    every, dt = setup.steps_per_sample(setup.sample_dt)
+    t_end = setup.t_therm + setup.n_record * setup.sample_dt
+    record = integrate(params, u_start, p_start, t_end, dt,
+                       scheme=setup.scheme, sample_every=every, t0=setup.t_therm,
+                       progress=progress)
+    k_errors.append(record.max_relative_k_error)
+    return ThermalRun(params, setup, initial, u0, p0, core, therm_times, therm_p, therm_p_out,
+                      record.times, record.u, record.p, float(max(k_errors)),
+                      _time.perf_counter() - wall, record.status)
+
+
+def thermalize(params: LatticeParams, setup: ThermalSetup | None = None, *,
+               init: str = "random-velocities", amplitude: float | None = 0.5,
+               kinetic_energy: float | None = None, seed: int | None = 0,
+               progress: bool = False) -> ThermalRun:
+    """A thermalization run from random positions or velocities (:func:`random_state`).
+
+    For the linear lattice (``potential="linear"``) or a small-amplitude nonlinear one.
+    """
+    setup = setup or ThermalSetup()
+    u0, p0, record = random_state(params.N, init, amplitude=amplitude,
+                                  kinetic_energy=kinetic_energy, seed=seed)
+    return run_from_state(params, u0, p0, setup, initial=record, progress=progress)
+
+
+def noisy_breather(params: LatticeParams, u_breather: Any, p_breather: Any,
+                   setup: ThermalSetup | None = None, *, core: int = 11,
+                   kinetic_energy: float | None = None, amplitude: float | None = None,
+                   seed: int | None = 0, source: str = "", progress: bool = False
+                   ) -> ThermalRun:
+    """A breather embedded at the centre of ``params.N`` sites in a noisy lattice.
+
+    The breather state (of a smaller lattice) is embedded by
+    :func:`floquet_breathers.thermal.initial.noisy_breather_state`, with random velocities
+    of mean kinetic energy ``kinetic_energy`` per site (or uniform in ``[-amplitude,
+    amplitude]``) outside the ``core`` sites.  ``params`` are those of the large lattice.
+    """
+    setup = setup or ThermalSetup()
+    u0, p0, mask, record = noisy_breather_state(
+        u_breather, p_breather, params.N, core=core, kinetic_energy=kinetic_energy,
+        amplitude=amplitude, seed=seed, source=source)
+    return run_from_state(params, u0, p0, setup, initial=record, core=mask, progress=progress)
