@@ -1,1 +1,52 @@
-"""stability layer (see DESIGN.md)."""
+"""Stability layer: monodromy, Floquet multipliers, Krein signatures, classification.
+
+Entry point: :func:`floquet_spectrum` returning a :class:`FloquetSpectrum`.
+"""
+
+from floquet_breathers.stability.classify import (
+    OSCILLATORY,
+    PERIOD_DOUBLING,
+    REAL,
+    STABILITY_CLASSES,
+    STABLE,
+    StabilityVerdict,
+    classify_mu,
+    classify_multipliers,
+    group_multipliers,
+    multipliers_from_mu,
+    pairing_error,
+)
+from floquet_breathers.stability.floquet import default_steps, floquet_spectrum
+from floquet_breathers.stability.krein import krein_signatures, krein_values
+from floquet_breathers.stability.localization import localization
+from floquet_breathers.stability.reversible import (
+    full_period_monodromy,
+    mu_matrix,
+    reduced_matrix,
+    symplectic_inverse,
+)
+from floquet_breathers.stability.spectrum import FloquetSpectrum
+
+__all__ = [
+    "OSCILLATORY",
+    "PERIOD_DOUBLING",
+    "REAL",
+    "STABILITY_CLASSES",
+    "STABLE",
+    "FloquetSpectrum",
+    "StabilityVerdict",
+    "classify_mu",
+    "classify_multipliers",
+    "default_steps",
+    "floquet_spectrum",
+    "full_period_monodromy",
+    "group_multipliers",
+    "krein_signatures",
+    "krein_values",
+    "localization",
+    "multipliers_from_mu",
+    "mu_matrix",
+    "pairing_error",
+    "reduced_matrix",
+    "symplectic_inverse",
+]

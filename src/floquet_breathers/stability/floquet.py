@@ -1,0 +1,243 @@
+"""Floquet spectrum of a T-periodic orbit: :func:`floquet_spectrum`.
+
+For a periodic orbit ``x(t) = (u(t), p(t))`` of period ``T`` (a whole number of
+modulation periods, paper Sec. 4.D) the monodromy matrix is the Jacobian of the
+flow over one period,
+
+.. math::
+
+    M = \\frac{\\partial x(t_0 + T)}{\\partial x(t_0)}, \\qquad
+    \\dot X = \\begin{pmatrix} 0 & I \\\\ \\partial F/\\partial u & 0 \\end{pmatrix} X,
+    \\quad X(t_0) = I ,
+
+computed as the exact tangent map of the symplectic splitting scheme
+(:func:`floquet_breathers.integrators.monodromy`).  Its eigenvalues are the Floquet
+multipliers.  With ``extended=True`` the autonomous system of paper Sec. 4.E is used:
+coordinates ``(u, t)``, momenta ``(p, E)`` with ``E = E_0 - H`` and ``K = H + E``;
+its multipliers are those of the non-autonomous system plus a double +1.
+
+For time-reversible orbits (``symmetry="in"`` or ``"quad"``) only the half period is
+integrated and the verdict is made on ``mu`` (:mod:`floquet_breathers.stability.reversible`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from floquet_breathers.integrators import (
+    DEFAULT_SCHEME,
+    get_scheme,
+    monodromy,
+    propagate_tangent,
+    symplecticity_error,
+)
+from floquet_breathers.model.params import LatticeParams
+from floquet_breathers.stability.classify import (
+    classify_mu,
+    classify_multipliers,
+    group_multipliers,
+    pairing_error,
+)
+from floquet_breathers.stability.krein import krein_signatures
+from floquet_breathers.stability.localization import localization, orbit_center
+from floquet_breathers.stability.precision import (
+    SAFETY,
+    eigen_decomposition,
+    matrix_error_estimate,
+)
+from floquet_breathers.stability.reversible import (
+    check_reversible,
+    full_period_monodromy,
+    half_period_residual,
+    mu_matrix,
+    normalize_symmetry,
+)
+from floquet_breathers.stability.spectrum import FloquetSpectrum
+
+#: Largest time step of the default step count.
+DEFAULT_MAX_DT = 0.05
+#: Periodicity defect above which the result carries a warning.
+RESIDUAL_WARNING = 1e-8
+
+
+def default_steps(period: float, max_dt: float = DEFAULT_MAX_DT) -> int:
+    """Smallest even number of steps with ``dt = period / n <= max_dt``."""
+    return 2 * max(1, math.ceil(period / (2.0 * max_dt)))
+
+
+def whole_modulation_periods(params: LatticeParams, period: float, tol: float = 1e-9) -> bool:
+    """True when ``period`` is a whole number (>= 1) of modulation periods (or Omega = 0)."""
+    if params.Omega == 0.0 or params.onsite_coefficients[2] == 0.0:
+        return True
+    cycles = period * params.Omega / (2 * math.pi)
+    return round(cycles) >= 1 and abs(cycles - round(cycles)) <= tol * max(1.0, cycles)
+
+
+def _validate(params: LatticeParams, t0: float, period: float, n_steps: int | None,
+              symmetry: str | None) -> int:
+    if not isinstance(params, LatticeParams):
+        raise TypeError(f"params must be a LatticeParams, got {type(params).__name__}")
+    if not (isinstance(period, int | float | np.floating) and math.isfinite(period)
+            and period > 0):
+        raise ValueError(f"period must be a positive finite number, got {period!r}")
+    if not math.isfinite(t0):
+        raise ValueError(f"t0 must be finite, got {t0!r}")
+    if not whole_modulation_periods(params, period):
+        cycles = period * params.Omega / (2 * math.pi)
+        raise ValueError(
+            f"period T = {period:.10g} is {cycles:.10g} modulation periods 2 pi/Omega; the "
+            "monodromy is only defined over a whole number of them: use the common period "
+            "T = m_b T_b = m_m T_m of the frequency ratio")
+    if n_steps is None:
+        return default_steps(period)
+    if not (isinstance(n_steps, int | np.integer) and n_steps >= 1):
+        raise ValueError(f"n_steps must be a positive integer, got {n_steps!r}")
+    if symmetry is not None and n_steps % 2:
+        raise ValueError(f"n_steps = {n_steps} must be even with symmetry={symmetry!r} so the "
+                         "half period is a whole number of steps")
+    return int(n_steps)
+
+
+def _mu_spectrum(half_map: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Eigenvalues of ``2 B^T C`` and their thresholds from the precision of ``M_h``."""
+    half = half_map.shape[0] // 2
+    delta = matrix_error_estimate(half_map, symplecticity_error(half_map))
+    b_norm = float(np.linalg.norm(half_map[:half, half:], 2))
+    c_norm = float(np.linalg.norm(half_map[half:, :half], 2))
+    # d(2 B^T C) = 2 (dB^T C + B^T dC), plus the round-off of the product itself.
+    p_error = 2.0 * delta * (b_norm + c_norm) + 2.0 * half * np.finfo(float).eps * b_norm * c_norm
+    decomposition = eigen_decomposition(mu_matrix(half_map), max(p_error, np.finfo(float).tiny))
+    return decomposition.values, decomposition.thresholds
+
+
+def floquet_spectrum(params: LatticeParams, u0: ArrayLike, p0: ArrayLike, t0: float,
+                     period: float, n_steps: int | None = None, symmetry: str | None = None,
+                     extended: bool = False, scheme: str = DEFAULT_SCHEME, *,
+                     center: int | None = None, localization_radius: int = 2
+                     ) -> FloquetSpectrum:
+    """Floquet multipliers, Krein signatures and stability of a T-periodic orbit.
+
+    Parameters
+    ----------
+    params : LatticeParams
+    u0, p0 : array of N floats
+        State of the periodic orbit at ``t0``.
+    t0 : float
+        Initial time (the modulation phase there matters; 0 for the paper's families).
+    period : float
+        Common period T, a whole number of modulation periods.
+    n_steps : int, optional
+        Integration steps over T (default: even, dt <= 0.05; must be even with a symmetry).
+    symmetry : {"in", "quad"}, optional
+        Use the reversor of the in-phase (p(t0) = 0) or in-quadrature (u(t0) = 0)
+        family: half-period monodromy and the verdict on ``mu``.
+    extended : bool
+        Use the (2N+2)-dimensional extended autonomous system (paper Sec. 4.E).
+    scheme : str
+        Splitting scheme (``integrators.SCHEMES``).
+    center : int, optional
+        Breather centre for the localization measure (default: site of largest
+        ``u0^2 + p0^2``).
+    localization_radius : int
+        Sites on each side of the centre counted in the centre weight.
+
+    Returns
+    -------
+    FloquetSpectrum
+        ``message`` states the verdict, its resolution and any warning (e.g. an
+        initial state that is not periodic).
+    """
+    symmetry = normalize_symmetry(symmetry)
+    t0 = float(t0)
+    n_steps = _validate(params, t0, period, n_steps, symmetry)
+    get_scheme(scheme)
+    u0 = np.asarray(u0, dtype=float).reshape(-1)
+    p0 = np.asarray(p0, dtype=float).reshape(-1)
+    if u0.shape != (params.N,) or p0.shape != (params.N,):
+        raise ValueError(f"u0 and p0 must have N = {params.N} entries, got {u0.size} and "
+                         f"{p0.size}")
+    n = params.N
+    notes: list[str] = []
+    mu = np.zeros(0, dtype=complex)
+    mu_thresholds = np.zeros(0)
+    if symmetry is not None:
+        check_reversible(params, t0, symmetry, u0, p0)
+        half = n_steps // 2
+        half_map, u_half, p_half = monodromy(params, u0, p0, t0, period / 2, half,
+                                             extended=extended, scheme=scheme)
+        if extended:
+            u_end, p_end, _, matrix = propagate_tangent(params, u_half, p_half, t0 + period / 2,
+                                                        period / 2, half, tangent=half_map,
+                                                        extended=True, scheme=scheme)
+            sites = np.r_[0:n, n + 1:2 * n + 1]
+            half_map = half_map[np.ix_(sites, sites)]
+        else:
+            matrix = full_period_monodromy(half_map, symmetry)
+        residual = half_period_residual(u_half, p_half, symmetry)
+        mu, mu_thresholds = _mu_spectrum(half_map)
+    else:
+        matrix, u_end, p_end = monodromy(params, u0, p0, t0, period, n_steps,
+                                         extended=extended, scheme=scheme)
+        residual = float(max(np.max(np.abs(u_end - u0)), np.max(np.abs(p_end - p0))))
+
+    sympl = symplecticity_error(matrix)
+    decomposition = eigen_decomposition(matrix, matrix_error_estimate(matrix, sympl))
+    lam = decomposition.values
+    thresholds = decomposition.thresholds
+    unit_pair = np.zeros(0, dtype=int)
+    unit_distance = math.nan
+    if extended:
+        unit_pair = np.argsort(np.abs(lam - 1.0))[:2]
+        unit_distance = float(np.max(np.abs(lam[unit_pair] - 1.0)))
+        thresholds = np.maximum(thresholds, SAFETY * unit_distance)
+
+    norm = max(1.0, float(np.linalg.norm(matrix, 2)))
+    near_jordan = float(np.sqrt(decomposition.matrix_error * norm))
+    krein_tol = min(1e-3, max(1e-10, SAFETY * near_jordan))
+    krein, krein_vals, vectors = krein_signatures(lam, decomposition.vectors, thresholds,
+                                                  krein_tol, SAFETY * near_jordan)
+
+    if center is None:
+        center = orbit_center(u0, p0)
+    elif not (isinstance(center, int | np.integer) and 0 <= center < n):
+        raise ValueError(f"center must be a site index 0..{n - 1}, got {center!r}")
+    participation, centre_w, localized = localization(vectors, n, center, localization_radius)
+    # The extended +1 pair (phase and growth modes) is localized too but not an internal mode.
+    candidates = np.setdiff1d(np.arange(lam.size), unit_pair)
+    score = centre_w[candidates] / participation[candidates]
+    most_localized = int(candidates[np.argmax(score)]) if candidates.size else -1
+
+    direct = classify_multipliers(lam, thresholds)
+    if symmetry is not None:
+        verdict = classify_mu(mu, mu_thresholds)
+        notes.append(f"from mu ({symmetry} reversor); direct eigenvalues: {direct.stability}, "
+                     f"max |lambda| = {direct.max_abs:.15g}")
+    else:
+        verdict = direct
+    pair_err = pairing_error(lam)
+    scale = max(1.0, float(np.max(np.abs(u0))), float(np.max(np.abs(p0))))
+    if residual > RESIDUAL_WARNING * scale:
+        notes.append(f"warning: the state is not T-periodic for this integrator (residual "
+                     f"{residual:.3g}); the multipliers describe a non-periodic trajectory - "
+                     "refine the orbit or use the same n_steps and scheme as its solver")
+    if pair_err > 1e-6:
+        notes.append(f"warning: multipliers off their (lambda, 1/lambda, conj) sets by "
+                     f"{pair_err:.3g}; M is ill-conditioned, try fewer unstable directions or "
+                     "a smaller time step")
+    message = "; ".join([verdict.message, *notes])
+    return FloquetSpectrum(
+        params=params, period=float(period), t0=t0, n_steps=n_steps, scheme=str(scheme),
+        extended=bool(extended), symmetry=symmetry, multipliers=lam, eigenvectors=vectors,
+        krein=krein, krein_values=krein_vals, thresholds=thresholds,
+        participation=participation, center_weight=centre_w, localized=localized,
+        group=group_multipliers(lam, thresholds), stability=verdict.stability,
+        max_abs=verdict.max_abs, tolerance=verdict.tolerance, symplecticity_error=sympl,
+        matrix_error=decomposition.matrix_error, pairing_error=pair_err,
+        orbit_residual=residual, stability_direct=direct.stability,
+        max_abs_direct=direct.max_abs, mu=mu, mu_thresholds=mu_thresholds,
+        mu_tolerance=float(mu_thresholds.max()) if mu.size else math.nan,
+        most_localized=most_localized, center=-1 if center is None else int(center),
+        extended_unit_distance=unit_distance, monodromy=matrix, message=message)
