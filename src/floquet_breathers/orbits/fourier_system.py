@@ -1,0 +1,274 @@
+"""Harmonic-balance residual of the lattice equations and its analytic Jacobian.
+
+For coefficients ``c[k, n]`` of a :class:`~floquet_breathers.orbits.fourier_basis.FourierBasis`
+(``u_n(t) = sum_k c[k, n] phi_k(t)``) the residual is the Galerkin projection of the
+equations of motion ``u'' - F(u, t) = 0`` (paper eq. ``nonlinearscaled``), evaluated by
+alternating frequency-time (AFT):
+
+.. math::
+
+    R_{k,n} = -(k w)^2 c_{k,n} - P_k\\big[F_n(S c, t)\\big],
+
+``S`` the synthesis on the time grid, ``P_k`` the discrete projection, ``F`` from
+:func:`floquet_breathers.model.energy.force`.  Its Jacobian is
+
+.. math::
+
+    \\frac{\\partial R_{k,n}}{\\partial c_{j,m}} = -(k w)^2 \\delta_{kj}\\delta_{nm}
+        - P_k\\big[J_n(t)\\, \\phi_j\\big]\\, \\delta_{nm}
+        - \\kappa\\, \\Delta_{nm}\\, \\delta_{kj},
+
+with ``J_n = dF_n/du_n`` (on-site part, :func:`force_jacobian_diagonal`) and the ring
+Laplacian ``Delta`` (-2 on the diagonal, 1 for neighbours).  The on-site blocks are dense
+``size x size`` per site (Toeplitz +/- Hankel in the cosine moments of ``J_n``), the
+coupling blocks are ``kappa`` times the identity, so the matrix has ``N size^2 + 2 N size``
+non-zeros.  Unknowns are ordered site by site: ``x[n * size + k] = c[k, n]``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from numpy.typing import NDArray
+
+from floquet_breathers.model.energy import force, force_jacobian_diagonal
+from floquet_breathers.model.params import LatticeParams
+from floquet_breathers.orbits.fourier_basis import FourierBasis
+
+Array = NDArray[np.float64]
+
+#: Systems with at most this many unknowns are solved densely (LAPACK LU, (N size)^3 / 3
+#: flops, 8 (N size)^2 bytes); larger ones by block elimination around the ring
+#: (~7 N size^3 flops, ~N size^2 stored), with SuperLU as the fallback.
+DENSE_LIMIT = 800
+
+#: A pivot ratio min|U_ii| / max|U_ii| below this marks the Jacobian as singular.
+SINGULAR_PIVOT_RATIO = 1e-14
+
+
+class SingularJacobianError(ArithmeticError):
+    """The harmonic-balance Jacobian is (numerically) singular; the message says why."""
+
+
+def as_vector(coeffs: Array) -> Array:
+    """(size, N) coefficients -> vector ordered site by site."""
+    return np.ascontiguousarray(np.asarray(coeffs, dtype=float).T).ravel()
+
+
+def as_coefficients(vector: Array, basis: FourierBasis, n_sites: int) -> Array:
+    """Inverse of :func:`as_vector`: vector -> (size, N)."""
+    return np.asarray(vector, dtype=float).reshape(n_sites, basis.size).T.copy()
+
+
+def residual(params: LatticeParams, basis: FourierBasis, coeffs: Array) -> Array:
+    """R[k, n] = -(k w)^2 c[k, n] - P_k[F_n(u(t), t)] (module docstring), shape (size, N)."""
+    c = np.asarray(coeffs, dtype=float)
+    u = basis.synthesize(c)
+    f = force(params, u, basis.times)
+    k_w = (basis.harmonics * basis.omega)[:, None]
+    return -(k_w**2) * c - basis.project(f)
+
+
+def onsite_blocks(params: LatticeParams, basis: FourierBasis, coeffs: Array) -> Array:
+    """Diagonal blocks dR_n/dc_n, shape (N, size, size), coupling's -2 kappa included."""
+    u = basis.synthesize(np.asarray(coeffs, dtype=float))
+    stiffness = force_jacobian_diagonal(params, u, basis.times)  # (M, N), even in t
+    blocks = -basis.product_blocks(stiffness)
+    k_w2 = (basis.harmonics * basis.omega) ** 2
+    idx = np.arange(basis.size)
+    blocks[:, idx, idx] -= k_w2 - 2 * params.kappa
+    return blocks
+
+
+def assemble_dense(params: LatticeParams, blocks: Array) -> Array:
+    """The full Jacobian as a dense array from the on-site blocks and the coupling."""
+    n_sites, size, _ = blocks.shape
+    jac = np.zeros((n_sites * size, n_sites * size))
+    for n in range(n_sites):
+        jac[n * size:(n + 1) * size, n * size:(n + 1) * size] = blocks[n]
+    if params.kappa != 0:
+        idx = np.arange(size)
+        for n in range(n_sites):
+            for m in ((n + 1) % n_sites, (n - 1) % n_sites):
+                jac[n * size + idx, m * size + idx] -= params.kappa
+    return jac
+
+
+def assemble_sparse(params: LatticeParams, blocks: Array) -> sp.csc_matrix:
+    """The full Jacobian as a CSC sparse matrix."""
+    n_sites, size, _ = blocks.shape
+    jac = sp.block_diag(list(blocks), format="csc")
+    if params.kappa != 0:
+        coupling = sp.kron(sp.csr_matrix(_ring_adjacency(n_sites)), sp.identity(size))
+        jac = (jac - params.kappa * coupling).tocsc()
+    return jac
+
+
+def _ring_adjacency(n_sites: int) -> Array:
+    adj = np.zeros((n_sites, n_sites))
+    idx = np.arange(n_sites)
+    adj[idx, (idx + 1) % n_sites] = 1.0
+    adj[idx, (idx - 1) % n_sites] = 1.0
+    return adj
+
+
+def jacobian(params: LatticeParams, basis: FourierBasis, coeffs: Array,
+             sparse: bool | None = None) -> Array | sp.csc_matrix:
+    """dR/dc in the site-by-site ordering; dense or sparse (``None``: by size)."""
+    blocks = onsite_blocks(params, basis, coeffs)
+    if sparse is None:
+        sparse = blocks.shape[0] * blocks.shape[1] > DENSE_LIMIT
+    return assemble_sparse(params, blocks) if sparse else assemble_dense(params, blocks)
+
+
+LINEAR_SOLVERS = ("dense", "block", "sparse")
+
+#: Relative residual |J x - b| / (|J| |x| + |b|) above which the block elimination
+#: (no pivoting across sites) is not trusted and the sparse LU is used instead.
+BLOCK_CHECK_TOL = 1e-11
+
+
+@dataclass(frozen=True)
+class LinearSolve:
+    """Solution of J x = b with how it was obtained.
+
+    ``pivot_ratio`` is min |U_ii| / max |U_ii| of the LU factors (a singularity
+    indicator); ``relative_residual`` is |J x - b|_inf / (|J|_inf |x|_inf + |b|_inf).
+    """
+
+    x: Array
+    method: str
+    pivot_ratio: float
+    relative_residual: float
+
+
+def _pivot_ratio(diag: Array) -> float:
+    diag = np.abs(diag)
+    top = float(diag.max()) if diag.size else 0.0
+    return float(diag.min()) / top if top > 0 else 0.0
+
+
+def _check_pivots(ratio: float, method: str) -> None:
+    if not np.isfinite(ratio) or ratio < SINGULAR_PIVOT_RATIO:
+        raise SingularJacobianError(f"{method} LU pivot ratio min|U_ii|/max|U_ii| = {ratio:.3g}")
+
+
+def apply_jacobian(kappa: float, blocks: Array, x: Array) -> Array:
+    """J x for the block structure (on-site blocks, -kappa I to both ring neighbours)."""
+    n_sites, size, _ = blocks.shape
+    xs = x.reshape(n_sites, size)
+    out = np.einsum("nkj,nj->nk", blocks, xs)
+    if kappa != 0:
+        out -= kappa * (np.roll(xs, 1, axis=0) + np.roll(xs, -1, axis=0))
+    return out.ravel()
+
+
+def _block_cyclic_solve(kappa: float, blocks: Array, rhs: Array) -> tuple[Array, float]:
+    """Solve the ring of dense blocks by block elimination with the last site as border.
+
+    Sites 0..N-2 form a block-tridiagonal chain with off-diagonal ``c = -kappa``; the
+    last site ``y`` couples to sites 0 and N-2.  Writing the chain solution as
+    ``x = X - Z y`` (chain solves with right-hand sides ``b`` and the coupling ``E``),
+    ``y`` solves ``(A_{N-1} - c (Z_0 + Z_{N-2})) y = b_{N-1} - c (X_0 + X_{N-2})``.
+    Each chain step factorizes ``D_n = A_n - c^2 D_{n-1}^{-1}`` (partial pivoting inside
+    the block only), about ``7 N size^3`` flops in all.
+    """
+    n_sites, size, _ = blocks.shape
+    c = -kappa
+    b = rhs.reshape(n_sites, size)
+    length = n_sites - 1
+    # right-hand sides of the chain: [b_n | E_n], E = c I at both chain ends
+    rhs_chain = np.zeros((length, size, size + 1))
+    rhs_chain[:, :, 0] = b[:length]
+    eye = np.eye(size)
+    rhs_chain[0, :, 1:] += c * eye
+    rhs_chain[length - 1, :, 1:] += c * eye
+    factors = []
+    diags = []
+    g = rhs_chain  # eliminated in place
+    d = blocks[0].copy()
+    for n in range(length):
+        if n > 0:
+            sol = sla.lu_solve(factors[-1], np.concatenate([c * eye, g[n - 1]], axis=1),
+                               check_finite=False)
+            d = blocks[n] - c * sol[:, :size]
+            g[n] -= c * sol[:, size:]
+        lu = sla.lu_factor(d, check_finite=False)
+        factors.append(lu)
+        diags.append(np.diag(lu[0]))
+    x = np.empty_like(g)
+    x[length - 1] = sla.lu_solve(factors[length - 1], g[length - 1], check_finite=False)
+    for n in range(length - 2, -1, -1):
+        x[n] = sla.lu_solve(factors[n], g[n] - c * x[n + 1], check_finite=False)
+    big_x, big_z = x[:, :, 0], x[:, :, 1:]
+    schur = blocks[-1] - c * (big_z[0] + big_z[length - 1])
+    lu = sla.lu_factor(schur, check_finite=False)
+    diags.append(np.diag(lu[0]))
+    y = sla.lu_solve(lu, b[-1] - c * (big_x[0] + big_x[length - 1]), check_finite=False)
+    out = np.empty((n_sites, size))
+    out[:length] = big_x - np.einsum("nkj,j->nk", big_z, y)
+    out[-1] = y
+    return out.ravel(), _pivot_ratio(np.concatenate(diags))
+
+
+def memory_estimate(n_sites: int, size: int, method: str | None = None) -> int:
+    """Bytes held by one Newton step's linear solve (blocks, factors, right-hand sides)."""
+    if method is None:
+        method = "dense" if n_sites * size <= DENSE_LIMIT else "block"
+    if method == "dense":
+        return 8 * (2 * (n_sites * size) ** 2 + n_sites * size**2)
+    return 8 * 4 * n_sites * size * (size + 1)
+
+
+def solve_linear(params: LatticeParams, blocks: Array, rhs: Array,
+                 method: str | None = None) -> LinearSolve:
+    """Solve J x = rhs for the Jacobian given by its on-site blocks (module docstring).
+
+    ``method``: ``"dense"`` (LAPACK LU of the assembled matrix), ``"block"`` (the ring
+    block elimination :func:`_block_cyclic_solve`, verified by its residual and replaced
+    by the sparse LU when inaccurate) or ``"sparse"`` (SuperLU); ``None`` picks dense up
+    to :data:`DENSE_LIMIT` unknowns, else block.  Raises :class:`SingularJacobianError`.
+    """
+    n_sites, size, _ = blocks.shape
+    if method is None:
+        method = "dense" if n_sites * size <= DENSE_LIMIT else "block"
+    if method not in LINEAR_SOLVERS:
+        raise ValueError(f"linear solver must be one of {LINEAR_SOLVERS}, got {method!r}")
+    rhs = np.asarray(rhs, dtype=float)
+    kappa = params.kappa
+    scale = float(np.max(np.abs(blocks).sum(axis=2))) + 2 * kappa
+
+    def rel_res(x: Array) -> float:
+        err = np.max(np.abs(apply_jacobian(kappa, blocks, x) - rhs))
+        return float(err / (scale * np.max(np.abs(x)) + np.max(np.abs(rhs)) + 1e-300))
+
+    if method == "block":
+        try:
+            x, ratio = _block_cyclic_solve(kappa, blocks, rhs)
+        except (np.linalg.LinAlgError, ValueError):
+            x, ratio = None, 0.0
+        if x is not None and np.all(np.isfinite(x)) and ratio >= SINGULAR_PIVOT_RATIO:
+            check = rel_res(x)
+            if check <= BLOCK_CHECK_TOL:
+                return LinearSolve(x, "block", ratio, check)
+        method = "sparse"  # fall back: pivoting across sites
+    if method == "dense":
+        lu, piv = sla.lu_factor(assemble_dense(params, blocks), check_finite=False)
+        ratio = _pivot_ratio(np.diag(lu))
+        _check_pivots(ratio, "dense")
+        x = sla.lu_solve((lu, piv), rhs, check_finite=False)
+    else:
+        try:
+            lu = spla.splu(assemble_sparse(params, blocks), permc_spec="MMD_AT_PLUS_A")
+        except RuntimeError as exc:  # SuperLU: "Factor is exactly singular"
+            raise SingularJacobianError(f"sparse LU failed ({exc})") from exc
+        ratio = _pivot_ratio(lu.U.diagonal())
+        _check_pivots(ratio, "sparse")
+        x = lu.solve(rhs)
+    if not np.all(np.isfinite(x)):
+        raise SingularJacobianError(f"{method} solve gave non-finite values")
+    return LinearSolve(x, method, ratio, rel_res(x))
