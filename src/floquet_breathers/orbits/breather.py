@@ -361,8 +361,12 @@ def _seed_state(problem: BreatherProblem, seed, options: ShootingOptions, n_step
 
 def _fourier(problem: BreatherProblem, seed_state, options: ShootingOptions, n_steps: int,
              n_harmonics: int | None, extra: dict[str, Any]) -> ShootingResult:
-    # imported lazily: harmonic balance is an optional, heavier solver of the same layer
-    from floquet_breathers.orbits.harmonic_balance import solve_harmonic_balance
+    # imported lazily: harmonic balance is a separate, heavier solver of the same layer
+    try:
+        from floquet_breathers.orbits.harmonic_balance import solve_harmonic_balance
+    except ImportError as exc:
+        raise ProblemError(f"method='fourier' is not available ({exc}); use "
+                           "method='shooting'") from None
 
     problem.require_reversible()
     hb = solve_harmonic_balance(problem, seed_state[0], seed_state[1], n_harmonics=n_harmonics,
