@@ -50,7 +50,7 @@ def _clusters(values: NDArray, members: NDArray, radius: float) -> list[list[int
         cluster = [left.pop(0)]
         k = 0
         while k < len(cluster):
-            near = [j for j in left if abs(values[j] - values[cluster[k]]) <= radius]
+            near = [j for j in left if abs(values[j] - values[cluster[k]]) < radius]
             for j in near:
                 left.remove(j)
             cluster.extend(near)
@@ -82,7 +82,7 @@ def krein_signatures(multipliers: ArrayLike, vectors: ArrayLike, thresholds: Arr
     tolerance : float
         ``|S| <= tolerance`` counts as zero (degenerate).
     cluster_radius : float
-        Multipliers closer than this are treated as one degenerate eigenvalue.
+        Multipliers closer than this are treated as one degenerate eigenvalue (0: never).
 
     Returns
     -------
