@@ -14,6 +14,8 @@ COMMAND_MODULES = [
     "params",
     "simulate",
     "reproduce",
+    "bands",
+    "breather",
 ]
 
 

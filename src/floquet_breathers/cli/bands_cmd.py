@@ -1,0 +1,188 @@
+"""``floquet-breathers bands``: first-order and exact Floquet-Bloch phonon bands."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import re
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from floquet_breathers.cli.common import print_json
+from floquet_breathers.cli.main import CommandError
+from floquet_breathers.model.params import PAPER_D0, PAPER_D2, PAPER_KAPPA
+from floquet_breathers.spectral.bands import first_order_bands
+from floquet_breathers.spectral.hill import FloquetBlochBands, floquet_bloch_bands
+
+THEORIES = ("first-order", "exact", "both")
+
+_NUMBER = r"(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?"
+_PI_FORM = re.compile(rf"^([+-]?)({_NUMBER})?\s*\*?\s*pi\s*(?:/\s*({_NUMBER}))?$")
+_NEGATIVE_VALUE = re.compile(rf"^-({_NUMBER}(:-?\d+)?|({_NUMBER})?\*?pi(/{_NUMBER})?)$")
+
+
+def parse_number(text: str) -> float:
+    """A float, or a multiple of pi such as ``2pi/3``, ``-pi/6``, ``0.5*pi``."""
+    text = text.strip().lower()
+    match = _PI_FORM.match(text.replace("π", "pi"))
+    if match:
+        sign, factor, divisor = match.groups()
+        value = (float(factor) if factor else 1.0) * math.pi / (float(divisor) if divisor else 1.0)
+        return -value if sign == "-" else value
+    try:
+        return float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"{text!r} is not a number (use e.g. 0.5, 2pi/3, pi/6)") from None
+
+
+def parse_orders(text: str) -> list[int]:
+    """``-3:3`` (inclusive range) or a comma list ``0,1,-1``."""
+    try:
+        if ":" in text:
+            lo, hi = (int(x) for x in text.split(":"))
+            if hi < lo:
+                raise ValueError
+            return list(range(lo, hi + 1))
+        return [int(x) for x in text.split(",") if x.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"--orders {text!r}: use an inclusive range like -3:3 or a list like 0,1,-1") from None
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser(
+        "bands", help="phonon bands of the modulated chain (first order and exact)",
+        description="Phonon bands w(q) of the linear modulated chain "
+                    "u'' = -(w0^2 + delta cos(h n - Omega t)) u + kappa Lap u: first-order "
+                    "replicas w = -m Omega + sqrt(w0^2 + 2 kappa (1 - cos(q + m h))) and the "
+                    "exact Floquet-Bloch (Hill) bands with the weight |A_0|^2 each band has in "
+                    "an XTDFT map and the growth rate where a parametric tongue makes it "
+                    "unstable.  Omega = 0 needs h = 2 pi j / L (static Bloch bands).")
+    model = parser.add_argument_group("model (scaled units)")
+    model.add_argument("--kappa", type=float, default=PAPER_KAPPA, help="coupling")
+    model.add_argument("--delta", type=float, default=PAPER_D2 / PAPER_D0**3,
+                       help="modulation depth (default: the paper's d1 d2)")
+    model.add_argument("--Omega", type=parse_number, default=0.0, help="modulation frequency")
+    model.add_argument("--h", type=parse_number, default=0.0,
+                       help="modulation wave number (accepts e.g. 2pi/3)")
+    model.add_argument("--omega0", type=float, default=1.0, help="on-site frequency")
+    grid = parser.add_argument_group("wave numbers and bands")
+    grid.add_argument("--q", default=None, help="comma-separated wave numbers, e.g. 0,0.5,pi/2")
+    grid.add_argument("--nq", type=int, default=101,
+                      help="otherwise nq equally spaced q in [0, 2 pi] (default 101)")
+    grid.add_argument("--theory", choices=THEORIES, default="both")
+    grid.add_argument("--orders", type=parse_orders, default=list(range(-3, 4)),
+                      help="band labels m to report, e.g. -3:3 (default)")
+    grid.add_argument("--harmonics", type=int, default=None,
+                      help="truncation M of the exact solver (default: chosen from delta, "
+                           "Omega, kappa)")
+    grid.add_argument("--negative", action="store_true",
+                      help="also report the negative-frequency branch (w -> -w(-q))")
+    out = parser.add_argument_group("output")
+    out.add_argument("--json", action="store_true", help="print a JSON list of records")
+    out.add_argument("--plot", type=Path, default=None, help="draw the bands (PNG)")
+    out.add_argument("--save", type=Path, default=None, help="write the exact bands (HDF5)")
+    if hasattr(parser, "_negative_number_matcher"):
+        # let values such as "--orders -3:3" and "--h -pi/6" through (argparse would
+        # otherwise take them for options); "--orders=-3:3" works on any Python
+        parser._negative_number_matcher = _NEGATIVE_VALUE
+    parser.set_defaults(func=run_bands)
+
+
+def _wavenumbers(args: argparse.Namespace) -> np.ndarray:
+    if args.q is not None:
+        try:
+            values = [parse_number(x) for x in args.q.split(",") if x.strip()]
+        except argparse.ArgumentTypeError as exc:
+            raise CommandError(f"--q: {exc}") from None
+        if not values:
+            raise CommandError("--q is empty; give wave numbers like 0,0.5,1")
+        return np.array(values)
+    if args.nq < 2:
+        raise CommandError(f"--nq must be >= 2, got {args.nq}")
+    return np.linspace(0.0, 2 * math.pi, args.nq)
+
+
+def band_records(q: np.ndarray, first_order: dict[int, dict[int, np.ndarray]] | None,
+                 exact: FloquetBlochBands | None, orders: list[int], branches: list[int]
+                 ) -> list[dict[str, Any]]:
+    """One record per (theory, branch, band m, q): w, weight (exact: |A_0|^2), growth rate."""
+    records = []
+    for branch in branches:
+        if first_order is not None:
+            for m, w in first_order[branch].items():
+                records += [dict(theory="first-order", branch=branch, m=m, q=float(qi),
+                                 w=float(wi), weight=None, growth_rate=0.0)
+                            for qi, wi in zip(q, w, strict=True)]
+        if exact is not None:
+            for m in orders:
+                if m not in exact.harmonics:
+                    continue
+                col = exact.column(m, branch)
+                records += [dict(theory="exact", branch=branch, m=m, q=float(qi), w=float(wi),
+                                 weight=float(vi), growth_rate=float(gi))
+                            for qi, wi, vi, gi in zip(q, exact.quasi_frequencies[:, col],
+                                                      exact.visibility[:, col],
+                                                      exact.growth_rates[:, col], strict=True)]
+    return records
+
+
+def run_bands(args: argparse.Namespace) -> int:
+    q = _wavenumbers(args)
+    branches = [1, -1] if args.negative else [1]
+    first = None
+    if args.theory in ("first-order", "both"):
+        first = {b: first_order_bands(q, args.kappa, args.Omega, args.h, orders=args.orders,
+                                      omega0=args.omega0, branch=b) for b in branches}
+    exact = None
+    if args.theory in ("exact", "both"):
+        exact = floquet_bloch_bands(q, args.kappa, args.delta, args.Omega, args.h,
+                                    n_harmonics=args.harmonics, omega0=args.omega0)
+        if args.save is not None:
+            exact.save(args.save)
+    records = band_records(q, first, exact, args.orders, branches)
+    if args.json:
+        print_json(records)
+    else:
+        _print_table(args, exact, records)
+    if args.plot is not None:
+        _plot(args, q, first, exact)
+    return 0
+
+
+def _print_table(args: argparse.Namespace, exact: FloquetBlochBands | None,
+                 records: list[dict[str, Any]]) -> None:
+    print(f"# bands: kappa={args.kappa:g} delta={args.delta:g} Omega={args.Omega:g} "
+          f"h={args.h:g} omega0={args.omega0:g}")
+    if exact is not None:
+        print(f"# exact: {exact.method}, M={exact.n_harmonics}, status: {exact.status}; "
+              f"max growth rate {exact.max_growth_rate:.3e} (resolution {exact.growth_tol:g})")
+        print("# weight = |A_0|^2, relative XTDFT intensity of the band at (q, w)")
+    print(f"{'theory':<12}{'branch':>7}{'m':>4}{'q':>12}{'w':>16}{'weight':>12}{'growth':>12}")
+    for r in records:
+        weight = "-" if r["weight"] is None else f"{r['weight']:.3e}"
+        growth = f"{r['growth_rate']:.3e}" if r["growth_rate"] > 0 else "-"
+        print(f"{r['theory']:<12}{r['branch']:>+7d}{r['m']:>4d}{r['q']:>12.6f}"
+              f"{r['w']:>16.10f}{weight:>12}{growth:>12}")
+
+
+def _plot(args: argparse.Namespace, q: np.ndarray, first: dict | None,
+          exact: FloquetBlochBands | None) -> None:
+    from floquet_breathers.plotting.bands import plot_bands
+    from floquet_breathers.spectral.space_modulation import split_points
+
+    marks = None
+    if args.Omega == 0 and args.delta > 0:
+        marks = split_points(args.h)
+    title = (f"kappa={args.kappa:g}, delta={args.delta:g}, Omega={args.Omega:g}, "
+             f"h={args.h:.4g}")
+    fig = plot_bands(exact, None if first is None else first[1], q,
+                     first_order_negative=None if first is None else first.get(-1),
+                     orders=args.orders,
+                     branches=[1, -1] if args.negative else [1], split_points=marks,
+                     title=title)
+    args.plot.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(args.plot, dpi=150)
