@@ -27,6 +27,7 @@ non-zeros.  Unknowns are ordered site by site: ``x[n * size + k] = c[k, n]``.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -246,6 +247,14 @@ def solve_linear(params: LatticeParams, blocks: Array, rhs: Array,
         err = np.max(np.abs(apply_jacobian(kappa, blocks, x) - rhs))
         return float(err / (scale * np.max(np.abs(x)) + np.max(np.abs(rhs)) + 1e-300))
 
+    with warnings.catch_warnings():
+        # singular or ill-conditioned factors are detected by the pivot ratio below
+        warnings.simplefilter("ignore", sla.LinAlgWarning)
+        return _solve_linear(params, blocks, rhs, method, kappa, rel_res)
+
+
+def _solve_linear(params: LatticeParams, blocks: Array, rhs: Array, method: str, kappa: float,
+                  rel_res) -> LinearSolve:
     if method == "block":
         try:
             x, ratio = _block_cyclic_solve(kappa, blocks, rhs)
