@@ -20,8 +20,11 @@ from floquet_breathers.orbits.shooting import (
     ShootingOptions,
     ShootingResult,
     newton_shooting,
+    periodicity_error,
     resolve_form,
+    shooting_residual,
     steps_per_period,
+    unknowns,
 )
 from floquet_breathers.orbits.status import SolverStatus
 
@@ -50,7 +53,9 @@ def continue_in_kappa(problem: BreatherProblem, form: str = "auto",
     -------
     ShootingResult
         The last Newton result; ``kappa_path`` lists the kappas reached.  On failure the
-        status says where the continuation stopped.
+        status says where the continuation stopped, the state is the last orbit reached
+        and ``residual`` / ``periodicity_error`` are those of that state for the target
+        problem.
     """
     options = options or ShootingOptions()
     chosen = resolve_form(problem, form)
@@ -98,9 +103,16 @@ def continue_in_kappa(problem: BreatherProblem, form: str = "auto",
                 f"Newton failed with steps down to {step:.3g} ({trial.status.reason})",
                 ("the breather may not exist at the target kappa with this coding / family: "
                  "try a smaller kappa, another wb, or the other family",
-                 *trial.status.advice))
+                 *(a for a in trial.status.advice if "continue in kappa" not in a)))
+            # report the last continued orbit, with its residual for the *target* problem
+            x = unknowns(problem, current.u0, current.p0, chosen)
+            r_target, _ = shooting_residual(problem, x, chosen, n_steps, jacobian=False,
+                                            scheme=options.scheme)
             return replace(current, status=status, kappa_path=tuple(path),
-                           jacobian_evaluations=jac_evals, iterations=iterations)
+                           jacobian_evaluations=jac_evals, iterations=iterations,
+                           residual=float(np.max(np.abs(r_target))),
+                           periodicity_error=periodicity_error(problem, current.u0, current.p0,
+                                                               n_steps, options.scheme))
         dk = 0.5 * step
     return replace(current, kappa_path=tuple(path), jacobian_evaluations=jac_evals,
                    iterations=iterations)
