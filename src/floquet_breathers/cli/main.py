@@ -16,6 +16,8 @@ COMMAND_MODULES = [
     "reproduce",
     "bands",
     "breather",
+    "dispersion",
+    "thermalize",
 ]
 
 

@@ -1,0 +1,137 @@
+"""``floquet-breathers dispersion``: numerical dispersion relation (XTDFT) of a thermal run."""
+
+from __future__ import annotations
+
+import argparse
+import math
+from pathlib import Path
+
+from floquet_breathers.cli.common import add_model_arguments, params_from_args, print_json
+from floquet_breathers.cli.main import CommandError
+from floquet_breathers.integrators import DEFAULT_SCHEME, SCHEMES
+from floquet_breathers.thermal import INIT_KINDS, ThermalSetup
+from floquet_breathers.thermal.dispersion import (
+    THEORIES,
+    default_w_range,
+    dispersion_experiment,
+)
+
+
+def add_run_arguments(parser: argparse.ArgumentParser, init: str, t_therm: float,
+                      t_record: float) -> None:
+    """--init --amplitude --kinetic-energy --seed --t-therm --t-record --sample-dt --dt."""
+    run = parser.add_argument_group("thermal run")
+    run.add_argument("--init", choices=INIT_KINDS, default=init,
+                     help=f"random initial positions or velocities (default {init})")
+    run.add_argument("--amplitude", type=float, default=None,
+                     help="random values uniform in [-amplitude, amplitude] (default 0.5)")
+    run.add_argument("--kinetic-energy", type=float, default=None,
+                     help="random velocities rescaled to this mean p^2/2 per site "
+                          "(overrides --amplitude)")
+    run.add_argument("--seed", type=int, default=0,
+                     help="seed of the random initial state (recorded in the outputs)")
+    run.add_argument("--t-therm", type=float, default=t_therm,
+                     help=f"thermalization time (default {t_therm:g})")
+    run.add_argument("--t-record", type=float, default=t_record,
+                     help=f"recorded time (default {t_record:g})")
+    run.add_argument("--sample-dt", type=float, default=0.5,
+                     help="sampling interval of the record (default 0.5)")
+    run.add_argument("--dt", type=float, default=0.1, help="largest integration step")
+    run.add_argument("--scheme", choices=sorted(SCHEMES), default=DEFAULT_SCHEME)
+
+
+def setup_from_args(args: argparse.Namespace) -> ThermalSetup:
+    return ThermalSetup(t_therm=args.t_therm, t_record=args.t_record, sample_dt=args.sample_dt,
+                        dt=args.dt, scheme=args.scheme)
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser(
+        "dispersion", help="numerical dispersion relation (XTDFT) from a thermalized run",
+        description="Thermalize the lattice from random positions or velocities, record, "
+                    "take the space-time DFT (paper eq. XTDFTdef) and compare it with the "
+                    "first-order or exact Floquet-Bloch bands. Defaults reproduce "
+                    "fig_mod_spt (linear lattice, N 120, kappa 0.1, delta 0.05, "
+                    "Omega 0.05, h 0.5).")
+    add_model_arguments(parser, N=120, Omega=0.05)
+    parser.set_defaults(kappa=0.1, h=0.5, potential="linear", delta=0.05)
+    add_run_arguments(parser, init="random-positions", t_therm=5000.0, t_record=5000.0)
+    spec = parser.add_argument_group("spectrum")
+    spec.add_argument("--theory", choices=THEORIES, default="first-order",
+                      help="bands drawn on the map and used by the agreement metric")
+    spec.add_argument("--orders", type=int, default=3,
+                      help="replica orders m = -K..K of the theory (default 3)")
+    spec.add_argument("--w-min", type=float, default=None, help="lowest frequency shown")
+    spec.add_argument("--w-max", type=float, default=None, help="highest frequency shown")
+    spec.add_argument("--window", choices=["none", "hann"], default="none",
+                      help="time window before the transform (none: the paper's sum)")
+    out = parser.add_argument_group("output")
+    out.add_argument("--out", type=Path, default=None,
+                     help="HDF5 file for the dispersion map (DispersionMap)")
+    out.add_argument("--save-run", type=Path, default=None,
+                     help="HDF5 file for the whole run (ThermalRun: record, P(t), seed)")
+    out.add_argument("--plot", type=Path, default=None, help="contour plot (PNG)")
+    out.add_argument("--json", action="store_true", help="print a JSON summary")
+    out.add_argument("--no-progress", action="store_true", help="no progress bar")
+    parser.set_defaults(func=run_dispersion)
+
+
+def run_dispersion(args: argparse.Namespace) -> int:
+    params = params_from_args(args)
+    if args.orders < 0:
+        raise CommandError(f"--orders must be >= 0, got {args.orders}")
+    orders = range(-args.orders, args.orders + 1)
+    w_range = None
+    if args.w_min is not None or args.w_max is not None:
+        lo, hi = default_w_range(params, orders)
+        w_range = (lo if args.w_min is None else args.w_min, hi if args.w_max is None
+                   else args.w_max)
+        if not w_range[0] < w_range[1]:
+            raise CommandError(f"--w-min must be below --w-max, got {w_range}")
+    experiment = dispersion_experiment(
+        params, setup_from_args(args), init=args.init,
+        amplitude=0.5 if args.amplitude is None else args.amplitude,
+        kinetic_energy=args.kinetic_energy, seed=args.seed, theory=args.theory, orders=orders,
+        w_range=w_range, window=None if args.window == "none" else args.window,
+        progress=not (args.no_progress or args.json))
+    summary = experiment.summary()
+    if args.out is not None:
+        experiment.map.save(args.out)
+        summary["out"] = str(args.out)
+    if args.save_run is not None:
+        experiment.run.save(args.save_run)
+        summary["run_file"] = str(args.save_run)
+    if args.plot is not None:
+        from floquet_breathers.plotting.dispersion import plot_dispersion
+
+        title = (f"XTDFT, N={params.N}, kappa={params.kappa:g}, "
+                 f"delta={params.modulation_depth:.4g}, Omega={params.Omega:g}, "
+                 f"h={params.h:.4g} ({params.potential}), seed {experiment.run.initial.seed}")
+        fig = plot_dispersion(experiment.map.q, experiment.map.w, experiment.map.intensity,
+                              w_range=experiment.w_range,
+                              bands=experiment.bands if experiment.bands.size else None,
+                              band_label=f"{args.theory} bands" if experiment.bands.size
+                              else None, title=title)
+        args.plot.parent.mkdir(parents=True, exist_ok=True)
+        fig.savefig(args.plot, dpi=130)
+        summary["plot"] = str(args.plot)
+    if args.json:
+        print_json(summary)
+        return 0
+    print(f"XTDFT of N = {params.N}, t_record = {summary['t_record']:g} "
+          f"(resolution {summary['frequency_resolution']:.3g}, Nyquist "
+          f"{summary['nyquist']:.3g}), seed {summary['seed']}, run {summary['wall_time_s']:.2f} s")
+    if experiment.agreement is not None:
+        a = experiment.agreement
+        print(f"  {args.theory} bands m = {-args.orders}..{args.orders}: "
+              f"{100 * a.fraction:.1f} % of the weight in [{a.w_range[0]:.3g}, "
+              f"{a.w_range[1]:.3g}] lies within {a.width_bins:g} bins "
+              f"(control shifted by {a.control_shift:.3g}: {100 * a.control_fraction:.1f} %)")
+    if not math.isfinite(summary["max_relative_K_error"]) or summary[
+            "max_relative_K_error"] > 1e-6:
+        print(f"  warning: relative error of K = {summary['max_relative_K_error']:.2e}; "
+              "use a smaller --dt")
+    for key in ("out", "run_file", "plot"):
+        if key in summary:
+            print(f"  wrote {summary[key]}")
+    return 0

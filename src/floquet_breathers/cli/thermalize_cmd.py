@@ -1,0 +1,139 @@
+"""``floquet-breathers thermalize``: path to equilibrium, energy distribution, noisy systems."""
+
+from __future__ import annotations
+
+import argparse
+import math
+from pathlib import Path
+
+from floquet_breathers.cli.common import add_model_arguments, params_from_args, print_json
+from floquet_breathers.cli.dispersion_cmd import add_run_arguments, setup_from_args
+from floquet_breathers.cli.main import CommandError
+from floquet_breathers.thermal import (
+    ThermalSetup,
+    load_breather_state,
+    noisy_breather,
+    thermalize,
+)
+
+#: Mean kinetic energy per site of the noise around a breather when none is given.
+DEFAULT_NOISE_KINETIC_ENERGY = 0.002
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser(
+        "thermalize", help="thermalization run: P(t), local-energy distribution, noisy systems",
+        description="Run the lattice from random velocities (or positions), follow the "
+                    "participation P(t) towards N/2 and compare the local-energy histogram "
+                    "with exp(-e/mu)/mu, mu = 2 <kinetic energy>. With --breather, embed a "
+                    "breather file (u0, p0 and its lattice parameters) at the centre of "
+                    "--embed-N sites with random velocities outside a core of --core sites "
+                    "(a noisy system). Defaults reproduce fig_thermalspace (linear lattice, "
+                    "N 120, kappa 0.1, delta 0.05, Omega 0, h 2 pi/3).")
+    add_model_arguments(parser, N=120, Omega=0.0)
+    parser.set_defaults(kappa=0.1, h=2 * math.pi / 3, potential="linear", delta=0.05)
+    add_run_arguments(parser, init="random-velocities", t_therm=5000.0, t_record=5000.0)
+    run = parser.add_argument_group("thermalization path")
+    run.add_argument("--therm-sample-dt", type=float, default=1.0,
+                     help="sampling interval of P(t) during thermalization (default 1)")
+    noisy = parser.add_argument_group("noisy system (breather + noise)")
+    noisy.add_argument("--breather", type=Path, default=None,
+                       help="breather file (e.g. from `floquet-breathers breather --out`); its "
+                            "lattice parameters replace the model flags")
+    noisy.add_argument("--core", type=int, default=11,
+                       help="breather core sites left without noise (default 11)")
+    noisy.add_argument("--embed-N", type=int, default=160,
+                       help="sites of the noisy lattice (default 160)")
+    analysis = parser.add_argument_group("analysis")
+    analysis.add_argument("--bins", type=int, default=40, help="histogram bins over [0, 6 mu]")
+    analysis.add_argument("--test", choices=["ks", "chi2"], default="ks",
+                          help="goodness-of-fit test of the exponential law (default ks)")
+    analysis.add_argument("--time-axis", choices=["log", "linear"], default=None,
+                          help="P(t) time axis (default log; linear with --breather)")
+    out = parser.add_argument_group("output")
+    out.add_argument("--out", type=Path, default=None, help="HDF5 file for the run (ThermalRun)")
+    out.add_argument("--plot", type=Path, default=None,
+                     help="P(t), histogram and energy density (PNG)")
+    out.add_argument("--json", action="store_true", help="print a JSON summary")
+    out.add_argument("--no-progress", action="store_true", help="no progress bar")
+    parser.set_defaults(func=run_thermalize)
+
+
+def _noisy_run(args: argparse.Namespace, setup: ThermalSetup, progress: bool):
+    state = load_breather_state(args.breather)
+    if state.params is None:
+        raise CommandError(f"{args.breather}: holds no lattice parameters to embed the "
+                           "breather in; pass a file written by Breather.save")
+    if args.embed_N < state.u0.size:
+        raise CommandError(f"--embed-N {args.embed_N} is smaller than the breather lattice "
+                           f"(N = {state.u0.size})")
+    params = state.params.with_(N=args.embed_N)
+    kinetic_energy = args.kinetic_energy
+    if kinetic_energy is None and args.amplitude is None:
+        kinetic_energy = DEFAULT_NOISE_KINETIC_ENERGY
+    return noisy_breather(params, state.u0, state.p0, setup, core=args.core,
+                          kinetic_energy=kinetic_energy, amplitude=args.amplitude,
+                          seed=args.seed, source=str(args.breather), progress=progress)
+
+
+def run_thermalize(args: argparse.Namespace) -> int:
+    setup = ThermalSetup(**{**setup_from_args(args).to_dict(),
+                            "therm_sample_dt": args.therm_sample_dt})
+    progress = not (args.no_progress or args.json)
+    if args.breather is not None:
+        run = _noisy_run(args, setup, progress)
+    else:
+        if args.init == "random-positions" and args.kinetic_energy is not None:
+            raise CommandError("--kinetic-energy applies to random velocities; use --amplitude "
+                               "with --init random-positions")
+        run = thermalize(params_from_args(args), setup, init=args.init,
+                         amplitude=0.5 if args.amplitude is None else args.amplitude,
+                         kinetic_energy=args.kinetic_energy, seed=args.seed,
+                         progress=progress)
+    outside = run.has_core
+    test = run.exponential_test(outside_core=outside, method=args.test, bins=args.bins)
+    summary = {**run.summary(), "test": test.summary()}
+    if args.out is not None:
+        run.save(args.out)
+        summary["out"] = str(args.out)
+    if args.plot is not None:
+        _plot(run, args, test, outside)
+        summary["plot"] = str(args.plot)
+    if args.json:
+        print_json(summary)
+        return 0
+    where = f"outside the core of {int(run.core.sum())} sites" if outside else "all sites"
+    print(f"thermal run N = {run.params.N} ({run.initial.kind}, seed {run.initial.seed}), "
+          f"t_therm = {setup.t_therm:g}, t_record = {setup.t_record:g}, "
+          f"{run.wall_time:.2f} s")
+    print(f"  {where}: mean P = {summary['mean_participation']:.4g} vs N/2 = "
+          f"{summary['equilibrium_participation']:g} "
+          f"({100 * summary['participation_relative_deviation']:+.1f} %), mu = "
+          f"{summary['mu']:.4g}")
+    print(f"  {args.test.upper()} test of exp(-e/mu)/mu above the first bin: statistic "
+          f"{test.statistic:.3g}, p = {test.p_value:.3g} ({test.n_samples} samples, strides "
+          f"{test.thin_time} in time, {test.thin_sites} in sites; approximate: correlated "
+          "samples)")
+    print(f"  verdict: {summary['message']}")
+    for key in ("out", "plot"):
+        if key in summary:
+            print(f"  wrote {summary[key]}")
+    return 0
+
+
+def _plot(run, args: argparse.Namespace, test, outside: bool) -> None:
+    from floquet_breathers.plotting.thermal import plot_thermal_summary
+
+    t, P = run.participation_path(outside_core=outside)
+    hist = run.energy_histogram(outside_core=outside, bins=args.bins)
+    e = run.local_energies()
+    log_time = (args.time_axis or ("linear" if outside else "log")) == "log"
+    p = run.params
+    title = (f"N={p.N}, kappa={p.kappa:g}, delta={p.modulation_depth:.4g}, Omega={p.Omega:.4g}, "
+             f"h={p.h:.4g} ({p.potential}), {run.initial.kind}, seed {run.initial.seed}"
+             + (f", outside a core of {int(run.core.sum())}" if outside else ""))
+    fig = plot_thermal_summary(t, P, run.equilibrium_participation(outside), hist.to_dict(),
+                               run.times, e, log_time=log_time, title=title,
+                               note=f"{test.method.upper()} p = {test.p_value:.2g}")
+    args.plot.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(args.plot, dpi=120)

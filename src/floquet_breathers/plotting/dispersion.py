@@ -1,0 +1,127 @@
+"""Plots of numerical dispersion relations: XTDFT contour maps with bands, site spectra.
+
+Paper figures fig_initial (bottom), fig_timemod, fig_mod_spt, fig_phononL3 and the
+spectra of fig_O_wdiv20_fft / fig_wb3Ofloq_spec.  Functions take plain arrays (so figure
+modules can plot from saved data) and return or draw on matplotlib objects.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.axes import Axes  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
+
+#: Default contour levels: 10 levels, logarithmic from 1e-3 to 1 of the normalized intensity
+#: (weak replicas are only visible at small intensity, paper App. C.0).
+DEFAULT_LEVELS = np.logspace(-3, 0, 10)
+
+
+def _periodic_q(q: np.ndarray, intensity: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Append q = 2 pi (a copy of q = 0) so that the map spans the closed interval."""
+    if q.size and q[0] == 0.0:
+        q = np.append(q, 2 * math.pi)
+        intensity = np.concatenate([intensity, intensity[:, :1]], axis=1)
+    return q, intensity
+
+
+def contour_dispersion(ax: Axes, q: np.ndarray, w: np.ndarray, intensity: np.ndarray, *,
+                       w_range: tuple[float, float] | None = None,
+                       levels: Sequence[float] | int | None = None, scale: str = "log",
+                       cmap: str = "viridis", colorbar: bool = True) -> None:
+    """Contour lines of the normalized XTDFT intensity over q in [0, 2 pi] and w.
+
+    Parameters
+    ----------
+    q, w : 1-D arrays
+        Axes of the map (``intensity`` has shape ``(w.size, q.size)``).
+    w_range : (w_min, w_max), optional
+        Frequencies shown.
+    levels : sequence or int, optional
+        Contour levels (default :data:`DEFAULT_LEVELS` for ``scale="log"``, 10 equally
+        spaced levels for ``"linear"``).
+    scale : {"log", "linear"}
+    """
+    q = np.asarray(q, dtype=float)
+    w = np.asarray(w, dtype=float)
+    intensity = np.asarray(intensity, dtype=float)
+    if w_range is not None:
+        rows = (w >= w_range[0]) & (w <= w_range[1])
+        w, intensity = w[rows], intensity[rows]
+    q, intensity = _periodic_q(q, intensity)
+    if levels is None:
+        levels = DEFAULT_LEVELS if scale == "log" else np.linspace(0.1, 1.0, 10)
+    if scale == "log":
+        from matplotlib.colors import LogNorm
+
+        floor = float(np.min(levels)) if not isinstance(levels, int) else 1e-3
+        shown = np.clip(intensity, floor * 0.5, None)
+        cs = ax.contour(q, w, shown, levels=levels, cmap=cmap, linewidths=0.7,
+                        norm=LogNorm(vmin=floor, vmax=1.0))
+    else:
+        cs = ax.contour(q, w, intensity, levels=levels, cmap=cmap, linewidths=0.7)
+    if colorbar:
+        ax.figure.colorbar(cs, ax=ax, label="normalized intensity $|F|^2$", pad=0.01)
+    ax.set_xlim(0, 2 * math.pi)
+    ax.set_xticks([0, math.pi / 2, math.pi, 3 * math.pi / 2, 2 * math.pi],
+                  ["0", r"$\pi/2$", r"$\pi$", r"$3\pi/2$", r"$2\pi$"])
+    if w_range is not None:
+        ax.set_ylim(*w_range)
+    ax.set_xlabel("wave number $q$")
+    ax.set_ylabel(r"frequency $\omega$")
+
+
+def overlay_bands(ax: Axes, q: np.ndarray, bands: Mapping[object, np.ndarray] | np.ndarray, *,
+                  color: str = "red", linewidth: float = 0.8, linestyle: str = "--",
+                  label: str | None = None) -> None:
+    """Draw theoretical curves w(q) (a mapping ``m -> w_m(q)`` or an array (n, len(q)))."""
+    q = np.asarray(q, dtype=float)
+    curves = list(bands.values()) if isinstance(bands, Mapping) else list(np.atleast_2d(bands))
+    for i, c in enumerate(curves):
+        ax.plot(q, np.asarray(c, dtype=float), color=color, lw=linewidth, ls=linestyle,
+                label=label if i == 0 else None)
+    if label:
+        ax.legend(loc="upper left", fontsize=8, framealpha=0.8)
+
+
+def plot_dispersion(q: np.ndarray, w: np.ndarray, intensity: np.ndarray, *,
+                    w_range: tuple[float, float] | None = None,
+                    bands: Mapping[object, np.ndarray] | np.ndarray | None = None,
+                    band_q: np.ndarray | None = None, band_label: str | None = "theory",
+                    title: str = "", scale: str = "log",
+                    levels: Sequence[float] | int | None = None) -> Figure:
+    """One contour map with optional bands on top (paper fig_mod_spt style)."""
+    fig, ax = plt.subplots(figsize=(6.4, 4.4), constrained_layout=True)
+    contour_dispersion(ax, q, w, intensity, w_range=w_range, scale=scale, levels=levels)
+    if bands is not None:
+        overlay_bands(ax, q if band_q is None else band_q, bands, label=band_label)
+    if title:
+        ax.set_title(title, fontsize=9)
+    return fig
+
+
+def plot_site_spectrum(ax: Axes, w: np.ndarray, power: np.ndarray, *,
+                       w_range: tuple[float, float] | None = None,
+                       marks: Mapping[str, float] | None = None, log: bool = True) -> None:
+    """Site-summed spectrum S(w) (paper fig_O_wdiv20_fft, bottom) with labelled marks."""
+    w = np.asarray(w, dtype=float)
+    power = np.asarray(power, dtype=float)
+    if w_range is not None:
+        keep = (w >= w_range[0]) & (w <= w_range[1])
+        w, power = w[keep], power[keep]
+    (ax.semilogy if log else ax.plot)(w, power / power.max(), lw=0.7, color="tab:blue")
+    for i, (name, value) in enumerate((marks or {}).items()):
+        ax.axvline(value, color=f"C{(i % 8) + 1}", lw=0.8, ls=":", label=name)
+    if marks:
+        ax.legend(fontsize=7, loc="upper right")
+    ax.set_xlabel(r"frequency $\omega$")
+    ax.set_ylabel("intensity (arb. units)")
+    if w_range is not None:
+        ax.set_xlim(*w_range)
