@@ -32,9 +32,10 @@ N = 16 needs ~0.5 GB; solves needing more than ``max_memory_gb`` (default 2) are
 with an error that says so.
 
 The default ``K = 15 m_b + 2 m_m`` (the paper's ``k_m = 15``) leaves a truncation error of
-~1e-9 relative to the amplitude for the paper's breathers at ``wb = 0.98`` (u(0) accurate
-to ~1e-8); ``n_harmonics="auto"`` raises K until the last harmonics are below 1e-13
-(about 30 harmonics of wb), which matches shooting to round-off.
+~1e-10 - 1e-9 relative to the amplitude for the paper's breathers at ``wb = 0.98``
+(:attr:`HarmonicBalanceResult.truncation_estimate` reports it);
+``n_harmonics="auto"`` raises K until the last harmonics are below 1e-13 (about 30
+harmonics of wb), which matches Newton shooting to ~1e-13.
 """
 
 from __future__ import annotations
@@ -162,6 +163,11 @@ class HarmonicBalanceStatus(SolverStatus):
     def make(cls, code: str, reason: str, advice: tuple[str, ...] | list[str] = ()
              ) -> HarmonicBalanceStatus:
         return cls(code in ("converged", "trivial"), reason, tuple(advice), code)
+
+    @property
+    def message(self) -> str:
+        """Alias of ``reason``."""
+        return self.reason
 
     def with_advice(self, *more: str) -> HarmonicBalanceStatus:
         return HarmonicBalanceStatus(self.converged, self.reason, self.advice + tuple(more),
