@@ -1,0 +1,122 @@
+"""Floquet multipliers in the paper's style: Krein signature as colour and marker.
+
+Blue circles: Krein +1; red diamonds: -1; black squares: 0 (off the unit circle or
+degenerate), as in the paper's figures (fig_floquetextended, fig_O_wdiv10_profile_floq,
+fig_floquetbr_evolution).  Matplotlib is imported here only; no pyplot, so the figures
+work headless (saved through the Agg canvas).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+
+from floquet_breathers.stability.spectrum import FloquetSpectrum
+
+#: Marker style of each Krein signature.
+KREIN_STYLE: dict[int, dict] = {
+    1: {"marker": "o", "color": "tab:blue", "label": "Krein +"},
+    -1: {"marker": "D", "color": "tab:red", "label": "Krein -"},
+    0: {"marker": "s", "color": "black", "label": "Krein 0"},
+}
+
+
+def _axes(ax: Axes | None, figsize: tuple[float, float]) -> tuple[Figure, Axes]:
+    if ax is not None:
+        return ax.figure, ax
+    fig = Figure(figsize=figsize)
+    return fig, fig.add_subplot(1, 1, 1)
+
+
+def _scatter_by_krein(ax: Axes, x: np.ndarray, y: np.ndarray, krein: np.ndarray,
+                      size: float, legend: bool) -> None:
+    for sign, style in KREIN_STYLE.items():
+        mask = krein == sign
+        if not np.any(mask):
+            continue
+        ax.scatter(x[mask], y[mask], s=size, marker=style["marker"], facecolors="none",
+                   edgecolors=style["color"], linewidths=1.0,
+                   label=style["label"] if legend else None, gid=f"krein{sign:+d}")
+
+
+def plot_multipliers(spectrum: FloquetSpectrum, ax: Axes | None = None, title: str | None = None,
+                     legend: bool = True, size: float = 28.0) -> Figure:
+    """Multipliers in the complex plane with the unit circle, coloured by Krein signature.
+
+    Parameters
+    ----------
+    spectrum : FloquetSpectrum
+    ax : matplotlib Axes, optional
+        Draw into it (default: a new figure).
+    title : str, optional
+        Default: the stability verdict and max |lambda|.
+    legend : bool
+        Show the Krein legend.
+    size : float
+        Marker area.
+    """
+    fig, ax = _axes(ax, (4.2, 4.2))
+    theta = np.linspace(0, 2 * np.pi, 721)
+    ax.plot(np.cos(theta), np.sin(theta), color="0.6", lw=0.8, zorder=0)
+    ax.axhline(0, color="0.85", lw=0.6, zorder=0)
+    ax.axvline(0, color="0.85", lw=0.6, zorder=0)
+    lam = np.asarray(spectrum.multipliers)
+    _scatter_by_krein(ax, lam.real, lam.imag, np.asarray(spectrum.krein), size, legend)
+    reach = max(1.15, 1.05 * float(np.max(np.abs(lam))))
+    ax.set_xlim(-reach, reach)
+    ax.set_ylim(-reach, reach)
+    ax.set_aspect("equal")
+    ax.set_xlabel(r"Re $\lambda$")
+    ax.set_ylabel(r"Im $\lambda$")
+    if title is None:
+        title = f"{spectrum.stability}, max|$\\lambda$| = {spectrum.max_abs:.6g}"
+    ax.set_title(title, fontsize=9)
+    if legend:
+        ax.legend(loc="upper right", fontsize=7, framealpha=0.8)
+    return fig
+
+
+def plot_multiplier_evolution(spectra: Sequence[FloquetSpectrum], values: Sequence[float],
+                              xlabel: str = r"$\omega_b$", axes: Sequence[Axes] | None = None,
+                              title: str | None = None, size: float = 12.0) -> Figure:
+    """|lambda| and arg lambda of every multiplier against a parameter (paper
+    fig_floquetbr_evolution), Krein-coloured.
+
+    Parameters
+    ----------
+    spectra : sequence of FloquetSpectrum
+        One spectrum per parameter value (e.g. along a continuation branch).
+    values : sequence of float
+        The parameter value of each spectrum.
+    xlabel : str
+        Name of the parameter.
+    axes : pair of Axes, optional
+        (modulus axis, argument axis); default: a new figure with two rows.
+    """
+    if len(spectra) != len(values):
+        raise ValueError(f"got {len(spectra)} spectra for {len(values)} parameter values")
+    if axes is None:
+        fig = Figure(figsize=(6.0, 5.6))
+        ax_mod, ax_arg = fig.subplots(2, 1, sharex=True)
+    else:
+        ax_mod, ax_arg = axes
+        fig = ax_mod.figure
+    x = np.concatenate([np.full(s.multipliers.size, v, float)
+                        for s, v in zip(spectra, values, strict=True)] or [np.zeros(0)])
+    lam = np.concatenate([np.asarray(s.multipliers) for s in spectra] or [np.zeros(0, complex)])
+    krein = np.concatenate([np.asarray(s.krein) for s in spectra] or [np.zeros(0, int)])
+    _scatter_by_krein(ax_mod, x, np.abs(lam), krein, size, legend=True)
+    _scatter_by_krein(ax_arg, x, np.angle(lam), krein, size, legend=False)
+    ax_mod.axhline(1.0, color="0.6", lw=0.8, zorder=0)
+    ax_mod.set_ylabel(r"$|\lambda|$")
+    ax_arg.set_ylabel(r"arg $\lambda$")
+    ax_arg.set_ylim(-np.pi * 1.05, np.pi * 1.05)
+    ax_arg.set_xlabel(xlabel)
+    if spectra:
+        ax_mod.legend(loc="best", fontsize=7)
+    if title:
+        ax_mod.set_title(title, fontsize=9)
+    return fig
