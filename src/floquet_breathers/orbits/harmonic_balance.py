@@ -125,19 +125,23 @@ def default_harmonics(m_b: int, m_m: int, harmonics_of_wb: int = DEFAULT_HARMONI
 
 
 def harmonic_resonances(params: LatticeParams, basis: FourierBasis,
-                        margin: float | None = None) -> list[tuple[int, float]]:
+                        margin: float = 1e-3) -> list[tuple[int, float]]:
     """Harmonics ``k`` whose frequency ``k w`` lies within ``margin`` of the phonon band.
 
     At such ``k`` the linear part ``-(k w)^2 + omega_q^2`` of the Jacobian in the
-    breather's tails nearly vanishes (a phonon resonance).  ``margin`` defaults to the
-    first-order band shift ``delta / (2 omega0)`` by the modulation, plus ``1e-3``.
+    breather's tails nearly vanishes (a phonon resonance; the modulation's first-order
+    replicas ``omega_q + m Omega`` are harmonics ``k w`` themselves, since ``Omega = m_m w``).
+    The band is ``omega_q^2 = omega0^2 + s_n + 2 kappa (1 - cos q)`` with the static shift
+    ``s_n = delta cos(h n + phi)`` when ``Omega = 0`` (0 for a time-periodic modulation).
     Returns ``(k, distance)`` pairs, distance 0 inside the band.
     """
     q = 2 * math.pi * np.arange(params.N) / params.N
     freqs = phonon_frequency(params, q)
-    lo, hi = float(freqs.min()), float(freqs.max())
-    if margin is None:
-        margin = params.modulation_depth / (2 * params.omega0) + 1e-3
+    shift = np.zeros(1)
+    if params.Omega == 0:
+        shift = params.modulation_depth * np.cos(params.h * np.arange(params.N) + params.phi)
+    lo = math.sqrt(max(float(freqs.min()) ** 2 + float(shift.min()), 0.0))
+    hi = math.sqrt(max(float(freqs.max()) ** 2 + float(shift.max()), 0.0))
     found = []
     for k in basis.harmonics:
         kw = k * basis.omega
@@ -393,6 +397,9 @@ def _max_abs(x: Array) -> float:
 
 def _failure_advice(params: LatticeParams, basis: FourierBasis, truncation: float,
                     residual: float) -> list[str]:
+    if residual < 1e-12:
+        return [f"max |R| = {residual:.1e} is at the round-off floor: use tol >= "
+                f"{10 * residual:.0e}"]
     tips = ["start from a better seed (continue from a nearby wb, from kappa = 0, or refine "
             "the shooting solution)"]
     if truncation > 1e-12:
@@ -404,9 +411,6 @@ def _failure_advice(params: LatticeParams, basis: FourierBasis, truncation: floa
         where = "inside" if d == 0 else f"{d:.2g} from"
         tips.append(f"move wb away from a phonon resonance: harmonic k = {k} at k w = "
                     f"{k * basis.omega:.6g} is {where} the phonon band")
-    if residual < 1e-12:
-        tips.append(f"max |R| = {residual:.1e} is at the round-off floor: use tol >= "
-                    f"{10 * residual:.0e}")
     return tips
 
 
@@ -613,6 +617,10 @@ def solve_harmonic_balance_raw(params: LatticeParams, period: float, family: str
     else:
         c0 = basis.project(seed_samples(params, family, period, basis.n_grid, u0_seed, p0_seed))
         info["seed"] = "time-domain state"
+        dropped = p0_seed if family == "in" else u0_seed
+        # the part of the seed that breaks the family's symmetry (set to zero)
+        info["seed_symmetry_defect"] = (0.0 if dropped is None else
+                                        _max_abs(np.asarray(dropped, dtype=float)))
     info.update({"oversampling": float(oversampling), "tol": float(tol)})
     seed_scale = _max_abs(c0)
     result = _solve_fixed(params, basis, c0, seed_scale, tol, max_iter, linear_solver,
