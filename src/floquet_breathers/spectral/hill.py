@@ -16,9 +16,9 @@ so harmonic ``m`` has wave number ``q + m h`` and frequency ``w + m Omega``.  In
     \\qquad \\bar\\omega^2_k = \\omega_0^2 + 2\\kappa(1 - \\cos k),
 
 a quadratic eigenvalue problem ``[(w + D)^2 - K] A = 0`` with ``D = Omega diag(m)`` and
-``K`` the real symmetric tridiagonal matrix above (``phi`` is a gauge phase
-``A_m -> e^{i m phi} A_m`` and drops out).  With ``B = (w + D) A`` it is the ordinary
-eigenproblem of size ``2(2M+1)``
+``K`` the real symmetric tridiagonal matrix above (for ``Omega > 0`` the phase ``phi`` is
+a shift of time, i.e. the gauge ``A_m -> e^{i m phi} A_m``, and drops out).  With
+``B = (w + D) A`` it is the ordinary eigenproblem of size ``2(2M+1)``
 
 .. math::
 
@@ -53,7 +53,8 @@ matrix (:meth:`FloquetBlochBands.floquet_multipliers`).
 ``Omega = 0``.  Harmonics ``m`` and ``m + L`` then coincide on the lattice
 (``h = 2 pi j / L``), the truncated Hill matrix would be degenerate, and the problem is
 the static ``L``-band Bloch problem of :mod:`floquet_breathers.spectral.space_modulation`,
-which :func:`floquet_bloch_bands` calls instead (an irrational ``h / 2 pi`` is an error).
+which :func:`floquet_bloch_bands` calls instead (an irrational ``h / 2 pi`` is an error;
+there the phase ``phi`` does matter).
 """
 
 from __future__ import annotations
@@ -178,6 +179,8 @@ class FloquetBlochBands:
         Resolution of the stability verdict: ``|Im w| <= growth_tol max(1, |w|)`` is real.
     status : str
         ``"ok"`` or what is doubtful and what to try.
+    phi : float
+        Modulation phase (only the static solver depends on it).
     """
 
     q: np.ndarray
@@ -193,6 +196,7 @@ class FloquetBlochBands:
     method: str
     growth_tol: float = DEFAULT_GROWTH_TOL
     status: str = "ok"
+    phi: float = 0.0
 
     # -- layout ------------------------------------------------------------------------------
     @property
@@ -240,13 +244,26 @@ class FloquetBlochBands:
         return np.where(resolved, im, 0.0)
 
     @property
+    def central(self) -> np.ndarray:
+        """(2K,) bool: bands ``|m| <= M // 2``, far enough from the truncation edge to trust.
+
+        The bands near ``|m| = M`` lack their outer neighbours and may show spurious
+        shifts or growth; ``status``, :attr:`unstable` and :attr:`max_growth_rate` use
+        the central bands only (all bands for the static solver).
+        """
+        if self.method != "hill":
+            return np.ones(self.n_modes, bool)
+        return np.abs(self.band_index) <= self.n_harmonics // 2
+
+    @property
     def unstable(self) -> np.ndarray:
-        """(nq,) bool: some mode at this q grows (parametric instability tongue)."""
-        return np.any(self.growth_rates > 0, axis=1)
+        """(nq,) bool: some central mode at this q grows (parametric instability tongue)."""
+        return np.any(self.growth_rates[:, self.central] > 0, axis=1)
 
     @property
     def max_growth_rate(self) -> float:
-        return float(self.growth_rates.max())
+        """Largest growth rate ``|Im w|`` of the central bands (0 when stable)."""
+        return float(self.growth_rates[:, self.central].max())
 
     @property
     def dominant_harmonic(self) -> np.ndarray:
@@ -296,7 +313,7 @@ class FloquetBlochBands:
     # -- files -------------------------------------------------------------------------------
     def parameters(self) -> dict[str, Any]:
         return dict(kappa=self.kappa, delta=self.delta, Omega=self.Omega, h=self.h,
-                    omega0=self.omega0, n_harmonics=self.n_harmonics)
+                    omega0=self.omega0, n_harmonics=self.n_harmonics, phi=self.phi)
 
     def save(self, path: str | os.PathLike[str]) -> Path:
         """Write to an HDF5 result file (kind ``FloquetBlochBands``)."""
@@ -315,7 +332,7 @@ class FloquetBlochBands:
                    Omega=float(params["Omega"]), h=float(params["h"]),
                    omega0=float(params["omega0"]), n_harmonics=int(params["n_harmonics"]),
                    method=str(attrs["method"]), growth_tol=float(attrs["growth_tol"]),
-                   status=str(attrs["status"]))
+                   status=str(attrs["status"]), phi=float(params.get("phi", 0.0)))
 
 
 def _split_and_label(w: np.ndarray, amplitudes: np.ndarray, shift: np.ndarray,
@@ -352,7 +369,8 @@ def _split_and_label(w: np.ndarray, amplitudes: np.ndarray, shift: np.ndarray,
 
 def floquet_bloch_bands(q: ArrayLike, kappa: float, delta: float, Omega: float, h: float,
                         n_harmonics: int | None = None, omega0: float = 1.0,
-                        growth_tol: float = DEFAULT_GROWTH_TOL) -> FloquetBlochBands:
+                        growth_tol: float = DEFAULT_GROWTH_TOL,
+                        phi: float = 0.0) -> FloquetBlochBands:
     """Exact Floquet-Bloch bands ``w(q)`` of the modulated linear chain (module docstring).
 
     Parameters
@@ -374,6 +392,9 @@ def floquet_bloch_bands(q: ArrayLike, kappa: float, delta: float, Omega: float, 
         On-site frequency.
     growth_tol : float
         Relative resolution below which ``Im w`` counts as zero.
+    phi : float
+        Modulation phase; irrelevant for ``Omega > 0`` (a shift of time), it sets where
+        the sites sit on a static modulating wave for ``Omega = 0``.
 
     Returns
     -------
@@ -384,6 +405,7 @@ def floquet_bloch_bands(q: ArrayLike, kappa: float, delta: float, Omega: float, 
     delta = modulation_depth(delta, omega0)
     q = wavenumbers(q, one_dimensional=True)
     growth_tol = real_number("growth_tol", growth_tol)
+    phi = real_number("phi", phi)
     if n_harmonics is not None:
         if isinstance(n_harmonics, bool) or not float(n_harmonics).is_integer() \
                 or n_harmonics < 1:
@@ -391,7 +413,7 @@ def floquet_bloch_bands(q: ArrayLike, kappa: float, delta: float, Omega: float, 
                 f"n_harmonics must be an integer M >= 1 (harmonics |m| <= M), got {n_harmonics!r}")
         n_harmonics = int(n_harmonics)
     if Omega == 0:
-        return _static_bands(q, kappa, delta, h, omega0, growth_tol)
+        return _static_bands(q, kappa, delta, h, omega0, growth_tol, phi)
     if n_harmonics is None:
         n_harmonics = suggest_harmonics(delta, Omega, omega0, kappa)
     stiffness, shift = hill_matrices(q, kappa, delta, Omega, h, n_harmonics, omega0)
@@ -401,24 +423,25 @@ def floquet_bloch_bands(q: ArrayLike, kappa: float, delta: float, Omega: float, 
     result = FloquetBlochBands(q=q, harmonics=np.arange(-n_harmonics, n_harmonics + 1),
                                frequencies=w_sorted, weights=weights, kappa=kappa, delta=delta,
                                Omega=Omega, h=h, omega0=omega0, n_harmonics=n_harmonics,
-                               method="hill", growth_tol=growth_tol)
+                               method="hill", growth_tol=growth_tol, phi=phi)
     return _with_status(result, clean)
 
 
 def _static_bands(q: np.ndarray, kappa: float, delta: float, h: float, omega0: float,
-                  growth_tol: float) -> FloquetBlochBands:
+                  growth_tol: float, phi: float) -> FloquetBlochBands:
     try:
         bloch_period(h)
     except ParameterError as exc:
         raise type(exc)(f"Omega = 0: {exc}") from exc
-    labels, w2, vectors = static_bloch_eigensystem(q, kappa, delta, h, omega0)
+    labels, w2, vectors = static_bloch_eigensystem(q, kappa, delta, h, omega0, phi)
     w = np.sqrt(w2).astype(complex)
     amplitudes = np.concatenate([vectors, vectors], axis=2)
     w_sorted, weights, clean = _split_and_label(np.concatenate([w, -w], axis=1), amplitudes,
                                                 np.zeros(labels.size), growth_tol)
     result = FloquetBlochBands(q=q, harmonics=labels, frequencies=w_sorted, weights=weights,
                                kappa=kappa, delta=delta, Omega=0.0, h=h, omega0=omega0,
-                               n_harmonics=0, method="static-bloch", growth_tol=growth_tol)
+                               n_harmonics=0, method="static-bloch", growth_tol=growth_tol,
+                               phi=phi)
     return _with_status(result, clean)
 
 
@@ -426,8 +449,7 @@ def _with_status(result: FloquetBlochBands, clean: bool) -> FloquetBlochBands:
     problems = []
     if result.method == "hill":
         M = result.n_harmonics
-        central = np.abs(result.band_index) <= M // 2
-        edge = float(result.edge_weight[:, central].max())
+        edge = float(result.edge_weight[:, result.central].max())
         if edge > EDGE_TOL:
             problems.append(
                 f"not converged: bands |m| <= {M // 2} keep a weight {edge:.1e} on the "

@@ -18,8 +18,11 @@ harmonics ``l`` (wave numbers ``q + l h``, taken cyclically because ``L h = 2 pi
     w^2 B_l = \\bar\\omega^2_{q + l h} B_l + \\tfrac{\\delta}{2}(B_{l+1} + B_{l-1}),
     \\qquad B_{l + L} \\equiv B_l,
 
-an ``L x L`` Hermitian matrix per Bloch wave number ``q`` (the phase ``phi`` only
-multiplies ``B_l`` by ``exp(i l phi)`` and drops out of the spectrum).
+with the hopping ``(delta/2) e^{-i phi}`` from ``l + 1`` to ``l`` and its conjugate back: an
+``L x L`` Hermitian matrix per Bloch wave number ``q``.  Unlike the time-modulated case
+(where ``phi`` is a shift of time) the static phase matters: the cycle of ``L`` hoppings
+encloses a phase ``L phi``, i.e. where the lattice sites sit on the modulating wave.
+Shifting ``phi`` by ``h`` (one site) or ``phi -> -phi`` (reflection) changes nothing.
 
 First-order degenerate perturbation theory on a ring of ``N = R L`` sites (paper eqs.
 ``eq:diagonal`` and ``eq:bspread``): the degenerate pair ``|k>, |-k>`` of
@@ -27,11 +30,12 @@ First-order degenerate perturbation theory on a ring of ``N = R L`` sites (paper
 
 .. math::
 
-    a = \\mathrm{Re}\\,\\frac1N \\sum_n e^{i h n}, \\qquad
-    b(q_k) = \\frac1N \\sum_n e^{2 i q_k n} \\cos(h n),
+    a = \\mathrm{Re}\\,\\frac1N \\sum_n e^{i (h n + \\phi)}, \\qquad
+    b(q_k) = \\frac1N \\sum_n e^{2 i q_k n} \\cos(h n + \\phi),
 
-and ``|b| = 1/2`` where ``2 q +- h = 0 (mod 2 pi)``: ``q = h/2, pi - h/2, pi + h/2,
-2 pi - h/2`` (for ``0 < h < pi``).
+(the paper has ``phi = 0``) and ``|b| = 1/2`` where ``2 q +- h = 0 (mod 2 pi)``:
+``q = h/2, pi - h/2, pi + h/2, 2 pi - h/2`` (for ``0 < h < pi``).  At ``h = pi`` both
+sums of ``b`` hit at once and ``|b| = |cos phi|`` (1 for the paper's ``phi = 0``).
 """
 
 from __future__ import annotations
@@ -101,7 +105,7 @@ def centered_harmonics(L: int) -> np.ndarray:
 
 
 def static_bloch_eigensystem(q: ArrayLike, kappa: float, delta: float, h: float,
-                             omega0: float = 1.0
+                             omega0: float = 1.0, phi: float = 0.0
                              ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Exact ``L``-band Bloch spectrum of the statically modulated chain (module docstring).
 
@@ -112,6 +116,8 @@ def static_bloch_eigensystem(q: ArrayLike, kappa: float, delta: float, h: float,
     kappa, delta, h, omega0 : float
         Coupling, modulation depth (``0 <= delta < omega0^2``), wave number
         ``h = 2 pi j / L``, on-site frequency.
+    phi : float
+        Phase of the modulation at site 0.
 
     Returns
     -------
@@ -124,17 +130,18 @@ def static_bloch_eigensystem(q: ArrayLike, kappa: float, delta: float, h: float,
     """
     kappa, omega0, _, h = model_numbers(kappa, omega0, 0.0, h)
     delta = modulation_depth(delta, omega0)
+    phi = real_number("phi", phi)
     q = wavenumbers(q, one_dimensional=True)
     _, L = bloch_period(h)
     labels = centered_harmonics(L)
-    matrix = np.zeros((q.size, L, L))
+    matrix = np.zeros((q.size, L, L), complex)
     idx = np.arange(L)
     matrix[:, idx, idx] = omega0**2 + 2 * kappa * (1 - np.cos(q[:, None] + labels * h))
     # cyclic neighbours; for L = 1, 2 both neighbours coincide and the entries add up
-    np.add.at(matrix, (slice(None), idx, (idx + 1) % L), 0.5 * delta)
-    np.add.at(matrix, (slice(None), idx, (idx - 1) % L), 0.5 * delta)
+    np.add.at(matrix, (slice(None), idx, (idx + 1) % L), 0.5 * delta * np.exp(-1j * phi))
+    np.add.at(matrix, (slice(None), idx, (idx - 1) % L), 0.5 * delta * np.exp(1j * phi))
     w2, vectors = np.linalg.eigh(matrix)
-    return labels, w2, vectors.astype(complex)
+    return labels, w2, vectors
 
 
 def ring_dynamical_matrix(N: int, kappa: float, delta: float, h: float, omega0: float = 1.0,
@@ -163,14 +170,14 @@ def ring_bloch_wavenumbers(N: int, h: float) -> np.ndarray:
 
 
 def ring_static_spectrum(N: int, kappa: float, delta: float, h: float,
-                         omega0: float = 1.0) -> np.ndarray:
+                         omega0: float = 1.0, phi: float = 0.0) -> np.ndarray:
     """All ``N`` values ``w^2`` of the compatible ring from the Bloch bands, ascending.
 
     Each Bloch wave number of :func:`ring_bloch_wavenumbers` contributes its ``L``
     bands; together they are the spectrum of :func:`ring_dynamical_matrix`.
     """
     q = ring_bloch_wavenumbers(N, h)
-    _, w2, _ = static_bloch_eigensystem(q, kappa, delta, h, omega0)
+    _, w2, _ = static_bloch_eigensystem(q, kappa, delta, h, omega0, phi)
     return np.sort(w2.ravel())
 
 
@@ -190,20 +197,23 @@ def split_points(h: float) -> np.ndarray:
     return cand[keep]
 
 
-def degenerate_matrix_elements(q: ArrayLike, N: int, h: float) -> tuple[float, np.ndarray]:
+def degenerate_matrix_elements(q: ArrayLike, N: int, h: float, phi: float = 0.0
+                               ) -> tuple[float, np.ndarray]:
     """``(a, b(q))`` of paper eqs. ``eq:diagonal`` and ``eq:bspread`` on a ring of ``N`` sites.
 
-    ``a = Re (1/N) sum_n exp(i h n)`` and ``b(q) = (1/N) sum_n exp(2 i q n) cos(h n)``,
-    ``n = 0 .. N-1``.  The ring must be compatible with the modulation (``N`` a
-    multiple of the Bloch period ``L``); then ``a = 0`` unless ``h = 0``.
+    ``a = Re (1/N) sum_n exp(i (h n + phi))`` and
+    ``b(q) = (1/N) sum_n exp(2 i q n) cos(h n + phi)``, ``n = 0 .. N-1`` (paper:
+    ``phi = 0``).  The ring must be compatible with the modulation (``N`` a multiple of
+    the Bloch period ``L``); then ``a = 0`` unless ``h = 0``.
     """
     N = _ring_size(N)
     _ring_period(N, h)
     h = real_number("h", h)
+    phi = real_number("phi", phi)
     q = wavenumbers(q)
     n = np.arange(N)
-    a = float(np.mean(np.cos(h * n)))
-    b = np.mean(np.exp(2j * q[..., None] * n) * np.cos(h * n), axis=-1)
+    a = float(np.mean(np.cos(h * n + phi)))
+    b = np.mean(np.exp(2j * q[..., None] * n) * np.cos(h * n + phi), axis=-1)
     return a, b
 
 
@@ -213,7 +223,7 @@ class SpaceModulationSplitting:
 
     Attributes
     ----------
-    N, kappa, delta, h, omega0 : model numbers
+    N, kappa, delta, h, omega0, phi : model numbers
     q : (N,) array
         Ring wave numbers ``q_k = 2 pi k / N``.
     a : float
@@ -230,6 +240,7 @@ class SpaceModulationSplitting:
     delta: float
     h: float
     omega0: float
+    phi: float
     q: np.ndarray
     a: float
     b: np.ndarray
@@ -243,7 +254,8 @@ class SpaceModulationSplitting:
         return self.w2_upper - self.w2_lower
 
     def parameters(self) -> dict[str, Any]:
-        return dict(N=self.N, kappa=self.kappa, delta=self.delta, h=self.h, omega0=self.omega0)
+        return dict(N=self.N, kappa=self.kappa, delta=self.delta, h=self.h, omega0=self.omega0,
+                    phi=self.phi)
 
     def save(self, path: str | os.PathLike[str]) -> Path:
         """Write to an HDF5 result file (kind ``SpaceModulationSplitting``)."""
@@ -257,13 +269,14 @@ class SpaceModulationSplitting:
         arrays, params, attrs = read_result(path, KIND_SPLITTING)
         return cls(N=int(params["N"]), kappa=float(params["kappa"]),
                    delta=float(params["delta"]), h=float(params["h"]),
-                   omega0=float(params["omega0"]), q=arrays["q"], a=float(attrs["a"]),
+                   omega0=float(params["omega0"]), phi=float(params["phi"]), q=arrays["q"],
+                   a=float(attrs["a"]),
                    b=arrays["b"], w2_unperturbed=arrays["w2_unperturbed"],
                    w2_lower=arrays["w2_lower"], w2_upper=arrays["w2_upper"])
 
 
 def first_order_splitting(N: int, kappa: float, delta: float, h: float,
-                          omega0: float = 1.0) -> SpaceModulationSplitting:
+                          omega0: float = 1.0, phi: float = 0.0) -> SpaceModulationSplitting:
     """Degenerate first-order perturbation theory of paper App. ``app:onlyspacededuction``.
 
     ``w^2 = bar w^2(q_k) + delta (a -+ |b(q_k)|)`` on the ring ``q_k = 2 pi k / N``; at
@@ -275,11 +288,12 @@ def first_order_splitting(N: int, kappa: float, delta: float, h: float,
     delta = modulation_depth(delta, omega0)
     k = np.arange(N)
     q = 2 * math.pi * k / N
-    a, b = degenerate_matrix_elements(q, N, h)
+    a, b = degenerate_matrix_elements(q, N, h, phi)
     w2 = omega0**2 + 2 * kappa * (1 - np.cos(q))
     self_conjugate = (2 * k) % N == 0
     spread = np.where(self_conjugate, 0.0, np.abs(b))
-    return SpaceModulationSplitting(N=N, kappa=kappa, delta=delta, h=h, omega0=omega0, q=q,
+    return SpaceModulationSplitting(N=N, kappa=kappa, delta=delta, h=h, omega0=omega0,
+                                    phi=float(phi), q=q,
                                     a=a, b=b, w2_unperturbed=w2,
                                     w2_lower=w2 + delta * (a - spread),
                                     w2_upper=w2 + delta * (a + spread))
