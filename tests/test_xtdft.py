@@ -95,6 +95,8 @@ def test_unmodulated_ridges_on_phonon_band():
     agreement = band_agreement(d, wq)
     assert agreement.fraction > 0.9
     assert agreement.control_fraction < 0.01
+    # one curve, +-2 bins: 4 or 5 of the frequency bins at each q are counted
+    assert 4 / d.w.size <= agreement.coverage <= 5 / d.w.size
 
 
 def test_time_modulation_replicas():

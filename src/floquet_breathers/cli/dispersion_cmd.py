@@ -126,7 +126,8 @@ def run_dispersion(args: argparse.Namespace) -> int:
         print(f"  {args.theory} bands m = {-args.orders}..{args.orders}: "
               f"{100 * a.fraction:.1f} % of the weight in [{a.w_range[0]:.3g}, "
               f"{a.w_range[1]:.3g}] lies within {a.width_bins:g} bins "
-              f"(control shifted by {a.control_shift:.3g}: {100 * a.control_fraction:.1f} %)")
+              f"(control shifted by {a.control_shift:.3g}: {100 * a.control_fraction:.1f} %; "
+              f"the counted bins cover {100 * a.coverage:.1f} % of the window)")
     if not math.isfinite(summary["max_relative_K_error"]) or summary[
             "max_relative_K_error"] > 1e-6:
         print(f"  warning: relative error of K = {summary['max_relative_K_error']:.2e}; "

@@ -19,7 +19,14 @@ from dataclasses import dataclass
 from typing import Any
 
 #: Figure modules, by the paper's LaTeX label.  Add yours here.
-FIGURE_MODULES: list[str] = []
+FIGURE_MODULES: list[str] = [
+    "fig_initial",
+    "fig_timemod",
+    "fig_mod_spt",
+    "fig_phononL3",
+    "fig_thermalspace",
+    "fig_thermalbreather",
+]
 
 
 @dataclass(frozen=True)

@@ -125,3 +125,23 @@ def plot_site_spectrum(ax: Axes, w: np.ndarray, power: np.ndarray, *,
     ax.set_ylabel("intensity (arb. units)")
     if w_range is not None:
         ax.set_xlim(*w_range)
+
+
+def draw_dispersion_panel(ax: Axes, data: Mapping[str, object], prefix: str = "", *,
+                          bands: bool = True, title: str = "", colorbar: bool = True) -> None:
+    """A contour panel from figure data with keys ``q, w, intensity, w_lo, w_hi, bands``
+    (as written by ``DispersionExperiment.figure_data(prefix)``)."""
+    q = np.asarray(data[f"{prefix}q"])
+    w_range = (float(data[f"{prefix}w_lo"]), float(data[f"{prefix}w_hi"]))
+    contour_dispersion(ax, q, np.asarray(data[f"{prefix}w"]),
+                       np.asarray(data[f"{prefix}intensity"]), w_range=w_range,
+                       colorbar=colorbar)
+    curves = np.asarray(data.get(f"{prefix}bands", np.zeros((0, q.size))))
+    if bands and curves.size:
+        label = f"{data.get(f'{prefix}theory', 'theory')} bands"
+        fraction = data.get(f"{prefix}band_weight_fraction")
+        if fraction is not None:
+            label += f" ({100 * float(fraction):.0f} % of weight within 2 bins)"
+        overlay_bands(ax, q, curves.reshape(-1, q.size), label=label)
+    if title:
+        ax.set_title(title, fontsize=9)

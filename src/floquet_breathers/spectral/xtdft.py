@@ -335,6 +335,11 @@ class BandAgreement:
     w_range : tuple or None
         Window of frequencies over which the weights are added.
     n_curves : int
+    coverage : float
+        Share of the (q, w) bins of the window counted as "near a curve".  Intensity
+        spread evenly would give ``fraction = coverage``; when it approaches 1 (replicas
+        closer than ~2 (2 width_bins + 1) bins) the metric cannot discriminate - record
+        longer.
     """
 
     fraction: float
@@ -343,6 +348,7 @@ class BandAgreement:
     control_shift: float
     w_range: tuple[float, float] | None
     n_curves: int
+    coverage: float = math.nan
 
     @property
     def contrast(self) -> float:
@@ -354,6 +360,7 @@ class BandAgreement:
                 "control_weight_fraction": self.control_fraction,
                 "contrast": self.contrast, "width_bins": self.width_bins,
                 "control_shift": self.control_shift, "n_curves": self.n_curves,
+                "coverage": self.coverage,
                 "w_range": list(self.w_range) if self.w_range is not None else None}
 
 
@@ -445,4 +452,5 @@ def band_agreement(dmap: DispersionMap, curves: Curves, *, width_bins: float = 2
     control = _near_mask(w, _fold(grid + control_shift), half)
     return BandAgreement(float(weights[near].sum() / total), float(weights[control].sum() / total),
                          float(width_bins), float(control_shift),
-                         tuple(w_range) if w_range is not None else None, grid.shape[0])
+                         tuple(w_range) if w_range is not None else None, grid.shape[0],
+                         float(near.mean()))

@@ -19,7 +19,12 @@ import numpy as np
 from floquet_breathers.model.params import LatticeParams
 from floquet_breathers.spectral.bands import first_order_bands
 from floquet_breathers.spectral.hill import floquet_bloch_bands
-from floquet_breathers.spectral.xtdft import BandAgreement, DispersionMap, band_agreement
+from floquet_breathers.spectral.xtdft import (
+    BandAgreement,
+    DispersionMap,
+    band_agreement,
+    check_sampling,
+)
 from floquet_breathers.thermal.run import ThermalRun, ThermalSetup, thermalize
 
 THEORIES = ("first-order", "exact", "none")
@@ -112,6 +117,20 @@ class DispersionExperiment:
             out.update(self.agreement.summary())
         return out
 
+    def figure_data(self, prefix: str = "") -> dict[str, Any]:
+        """Arrays and scalars for a figure: the map cropped to ``w_range``, the curves."""
+        w, intensity = self.map.cropped(self.w_range)
+        data: dict[str, Any] = {"q": self.map.q, "w": w, "intensity": intensity,
+                                "band_orders": self.orders, "bands": self.bands,
+                                "w_lo": float(self.w_range[0]), "w_hi": float(self.w_range[1]),
+                                "resolution": self.map.resolution, "theory": self.theory,
+                                "seed": int(self.run.initial.seed)}
+        if self.agreement is not None:
+            data["band_weight_fraction"] = self.agreement.fraction
+            data["control_weight_fraction"] = self.agreement.control_fraction
+            data["band_coverage"] = self.agreement.coverage
+        return {f"{prefix}{k}": v for k, v in data.items()}
+
 
 def dispersion_experiment(params: LatticeParams, setup: ThermalSetup | None = None, *,
                           init: str = "random-positions", amplitude: float | None = 0.5,
@@ -130,7 +149,10 @@ def dispersion_experiment(params: LatticeParams, setup: ThermalSetup | None = No
     if theory not in THEORIES:
         raise ValueError(f"theory must be one of {THEORIES}, got {theory!r}")
     if run is None:
-        run = thermalize(params, setup or ThermalSetup(), init=init, amplitude=amplitude,
+        setup = setup or ThermalSetup()
+        # refuse an aliasing sampling or a too short record before the run, not after
+        check_sampling(setup.sample_dt, setup.n_record, params=params)
+        run = thermalize(params, setup, init=init, amplitude=amplitude,
                          kinetic_energy=kinetic_energy, seed=seed, progress=progress)
     dmap = run.dispersion(window=window)
     orders = tuple(orders)
