@@ -192,7 +192,16 @@ def single_oscillator_orbit(problem: BreatherProblem, dt_max: float = 0.05,
         theta = np.unwrap(np.arctan2(-traj.p[:, 0], traj.u[:, 0]))
         return float(theta[-1] - theta[0] - target)
 
-    root = _bracket_root(winding_error, guess, problem)
+    def half_residual(x: float) -> float:
+        """``(-1)^m_b`` times ``-U'(T/2)`` (in phase) or ``U(T/2)`` (quadrature): the same
+        sign as the winding error while that is within (-pi, pi), and cheaper to compute
+        (no sampling)."""
+        u0, p0 = start(x)
+        u, p, _ = evolve(params, u0, p0, 0.0, half, steps)
+        sign = 1.0 if problem.ratio.m_b % 2 == 0 else -1.0
+        return sign * float(u[0]) if quad else -sign * float(p[0])
+
+    root = _bracket_root(winding_error, guess, problem, polish=half_residual)
     u0, p0 = start(root)
     u_half, p_half, _ = evolve(params, u0, p0, 0.0, half, steps)
     residual = abs(u_half[0]) if quad else abs(p_half[0])
@@ -202,24 +211,36 @@ def single_oscillator_orbit(problem: BreatherProblem, dt_max: float = 0.05,
                                  float(residual), periodicity, float(guess))
 
 
-def _bracket_root(func, guess: float, problem: BreatherProblem) -> float:
-    """Root of the winding error nearest (in log) to ``guess``, from a grid scan + Brent."""
-    for span in (3.0, 12.0):
-        grid = guess * np.geomspace(1.0 / span, span, 33)
-        values = np.array([func(x) for x in grid])
-        roots = []
-        for i in range(grid.size - 1):
-            f0, f1 = values[i], values[i + 1]
-            if not (np.isfinite(f0) and np.isfinite(f1)):
+#: Relative offsets (in log amplitude) of the outward bracket search around the guess.
+_OFFSETS = (0.0, 0.02, 0.05, 0.1, 0.2, 0.4, 0.8, 1.4, 2.5)
+
+
+def _bracket_root(func, guess: float, problem: BreatherProblem, polish=None) -> float:
+    """Root of the winding error nearest (in log) to ``guess``: an outward search on both
+    sides of the guess until the error changes sign, then Brent's method (on ``polish``,
+    a cheaper function with the same sign, when both ends are within pi of the root)."""
+    points: dict[float, float] = {}
+    for offset in _OFFSETS:
+        for x in {guess * math.exp(offset), guess * math.exp(-offset)}:
+            points[x] = func(x)
+        xs = sorted(points)
+        brackets = []
+        for x0, x1 in zip(xs[:-1], xs[1:], strict=True):
+            f0, f1 = points[x0], points[x1]
+            if not (math.isfinite(f0) and math.isfinite(f1)):
                 continue
-            # a jump of 2 pi or more between grid points is a branch change, not a root
             if f0 == 0.0:
-                roots.append(grid[i])
-            elif f0 * f1 < 0 and abs(f1 - f0) < 2 * math.pi:
-                roots.append(brentq(func, grid[i], grid[i + 1], xtol=1e-15 * guess,
-                                    rtol=4 * np.finfo(float).eps, maxiter=200))
-        if roots:
-            return float(min(roots, key=lambda r: abs(math.log(r / guess))))
+                return float(x0)
+            # a jump of 2 pi or more between points is a branch change, not a root
+            if f0 * f1 < 0 and abs(f1 - f0) < 2 * math.pi:
+                brackets.append((x0, x1))
+        if brackets:
+            x0, x1 = min(brackets, key=lambda b: abs(math.log(math.sqrt(b[0] * b[1]) / guess)))
+            target = func
+            if polish is not None and max(abs(points[x0]), abs(points[x1])) < 0.9 * math.pi:
+                target = polish
+            return float(brentq(target, x0, x1, xtol=1e-15 * guess,
+                                rtol=4 * np.finfo(float).eps, maxiter=200))
     raise SeedError(
         f"the single modulated oscillator has no {problem.family}-family orbit with frequency "
         f"wb = {problem.wb} and ratio {problem.ratio} near amplitude {guess:.4g}; the "

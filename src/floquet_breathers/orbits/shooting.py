@@ -278,9 +278,15 @@ def newton_shooting(problem: BreatherProblem, u0: np.ndarray, p0: np.ndarray,
             sigma_min, dropped = sigma, dropped_now
         lam = 1.0
         accepted = False
+        # far from the solution the next update needs a fresh Jacobian anyway: compute it
+        # with the trial's residual (one integration instead of two when the step is taken)
+        with_jac = norm > math.sqrt(options.chord_below)
+        j_trial = None
         for _ in range(7):
             trial = x + lam * step
-            r_trial, _ = evaluate(trial, False)
+            r_trial, j_trial = evaluate(trial, with_jac)
+            jac_evals += int(with_jac)
+            with_jac = False
             n_trial = _norm(r_trial)
             if math.isfinite(n_trial) and n_trial < norm:
                 accepted = True
@@ -302,7 +308,9 @@ def newton_shooting(problem: BreatherProblem, u0: np.ndarray, p0: np.ndarray,
         x, residual = trial, r_trial
         history.append(n_trial)
         # keep the Jacobian (chord step) only once the residual is small and falling fast
-        if n_trial < options.chord_below and rate < 0.1 and lam == 1.0:
+        if j_trial is not None:
+            jac, fresh = j_trial, True
+        elif n_trial < options.chord_below and rate < 0.1 and lam == 1.0:
             fresh = False
         else:
             jac = None
