@@ -69,6 +69,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     model.add_argument("--h", type=parse_number, default=0.0,
                        help="modulation wave number (accepts e.g. 2pi/3)")
     model.add_argument("--omega0", type=float, default=1.0, help="on-site frequency")
+    model.add_argument("--phase", type=parse_number, default=0.0,
+                       help="modulation phase phi (changes the bands only when Omega = 0)")
     grid = parser.add_argument_group("wave numbers and bands")
     grid.add_argument("--q", default=None, help="comma-separated wave numbers, e.g. 0,0.5,pi/2")
     grid.add_argument("--nq", type=int, default=101,
@@ -140,7 +142,8 @@ def run_bands(args: argparse.Namespace) -> int:
     exact = None
     if args.theory in ("exact", "both"):
         exact = floquet_bloch_bands(q, args.kappa, args.delta, args.Omega, args.h,
-                                    n_harmonics=args.harmonics, omega0=args.omega0)
+                                    n_harmonics=args.harmonics, omega0=args.omega0,
+                                    phi=args.phase)
         if args.save is not None:
             exact.save(args.save)
     records = band_records(q, first, exact, args.orders, branches)
@@ -156,7 +159,7 @@ def run_bands(args: argparse.Namespace) -> int:
 def _print_table(args: argparse.Namespace, exact: FloquetBlochBands | None,
                  records: list[dict[str, Any]]) -> None:
     print(f"# bands: kappa={args.kappa:g} delta={args.delta:g} Omega={args.Omega:g} "
-          f"h={args.h:g} omega0={args.omega0:g}")
+          f"h={args.h:g} omega0={args.omega0:g} phi={args.phase:g}")
     if exact is not None:
         print(f"# exact: {exact.method}, M={exact.n_harmonics}, status: {exact.status}; "
               f"max growth rate {exact.max_growth_rate:.3e} (resolution {exact.growth_tol:g})")
