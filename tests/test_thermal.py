@@ -208,3 +208,25 @@ def test_ks_distance_of_strongly_coupled_chain_is_small_but_nonzero():
     exact = stats.kstest(x, "expon", args=(0, 1.0)).statistic
     assert 0.01 < exact < 0.05
     assert measured == pytest.approx(exact, abs=0.015)
+
+
+def test_noisy_breather_spectrum_shows_breather_line_and_replicas():
+    """Exact breather (wb 0.98, Omega = wb/20) in a noisy N = 64 lattice: the site-summed
+    spectrum peaks at wb and stands out at wb -+ Omega (paper Fig. O_wdiv20_fft)."""
+    from floquet_breathers.orbits import BreatherProblem, find_breather
+
+    wb = 0.98
+    breather = find_breather(BreatherProblem.create(wb, 20, family="in", mode="st", N=16))
+    assert breather.converged
+    omega = breather.params.Omega
+    setup = ThermalSetup(t_therm=100, t_record=1000, sample_dt=0.5, dt=0.1)
+    run = noisy_breather(breather.params.with_(N=64), breather.u0, breather.p0, setup,
+                         core=11, kinetic_energy=0.002, seed=2)
+    w, s = run.site_summed_spectrum()
+    dw = w[1] - w[0]
+    window = (w > 0.85) & (w < 1.15)
+    assert abs(w[window][np.argmax(s[window])] - wb) <= dw
+    floor = np.median(s[window])
+    for line in (wb - omega, wb + omega):
+        near = np.abs(w - line) <= dw
+        assert s[near].max() > 30 * floor  # about 100 observed; gaps between lines ~ 10
