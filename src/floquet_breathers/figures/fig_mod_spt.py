@@ -40,8 +40,8 @@ def plot(data: dict[str, Any]):
 
     fig, ax = plt.subplots(figsize=(6.6, 4.6), constrained_layout=True)
     draw_dispersion_panel(
-        ax, data, title="XTDFT with space-time modulation and first-order bands: "
-        "delta 0.05, Omega 0.05, kappa 0.1, h 0.5, N 120\n"
+        ax, data, title="XTDFT, space-time modulation: delta 0.05, Omega 0.05, kappa 0.1, "
+        "h 0.5, N 120\n"
         f"(exact Floquet-Bloch bands hold {100 * float(data['exact_band_weight_fraction']):.0f}"
         f" % of the weight within 2 bins; t_record = {float(data['t_record']):g})")
     return fig
