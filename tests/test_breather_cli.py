@@ -92,3 +92,10 @@ def test_readable_summary(capsys):
     assert main(["breather", "--ratio", "1/2", "--mode", "page-in"]) == 0
     text = capsys.readouterr().out
     assert "page-in (in)" in text and "Floquet:" in text and "max |lambda|" in text
+
+
+def test_plot_writes_the_panels(tmp_path, capsys):
+    png = tmp_path / "panels.png"
+    assert main(["breather", "--ratio", "1/2", "--N", "12", "--plot", str(png)]) == 0
+    assert png.stat().st_size > 10_000
+    assert str(png) in capsys.readouterr().out

@@ -158,12 +158,9 @@ def _plot(breather: Breather, spectrum, path: Path) -> None:
         from floquet_breathers.plotting.breather import plot_breather_panels
     except ImportError as exc:
         raise CommandError(f"--plot is not available yet ({exc})") from None
-    import matplotlib.pyplot as plt
-
     fig = plot_breather_panels(breather, spectrum)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=120)
-    plt.close(fig)
 
 
 def summary_dict(breather: Breather, spectrum, extended) -> dict[str, Any]:
