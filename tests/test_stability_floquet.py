@@ -209,6 +209,13 @@ def test_extended_system_adds_a_double_unit_multiplier(breather):
     assert extended.extended_unit_distance < 1e-8
     assert np.all(extended.krein[unit] == 0)
     assert extended.stability == plain.stability
+    # with the reversor: half-period extended map continued over the second half
+    symmetric = floquet_spectrum(params, u0, p0, 0.0, period, n_steps=n_steps, extended=True,
+                                 symmetry="in")
+    assert matched_distance(symmetric.multipliers, extended.multipliers) < 1e-10
+    assert matched_distance(symmetric.mu, floquet_spectrum(params, u0, p0, 0.0, period,
+                                                           n_steps=n_steps, symmetry="in").mu
+                            ) < 1e-13
 
 
 # -- half-period reduction ---------------------------------------------------------------

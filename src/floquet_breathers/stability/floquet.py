@@ -113,6 +113,52 @@ def _mu_spectrum(half_map: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return decomposition.values, decomposition.thresholds
 
 
+def _monodromy_matrices(params: LatticeParams, u0: np.ndarray, p0: np.ndarray, t0: float,
+                        period: float, n_steps: int, symmetry: str | None, extended: bool,
+                        scheme: str) -> tuple[np.ndarray, np.ndarray | None, float]:
+    """``(M, M_h or None, periodicity residual)``.
+
+    With a symmetry: the half-period map ``M_h`` (non-extended block), and ``M`` either
+    as ``R M_h^{-1} R M_h`` or, for the extended system, by continuing the extended
+    tangent over the second half.  The residual is then the distance of ``x(T/2)`` from
+    the fixed set, otherwise ``max |x(T) - x(0)|``.
+    """
+    n = params.N
+    if symmetry is None:
+        matrix, u_end, p_end = monodromy(params, u0, p0, t0, period, n_steps,
+                                         extended=extended, scheme=scheme)
+        residual = float(max(np.max(np.abs(u_end - u0)), np.max(np.abs(p_end - p0))))
+        return matrix, None, residual
+    half = n_steps // 2
+    half_map, u_half, p_half = monodromy(params, u0, p0, t0, period / 2, half,
+                                         extended=extended, scheme=scheme)
+    if extended:
+        _, _, _, matrix = propagate_tangent(params, u_half, p_half, t0 + period / 2, period / 2,
+                                            half, tangent=half_map, extended=True,
+                                            scheme=scheme)
+        # (u, p) rows and columns of the extended map are the non-autonomous map.
+        sites = np.r_[0:n, n + 1:2 * n + 1]
+        half_map = half_map[np.ix_(sites, sites)]
+    else:
+        matrix = full_period_monodromy(half_map, symmetry)
+    return matrix, half_map, half_period_residual(u_half, p_half, symmetry)
+
+
+def _most_localized(centre_weight: np.ndarray, participation: np.ndarray,
+                    excluded: np.ndarray) -> int:
+    """Index maximizing centre weight / participation, outside ``excluded`` (-1 if none).
+
+    The extended system's +1 pair (phase and growth modes) is localized too but is not
+    an internal mode, so it is excluded.
+    """
+    candidates = np.setdiff1d(np.arange(centre_weight.size), excluded)
+    if candidates.size == 0:
+        return -1
+    p = participation[candidates]
+    score = np.divide(centre_weight[candidates], p, out=np.zeros_like(p), where=p > 0)
+    return int(candidates[np.argmax(score)])
+
+
 def floquet_spectrum(params: LatticeParams, u0: ArrayLike, p0: ArrayLike, t0: float,
                      period: float, n_steps: int | None = None, symmetry: str | None = None,
                      extended: bool = False, scheme: str = DEFAULT_SCHEME, *,
@@ -165,23 +211,10 @@ def floquet_spectrum(params: LatticeParams, u0: ArrayLike, p0: ArrayLike, t0: fl
     mu_thresholds = np.zeros(0)
     if symmetry is not None:
         check_reversible(params, t0, symmetry, u0, p0)
-        half = n_steps // 2
-        half_map, u_half, p_half = monodromy(params, u0, p0, t0, period / 2, half,
-                                             extended=extended, scheme=scheme)
-        if extended:
-            u_end, p_end, _, matrix = propagate_tangent(params, u_half, p_half, t0 + period / 2,
-                                                        period / 2, half, tangent=half_map,
-                                                        extended=True, scheme=scheme)
-            sites = np.r_[0:n, n + 1:2 * n + 1]
-            half_map = half_map[np.ix_(sites, sites)]
-        else:
-            matrix = full_period_monodromy(half_map, symmetry)
-        residual = half_period_residual(u_half, p_half, symmetry)
+    matrix, half_map, residual = _monodromy_matrices(params, u0, p0, t0, period, n_steps,
+                                                     symmetry, extended, scheme)
+    if half_map is not None:
         mu, mu_thresholds = _mu_spectrum(half_map)
-    else:
-        matrix, u_end, p_end = monodromy(params, u0, p0, t0, period, n_steps,
-                                         extended=extended, scheme=scheme)
-        residual = float(max(np.max(np.abs(u_end - u0)), np.max(np.abs(p_end - p0))))
 
     sympl = symplecticity_error(matrix)
     decomposition = eigen_decomposition(matrix, matrix_error_estimate(matrix, sympl))
@@ -205,10 +238,7 @@ def floquet_spectrum(params: LatticeParams, u0: ArrayLike, p0: ArrayLike, t0: fl
     elif not (isinstance(center, int | np.integer) and 0 <= center < n):
         raise ValueError(f"center must be a site index 0..{n - 1}, got {center!r}")
     participation, centre_w, localized = localization(vectors, n, center, localization_radius)
-    # The extended +1 pair (phase and growth modes) is localized too but not an internal mode.
-    candidates = np.setdiff1d(np.arange(lam.size), unit_pair)
-    score = centre_w[candidates] / participation[candidates]
-    most_localized = int(candidates[np.argmax(score)]) if candidates.size else -1
+    most_localized = _most_localized(centre_w, participation, unit_pair)
 
     direct = classify_multipliers(lam, thresholds)
     if symmetry is not None:
@@ -225,8 +255,9 @@ def floquet_spectrum(params: LatticeParams, u0: ArrayLike, p0: ArrayLike, t0: fl
                      "refine the orbit or use the same n_steps and scheme as its solver")
     if pair_err > 1e-6:
         notes.append(f"warning: multipliers off their (lambda, 1/lambda, conj) sets by "
-                     f"{pair_err:.3g}; M is ill-conditioned, try fewer unstable directions or "
-                     "a smaller time step")
+                     f"{pair_err:.3g}; M is ill-conditioned (strong instability or a long "
+                     "period): the smallest multipliers are inaccurate; for a reversible orbit "
+                     "pass symmetry=")
     message = "; ".join([verdict.message, *notes])
     return FloquetSpectrum(
         params=params, period=float(period), t0=t0, n_steps=n_steps, scheme=str(scheme),
