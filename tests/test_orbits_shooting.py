@@ -173,3 +173,39 @@ def test_failure_reports_reason_and_advice():
     text = " ".join(res.status.advice)
     assert "continue in kappa" in text
     assert "replica" in text
+
+
+def test_quadrature_orbit_is_the_in_phase_one_for_omega_4wb():
+    """Omega = 4 wb: T_b/4 is a modulation period, so the in-phase orbit a quarter period
+    later has u = 0 at a modulation maximum: it is (minus) the quadrature orbit.  The
+    orbit with its turning point at the modulation minimum (phi = pi) is a different one."""
+    options = ShootingOptions(steps_per_period=160)
+    found = {}
+    for family, phi in (("in", 0.0), ("quad", 0.0), ("in", np.pi)):
+        pr = BreatherProblem.create(WB, "1/4", family, "st", phi=phi)
+        seed = anticontinuous_seed(pr, n_half=80)
+        res = newton_shooting(pr, *seed, options=options)
+        assert res.status.converged, res.status
+        found[family, phi] = (pr, res)
+    pr, inph = found["in", 0.0]
+    _, quad = found["quad", 0.0]
+    u, p, _ = evolve(pr.params, inph.u0, inph.p0, 0.0, pr.period / 4, 40)
+    np.testing.assert_allclose(u, 0.0, atol=1e-12)
+    np.testing.assert_allclose(-p, quad.p0, atol=1e-12)
+    _, at_min = found["in", np.pi]
+    assert np.max(np.abs(at_min.u0 - inph.u0)) > 0.05
+
+
+def test_full_form_reports_the_near_null_direction_of_slow_modulation():
+    """Omega = wb/10: a multiplier pair sits at +1 to round-off, so M - I has a singular
+    value ~ 1e-14: the full form says so; the symmetric orbit is one of its zeros."""
+    pr, _, red = _solve("10")
+    n_steps = steps_per_period(pr)
+    r_full, jac = shooting_residual(pr, np.concatenate([red.u0, red.p0]), "full", n_steps)
+    assert np.max(np.abs(r_full)) < 1e-12
+    sigma = np.linalg.svd(jac, compute_uv=False)
+    assert sigma[-1] < 1e-10 * sigma[0] < sigma[-2]
+    full = newton_shooting(pr, *anticontinuous_seed(pr), form="full")
+    assert full.status.converged
+    assert any("near-null" in a for a in full.status.advice)
+    assert not any("near-null" in a for a in red.status.advice)

@@ -121,7 +121,8 @@ class ShootingResult:
     residual_history : (k,) array
         ``max |R|`` at the start and after every update.
     sigma_min : float
-        Smallest singular value of the last Newton matrix (``nan`` if none was formed).
+        Smallest singular value of the last Newton matrix (``nan`` if none was formed);
+        for a converged full form, of ``M - I`` at the orbit itself.
     periodicity_error : float
         ``max |x(T) - x(0)|`` of the final orbit integrated over the full period.
     """
@@ -314,6 +315,16 @@ def newton_shooting(problem: BreatherProblem, u0: np.ndarray, p0: np.ndarray,
             fresh = False
         else:
             jac = None
+    stale = jac is None or not fresh
+    if converged and ((chosen == "full" and stale) or (jac is None and math.isnan(sigma_min))):
+        # the near-null direction of M - I shows only at the orbit itself: look there
+        _, jac = evaluate(x, True)
+        jac_evals += 1
+        fresh = True
+    if converged and (chosen == "full" or math.isnan(sigma_min)):
+        sigma = np.linalg.svd(jac, compute_uv=False)
+        sigma_min = float(sigma[-1])
+        dropped = int(np.count_nonzero(sigma <= options.rcond * sigma[0]))
     u_end, p_end = _split(problem, x, chosen)
     seed_size = float(np.max(np.abs(unknowns(problem, u0, p0, chosen))))
     if converged and float(np.max(np.abs(x))) < 1e-6 * max(seed_size, 1e-300):
