@@ -14,7 +14,7 @@ Case: N = 16, wb = 0.98, paper parameters, in phase, wb/Omega = 10 and 10/3.
 
 Prints the times and their ratios (target: >= 50x, < 50 ms per breather with spectrum).
 Run: ``.venv/bin/python benchmarks/bench_breather.py [--json] [--repeat 5]`` (about
-20 s, mostly the scipy baseline).
+10 s, mostly the scipy baseline).
 """
 
 from __future__ import annotations
