@@ -109,9 +109,13 @@ def evolve_sampled(u, p, energy, t0, dt, steps_per_sample, n_samples, kick, drif
 
 
 @njit(cache=True)
-def _kick_tangent(u, du, dp, dt_row, de_row, extended, t, w, a, b0, b1, d0, kappa, omega,
-                  linear, cos_alpha, sin_alpha):
-    """Exact Jacobian of the kick of size w applied to the tangent columns (before the kick)."""
+def _kick_with_tangent(u, p, energy, du, dp, dt_row, de_row, extended, t, w, a, b0, b1, d0,
+                       kappa, omega, linear, cos_alpha, sin_alpha):
+    """The kick of size w on (p, E) and its exact Jacobian on the tangent columns.
+
+    A kick leaves u unchanged, so the state and the tangent update share one pass and
+    one square root per site.
+    """
     n_sites = u.shape[0]
     m = du.shape[1]
     c_om = math.cos(omega * t)
@@ -119,6 +123,7 @@ def _kick_tangent(u, du, dp, dt_row, de_row, extended, t, w, a, b0, b1, d0, kapp
     d0sq = d0 * d0
     inv_d0 = 1.0 / d0
     d2v_dt2 = 0.0
+    dvdt = 0.0
     for n in range(n_sites):
         un = u[n]
         cos_th = cos_alpha[n] * c_om + sin_alpha[n] * s_om
@@ -137,6 +142,8 @@ def _kick_tangent(u, du, dp, dt_row, de_row, extended, t, w, a, b0, b1, d0, kapp
         diag = -a - (b0 + b1 * cos_th) * g_prime - 2.0 * kappa
         left = n - 1 if n > 0 else n_sites - 1
         right = n + 1 if n + 1 < n_sites else 0
+        p[n] += w * (-a * un - (b0 + b1 * cos_th) * g + kappa * (u[left] + u[right] - 2.0 * un))
+        dvdt += sin_th * big_g
         for j in range(m):
             dp[n, j] += w * (diag * du[n, j] + kappa * (du[left, j] + du[right, j]))
         if extended:
@@ -149,6 +156,7 @@ def _kick_tangent(u, du, dp, dt_row, de_row, extended, t, w, a, b0, b1, d0, kapp
     if extended:
         for j in range(m):
             de_row[j] -= w * d2v_dt2 * dt_row[j]
+    energy[0] -= w * b1 * omega * dvdt
 
 
 @njit(cache=True)
@@ -178,10 +186,8 @@ def evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt, n_ste
                 w += kick[0]
             if w != 0.0:
                 t = t0 + (k + stage_time[i]) * dt
-                _kick_tangent(u, du, dp, dt_row, de_row, extended, t, w * dt, a, b0, b1, d0,
-                              kappa, omega, linear, cos_alpha, sin_alpha)
-                _kick(u, p, energy, t, w * dt, a, b0, b1, d0, kappa, omega, linear,
-                      cos_alpha, sin_alpha)
+                _kick_with_tangent(u, p, energy, du, dp, dt_row, de_row, extended, t, w * dt,
+                                   a, b0, b1, d0, kappa, omega, linear, cos_alpha, sin_alpha)
             if drift[i] != 0.0:
                 _drift_tangent(du, dp, drift[i] * dt)
                 _drift(u, p, drift[i] * dt)
