@@ -1,0 +1,475 @@
+"""The :class:`Branch` result: breathers along a continuation parameter, with stability.
+
+A branch is a sequence of :class:`BranchPoint` (one exact breather each: its state
+``(u0, p0)`` at ``t = 0``, the Newton record, and its Floquet multipliers with Krein
+signatures, stability class and ``max |lambda|``), plus how each end of the branch
+stopped (:class:`BranchEnd`).  It is saved to one HDF5 file (``kind = "Branch"``) with
+the arrays stacked over the points:
+
+* ``values, wb, Omega, period`` (k,), ``u0, p0`` (k, N);
+* ``multipliers`` (k, 2N) complex, ``krein`` (k, 2N) int, ``mu`` (k, N) complex (empty
+  second axis without the reversible reduction; rows of NaN where no spectrum was made);
+* ``stability``, ``status`` (k,) strings; ``max_abs, tolerance, background`` (k,).
+
+:meth:`Branch.save` rewrites the whole file atomically (:func:`floquet_breathers.io.
+write_result`), so the continuation can save after every point: a crash loses at most
+the point being computed.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from floquet_breathers.continuation.options import ContinuationOptions
+from floquet_breathers.continuation.parameter import problem_at
+from floquet_breathers.io import read_result, write_result
+from floquet_breathers.model.params import LatticeParams
+from floquet_breathers.orbits import Breather, BreatherProblem, SolverStatus
+from floquet_breathers.stability import STABILITY_CLASSES, FloquetSpectrum, floquet_spectrum
+
+KIND = "Branch"
+
+#: Stop codes of a branch end.
+STOP_CODES = {
+    "end": "reached the requested end value",
+    "failed": "Newton failed down to the smallest step",
+    "coding": "the breather lost its coding (jumped to another orbit) down to the smallest step",
+    "delocalized": "the orbit delocalized (background comparable to the core)",
+    "vanished": "the orbit shrank to u = p = 0",
+    "band": "the next value enters a phonon band / replica where the user asked to stop",
+    "max_points": "the branch has the maximum number of points",
+}
+
+
+@dataclass(frozen=True, eq=False)
+class BranchPoint:
+    """One breather of a branch and its Floquet spectrum.
+
+    Attributes
+    ----------
+    value : float
+        Continuation parameter.
+    wb, Omega, period : float
+        Breather and modulation frequency, common period ``T = 2 pi m_b / wb``.
+    n_steps : int
+        Integration steps per ``T`` (the orbit is periodic on that grid).
+    u0, p0 : (N,) arrays
+        State at ``t = 0``.
+    iterations, jacobian_evaluations : int
+        Newton updates and tangent-map integrations of this point's solve.
+    residual, periodicity_error : float
+        ``max |R|`` of Newton and ``max |x(T) - x(0)|``.
+    status : str
+        Newton's reason and the point's flags (band, replica).
+    step : float
+        Signed step from the previous point (0 for the first point).
+    multipliers : (2N,) complex
+        Eigenvalues of the monodromy over ``T`` (empty without spectrum).
+    krein : (2N,) int
+        Krein signature of each multiplier (+1, -1, 0).
+    mu : (N,) complex
+        ``lambda + 1/lambda = 2 (1 + mu)`` of the reversible reduction (empty otherwise).
+    stability : str
+        Class (``stability.STABILITY_CLASSES``) or ``""`` without spectrum.
+    max_abs, tolerance : float
+        ``max |lambda|`` and the resolution of the verdict.
+    spectrum_message : str
+        The verdict in words with its resolution and warnings.
+    background : float
+        Far-site amplitude relative to the core (:meth:`Breather.background`).
+    in_band, in_replica : bool
+        ``wb`` inside the unmodulated phonon band / one of its replicas.
+    wall_time : float
+        Seconds spent on this point (Newton and spectrum).
+    """
+
+    value: float
+    wb: float
+    Omega: float
+    period: float
+    n_steps: int
+    u0: np.ndarray
+    p0: np.ndarray
+    iterations: int
+    jacobian_evaluations: int
+    residual: float
+    periodicity_error: float
+    status: str
+    step: float = 0.0
+    multipliers: np.ndarray = field(default_factory=lambda: np.zeros(0, complex))
+    krein: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
+    mu: np.ndarray = field(default_factory=lambda: np.zeros(0, complex))
+    stability: str = ""
+    max_abs: float = math.nan
+    tolerance: float = math.nan
+    spectrum_message: str = ""
+    background: float = 0.0
+    in_band: bool = False
+    in_replica: bool = False
+    wall_time: float = 0.0
+
+
+@dataclass(frozen=True)
+class BranchEnd:
+    """How one end of a branch stopped: ``side`` ("up" / "down" in the parameter),
+    ``code`` (a key of :data:`STOP_CODES`), ``reason`` in words, and the parameter
+    ``value`` of the last point there."""
+
+    side: str
+    code: str
+    reason: str
+    value: float
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"side": self.side, "code": self.code, "reason": self.reason,
+                "value": self.value}
+
+
+def point_spectrum(problem: BreatherProblem, u0: np.ndarray, p0: np.ndarray, n_steps: int,
+                   symmetry: str | None, scheme: str) -> FloquetSpectrum:
+    """Floquet spectrum of the orbit ``(u0, p0)`` of ``problem`` on its own time grid.
+
+    ``symmetry`` (the family, for orbits found with the reduced symmetric form) selects
+    the half-period reduction and the verdict on ``mu``.
+    """
+    return floquet_spectrum(problem.params, u0, p0, 0.0, problem.period, int(n_steps),
+                            symmetry=symmetry, scheme=scheme, center=problem.center_site)
+
+
+def _strings(values: list[str]) -> np.ndarray:
+    return np.array([v.encode("utf-8") for v in values], dtype=bytes) if values else np.zeros(
+        0, dtype="S1")
+
+
+def _decode(array: np.ndarray) -> list[str]:
+    return [v.decode("utf-8") if isinstance(v, bytes) else str(v) for v in np.atleast_1d(array)]
+
+
+@dataclass(frozen=True, eq=False)
+class Branch:
+    """A continued family of breathers with their stability.
+
+    Attributes
+    ----------
+    problem : BreatherProblem
+        The problem at the first point (the others differ only in ``parameter``).
+    parameter : str
+        Continuation parameter: ``"wb"`` (fixed ratio) or a lattice field.
+    points : tuple of BranchPoint
+        In the order they were computed.
+    form : str
+        Shooting form used (``"reduced"`` or ``"full"``).
+    symmetry : str or None
+        Family used for the reversible Floquet reduction (None: full monodromy).
+    options : ContinuationOptions
+    origin : float
+        Parameter value of the first computed point (where ``problem`` is set).  Values
+        above it are the "up" side of the branch, values below the "down" side.
+    targets : tuple of float
+        End values requested so far (at most one per side).
+    ends : tuple of BranchEnd
+        Why each side stopped (at most one per side, "down" first).  A side with a target
+        but no end is still running (a file saved mid-run, e.g. before a crash): see
+        :attr:`pending_targets` and :func:`.engine.resume_branch`.
+
+    The points are kept in increasing parameter order whatever the direction of the runs.
+    """
+
+    problem: BreatherProblem
+    parameter: str
+    points: tuple[BranchPoint, ...]
+    form: str
+    symmetry: str | None
+    options: ContinuationOptions
+    origin: float
+    targets: tuple[float, ...] = ()
+    ends: tuple[BranchEnd, ...] = ()
+
+    # -- containers -------------------------------------------------------------------------
+    def __len__(self) -> int:
+        return len(self.points)
+
+    def _stack(self, name: str, dtype: Any = float) -> np.ndarray:
+        return np.array([getattr(p, name) for p in self.points], dtype=dtype)
+
+    @property
+    def values(self) -> np.ndarray:
+        return self._stack("value")
+
+    @property
+    def wb(self) -> np.ndarray:
+        return self._stack("wb")
+
+    @property
+    def Omega(self) -> np.ndarray:  # noqa: N802 - physics name
+        return self._stack("Omega")
+
+    @property
+    def period(self) -> np.ndarray:
+        return self._stack("period")
+
+    @property
+    def n_steps(self) -> np.ndarray:
+        return self._stack("n_steps", int)
+
+    @property
+    def u0(self) -> np.ndarray:
+        return np.array([p.u0 for p in self.points]).reshape(len(self), self.problem.params.N)
+
+    @property
+    def p0(self) -> np.ndarray:
+        return np.array([p.p0 for p in self.points]).reshape(len(self), self.problem.params.N)
+
+    @property
+    def iterations(self) -> np.ndarray:
+        return self._stack("iterations", int)
+
+    @property
+    def residual(self) -> np.ndarray:
+        return self._stack("residual")
+
+    @property
+    def max_abs(self) -> np.ndarray:
+        return self._stack("max_abs")
+
+    @property
+    def stability(self) -> list[str]:
+        return [p.stability for p in self.points]
+
+    @property
+    def background(self) -> np.ndarray:
+        return self._stack("background")
+
+    def _padded(self, name: str, width: int, fill: Any, dtype: Any) -> np.ndarray:
+        out = np.full((len(self), width), fill, dtype=dtype)
+        for i, p in enumerate(self.points):
+            row = np.asarray(getattr(p, name))
+            if row.size == width:
+                out[i] = row
+        return out
+
+    @property
+    def multipliers(self) -> np.ndarray:
+        """(k, 2N) complex; NaN rows where no spectrum was computed."""
+        return self._padded("multipliers", 2 * self.problem.params.N, np.nan, complex)
+
+    @property
+    def krein(self) -> np.ndarray:
+        """(k, 2N) Krein signatures (0 where no spectrum was computed)."""
+        return self._padded("krein", 2 * self.problem.params.N, 0, np.int8)
+
+    @property
+    def mu(self) -> np.ndarray:
+        """(k, N) complex with the reversible reduction, else (k, 0)."""
+        width = self.problem.params.N if self.symmetry is not None else 0
+        return self._padded("mu", width, np.nan, complex)
+
+    def side_of(self, value: float) -> str:
+        """``"up"`` for values above :attr:`origin`, else ``"down"``."""
+        return "up" if value > self.origin else "down"
+
+    def end(self, side: str) -> BranchEnd | None:
+        """The end of ``side`` ("up" / "down"), None if that side has not stopped."""
+        return next((e for e in self.ends if e.side == side), None)
+
+    @property
+    def pending_targets(self) -> tuple[float, ...]:
+        """Requested end values whose side has not stopped yet (an interrupted run)."""
+        return tuple(t for t in self.targets if self.end(self.side_of(t)) is None)
+
+    @property
+    def complete(self) -> bool:
+        return bool(self.targets) and not self.pending_targets
+
+    @property
+    def stop_code(self) -> str:
+        """Code of the end of the last requested side (``"running"`` while a side is
+        pending); e.g. ``"end"``, ``"delocalized"`` (see :data:`STOP_CODES`)."""
+        if self.pending_targets or not self.ends:
+            return "running"
+        last = self.end(self.side_of(self.targets[-1])) if self.targets else None
+        return (last or self.ends[-1]).code
+
+    @property
+    def stop_reason(self) -> str:
+        """Every end in words (and the pending sides)."""
+        parts = [f"{e.side} at {self.parameter} = {e.value:.8g}: {e.reason}" for e in self.ends]
+        parts += [f"{self.side_of(t)} towards {self.parameter} = {t:.8g}: running (incomplete; "
+                  "resume it)" for t in self.pending_targets]
+        return "; ".join(parts) if parts else "no run yet"
+
+    # -- points as objects --------------------------------------------------------------------
+    def problem_at(self, index: int) -> BreatherProblem:
+        """The :class:`BreatherProblem` of point ``index``."""
+        return problem_at(self.problem, self.parameter, self.points[index].value)
+
+    def breather(self, index: int) -> Breather:
+        """Point ``index`` as a :class:`Breather` (on its own time grid)."""
+        p = self.points[index]
+        return Breather(self.problem_at(index), np.array(p.u0), np.array(p.p0),
+                        SolverStatus(True, p.status), "shooting", self.form, int(p.n_steps),
+                        int(p.iterations), float(p.residual), np.array([p.residual]),
+                        math.nan, float(p.periodicity_error), (), self.options.shooting.scheme)
+
+    def spectrum(self, index: int) -> FloquetSpectrum:
+        """A freshly computed Floquet spectrum of point ``index`` (with eigenvectors)."""
+        p = self.points[index]
+        return point_spectrum(self.problem_at(index), p.u0, p.p0, p.n_steps, self.symmetry,
+                              self.options.shooting.scheme)
+
+    def stability_runs(self) -> list[dict[str, Any]]:
+        """Maximal runs of consecutive points with the same class, in point order:
+        ``{"stability", "start", "stop", "points", "max_abs"}`` (``max_abs`` the largest
+        over the run)."""
+        runs: list[dict[str, Any]] = []
+        for p in self.points:
+            if runs and runs[-1]["stability"] == p.stability:
+                run = runs[-1]
+                run["stop"] = p.value
+                run["points"] += 1
+                run["max_abs"] = max(run["max_abs"], p.max_abs)
+            else:
+                runs.append({"stability": p.stability, "start": p.value, "stop": p.value,
+                             "points": 1, "max_abs": p.max_abs})
+        return runs
+
+    # -- building -----------------------------------------------------------------------------
+    def with_points(self, new: list[BranchPoint] | tuple[BranchPoint, ...]) -> Branch:
+        """A copy with ``new`` points merged in (kept in increasing parameter order)."""
+        pts = sorted((*self.points, *new), key=lambda p: p.value)
+        return replace(self, points=tuple(pts))
+
+    def with_end(self, end: BranchEnd) -> Branch:
+        """A copy with the end of ``end.side`` set (replacing an earlier one)."""
+        ends = [e for e in self.ends if e.side != end.side] + [end]
+        return replace(self, ends=tuple(sorted(ends, key=lambda e: e.side != "down")))
+
+    def with_target(self, target: float) -> Branch:
+        """A copy with ``target`` as the requested end of its side (its end cleared)."""
+        side = self.side_of(target)
+        targets = tuple(t for t in self.targets if self.side_of(t) != side) + (float(target),)
+        return replace(self, targets=targets, ends=tuple(e for e in self.ends if e.side != side))
+
+    # -- records ------------------------------------------------------------------------------
+    def to_dict(self, states: bool = False) -> dict[str, Any]:
+        """JSON-able summary; ``states=True`` adds u0, p0 and the multipliers."""
+        out: dict[str, Any] = {
+            "parameter": self.parameter, "points": len(self), **self.problem.to_dict(),
+            "N": self.problem.params.N, "form": self.form, "symmetry": self.symmetry,
+            "origin": self.origin, "targets": list(self.targets), "stop_code": self.stop_code,
+            "stop_reason": self.stop_reason,
+            "ends": [e.to_dict() for e in self.ends],
+            "values": self.values.tolist(), "stability": self.stability,
+            "max_abs": self.max_abs.tolist(), "iterations": self.iterations.tolist(),
+            "residual": self.residual.tolist(), "background": self.background.tolist(),
+            "runs": self.stability_runs(), "options": self.options.to_dict(),
+            "params": self.problem.params.to_dict(),
+        }
+        if states:
+            lam = self.multipliers
+            out["u0"] = self.u0.tolist()
+            out["p0"] = self.p0.tolist()
+            out["multipliers"] = [[[float(z.real), float(z.imag)] for z in row] for row in lam]
+            out["krein"] = self.krein.tolist()
+        return out
+
+    def summary(self) -> str:
+        """A few readable lines: range, points, stability runs and why it stopped."""
+        pr = self.problem
+        if not self.points:
+            return f"empty branch in {self.parameter} ({self.stop_reason})"
+        v = self.values
+        lines = [f"branch in {self.parameter}: {len(self)} points from {v[0]:.6g} to {v[-1]:.6g}"
+                 f" ({pr.mode}, {pr.family}, wb/Omega = {pr.ratio}, N = {pr.params.N})"]
+        for run in self.stability_runs():
+            lines.append(f"  {run['start']:.6g} .. {run['stop']:.6g}: "
+                         f"{run['stability'] or 'no spectrum'} ({run['points']} points, "
+                         f"max |lambda| up to {run['max_abs']:.6g})")
+        lines.append(f"  Newton updates per point: mean {float(np.mean(self.iterations)):.2f}, "
+                     f"max residual {float(np.max(self.residual)):.1e}")
+        lines.append(f"  stopped: {self.stop_reason}")
+        return "\n".join(lines)
+
+    def save(self, path: str | os.PathLike[str]) -> Path:
+        """Write the branch atomically to an HDF5 file (``kind = "Branch"``)."""
+        n_pts = len(self)
+        n = self.problem.params.N
+        arrays = {
+            "values": self.values, "wb": self.wb, "Omega": self.Omega, "period": self.period,
+            "n_steps": self.n_steps, "u0": self.u0.reshape(n_pts, n),
+            "p0": self.p0.reshape(n_pts, n), "iterations": self.iterations,
+            "jacobian_evaluations": self._stack("jacobian_evaluations", int),
+            "residual": self.residual, "periodicity_error": self._stack("periodicity_error"),
+            "step": self._stack("step"), "multipliers": self.multipliers, "krein": self.krein,
+            "mu": self.mu, "stability": _strings(self.stability), "max_abs": self.max_abs,
+            "tolerance": self._stack("tolerance"), "background": self.background,
+            "in_band": self._stack("in_band", np.int8),
+            "in_replica": self._stack("in_replica", np.int8),
+            "wall_time": self._stack("wall_time"),
+            "status": _strings([p.status for p in self.points]),
+            "spectrum_message": _strings([p.spectrum_message for p in self.points]),
+        }
+        attrs = {f"problem_{k}": v for k, v in self.problem.to_dict().items()}
+        attrs.update({
+            "parameter": self.parameter, "form": self.form, "symmetry": self.symmetry or "",
+            "options_json": json.dumps(self.options.to_dict()), "origin": float(self.origin),
+            "targets_json": json.dumps([float(t) for t in self.targets]),
+            "ends_json": json.dumps([e.to_dict() for e in self.ends]),
+            "stop_code": self.stop_code, "points": n_pts,
+        })
+        return write_result(path, KIND, arrays=arrays, parameters=self.problem.params.to_dict(),
+                            extra_attrs=attrs)
+
+    @classmethod
+    def load(cls, path: str | os.PathLike[str]) -> Branch:
+        """Read a file written by :meth:`save`."""
+        arrays, parameters, attrs = read_result(path, KIND)
+        params = LatticeParams.from_dict(parameters)
+        prob = {k[len("problem_"):]: v for k, v in attrs.items() if k.startswith("problem_")}
+        coding = prob["coding"]
+        prob["coding"] = json.loads(coding) if isinstance(coding, str) else list(coding)
+        problem = BreatherProblem.from_dict(params.with_(Omega=0.0), prob)
+        options = ContinuationOptions.from_dict(json.loads(attrs["options_json"]))
+        symmetry = str(attrs.get("symmetry", "")) or None
+        n_pts = int(attrs["points"])
+        stability = _decode(arrays["stability"]) if n_pts else []
+        status = _decode(arrays["status"]) if n_pts else []
+        messages = _decode(arrays["spectrum_message"]) if n_pts else []
+        points = []
+        for i in range(n_pts):
+            lam = np.asarray(arrays["multipliers"][i])
+            has = bool(np.all(np.isfinite(lam))) and lam.size > 0
+            mu = np.asarray(arrays["mu"][i]) if arrays["mu"].ndim == 2 else np.zeros(0, complex)
+            points.append(BranchPoint(
+                value=float(arrays["values"][i]), wb=float(arrays["wb"][i]),
+                Omega=float(arrays["Omega"][i]), period=float(arrays["period"][i]),
+                n_steps=int(arrays["n_steps"][i]), u0=np.array(arrays["u0"][i], float),
+                p0=np.array(arrays["p0"][i], float), iterations=int(arrays["iterations"][i]),
+                jacobian_evaluations=int(arrays["jacobian_evaluations"][i]),
+                residual=float(arrays["residual"][i]),
+                periodicity_error=float(arrays["periodicity_error"][i]), status=status[i],
+                step=float(arrays["step"][i]),
+                multipliers=lam.astype(complex) if has else np.zeros(0, complex),
+                krein=np.asarray(arrays["krein"][i], int) if has else np.zeros(0, int),
+                mu=mu.astype(complex) if has and mu.size else np.zeros(0, complex),
+                stability=stability[i], max_abs=float(arrays["max_abs"][i]),
+                tolerance=float(arrays["tolerance"][i]), spectrum_message=messages[i],
+                background=float(arrays["background"][i]),
+                in_band=bool(arrays["in_band"][i]), in_replica=bool(arrays["in_replica"][i]),
+                wall_time=float(arrays["wall_time"][i])))
+        ends = tuple(BranchEnd(str(e["side"]), str(e["code"]), str(e["reason"]),
+                               float(e["value"])) for e in json.loads(attrs["ends_json"]))
+        targets = tuple(float(t) for t in json.loads(attrs["targets_json"]))
+        return cls(problem, str(attrs["parameter"]), tuple(points), str(attrs["form"]), symmetry,
+                   options, float(attrs["origin"]), targets, ends)
+
+
+__all__ = ["KIND", "STABILITY_CLASSES", "STOP_CODES", "Branch", "BranchEnd", "BranchPoint",
+           "point_spectrum"]

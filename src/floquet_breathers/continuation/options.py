@@ -1,0 +1,154 @@
+"""Options of a breather continuation (step control, predictor, stop conditions).
+
+Kept apart from the problem (:class:`~floquet_breathers.orbits.BreatherProblem`) and the
+result (:class:`~floquet_breathers.continuation.branch.Branch`), as in BifurcationKit.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field, fields, replace
+from typing import Any, Literal
+
+from floquet_breathers.orbits import ShootingOptions
+
+PREDICTORS = ("secant", "natural")
+#: ``stop_at_band`` choices: which phonon coincidences of wb end the branch.
+BAND_STOPS = ("never", "band", "replica", "any")
+
+Predictor = Literal["secant", "natural"]
+BandStop = Literal["never", "band", "replica", "any"]
+
+
+class ContinuationError(ValueError):
+    """Bad continuation input; the message names the input and the fix."""
+
+
+def _positive(name: str, value: Any) -> float:
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise ContinuationError(f"{name} must be a positive number, got {value!r}") from None
+    if not (math.isfinite(number) and number > 0):
+        raise ContinuationError(f"{name} must be a positive number, got {value!r}")
+    return number
+
+
+@dataclass(frozen=True)
+class ContinuationOptions:
+    """How to step along a branch and when to stop.
+
+    Attributes
+    ----------
+    step : float
+        First step in the continuation parameter (its size; the sign follows from
+        ``stop - start``).
+    min_step : float or None
+        Smallest step; a step that fails at this size ends the branch.  Default
+        ``step / 64`` (six halvings).
+    max_step : float or None
+        Largest step reached by growth after easy steps.  Default ``step`` (steps grow
+        back to the first size after halvings, so plots keep an even spacing).
+    grow : float
+        Factor applied to the step after an easy success (``>= 1``).
+    easy_iterations : int
+        A Newton solve with at most this many updates counts as easy.
+    predictor : {"secant", "natural"}
+        ``natural``: start Newton from the last state; ``secant``: from the linear
+        extrapolation of the last two states (see :mod:`.engine`).
+    max_points : int
+        Largest number of points of a branch (including earlier runs when resuming).
+    stop_at_band : {"never", "band", "replica", "any"}
+        Stop before ``wb`` enters the unmodulated phonon band (``band``), one of its
+        replicas ``|omega_q + m Omega|, m != 0`` (``replica``) or either (``any``).
+    max_background : float
+        A point whose far-site amplitude exceeds this fraction of the core amplitude
+        (:meth:`Breather.background`) is a delocalized orbit, not a breather: the step
+        is refused and, at the smallest step, the branch ends.
+    max_jump : float
+        Largest change of the coded sites' amplitudes between neighbouring points,
+        relative to the largest of them; a larger change means Newton jumped to another
+        branch (the step is refused).
+    spectrum : bool
+        Compute the Floquet spectrum at every point.
+    form : {"auto", "reduced", "full"}
+        Shooting form (auto: the reduced symmetric form for reversible problems).
+    shooting : ShootingOptions
+        Time step, tolerances and scheme of every Newton solve.
+    """
+
+    step: float = 0.0025
+    min_step: float | None = None
+    max_step: float | None = None
+    grow: float = 1.5
+    easy_iterations: int = 4
+    predictor: Predictor = "secant"
+    max_points: int = 2000
+    stop_at_band: BandStop = "never"
+    max_background: float = 0.3
+    max_jump: float = 0.5
+    spectrum: bool = True
+    form: str = "auto"
+    shooting: ShootingOptions = field(default_factory=ShootingOptions)
+
+    def __post_init__(self) -> None:
+        step = _positive("step", self.step)
+        object.__setattr__(self, "step", step)
+        min_step = step / 64.0 if self.min_step is None else _positive("min_step", self.min_step)
+        max_step = step if self.max_step is None else _positive("max_step", self.max_step)
+        if min_step > step:
+            raise ContinuationError(f"min_step = {min_step:g} is larger than step = {step:g}; "
+                                    "give min_step <= step")
+        if max_step < step:
+            raise ContinuationError(f"max_step = {max_step:g} is smaller than step = {step:g}; "
+                                    "give max_step >= step")
+        object.__setattr__(self, "min_step", min_step)
+        object.__setattr__(self, "max_step", max_step)
+        if not (isinstance(self.grow, int | float) and math.isfinite(self.grow)
+                and self.grow >= 1):
+            raise ContinuationError(f"grow must be a number >= 1, got {self.grow!r}")
+        for name in ("easy_iterations", "max_points"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+                raise ContinuationError(f"{name} must be a positive integer, got {value!r}")
+        if self.predictor not in PREDICTORS:
+            raise ContinuationError(f"unknown predictor {self.predictor!r}; use one of "
+                                    f"{', '.join(PREDICTORS)}")
+        if self.stop_at_band not in BAND_STOPS:
+            raise ContinuationError(f"unknown stop_at_band {self.stop_at_band!r}; use one of "
+                                    f"{', '.join(BAND_STOPS)}")
+        _positive("max_background", self.max_background)
+        _positive("max_jump", self.max_jump)
+        if self.form not in ("auto", "reduced", "full"):
+            raise ContinuationError(f"unknown form {self.form!r}; use auto, reduced or full")
+        if not isinstance(self.shooting, ShootingOptions):
+            raise ContinuationError("shooting must be a ShootingOptions")
+
+    def with_(self, **changes: Any) -> ContinuationOptions:
+        """A copy with some fields changed (``min_step``/``max_step`` follow a new
+        ``step`` unless given)."""
+        if "step" in changes:
+            changes.setdefault("min_step", None)
+            changes.setdefault("max_step", None)
+        return replace(self, **changes)
+
+    def to_dict(self) -> dict[str, Any]:
+        out = {f.name: getattr(self, f.name) for f in fields(self) if f.name != "shooting"}
+        out["shooting"] = asdict(self.shooting)
+        return out
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> ContinuationOptions:
+        values = {f.name: data[f.name] for f in fields(cls) if f.name in data}
+        shoot = dict(values.pop("shooting", {}) or {})
+        if shoot.get("steps_per_period") in ("None", None):
+            shoot["steps_per_period"] = None
+        values["shooting"] = ShootingOptions(**shoot)
+        for name in ("easy_iterations", "max_points"):
+            if name in values:
+                values[name] = int(values[name])
+        values["spectrum"] = bool(values.get("spectrum", True))
+        return cls(**values)
+
+
+__all__ = ["BAND_STOPS", "PREDICTORS", "ContinuationError", "ContinuationOptions"]
