@@ -22,6 +22,16 @@ import numpy as np
 from numba import njit
 
 
+@njit(cache=True, inline="always")
+def _onsite_terms(un, linear, d0sq, inv_d0):
+    """(g, G, g') at displacement ``un``: the shape function, its potential and slope."""
+    if linear:
+        return un, 0.5 * un * un, 1.0
+    inv_r = 1.0 / math.sqrt(un * un + d0sq)
+    inv_r3 = inv_r * inv_r * inv_r
+    return un * inv_r3, inv_d0 - inv_r, (d0sq - 2.0 * un * un) * inv_r3 * inv_r * inv_r
+
+
 @njit(cache=True, fastmath=False)
 def _kick(u, p, energy, t, w, a, b0, b1, d0, kappa, omega, linear, cos_alpha, sin_alpha):
     """p += w F(u, t); E -= w dV/dt (one kick of size w = coefficient * dt)."""
@@ -35,14 +45,7 @@ def _kick(u, p, energy, t, w, a, b0, b1, d0, kappa, omega, linear, cos_alpha, si
         un = u[n]
         cos_th = cos_alpha[n] * c_om + sin_alpha[n] * s_om
         sin_th = sin_alpha[n] * c_om - cos_alpha[n] * s_om
-        if linear:
-            g = un
-            big_g = 0.5 * un * un
-        else:
-            r2 = un * un + d0sq
-            inv_r = 1.0 / math.sqrt(r2)
-            g = un * inv_r * inv_r * inv_r
-            big_g = inv_d0 - inv_r
+        g, big_g, _ = _onsite_terms(un, linear, d0sq, inv_d0)
         left = u[n - 1] if n > 0 else u[n_sites - 1]
         right = u[n + 1] if n + 1 < n_sites else u[0]
         f = -a * un - (b0 + b1 * cos_th) * g + kappa * (left + right - 2.0 * un)
@@ -128,17 +131,7 @@ def _kick_with_tangent(u, p, energy, du, dp, dt_row, de_row, extended, t, w, a, 
         un = u[n]
         cos_th = cos_alpha[n] * c_om + sin_alpha[n] * s_om
         sin_th = sin_alpha[n] * c_om - cos_alpha[n] * s_om
-        if linear:
-            g = un
-            big_g = 0.5 * un * un
-            g_prime = 1.0
-        else:
-            r2 = un * un + d0sq
-            inv_r = 1.0 / math.sqrt(r2)
-            inv_r3 = inv_r * inv_r * inv_r
-            g = un * inv_r3
-            big_g = inv_d0 - inv_r
-            g_prime = (d0sq - 2.0 * un * un) * inv_r3 * inv_r * inv_r
+        g, big_g, g_prime = _onsite_terms(un, linear, d0sq, inv_d0)
         diag = -a - (b0 + b1 * cos_th) * g_prime - 2.0 * kappa
         left = n - 1 if n > 0 else n_sites - 1
         right = n + 1 if n + 1 < n_sites else 0
