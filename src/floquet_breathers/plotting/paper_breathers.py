@@ -1,0 +1,253 @@
+"""Panels of the paper's breather figures drawn from plain arrays (saved figure data).
+
+Used by the figure modules ``fig_o2wb_profile``, ``fig_floquetextended``,
+``fig_wb3Ofloq_spec``, ``fig_O_wdiv10_profile_floq``, ``fig_O_wdiv20_fft``,
+``fig_phonobreather`` and ``fig_bothPage_prof_floq``: each function draws one panel
+into a given matplotlib Axes from numpy arrays, so a figure can be redrawn from its
+HDF5 data file without recomputing anything.
+
+Krein colours follow the paper (and :data:`floquet_breathers.plotting.floquet.KREIN_STYLE`):
+blue circles +, red diamonds -, black squares 0.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+
+from floquet_breathers.plotting.dispersion import contour_dispersion
+from floquet_breathers.plotting.floquet import KREIN_STYLE
+
+#: Colours of the analytic marks: breather line and replicas, phonon band and replicas.
+LINE_COLOR = "tab:green"
+BAND_COLOR = "tab:orange"
+
+
+def new_figure(figsize: tuple[float, float]) -> Figure:
+    """A figure with constrained layout, not registered with pyplot (headless-safe)."""
+    return Figure(figsize=figsize, layout="constrained")
+
+
+def draw_profile(ax: Axes, u0: np.ndarray, p0: np.ndarray | None = None, *,
+                 title: str | None = None, center: int | None = None) -> None:
+    """Stem plot of ``u_n(0)`` (and ``p_n(0)`` when it is not zero) over the sites."""
+    u0 = np.asarray(u0, dtype=float)
+    sites = np.arange(u0.size)
+    ax.stem(sites, u0, linefmt="C0-", markerfmt="C0o", basefmt="0.6", label=r"$u_n(0)$")
+    if p0 is not None and np.any(np.asarray(p0) != 0):
+        ax.stem(sites + 0.2, np.asarray(p0, float), linefmt="C1-", markerfmt="C1s",
+                basefmt="0.6", label=r"$p_n(0)$")
+    if center is not None:
+        ax.axvline(center, color="0.85", lw=0.8, zorder=0)
+    ax.set_xlabel("site $n$")
+    ax.set_ylabel(r"$u_n(0)$")
+    ax.set_xlim(-0.7, u0.size - 0.3)
+    ax.legend(fontsize=7, loc="upper left")
+    if title:
+        ax.set_title(title, fontsize=9)
+
+
+def draw_multipliers(ax: Axes, re: np.ndarray, im: np.ndarray, krein: np.ndarray, *,
+                     title: str | None = None, legend: bool = True, size: float = 28.0,
+                     limits: tuple[float, float, float, float] | None = None,
+                     labels: bool = True) -> None:
+    """Multipliers in the complex plane with the unit circle, Krein-coloured.
+
+    ``limits = (x0, x1, y0, y1)`` zooms in (e.g. on +1); default: the whole circle.
+    """
+    re, im = np.asarray(re, float), np.asarray(im, float)
+    krein = np.asarray(krein, dtype=int)
+    theta = np.linspace(0, 2 * math.pi, 2881)
+    ax.plot(np.cos(theta), np.sin(theta), color="0.6", lw=0.8, zorder=0)
+    ax.axhline(0, color="0.85", lw=0.6, zorder=0)
+    ax.axvline(0, color="0.85", lw=0.6, zorder=0)
+    for sign, style in KREIN_STYLE.items():
+        mask = krein == sign
+        if np.any(mask):
+            ax.scatter(re[mask], im[mask], s=size, marker=style["marker"], facecolors="none",
+                       edgecolors=style["color"], linewidths=1.0,
+                       label=f"{style['label']} ({int(mask.sum())})" if legend else None,
+                       gid=f"krein{sign:+d}")
+    if limits is None:
+        reach = max(1.15, 1.05 * float(np.max(np.hypot(re, im)))) if re.size else 1.15
+        limits = (-reach, reach, -reach, reach)
+    ax.set_xlim(limits[0], limits[1])
+    ax.set_ylim(limits[2], limits[3])
+    ax.set_aspect("equal", adjustable="box")
+    if labels:
+        ax.set_xlabel(r"Re $\lambda$")
+        ax.set_ylabel(r"Im $\lambda$")
+    if legend:
+        ax.legend(loc="upper left", fontsize=6.5, framealpha=0.85)
+    if title:
+        ax.set_title(title, fontsize=9)
+
+
+def zoom_limits(re: np.ndarray, im: np.ndarray, center: complex = 1.0, margin: float = 1.2,
+                minimum: float = 0.01, radius: float = 0.6) -> tuple[float, float, float, float]:
+    """Limits around ``center`` holding every multiplier within ``radius`` of it.
+
+    The box is as tall as the spread in Im and at least a quarter as wide as tall, so an
+    arc of multipliers near +1 fills it (with an equal aspect the axes box narrows).
+    """
+    z = np.asarray(re, float) + 1j * np.asarray(im, float)
+    near = z[np.abs(z - center) < radius] - center
+    if not near.size:
+        return (center.real - 0.3, center.real + 0.3, center.imag - 0.3, center.imag + 0.3)
+    half_y = max(minimum, margin * float(np.max(np.abs(near.imag))))
+    half_x = max(0.25 * half_y, minimum, margin * float(np.max(np.abs(near.real))))
+    return (center.real - half_x, center.real + half_x, center.imag - half_y,
+            center.imag + half_y)
+
+
+def multiplier_inset(ax: Axes, re: np.ndarray, im: np.ndarray, krein: np.ndarray, *,
+                     bounds: Sequence[float] = (0.64, 0.50, 0.35, 0.48),
+                     limits: tuple[float, float, float, float] | None = None,
+                     title: str | None = None) -> Axes:
+    """An inset of ``ax`` (axes-fraction ``bounds``) with the Krein-coloured multipliers."""
+    inset = ax.inset_axes(list(bounds))
+    draw_multipliers(inset, re, im, krein, legend=False, size=12.0, limits=limits,
+                     labels=False)
+    inset.tick_params(labelsize=6)
+    x0, x1 = inset.get_xlim()
+    inset.set_xticks([0.5 * (x0 + x1)])
+    if title:
+        inset.set_title(title, fontsize=7)
+    return inset
+
+
+def draw_mode(ax: Axes, xi: np.ndarray, eta: np.ndarray, *, title: str | None = None) -> None:
+    """An eigenvector ``(xi_n, eta_n)`` (phase: largest ``xi`` real): bars of Re xi and
+    Im eta, markers of Im xi and Re eta."""
+    xi, eta = np.asarray(xi, complex), np.asarray(eta, complex)
+    sites = np.arange(xi.size)
+    ax.bar(sites - 0.2, xi.real, width=0.4, color="C0", label=r"Re $\xi_n$ (position)")
+    ax.bar(sites + 0.2, eta.imag, width=0.4, color="C1", label=r"Im $\eta_n$ (momentum)")
+    ax.plot(sites - 0.2, xi.imag, "o", ms=3.5, mfc="none", color="C0", label=r"Im $\xi_n$")
+    ax.plot(sites + 0.2, eta.real, "s", ms=3.5, mfc="none", color="C1", label=r"Re $\eta_n$")
+    ax.axhline(0, color="0.6", lw=0.6)
+    ax.set_xlabel("site $n$")
+    ax.set_ylabel("eigenvector component")
+    ax.set_xlim(-0.7, xi.size - 0.3)
+    ax.legend(fontsize=7, ncol=2, loc="upper right")
+    if title:
+        ax.set_title(title, fontsize=9)
+
+
+def draw_coordinates(ax: Axes, t: np.ndarray, u_sites: np.ndarray, sites: np.ndarray, *,
+                     center: int | None = None, title: str | None = None) -> None:
+    """``u_n(t)`` of the given sites (the centre drawn thicker)."""
+    u_sites = np.asarray(u_sites, float)
+    sites = np.asarray(sites, dtype=int)
+    middle = len(sites) // 2
+    for j, site in enumerate(sites):
+        # sites left of the centre dashed, so symmetric neighbours stay visible
+        ax.plot(t, u_sites[:, j], lw=1.4 if site == center else 0.9,
+                ls="--" if j < middle else "-", label=f"$u_{{{site}}}$", gid=f"site{site}")
+    ax.set_xlabel("t")
+    ax.set_ylabel(r"$u_n(t)$")
+    ax.set_xlim(float(t[0]), float(t[-1]))
+    ax.legend(fontsize=7, ncol=len(sites), loc="best")
+    if title:
+        ax.set_title(title, fontsize=9)
+
+
+def draw_energy(ax: Axes, t: np.ndarray, energy: np.ndarray, *,
+                marks_t: np.ndarray | None = None, marks: np.ndarray | None = None,
+                mark_label: str | None = None, title: str | None = None) -> None:
+    """H(t), with markers at chosen times (e.g. multiples of T_b/2)."""
+    ax.plot(t, energy, color="k", lw=1.0, gid="energy", label="$H(t)$")
+    if marks_t is not None and marks is not None:
+        ax.plot(marks_t, marks, "o", color="tab:red", ms=5, mfc="none", label=mark_label)
+    ax.set_xlabel("t")
+    ax.set_ylabel("$H$")
+    ax.set_xlim(float(t[0]), float(t[-1]))
+    ax.legend(fontsize=7, loc="upper right")
+    if title:
+        ax.set_title(title, fontsize=9)
+
+
+def _mark_lines(ax: Axes, lines: Mapping[str, np.ndarray] | None, vertical: bool,
+                w_range: tuple[float, float] | None) -> None:
+    styles = [":", "--", "-."]
+    for i, (name, values) in enumerate((lines or {}).items()):
+        values = np.atleast_1d(np.asarray(values, float))
+        if w_range is not None:
+            values = values[(values >= w_range[0]) & (values <= w_range[1])]
+        for j, value in enumerate(values):
+            kwargs = dict(color=LINE_COLOR if i == 0 else f"C{i + 3}", lw=0.9,
+                          ls=styles[i % len(styles)], label=name if j == 0 else None)
+            (ax.axvline if vertical else ax.axhline)(value, **kwargs)
+
+
+def _shade_bands(ax: Axes, bands: np.ndarray | None, vertical: bool, label: str,
+                 w_range: tuple[float, float] | None) -> None:
+    if bands is None:
+        return
+    first = True
+    for lo, hi in np.asarray(bands, float).reshape(-1, 2):
+        if w_range is not None and (hi < w_range[0] or lo > w_range[1]):
+            continue
+        span = ax.axvspan if vertical else ax.axhspan
+        span(lo, hi, color=BAND_COLOR, alpha=0.35, lw=0, zorder=0,
+             label=label if first else None)
+        first = False
+
+
+def draw_spectrum(ax: Axes, w: np.ndarray, power: np.ndarray, *, label: str | None = None,
+                  color: str = "tab:blue", w_range: tuple[float, float] | None = None,
+                  lines: Mapping[str, np.ndarray] | None = None,
+                  bands: np.ndarray | None = None,
+                  band_label: str = "phonon band and replicas (first order)",
+                  offset: float = 1.0, legend: bool | str = True, floor: float = 1e-12
+                  ) -> None:
+    """Site-summed Fourier intensity (log scale, normalized to its peak in ``w_range``,
+    times ``offset``) with vertical analytic lines and shaded phonon bands; intensities
+    below ``floor`` are not shown.  ``legend`` may be a matplotlib ``loc`` string."""
+    w, power = np.asarray(w, float), np.asarray(power, float)
+    if w_range is not None:
+        keep = (w >= w_range[0]) & (w <= w_range[1])
+        w, power = w[keep], power[keep]
+    peak = float(power.max()) if power.size and power.max() > 0 else 1.0
+    ax.semilogy(w, np.maximum(power / peak, 0.1 * floor) * offset, lw=0.8, color=color,
+                label=label)
+    bottom, top = ax.get_ylim()
+    ax.set_ylim(max(bottom, 0.5 * floor), max(top, 3.0 * offset))
+    _shade_bands(ax, bands, True, band_label, w_range)
+    _mark_lines(ax, lines, True, w_range)
+    ax.set_xlabel(r"frequency $\omega$")
+    ax.set_ylabel("Fourier intensity (arb. units)")
+    if w_range is not None:
+        ax.set_xlim(*w_range)
+    if legend:
+        ax.legend(fontsize=7, loc=legend if isinstance(legend, str) else "upper right",
+                  framealpha=0.85)
+
+
+def draw_xtdft(ax: Axes, q: np.ndarray, w: np.ndarray, intensity: np.ndarray, *,
+               w_range: tuple[float, float], lines: Mapping[str, np.ndarray] | None = None,
+               band_curves: np.ndarray | None = None,
+               band_label: str = "phonon band and replicas (first order)",
+               colorbar: bool = True, title: str | None = None) -> None:
+    """XTDFT contour map (log levels) with horizontal analytic lines and band curves."""
+    contour_dispersion(ax, q, w, intensity, w_range=w_range, colorbar=colorbar)
+    _mark_lines(ax, lines, False, w_range)
+    if band_curves is not None:
+        q_arr = np.asarray(q, float)
+        curves = np.atleast_2d(np.asarray(band_curves, float))
+        for i, curve in enumerate(curves):
+            ax.plot(q_arr, curve, color=BAND_COLOR, lw=0.9, ls="--",
+                    label=band_label if i == 0 else None)
+    ax.set_ylim(*w_range)
+    ax.legend(fontsize=6.5, loc="upper right", framealpha=0.85)
+    if title:
+        ax.set_title(title, fontsize=9)
+
+
+def verdict(stability: str, max_abs: float) -> str:
+    """E.g. ``"stable, max|lambda| = 1"`` for titles."""
+    return f"{stability}, max|$\\lambda$| = {float(max_abs):.6g}"
