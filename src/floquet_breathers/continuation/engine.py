@@ -50,6 +50,7 @@ from floquet_breathers.continuation.parameter import (
 from floquet_breathers.orbits import (
     Breather,
     BreatherProblem,
+    SeedError,
     ShootingResult,
     find_breather,
     newton_shooting,
@@ -70,7 +71,10 @@ def _start(problem: BreatherProblem, parameter: str, options: ContinuationOption
     symmetry = problem.family if form == "reduced" else None
     branch = Branch(problem, parameter, (), form, symmetry, options, origin)
     start = time.perf_counter()
-    found = find_breather(problem, seed=seed, form=form, options=options.shooting)
+    try:
+        found = find_breather(problem, seed=seed, form=form, options=options.shooting)
+    except SeedError as exc:  # no anticontinuous orbit at this wb: an outcome, not bad input
+        return branch, f"no breather at the start {parameter} = {origin:.8g}: {exc}"
     if not found.converged:
         return branch, f"no breather at the start {parameter} = {origin:.8g}: {found.status}"
     result = ShootingResult(found.u0, found.p0, found.status, found.form, found.n_steps,
