@@ -172,6 +172,12 @@ def noisy_run(breather: Breather, setup: ThermalSetup, seed: int = SEED) -> Ther
                           source=f"exact breather wb/Omega = {breather.ratio}")
 
 
+def record_length(periods: int, period: float, sample_dt: float) -> float:
+    """``periods * period`` rounded up to a whole number of samples (so the record is not
+    shorter than the periods it is meant to resolve)."""
+    return math.ceil(periods * period / sample_dt - 1e-9) * sample_dt
+
+
 def noisy_fields(run: ThermalRun, prefix: str = "noisy_") -> dict[str, Any]:
     """How the noisy run was made and whether the breather survived it."""
     e = run.local_energies()

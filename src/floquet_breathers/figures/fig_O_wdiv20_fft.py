@@ -31,6 +31,7 @@ from floquet_breathers.figures._breather_data import (
     noisy_run,
     paper_breather,
     peak_frequency,
+    record_length,
     replica_lines,
     windowed_spectrum,
 )
@@ -65,7 +66,8 @@ def compute(quick: bool) -> dict[str, Any]:
     clean_w, clean_power = windowed_spectrum(u_clean, clean_dt, params, W_RANGE, window=None)
 
     setup = ThermalSetup(t_therm=100.0 if quick else 1000.0,
-                         t_record=periods * breather.period, sample_dt=0.5, dt=0.05)
+                         t_record=record_length(periods, breather.period, 0.5),
+                         sample_dt=0.5, dt=0.05)
     run = noisy_run(breather, setup)
     noisy_map = run.dispersion()
     n = run.record_samples()
@@ -120,6 +122,7 @@ def plot(data: dict[str, Any]):
     draw_spectrum(ax_spec, data["noisy_spec_w"], data["noisy_spec_power"], w_range=w_range,
                   label=f"N = {int(data['noisy_N'])}, noisy (Hann window)", color="tab:blue",
                   bands=data["bands"], lines=lines, legend="upper left", floor=1e-9)
+    ax_spec.set_ylim(top=1e3)  # room for the legend above the peaks
     ax_spec.set_title(
         f"site-summed Fourier spectra: peaks at {float(data['clean_peak']):.4f} (clean) and "
         f"{float(data['noisy_peak']):.4f} (noisy); phonon band level "

@@ -26,6 +26,13 @@ FIGURE_MODULES: list[str] = [
     "fig_phononL3",
     "fig_thermalspace",
     "fig_thermalbreather",
+    "fig_o2wb_profile",
+    "fig_floquetextended",
+    "fig_wb3Ofloq_spec",
+    "fig_O_wdiv10_profile_floq",
+    "fig_O_wdiv20_fft",
+    "fig_phonobreather",
+    "fig_bothPage_prof_floq",
 ]
 
 
