@@ -18,6 +18,8 @@ COMMAND_MODULES = [
     "breather",
     "dispersion",
     "thermalize",
+    "continue",
+    "panorama",
 ]
 
 

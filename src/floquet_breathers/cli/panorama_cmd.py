@@ -1,0 +1,124 @@
+"""``floquet-breathers panorama``: stability of breathers over many ratios m_b/m_m along wb
+(paper fig_phonon_band_breathers), on a process pool or a Dask cluster, resumable."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+from floquet_breathers.cli.common import add_model_arguments, params_from_args, print_json
+from floquet_breathers.cli.main import CommandError
+from floquet_breathers.continuation import BAND_STOPS, ContinuationOptions
+from floquet_breathers.orbits import MODES, ShootingOptions
+from floquet_breathers.sweeps import PanoramaSpec, run_panorama
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser(
+        "panorama", help="stability panorama: breathers of wb/Omega = m_b/m_m for many m_m "
+                         "continued in wb",
+        description="For each m_m and family, find the breather at --wb-seed and continue it "
+                    "in wb down to --wb-min and up to --wb-max (or until it fails or "
+                    "delocalizes), with the Floquet stability of every point.  One branch "
+                    "file per (m_m, family) is written to --out as soon as it is done; "
+                    "running the command again skips the finished ones.")
+    add_model_arguments(parser, N=16, Omega=None)
+    s = parser.add_argument_group("panorama")
+    s.add_argument("--mb", type=int, default=10, help="m_b of the ratios (default 10)")
+    s.add_argument("--mm", default="2:30",
+                   help="m_m values: a range a:b (inclusive) or a:b:step, a list 2,3,5, or both "
+                        "(default 2:30)")
+    s.add_argument("--family", default="in,quad",
+                   help="families, comma-separated: in, quad (default both)")
+    s.add_argument("--mode", default="st", choices=sorted(MODES))
+    s.add_argument("--wb-seed", type=float, default=0.98,
+                   help="frequency of each branch's first breather (default 0.98)")
+    s.add_argument("--wb-min", type=float, default=0.955, help="lower end in wb (0.955)")
+    s.add_argument("--wb-max", type=float, default=1.03, help="upper end in wb (1.03)")
+    s.add_argument("--step", type=float, default=0.0025, help="step in wb (0.0025)")
+    s.add_argument("--stop-at-band", choices=BAND_STOPS, default="never",
+                   help="stop each branch before wb enters the phonon band / a replica")
+    s.add_argument("--dt-max", type=float, default=0.05, help="largest time step (0.05)")
+    r = parser.add_argument_group("running")
+    r.add_argument("--out", type=Path, required=True,
+                   help="output folder: one branch file per job, panorama.json, panorama.h5")
+    r.add_argument("--workers", type=int, default=None,
+                   help="local worker processes (default: all cores; 0 = in this process)")
+    r.add_argument("--scheduler", default=None,
+                   help='Dask scheduler address, e.g. tcp://host:8786 (needs '
+                        'pip install "dask[distributed]")')
+    r.add_argument("--no-retry", action="store_true",
+                   help="skip jobs that failed in an earlier run instead of retrying them")
+    r.add_argument("--no-progress", action="store_true", help="no progress bar")
+    o = parser.add_argument_group("output")
+    o.add_argument("--plot", type=Path, default=None, help="the panorama figure (PNG)")
+    o.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.set_defaults(func=run_panorama_cmd)
+
+
+def parse_mm(text: str) -> tuple[int, ...]:
+    """``"2:30"`` -> 2..30, ``"2:30:2"`` -> 2, 4, .., 30, ``"2,3,5"``, ``"2:4,10"``."""
+    values: list[int] = []
+    try:
+        for part in text.replace(" ", "").split(","):
+            if not part:
+                continue
+            if ":" in part:
+                bits = [int(b) for b in part.split(":")]
+                if len(bits) not in (2, 3) or (len(bits) == 3 and bits[2] <= 0):
+                    raise ValueError(part)
+                step = bits[2] if len(bits) == 3 else 1
+                values += list(range(bits[0], bits[1] + 1, step))
+            else:
+                values.append(int(part))
+    except ValueError:
+        raise CommandError(f"--mm {text!r}: write a range a:b or a:b:step, or a list like "
+                           "2,3,5 (positive integers)") from None
+    if not values or any(v < 1 for v in values):
+        raise CommandError(f"--mm {text!r} gives no positive integer")
+    return tuple(dict.fromkeys(values))
+
+
+def parse_families(text: str) -> tuple[str, ...]:
+    fams = tuple(dict.fromkeys(f.strip() for f in text.split(",") if f.strip()))
+    bad = [f for f in fams if f not in ("in", "quad")]
+    if not fams or bad:
+        raise CommandError(f"--family {text!r}: use in, quad or in,quad")
+    return fams
+
+
+def run_panorama_cmd(args: argparse.Namespace) -> int:
+    options = ContinuationOptions(step=args.step, stop_at_band=args.stop_at_band,
+                                  shooting=ShootingOptions(dt_max=args.dt_max))
+    spec = PanoramaSpec(m_b=args.mb, m_m=parse_mm(args.mm), families=parse_families(args.family),
+                        wb_seed=args.wb_seed, wb_min=args.wb_min, wb_max=args.wb_max,
+                        mode=args.mode, params=params_from_args(args, Omega=0.0),
+                        options=options)
+    panorama, report = run_panorama(spec, args.out, workers=args.workers,
+                                    scheduler=args.scheduler,
+                                    progress=not (args.no_progress or args.json),
+                                    retry_failed=not args.no_retry)
+    table = panorama.save(args.out / "panorama.h5")
+    files = {"folder": str(args.out), "table": str(table)}
+    if args.plot is not None:
+        from floquet_breathers.plotting.continuation import plot_panorama
+
+        fig = plot_panorama(panorama)
+        args.plot.parent.mkdir(parents=True, exist_ok=True)
+        fig.savefig(args.plot, dpi=130)
+        files["plot"] = str(args.plot)
+    out: dict[str, Any] = {**panorama.to_dict(), "sweep": report.to_dict(), "files": files}
+    if args.json:
+        print_json(out)
+    else:
+        print(report.summary())
+        print(f"panorama: {len(panorama)} breathers on {len(panorama.branches)} branches")
+        for fam, counts in panorama.counts().items():
+            print(f"  {fam}: " + ", ".join(f"{k or 'no spectrum'} {v}" for k, v in
+                                            sorted(counts.items())))
+        if panorama.missing:
+            print(f"  missing (not finished): {', '.join(panorama.missing)}")
+        for name, path in files.items():
+            print(f"  wrote {name}: {path}")
+    return 0 if report.ok else 1
