@@ -10,7 +10,7 @@ band with its replicas ``omega_q + m Omega`` and ``m Omega - omega_q``.
 
 The paper's text (and the label, "wb3O") speaks of wb = 3 Omega instead; that
 breather's verdict is computed too (``alt_*``) and shown in the title.
-Quick: t_therm = 100, t_record = 400; full: t_therm = 1000, t_record = 3000 (seconds).
+Quick: t_therm = 100, t_record = 800; full: t_therm = 1000, t_record = 3000 (seconds).
 """
 
 from __future__ import annotations
@@ -46,7 +46,7 @@ def compute(quick: bool) -> dict[str, Any]:
     breather = paper_breather(RATIO)
     spectrum = breather_spectrum(breather)
     alt = breather_spectrum(paper_breather(ALT_RATIO))
-    setup = (ThermalSetup(t_therm=100, t_record=400, sample_dt=0.25, dt=0.05) if quick
+    setup = (ThermalSetup(t_therm=100, t_record=800, sample_dt=0.25, dt=0.05) if quick
              else ThermalSetup(t_therm=1000, t_record=3000, sample_dt=0.25, dt=0.05))
     run = noisy_run(breather, setup)
     n = run.record_samples()
