@@ -33,6 +33,18 @@ def site_phases(params: LatticeParams) -> Array:
     return params.h * np.arange(params.N) + params.phi
 
 
+def reversibility_defect(params: LatticeParams, t0: float = 0.0) -> float:
+    """max_n |sin(h n + phi - Omega t0)|: zero iff the equations are even in t about t0.
+
+    The force contains ``cos(h n - Omega t + phi)``, even about ``t0`` for every site
+    iff ``sin(h n + phi - Omega t0) = 0`` for all ``n``; with no modulation any ``t0`` is
+    a symmetry point.
+    """
+    if params.Omega == 0.0 or params.onsite_coefficients[2] == 0.0:
+        return 0.0
+    return float(np.max(np.abs(np.sin(site_phases(params) - params.Omega * t0))))
+
+
 def modulation_phase(params: LatticeParams, t: ArrayLike) -> Array:
     """theta_n(t) = h n - Omega t + phi, shape ``t.shape + (N,)``."""
     t = np.asarray(t, dtype=float)

@@ -53,7 +53,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from floquet_breathers.integrators.api import IntegrationBlowUp, integrate
 from floquet_breathers.io import read_result, write_result
-from floquet_breathers.model.energy import force, phonon_frequency
+from floquet_breathers.model.energy import force, phonon_frequency, reversibility_defect
 from floquet_breathers.model.params import LatticeParams
 from floquet_breathers.orbits import fourier_system as fsys
 from floquet_breathers.orbits.fourier_basis import FourierBasis, grid_size, normalize_family
@@ -84,11 +84,7 @@ def check_reversible(params: LatticeParams) -> None:
     The force contains ``cos(h n - Omega t + phi)``; it is even in ``t`` for every site
     iff ``sin(h n + phi) = 0`` for all ``n`` (or ``Omega = 0``, or no modulation).
     """
-    _, _, b1 = params.onsite_coefficients
-    if params.Omega == 0 or b1 == 0:
-        return
-    phases = params.h * np.arange(params.N) + params.phi
-    if np.max(np.abs(np.sin(phases))) > _PHASE_TOL:
+    if reversibility_defect(params) > _PHASE_TOL:
         if params.h != 0:
             why = (f"with h = {params.h} the time reversal t -> -t maps cos(h n - Omega t) to "
                    "cos(h n + Omega t), a different system")

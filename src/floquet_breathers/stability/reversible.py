@@ -30,7 +30,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from floquet_breathers.model.energy import site_phases
+from floquet_breathers.model.energy import reversibility_defect
 from floquet_breathers.model.params import LatticeParams
 
 SYMMETRIES = ("in", "quad")
@@ -48,13 +48,6 @@ def normalize_symmetry(symmetry: str | None) -> str | None:
         raise ValueError(f"unknown symmetry {symmetry!r}; use 'in' (in phase, p(t0) = 0), "
                          "'quad' (in quadrature, u(t0) = 0) or None")
     return _ALIASES[key]
-
-
-def reversibility_defect(params: LatticeParams, t0: float) -> float:
-    """max_n |sin(h n + phi - Omega t0)|: zero when the equations are reversible about t0."""
-    if params.Omega == 0.0 or params.onsite_coefficients[2] == 0.0:
-        return 0.0  # no time dependence: reversible about any t0
-    return float(np.max(np.abs(np.sin(site_phases(params) - params.Omega * t0))))
 
 
 def check_reversible(params: LatticeParams, t0: float, symmetry: str, u0: NDArray,
