@@ -88,7 +88,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     o.add_argument("--states", action="store_true",
                    help="with --json: include u0, p0, multipliers and Krein signs per point")
     o.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
-    parser.set_defaults(func=run_continue)
+    # the model's float --phase (phi) is replaced by --modulation-phase; params_from_args
+    # still reads args.phase, which --modulation-phase overrides
+    parser.set_defaults(func=run_continue, phase=0.0)
 
 
 def _modulation_phase(text: str) -> float:

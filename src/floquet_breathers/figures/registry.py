@@ -33,6 +33,9 @@ FIGURE_MODULES: list[str] = [
     "fig_O_wdiv20_fft",
     "fig_phonobreather",
     "fig_bothPage_prof_floq",
+    "fig_phonon_band_breathers",
+    "fig_floquetbr_evolution",
+    "fig_doubled_br_evolution",
 ]
 
 

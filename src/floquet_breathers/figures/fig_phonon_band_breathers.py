@@ -1,0 +1,78 @@
+"""fig_phonon_band_breathers: stability panorama of ST breathers, wb/Omega = 10/m_m.
+
+Paper Sec. ``sec:frequencydependence``: kappa = 0.0052, d0 = 2.1087, d2 = 0.6996, N = 16;
+m_b = 10 and m_m = 2..30 (wb/Omega = 5 .. 1/3).  For every ratio and family (in phase on
+top, in quadrature below) the Sievers-Takeno breather found at wb = 0.98 is continued in
+wb down to 0.955 and up until it fails or delocalizes; every point is a circle at
+(Omega, wb), Omega = wb m_m / 10, coloured by its stability class, so each ratio is a
+straight line of slope 10/m_m.  Grey: the first-order phonon band (dark) and its
+replicas ``m Omega +- w_q`` (light).
+Full: step 0.0025 in wb, on a process pool (about 15 s on 2 cores); quick: step 0.005,
+in this process (about 10 s).
+"""
+
+from __future__ import annotations
+
+import tempfile
+from typing import Any
+
+import numpy as np
+
+from floquet_breathers.continuation import ContinuationOptions
+from floquet_breathers.figures.registry import FigureSpec
+from floquet_breathers.sweeps import PanoramaSpec, run_panorama
+
+
+def spec(quick: bool) -> PanoramaSpec:
+    """m_b = 10, m_m = 2..30, both families, wb from 0.98 down to 0.955 and up."""
+    return PanoramaSpec(options=ContinuationOptions(step=0.005 if quick else 0.0025))
+
+
+def compute(quick: bool) -> dict[str, Any]:
+    with tempfile.TemporaryDirectory(prefix="panorama_") as folder:
+        panorama, report = run_panorama(spec(quick), folder, workers=0 if quick else None,
+                                        progress=False)
+    if not report.ok:
+        raise RuntimeError("panorama jobs failed: " + report.summary())
+    s = panorama.spec
+    return {
+        "Omega": panorama.Omega, "wb": panorama.wb, "m_m": panorama.m_m,
+        "max_abs": panorama.max_abs,
+        "family": np.array([f.encode() for f in panorama.family], dtype=bytes),
+        "stability": np.array([c.encode() for c in panorama.stability], dtype=bytes),
+        "m_b": s.m_b, "m_m_list": np.array(s.m_m), "kappa": s.params.kappa,
+        "h": s.params.h, "omega0": s.params.omega0, "N": s.params.N,
+        "wb_top": s.params.band_edges[1],
+    }
+
+
+def plot(data: dict[str, Any]):
+    from matplotlib.figure import Figure
+
+    from floquet_breathers.plotting.continuation import draw_panorama
+
+    def text(a) -> np.ndarray:
+        return np.array([v.decode() if isinstance(v, bytes) else str(v)
+                         for v in np.atleast_1d(a)], dtype=str)
+
+    family = text(data["family"])
+    stability = text(data["stability"])
+    wb = np.asarray(data["wb"], float)
+    omega = np.asarray(data["Omega"], float)
+    window = (float(wb.min()) - 0.01, max(float(wb.max()), float(data["wb_top"])) + 0.01)
+    fig = Figure(figsize=(9.5, 8.5), layout="constrained")
+    axes = fig.subplots(2, 1, sharex=True)
+    mm = np.asarray(data["m_m_list"], int)
+    for ax, fam, name in zip(axes, ("in", "quad"), ("in phase", "in quadrature"), strict=True):
+        sel = family == fam
+        draw_panorama(ax, omega[sel], wb[sel], stability[sel], float(data["kappa"]),
+                      float(data["h"]), float(data["omega0"]), w_range=window, size=12)
+        ax.set_title(f"ST breathers {name}: " + r"$\omega_b/\Omega = $" +
+                     f"{int(data['m_b'])}/m_m, m_m = {mm.min()}..{mm.max()} "
+                     f"({mm.size} ratios), N = {int(data['N'])}", fontsize=9)
+    return fig
+
+
+SPEC = FigureSpec("fig_phonon_band_breathers",
+                  "stability panorama of ST breathers, wb/Omega = 10/m_m, m_m = 2..30, in phase "
+                  "and in quadrature, over the phonon band replicas", compute, plot)
