@@ -253,3 +253,27 @@ def test_interrupted_run_resumes_to_its_target(tmp_path):
     whole = continue_in_frequency(problem(), 0.96, opts)
     assert done.stop_code == "end" and len(done) == len(whole)
     assert np.max(np.abs(done.p0 - whole.p0)) < 1e-12
+
+
+def test_continuation_in_phi_uses_the_full_form(tmp_path):
+    """phi != 0, pi has no reversor: the branch switches to full shooting (2N unknowns)."""
+    pr = problem("10", "in")
+    branch = continue_in_parameter(pr, "phi", 0.1, ContinuationOptions(step=0.05))
+    assert branch.form == "full" and branch.symmetry is None and branch.stop_code == "end"
+    pt = branch.points[-1]
+    params = branch.problem_at(len(branch) - 1).params
+    assert params.phi == pytest.approx(0.1)
+    u, p, _ = evolve(params, pt.u0, pt.p0, 0.0, pt.period, pt.n_steps)
+    assert max(np.max(np.abs(u - pt.u0)), np.max(np.abs(p - pt.p0))) < 1e-9
+    assert np.max(np.abs(pt.p0)) > 1e-6  # no longer a turning point at t = 0
+    with pytest.raises(ContinuationError, match="full"):
+        continue_in_parameter(pr, "h", 0.1, ContinuationOptions(step=0.05, form="reduced"))
+
+
+def test_an_empty_branch_round_trips(tmp_path):
+    none = continue_in_frequency(problem(wb=0.9), 0.95, ContinuationOptions(spectrum=False),
+                                 path=tmp_path / "none.h5")
+    again = Branch.load(tmp_path / "none.h5")
+    assert len(again) == 0 and again.stop_reason == none.stop_reason
+    with pytest.raises(ContinuationError, match="no point"):
+        resume_branch(again, 0.96)

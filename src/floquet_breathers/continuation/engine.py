@@ -58,6 +58,8 @@ from floquet_breathers.orbits import (
 from floquet_breathers.orbits.shooting import resolve_form
 
 Progress = Callable[[Branch], None]
+#: Parameters whose change breaks the time-reversal symmetry of the lattice.
+SYMMETRY_BREAKING = ("h", "phi")
 PathLike = str | os.PathLike[str]
 
 
@@ -67,7 +69,15 @@ def _start(problem: BreatherProblem, parameter: str, options: ContinuationOption
     """An empty branch at ``problem`` and the first point (or the reason it failed)."""
     check_parameter(parameter)
     origin = parameter_value(problem, parameter)
-    form = resolve_form(problem, options.form)
+    form = options.form
+    if parameter in SYMMETRY_BREAKING:
+        # away from h = 0, phi in {0, pi} the reversor is lost: only the full form applies
+        if form == "reduced":
+            raise ContinuationError(
+                f"continuing in {parameter} leaves the time-reversible lattices (h = 0, phi = "
+                "0 or pi), so the reduced symmetric form cannot follow it; use form='full'")
+        form = "full"
+    form = resolve_form(problem, form)
     symmetry = problem.family if form == "reduced" else None
     branch = Branch(problem, parameter, (), form, symmetry, options, origin)
     start = time.perf_counter()
