@@ -23,10 +23,11 @@ breather ``x(s) = (u0, p0)(s)`` is followed in steps ``s_{k+1} = s_k + h``:
 At every accepted point the Floquet spectrum is computed (:func:`.branch.point_spectrum`;
 with the family's reversor when the orbit was found with the reduced symmetric form).
 
-Pseudo-arclength continuation is not used: at a fixed ratio the breathers of the paper's
-range are graphs over ``wb`` (no folds were met between the anticontinuous limit and
-the band edge except at amplitudes ``u > 8 d0`` near the oscillator's lowest frequency),
-and the failures at the band edge are delocalization, which arclength would not cure.
+Pseudo-arclength continuation is not used: at a fixed ratio the ST breathers of the
+paper's range (N = 16, wb = 0.955 .. band edge, 29 ratios 10/m_m) are graphs over ``wb``;
+the only fold met is at amplitudes ``u ~ 8 d0`` near wb = 0.950, just above the lowest
+frequency of the coupled oscillator, and the branches end at the band edge by
+delocalization, which arclength would not cure.
 """
 
 from __future__ import annotations
