@@ -90,12 +90,14 @@ def run_simulate(args: argparse.Namespace) -> int:
         trajectory.save(args.out)
         summary["out"] = str(args.out)
     if args.plot is not None:
-        from floquet_breathers.plotting.simulation import plot_energy_density
+        import matplotlib.pyplot as plt
 
-        fig = plot_energy_density(
-            trajectory.times, trajectory.local_energies(),
-            title=f"N={params.N}, kappa={params.kappa:g}, delta={params.modulation_depth:.4g}, "
-                  f"Omega={params.Omega:g}, h={params.h:g} ({params.potential})")
+        from floquet_breathers.plotting.thermal import plot_energy_density
+
+        fig, ax = plt.subplots(figsize=(6.4, 4.2), constrained_layout=True)
+        plot_energy_density(ax, trajectory.times, trajectory.local_energies())
+        ax.set_title(f"N={params.N}, kappa={params.kappa:g}, delta={params.modulation_depth:.4g}, "
+                     f"Omega={params.Omega:g}, h={params.h:g} ({params.potential})", fontsize=9)
         args.plot.parent.mkdir(parents=True, exist_ok=True)
         fig.savefig(args.plot, dpi=120)
         summary["plot"] = str(args.plot)

@@ -61,12 +61,21 @@ def plot_energy_histogram(ax: Axes, edges: np.ndarray, density: np.ndarray,
 
 def plot_energy_density(ax: Axes, times: np.ndarray, e: np.ndarray, *, max_rows: int = 1500,
                         vmax_quantile: float = 0.995) -> None:
-    """Energy density e_n(t) over site (x) and time (y)."""
+    """Energy density e_n(t) over site (x) and time (y).
+
+    The colour scale ends at the ``vmax_quantile`` of the energies of the ordinary
+    sites: sites whose mean energy exceeds ten times the median site mean (a breather
+    core) are left out of it and saturate, so the thermal background stays visible.
+    """
     times = np.asarray(times, dtype=float)
     e = np.asarray(e, dtype=float)
     stride = max(1, times.size // max_rows)
     t, e = times[::stride], e[::stride]
-    vmax = float(np.quantile(e, vmax_quantile)) if e.size else None
+    vmax = None
+    if e.size:
+        site_means = e.mean(axis=0)
+        ordinary = site_means <= 10 * max(float(np.median(site_means)), np.finfo(float).tiny)
+        vmax = float(np.quantile(e[:, ordinary] if ordinary.any() else e, vmax_quantile))
     mesh = ax.imshow(e, aspect="auto", origin="lower", cmap="inferno", vmin=0, vmax=vmax,
                      extent=(-0.5, e.shape[1] - 0.5, t[0], t[-1]), interpolation="nearest")
     ax.figure.colorbar(mesh, ax=ax, label="local energy $e_n$", pad=0.01)
