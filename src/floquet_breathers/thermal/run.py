@@ -90,8 +90,8 @@ class ThermalSetup:
 
     @property
     def n_record(self) -> int:
-        """Record samples used by the transforms, ``round(t_record / sample_dt)``."""
-        return int(round(self.t_record / self.sample_dt))
+        """Record samples used by the transforms: enough to span at least ``t_record``."""
+        return int(math.ceil(self.t_record / self.sample_dt - 1e-9))
 
     def steps_per_sample(self, sample_dt: float) -> tuple[int, float]:
         """(steps per sample, step used) for a sampling interval, the step <= dt."""
