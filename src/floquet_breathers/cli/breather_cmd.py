@@ -3,11 +3,15 @@
 from __future__ import annotations
 
 import argparse
-import math
 from pathlib import Path
 from typing import Any
 
-from floquet_breathers.cli.common import add_model_arguments, params_from_args, print_json
+from floquet_breathers.cli.common import (
+    add_model_arguments,
+    params_from_args,
+    parse_modulation_phase,
+    print_json,
+)
 from floquet_breathers.cli.main import CommandError
 from floquet_breathers.integrators import DEFAULT_SCHEME, SCHEMES
 from floquet_breathers.io import ResultFileError
@@ -71,22 +75,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.set_defaults(func=run_breather)
 
 
-def _modulation_phase(text: str) -> float:
-    value = text.strip().lower()
-    if value in ("0", "max"):
-        return 0.0
-    if value in ("pi", "min"):
-        return math.pi
-    try:
-        return float(value)
-    except ValueError:
-        raise CommandError(f"--modulation-phase {text!r}: use 0, pi or a number (radians)"
-                           ) from None
-
-
 def problem_from_args(args: argparse.Namespace) -> BreatherProblem:
     """The :class:`BreatherProblem` named by the command-line flags."""
-    params = params_from_args(args, phi=_modulation_phase(args.modulation_phase), Omega=0.0)
+    params = params_from_args(args, phi=parse_modulation_phase(args.modulation_phase), Omega=0.0)
     coding = args.code if args.code is not None else (args.mode or "st")
     return BreatherProblem(params, args.wb, args.ratio, args.phase, coding)
 

@@ -43,6 +43,20 @@ def params_from_args(args: argparse.Namespace, **overrides: Any) -> LatticeParam
     return LatticeParams(**fields)
 
 
+def parse_modulation_phase(text: str) -> float:
+    """``--modulation-phase``: ``0``/``max``, ``pi``/``min`` or a number of radians."""
+    value = text.strip().lower()
+    if value in ("0", "max"):
+        return 0.0
+    if value in ("pi", "min"):
+        return math.pi
+    try:
+        return float(value)
+    except ValueError:
+        raise ValueError(f"--modulation-phase {text!r}: use 0, pi or a number (radians)"
+                         ) from None
+
+
 def to_jsonable(value: Any) -> Any:
     """Numbers, arrays and nested containers as plain JSON values (NaN/inf as strings)."""
     if isinstance(value, dict):

@@ -4,12 +4,16 @@ Floquet stability at every point."""
 from __future__ import annotations
 
 import argparse
-import math
 import sys
 from pathlib import Path
 from typing import Any
 
-from floquet_breathers.cli.common import add_model_arguments, params_from_args, print_json
+from floquet_breathers.cli.common import (
+    add_model_arguments,
+    params_from_args,
+    parse_modulation_phase,
+    print_json,
+)
 from floquet_breathers.cli.main import CommandError
 from floquet_breathers.continuation import (
     BAND_STOPS,
@@ -93,19 +97,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.set_defaults(func=run_continue, phase=0.0)
 
 
-def _modulation_phase(text: str) -> float:
-    value = text.strip().lower()
-    if value in ("0", "max"):
-        return 0.0
-    if value in ("pi", "min"):
-        return math.pi
-    try:
-        return float(value)
-    except ValueError:
-        raise CommandError(f"--modulation-phase {text!r}: use 0, pi or a number (radians)"
-                           ) from None
-
-
 def _options(args: argparse.Namespace) -> ContinuationOptions:
     return ContinuationOptions(
         step=args.step, min_step=args.min_step, max_step=args.max_step,
@@ -154,7 +145,7 @@ def run_continue(args: argparse.Namespace) -> int:
                                "or choose another file")
         if not stops:
             raise CommandError(f"give the end value with --wb-stop (of {args.vary})")
-        params = params_from_args(args, phi=_modulation_phase(args.modulation_phase),
+        params = params_from_args(args, phi=parse_modulation_phase(args.modulation_phase),
                                   Omega=0.0)
         coding = args.code if args.code is not None else (args.mode or "st")
         problem = BreatherProblem(params, args.wb_start, args.ratio, args.family, coding)
