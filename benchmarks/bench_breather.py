@@ -24,9 +24,9 @@ import json
 import time
 
 import numpy as np
+from baselines import variational_rhs
 from scipy.integrate import solve_ivp
 
-from floquet_breathers.model.energy import force, force_jacobian_diagonal
 from floquet_breathers.orbits import BreatherProblem, anticontinuous_seed, find_breather
 from floquet_breathers.orbits.shooting import newton_shooting, steps_per_period
 from floquet_breathers.stability.floquet import floquet_spectrum
@@ -49,25 +49,11 @@ def ours_from_seed(problem: BreatherProblem, seed):
     return time.perf_counter() - start, res, spec
 
 
-def _variational_rhs(params, n, columns):
-    kappa = params.kappa
-
-    def rhs(t, y):
-        u, p = y[:n], y[n:2 * n]
-        du = y[2 * n:2 * n + n * columns].reshape(n, columns)
-        dp = y[2 * n + n * columns:].reshape(n, columns)
-        diag = force_jacobian_diagonal(params, u, t) - 2 * kappa
-        ddp = diag[:, None] * du + kappa * (np.roll(du, 1, axis=0) + np.roll(du, -1, axis=0))
-        return np.concatenate([p, force(params, u, t), dp.ravel(), ddp.ravel()])
-
-    return rhs
-
-
 def _flow(params, u0, p0, t_end, tangent):
     n = params.N
     columns = tangent.shape[1]
     y0 = np.concatenate([u0, p0, tangent[:n].ravel(), tangent[n:].ravel()])
-    sol = solve_ivp(_variational_rhs(params, n, columns), (0.0, t_end), y0, method="DOP853",
+    sol = solve_ivp(variational_rhs(params, columns), (0.0, t_end), y0, method="DOP853",
                     rtol=1e-12, atol=1e-12)
     y = sol.y[:, -1]
     u, p = y[:n], y[n:2 * n]

@@ -35,11 +35,11 @@ import json
 import time
 
 import numpy as np
+from baselines import variational_rhs
 from scipy.integrate import solve_ivp
 
 from floquet_breathers.integrators import monodromy, symplectic_form, symplecticity_error
 from floquet_breathers.model import LatticeParams
-from floquet_breathers.model.energy import force, force_jacobian_diagonal
 from floquet_breathers.orbits import BreatherProblem, find_breather
 from floquet_breathers.stability import default_steps, full_period_monodromy
 
@@ -58,21 +58,6 @@ def breather_state(ratio: str, n_sites: int) -> tuple[LatticeParams, np.ndarray,
     u0[shift:shift + small] = found.u0
     p0[shift:shift + small] = found.p0
     return params, u0, p0, found.period
-
-
-def variational_rhs(params: LatticeParams, columns: int):
-    """x' = f(x, t) and X' = Df(x, t) X for ``columns`` tangent columns (flattened)."""
-    n, kappa = params.N, params.kappa
-
-    def rhs(t, y):
-        u, p = y[:n], y[n:2 * n]
-        du = y[2 * n:2 * n + n * columns].reshape(n, columns)
-        dp = y[2 * n + n * columns:].reshape(n, columns)
-        diag = force_jacobian_diagonal(params, u, t) - 2 * kappa
-        ddp = diag[:, None] * du + kappa * (np.roll(du, 1, axis=0) + np.roll(du, -1, axis=0))
-        return np.concatenate([p, force(params, u, t), dp.ravel(), ddp.ravel()])
-
-    return rhs
 
 
 def scipy_monodromy(params, u0, p0, period, columns: np.ndarray) -> tuple[np.ndarray, float]:
