@@ -16,8 +16,7 @@ A step of size ``dt`` is the composition (applied left to right)::
     kick(k_0 dt) drift(d_0 dt) kick(k_1 dt) drift(d_1 dt) ... kick(k_s dt) drift(d_s dt)
 
 with zero coefficients skipped.  Coefficients are the published ones (Blanes & Moan,
-J. Comput. Appl. Math. 142, 313 (2002); Forest & Ruth / Yoshida for the triple jump;
-McLachlan, SIAM J. Sci. Comput. 16, 151 (1995) for SS17).
+J. Comput. Appl. Math. 142, 313 (2002); Forest & Ruth / Yoshida for the triple jump).
 """
 
 from __future__ import annotations
@@ -119,28 +118,6 @@ def _srkn14a() -> Scheme:
                   "Blanes-Moan 2002 SRKN_14^a, order 6, drift first (14 forces/step)")
 
 
-#: Weights gamma_1..gamma_8 of McLachlan's symmetric 17-fold composition of leapfrog
-#: (SS17, order 8); gamma_9 = 1 - 2 sum, then gamma_8..gamma_1 again.
-_SS17_WEIGHTS = (
-    0.12886597938144329897, 0.5815140871052509624, -0.41017537146985013753,
-    0.1851469357165877327, -0.40955234342085141934, 0.14440594108001204106,
-    0.27833550039367965131, 0.31495668391629485789,
-)
-
-
-def _leapfrog_composition(name: str, order: int, half_weights: tuple[float, ...],
-                          description: str) -> Scheme:
-    """Symmetric composition of kick-drift-kick leapfrog steps of sizes gamma_i dt.
-
-    Adjacent half kicks merge: kick_i = (gamma_{i-1} + gamma_i)/2, drift_i = gamma_i.
-    """
-    weights = half_weights + (1.0 - 2.0 * sum(half_weights),) + half_weights[::-1]
-    padded = (0.0,) + weights + (0.0,)
-    kick = tuple(0.5 * (padded[i] + padded[i + 1]) for i in range(len(weights) + 1))
-    drift = weights + (0.0,)
-    return Scheme(name, order, kick, drift, description)
-
-
 SCHEMES: dict[str, Scheme] = {
     s.name: s
     for s in (
@@ -149,9 +126,6 @@ SCHEMES: dict[str, Scheme] = {
         _triple_jump(),
         _srkn6b(),
         _srkn14a(),
-        _leapfrog_composition("ss17", 8, _SS17_WEIGHTS,
-                              "McLachlan 1995 SS17, order 8, composition of leapfrog "
-                              "(17 forces/step)"),
     )
 }
 
