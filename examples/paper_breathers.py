@@ -25,11 +25,10 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
-import tempfile
 import time
 from pathlib import Path
 
+from floquet_breathers.io import write_json_atomic
 from floquet_breathers.orbits import BreatherProblem, find_breather
 from floquet_breathers.stability.floquet import floquet_spectrum
 
@@ -82,14 +81,6 @@ def compute(group: str, ratio: str, family: str, mode: str) -> dict:
     return row
 
 
-def write_atomic(path: Path, rows: dict) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    with os.fdopen(fd, "w") as handle:
-        json.dump(rows, handle, indent=1, default=float)
-    os.replace(tmp, path)
-
-
 def table_line(row: dict) -> str:
     bg = ""
     if row["group"] == "wb-n-omega" or row.get("phonobreather"):
@@ -115,7 +106,7 @@ def main() -> None:
         key = ":".join(case)
         if key not in rows:
             rows[key] = compute(*case)
-            write_atomic(args.out, rows)
+            write_json_atomic(args.out, rows)
         print(table_line(rows[key]), flush=True)
     total = sum(rows[":".join(c)]["seconds"] for c in todo)
     print(f"{len(todo)} cases, {total:.1f} s of computing; rows in {args.out}")

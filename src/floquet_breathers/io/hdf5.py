@@ -12,13 +12,14 @@ from __future__ import annotations
 import datetime as _dt
 import json
 import os
-import tempfile
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
 import h5py
 import numpy as np
+
+from floquet_breathers.io.atomic import atomic_path
 
 
 class ResultFileError(ValueError):
@@ -60,10 +61,7 @@ def write_result(path: str | os.PathLike[str], kind: str, arrays: Mapping[str, A
         Group name -> mapping of dataset name -> array.
     """
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp_name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    try:
+    with atomic_path(path) as tmp_name:
         with h5py.File(tmp_name, "w") as handle:
             handle.attrs["kind"] = kind
             handle.attrs["package_version"] = _version()
@@ -79,11 +77,6 @@ def write_result(path: str | os.PathLike[str], kind: str, arrays: Mapping[str, A
                 group = handle.create_group(group_name)
                 for name, array in members.items():
                     group.create_dataset(name, data=np.asarray(array))
-        os.replace(tmp_name, path)
-    except BaseException:
-        if os.path.exists(tmp_name):
-            os.unlink(tmp_name)
-        raise
     return path
 
 

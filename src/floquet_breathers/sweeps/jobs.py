@@ -16,10 +16,8 @@ Layout of an output folder:
 
 from __future__ import annotations
 
-import json
 import os
 import re
-import tempfile
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -93,21 +91,6 @@ def is_done(out_dir: str | os.PathLike[str], key: str) -> bool:
     return path.is_file() and h5py.is_hdf5(path)
 
 
-def write_json_atomic(path: Path, data: Any) -> Path:
-    """Write JSON to ``path`` through a temporary file and a rename."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w") as handle:
-            json.dump(data, handle, indent=1, default=str)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    return path
-
-
 def save_result(result: Any, path: Path, key: str) -> Path:
     """Save a job's result: its own ``save(path)``, or a dict of arrays and scalars."""
     if hasattr(result, "save") and callable(result.save):
@@ -130,4 +113,4 @@ def load_dict_result(path: str | os.PathLike[str]) -> dict[str, Any]:
 
 
 __all__ = ["DICT_KIND", "Job", "SweepError", "check_jobs", "failure_path", "is_done",
-           "load_dict_result", "result_path", "save_result", "write_json_atomic"]
+           "load_dict_result", "result_path", "save_result"]

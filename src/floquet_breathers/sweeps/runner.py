@@ -32,6 +32,7 @@ from typing import Any
 
 from tqdm import tqdm
 
+from floquet_breathers.io import write_json_atomic
 from floquet_breathers.sweeps.jobs import (
     Job,
     SweepError,
@@ -40,7 +41,6 @@ from floquet_breathers.sweeps.jobs import (
     is_done,
     result_path,
     save_result,
-    write_json_atomic,
 )
 
 DASK_HINT = 'pip install "dask[distributed]"'
