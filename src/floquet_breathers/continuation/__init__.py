@@ -38,6 +38,7 @@ from floquet_breathers.continuation.family import (
 )
 from floquet_breathers.continuation.options import (
     BAND_STOPS,
+    EVENT_SCOPES,
     PREDICTORS,
     ContinuationError,
     ContinuationOptions,
@@ -60,6 +61,7 @@ __all__ = [
     "solve_traveling",
     "traveling_spectrum",
     "BAND_STOPS",
+    "EVENT_SCOPES",
     "PARAMETERS",
     "PREDICTORS",
     "STOP_CODES",

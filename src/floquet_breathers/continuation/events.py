@@ -599,6 +599,8 @@ def locate_between(branch: Any, a: Any, b: Any, options: ContinuationOptions
             found.append(event)
     if not (a.stability and b.stability):
         return found
+    if options.event_scope == "changes" and a.stability == b.stability:
+        return found
     ca, cb = Census.of(a), Census.of(b)
     if ca.real != cb.real:
         found += _track_real(Segment(branch, a, b, options), 0.0, "real", ca, cb)

@@ -15,6 +15,8 @@ from floquet_breathers.orbits import ShootingOptions
 PREDICTORS = ("secant", "natural", "arclength")
 #: ``stop_at_band`` choices: which phonon coincidences of wb end the branch.
 BAND_STOPS = ("never", "band", "replica", "any")
+#: ``event_scope`` choices.
+EVENT_SCOPES = ("all", "changes")
 
 Predictor = Literal["secant", "natural", "arclength"]
 BandStop = Literal["never", "band", "replica", "any"]
@@ -72,6 +74,10 @@ class ContinuationOptions:
         points (:mod:`.events`).
     event_tol : float
         Tolerance of an event's location in the parameter.
+    event_scope : {"all", "changes"}
+        ``all``: every event; ``changes``: only where the stability class changes between
+        neighbouring points (and folds, delocalization) - e.g. not the further phonon pairs
+        through +1 inside a region that is already real-unstable.
     max_points : int
         Largest number of points of a branch (including earlier runs when resuming).
     stop_at_band : {"never", "band", "replica", "any"}
@@ -107,6 +113,7 @@ class ContinuationOptions:
     max_turn: float = 0.5
     events: bool = True
     event_tol: float = 1e-9
+    event_scope: str = "all"
     spectrum: bool = True
     form: str = "auto"
     shooting: ShootingOptions = field(default_factory=ShootingOptions)
@@ -142,6 +149,9 @@ class ContinuationOptions:
         _positive("norm_weight", self.norm_weight)
         _positive("max_turn", self.max_turn)
         _positive("event_tol", self.event_tol)
+        if self.event_scope not in EVENT_SCOPES:
+            raise ContinuationError(f"unknown event_scope {self.event_scope!r}; use one of "
+                                    f"{', '.join(EVENT_SCOPES)}")
         if self.form not in ("auto", "reduced", "full"):
             raise ContinuationError(f"unknown form {self.form!r}; use auto, reduced or full")
         if not isinstance(self.shooting, ShootingOptions):
@@ -176,4 +186,4 @@ class ContinuationOptions:
         return cls(**values)
 
 
-__all__ = ["BAND_STOPS", "PREDICTORS", "ContinuationError", "ContinuationOptions"]
+__all__ = ["BAND_STOPS", "EVENT_SCOPES", "PREDICTORS", "ContinuationError", "ContinuationOptions"]

@@ -50,7 +50,7 @@ def map_spec(family: str, quick: bool) -> StabilityMapSpec:
     wb, d2, step = grids(quick)
     problem = BreatherProblem.create(0.965, "1/2", family, "st")
     return StabilityMapSpec(problem, "wb", tuple(wb), "d2", tuple(d2),
-                            ContinuationOptions(step=step))
+                            ContinuationOptions(step=step, event_scope="changes"))
 
 
 def compute(quick: bool, work_dir: str | Path | None = None) -> dict[str, Any]:
@@ -80,7 +80,8 @@ def compute(quick: bool, work_dir: str | Path | None = None) -> dict[str, Any]:
     from floquet_breathers.continuation import continue_in_parameter
 
     top = BreatherProblem.create(0.965, "1/2", "in", "st", d2=float(d2[-1]))
-    branch = continue_in_parameter(top, "wb", float(wb[-1]), ContinuationOptions(step=step))
+    branch = continue_in_parameter(top, "wb", float(wb[-1]),
+                                   ContinuationOptions(step=step, event_scope="changes"))
     onset = [e for e in branch.events if e.type == "krein-collision"]
     if onset:
         curve = continue_event(branch, onset[0], "d2", values=list(d2[::-1][1:]))

@@ -6,9 +6,9 @@ top, in quadrature below) the Sievers-Takeno breather found at wb = 0.98 is cont
 wb down to 0.955 and up until it fails or delocalizes; every point is a circle at
 (Omega, wb), Omega = wb m_m / 10, coloured by its stability class, so each ratio is a
 straight line of slope 10/m_m.  Grey: the first-order phonon band (dark) and its
-replicas ``m Omega +- w_q`` (light).  The located events of every branch (multipliers through
-+1 and -1, Krein collisions and restabilizations, delocalization) are drawn at their
-(Omega, wb).
+replicas ``m Omega +- w_q`` (light).  The located events of every branch where its
+stability class changes (multipliers through +1 and -1, Krein collisions and
+restabilizations) and where it delocalizes are drawn at their (Omega, wb).
 Full: step 0.0025 in wb, on a process pool (about 15 s on 2 cores); quick: step 0.005,
 in this process (about 10 s).  ``reproduce`` passes a ``work_dir`` under its output
 folder, where every finished branch is kept, so an interrupted run resumes.
@@ -31,7 +31,8 @@ from floquet_breathers.sweeps import PanoramaSpec, run_panorama
 
 def spec(quick: bool) -> PanoramaSpec:
     """m_b = 10, m_m = 2..30, both families, wb from 0.98 down to 0.955 and up."""
-    return PanoramaSpec(options=ContinuationOptions(step=0.005 if quick else 0.0025))
+    return PanoramaSpec(options=ContinuationOptions(step=0.005 if quick else 0.0025,
+                                                    event_scope="changes"))
 
 
 def compute(quick: bool, work_dir: str | Path | None = None) -> dict[str, Any]:
