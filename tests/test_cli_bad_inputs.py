@@ -41,6 +41,15 @@ def files(tmp_path_factory):
                             np.zeros(2), scheme="leapfrog", dt=0.1, n_steps=10
                             ).save(folder / "run.h5")
     (folder / "notes.txt").write_text("not a result file\n")
+    from floquet_breathers.continuation import ContinuationOptions, continue_in_parameter
+
+    half = BreatherProblem(LatticeParams(N=12), 0.965, "1/2", "in", "st")
+    branch = continue_in_parameter(half, "wb", 0.975, ContinuationOptions(step=0.005))
+    assert branch.events and all(e.type not in ("period-doubling", "real")
+                                 for e in branch.events)
+    branch.save(folder / "branch.h5")
+    continue_in_parameter(half, "wb", 0.97, ContinuationOptions(step=0.005, events=False)
+                          ).save(folder / "noevents.h5")
     (folder / "afile").write_text("x")
     return folder
 
@@ -146,6 +155,34 @@ def _cases(f: Path) -> list[tuple[list[str], str]]:
         (["continue", "--phase", "quad", "--wb-stop", "0.97"], "--family"),
         (["continue", "--wb-stop", "0.97", "--from", str(f / "zero.h5"), "--N", "12"],
          "--from"),
+        (["continue", "--predictor", "sideways", "--wb-stop", "0.97"], "argument --predictor"),
+        (["continue", "--from-event", str(f / "branch.h5")], "FILE:INDEX"),
+        (["continue", "--from-event", str(f / "branch.h5") + ":x"], "INDEX must be an integer"),
+        (["continue", "--from-event", str(f / "missing.h5") + ":0"], "no branch file"),
+        (["continue", "--from-event", str(f / "branch.h5") + ":99", "--wb-stop", "0.97"],
+         "INDEX must be in"),
+        (["continue", "--from-event", str(f / "branch.h5") + ":0", "--wb-stop", "0.97"],
+         "switch at a period-doubling"),
+        (["continue", "--from-event", str(f / "noevents.h5") + ":0"], "no located events"),
+        (["continue", "--from-event", str(f / "breather.h5") + ":0"], "expected a 'Branch'"),
+        (["continue", "--from-event", str(f / "branch.h5") + ":0", "--N", "12"],
+         "sets the breather"),
+        (["continue", "--track-event", str(f / "branch.h5") + ":0", "--vary", "wb",
+          "--wb-stop", "0.5"], "--vary must name the second"),
+        (["continue", "--track-event", str(f / "branch.h5") + ":0", "--from-event",
+          str(f / "branch.h5") + ":0"], "not both"),
+        # -- stability-map ----------------------------------------------------------------
+        (["stability-map", "--out", "m", "--values", "0.96:0.95:3"], "need A < B"),
+        (["stability-map", "--out", "m", "--values", "0.95:0.96"], "write A:B:N"),
+        (["stability-map", "--out", "m", "--values", "0.95:0.96:1"], "N must be"),
+        (["stability-map", "--out", "m", "--values", "0.95:0.96:2.5"], "N must be"),
+        (["stability-map", "--out", "m", "--second-values", "0.3:nan:3"], "--second-values"),
+        (["stability-map", "--out", "m", "--vary", "d2", "--second", "d2"], "must differ"),
+        (["stability-map", "--out", "m", "--wb", "0.99"], "must lie within the grid"),
+        (["stability-map", "--out", "m", "--workers", "-1"], "argument --workers"),
+        (["stability-map", "--out", "m", "--step", "0"], "argument --step"),
+        (["stability-map", "--out", "afile"], "--out afile is a file"),
+        (["stability-map", "--out", "/proc/m"], "--out /proc/m"),
         # -- panorama -------------------------------------------------------------------
         (["panorama", "--out", "pan", "--workers", "-1"], "argument --workers"),
         (["panorama", "--out", "pan", "--mm", "a:b"], "--mm"),

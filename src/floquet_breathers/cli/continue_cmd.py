@@ -278,12 +278,12 @@ def _track(args: argparse.Namespace, stops: list[float]) -> int:
 
     source, index = _event_source(args, "--track-event", args.track_event)
     event = source.events[index]
-    if event.type not in CONTINUABLE:
-        raise CommandError(f"--track-event: event {index} is a {event.type!r} event; "
-                           f"continuable: {', '.join(CONTINUABLE)}")
     if args.vary == source.parameter:
         raise CommandError(f"--track-event: --vary must name the second parameter (not the "
                            f"branch's {source.parameter}), e.g. --vary d2")
+    if event.type not in CONTINUABLE:
+        raise CommandError(f"--track-event: event {index} is a {event.type!r} event; "
+                           f"continuable: {', '.join(CONTINUABLE)}")
     if len(stops) != 1:
         raise CommandError("--track-event: give one --wb-stop, the end value of --vary")
     if args.plot is not None:

@@ -18,6 +18,7 @@ from floquet_breathers.cli.common import (
     POSITIVE,
     CommandError,
     Number,
+    given,
     add_lock_arguments,
     add_model_arguments,
     add_output_flag,
@@ -59,8 +60,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     g.add_argument("--values", default="0.955:0.98:11", metavar="A:B:N",
                    help="grid of --vary: N values from A to B (default 0.955:0.98:11)")
     g.add_argument("--start", type=POSITIVE, default=None,
-                   help="start value of --vary in every row (default --wb or the field's "
-                        "value)")
+                   help="start value of --vary in every row (default: the field's value; "
+                        "for wb, --wb if given, else the middle of the grid)")
     g.add_argument("--second", default="d2", choices=PARAMETERS,
                    help="vertical parameter, one row per value (default d2)")
     g.add_argument("--second-values", default="0.3:0.7:5", metavar="A:B:N",
@@ -112,6 +113,8 @@ def run_stability_map_cmd(args: argparse.Namespace) -> int:
     if args.second == args.vary:
         raise CommandError(f"--second {args.second}: must differ from --vary {args.vary}")
     problem = problem_from_args(args)
+    if args.vary == "wb" and not given(args, "wb"):
+        problem = problem.with_(wb=values[len(values) // 2])  # start in the grid's middle
     step = args.step if args.step is not None else float(values[1] - values[0])
     try:
         options = ContinuationOptions(step=step, shooting=ShootingOptions(dt_max=args.dt_max))

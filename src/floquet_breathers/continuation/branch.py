@@ -196,21 +196,28 @@ def _optional_fields(arrays: dict[str, np.ndarray], i: int) -> dict[str, Any]:
     out: dict[str, Any] = {}
     if "arclength" in arrays:
         out["arclength"] = float(arrays["arclength"][i])
-    for name in ("tangent", "internal_angles", "band_angles"):
-        if name in arrays and arrays[name].ndim == 2:
-            row = np.asarray(arrays[name][i], float)
-            out[name] = row[np.isfinite(row)]
+    for name in RAGGED:
+        if name in arrays and arrays[name].ndim == 2 and f"{name}_count" in arrays:
+            count = int(arrays[f"{name}_count"][i])
+            out[name] = np.asarray(arrays[name][i][:count], float)
     return out
 
 
-def _ragged(rows: list[np.ndarray]) -> np.ndarray:
-    """(k, width) float rows padded with NaN (width 0 when every row is empty)."""
+#: Per-point records of varying length, stored zero-padded with their counts.
+RAGGED = ("tangent", "internal_angles", "band_angles")
+
+
+def _ragged(name: str, rows: list[np.ndarray]) -> dict[str, np.ndarray]:
+    """``name`` as (k, width) zero-padded rows and ``name_count`` (k,) (files hold only
+    finite numbers)."""
     width = max((np.asarray(r).size for r in rows), default=0)
-    out = np.full((len(rows), width), np.nan)
+    out = np.zeros((len(rows), width))
+    counts = np.zeros(len(rows), int)
     for i, r in enumerate(rows):
         r = np.asarray(r, float).reshape(-1)
         out[i, :r.size] = r
-    return out
+        counts[i] = r.size
+    return {name: out, f"{name}_count": counts}
 
 
 def _strings(values: list[str]) -> np.ndarray:
@@ -552,10 +559,9 @@ class Branch:
             "status": _strings([p.status for p in self.points]),
             "spectrum_message": _strings([p.spectrum_message for p in self.points]),
             "arclength": np.array([p.position(self.origin) for p in self.points], float),
-            "tangent": _ragged([p.tangent for p in self.points]),
-            "internal_angles": _ragged([p.internal_angles for p in self.points]),
-            "band_angles": _ragged([p.band_angles for p in self.points]),
         }
+        for name in RAGGED:
+            arrays.update(_ragged(name, [getattr(p, name) for p in self.points]))
         arrays.update(events_arrays(self.events, n))
         family = family_of(self.problem)
         if family.kind == "TravelingBreather":  # the records only traveling points have
