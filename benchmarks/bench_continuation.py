@@ -7,10 +7,20 @@ Cases (paper parameters, N = 16, ST breather from wb = 0.98):
   and with the per-point checkpoint file - time per point and Newton updates per point;
 * sweep: a 12-branch panorama (m_b = 10, m_m = 2..7, both families, wb 0.97 .. 0.99) in
   this process (``workers=0``) and on the local process pool (all cores) - wall time
-  and speed-up.
+  and speed-up;
+* arclength: the same branches by pseudo-arclength steps (bordered Newton, tangent
+  predictor) - time per point with the spectrum, against the secant steps above;
+* events: the Krein collision of the wb/Omega = 1/2 in-phase family between wb = 0.9675
+  and 0.97 located by the event search (Brent's method on the test function, tolerance
+  1e-9) against a fine grid of orbits with spectra over the same interval (spacing 1e-5:
+  its accuracy is half the spacing; the grid for 1e-8 is extrapolated from its time per
+  point); the error of each against a reference located with tolerance 1e-12;
+* map: a 20 x 20 stability map (wb 0.955 .. 0.99, d2 0.1 .. 0.9, wb/Omega = 1/2 in
+  phase, events where the class changes) on the local process pool: wall time, points
+  and the cost per point (wall time x cores / points).
 
-Run: ``.venv/bin/python benchmarks/bench_continuation.py [--json]`` (about 5 s on 2
-cores).
+Run: ``.venv/bin/python benchmarks/bench_continuation.py [--json] [--no-map]`` (about a
+minute on 2 cores; ``--no-map`` about 15 s).
 """
 
 from __future__ import annotations
@@ -21,9 +31,18 @@ import tempfile
 import time
 from pathlib import Path
 
-from floquet_breathers.continuation import ContinuationOptions, continue_in_frequency
-from floquet_breathers.orbits import BreatherProblem
+import numpy as np
+
+from floquet_breathers.continuation import (
+    ContinuationOptions,
+    continue_in_frequency,
+    continue_in_parameter,
+)
+from floquet_breathers.continuation.events import Census, locate_between
+from floquet_breathers.orbits import BreatherProblem, newton_shooting
+from floquet_breathers.stability import floquet_spectrum
 from floquet_breathers.sweeps import PanoramaSpec, available_cores, run_panorama
+from floquet_breathers.sweeps.stability_map import StabilityMapSpec, run_stability_map
 
 
 def branch_case(ratio: str, predictor: str, spectrum: bool, checkpoint: bool) -> dict:
@@ -41,6 +60,79 @@ def branch_case(ratio: str, predictor: str, spectrum: bool, checkpoint: bool) ->
             "newton_per_point": float(branch.iterations[:-1].mean()) if points > 1 else 0.0}
 
 
+def arclength_case(ratio: str, step: float) -> dict:
+    problem = BreatherProblem.create(0.98, ratio, "in", "st")
+    options = ContinuationOptions(step=step, max_step=step, predictor="arclength",
+                                  events=False)
+    start = time.perf_counter()
+    branch = continue_in_frequency(problem, 0.955, options)
+    seconds = time.perf_counter() - start
+    points = len(branch)
+    return {"ratio": ratio, "predictor": "arclength", "step": step, "points": points,
+            "stop": branch.stop_code, "seconds": seconds,
+            "ms_per_point": 1e3 * seconds / max(points, 1)}
+
+
+def event_case() -> dict:
+    """Event search against a fine grid for the same Krein collision (module docstring)."""
+    problem = BreatherProblem.create(0.9675, "1/2", "in", "st")
+    options = ContinuationOptions(step=0.0025, events=False)
+    branch = continue_in_parameter(problem, "wb", 0.97, options)
+    a, b = branch.points[0], branch.points[-1]
+
+    def locate(tol: float) -> tuple[float, float]:
+        opts = options.with_(events=True, event_tol=tol, step=0.0025)
+        start = time.perf_counter()
+        found = [e for e in locate_between(branch, a, b, opts) if e.type == "krein-collision"]
+        return found[0].value, time.perf_counter() - start
+
+    reference, _ = locate(1e-12)
+    value, seconds = locate(1e-9)
+    spacing = 1e-5
+    grid = np.arange(a.value, b.value + 0.5 * spacing, spacing)
+    start = time.perf_counter()
+    u0, p0 = a.u0, a.p0
+    previous = None
+    crossing = None
+    for wb in grid:
+        pr = problem.with_(wb=float(wb))
+        found = newton_shooting(pr, u0, p0)
+        u0, p0 = found.u0, found.p0
+        spec = floquet_spectrum(pr.params, u0, p0, 0.0, pr.period, found.n_steps, symmetry="in")
+        count = Census.of(spec).complex
+        if previous is not None and count != previous and crossing is None:
+            crossing = float(wb) - 0.5 * spacing
+        previous = count
+    grid_seconds = time.perf_counter() - start
+    per_point = grid_seconds / grid.size
+    needed = (b.value - a.value) / 2e-8  # a grid whose half-spacing is 1e-8
+    return {"event": "krein-collision", "reference": reference,
+            "search_value": value, "search_error": abs(value - reference),
+            "search_seconds": seconds, "grid_spacing": spacing, "grid_points": int(grid.size),
+            "grid_value": crossing, "grid_error": abs(crossing - reference) if crossing
+            is not None else None, "grid_seconds": grid_seconds,
+            "grid_seconds_for_1e-8": per_point * needed,
+            "speedup_at_1e-8": per_point * needed / seconds}
+
+
+def map_case() -> dict:
+    problem = BreatherProblem.create(0.9725, "1/2", "in", "st")
+    wb = tuple(np.linspace(0.955, 0.99, 20))
+    d2 = tuple(np.round(np.linspace(0.1, 0.9, 20), 12))
+    spec = StabilityMapSpec(problem, "wb", wb, "d2", d2,
+                            ContinuationOptions(step=wb[1] - wb[0], event_scope="changes"))
+    with tempfile.TemporaryDirectory() as folder:
+        start = time.perf_counter()
+        smap, report = run_stability_map(spec, folder, workers=available_cores(),
+                                         progress=False)
+        seconds = time.perf_counter() - start
+        points = sum(int(r["points"]) for r in smap.rows.values())
+    return {"grid": [len(d2), len(wb)], "workers": available_cores(), "seconds": seconds,
+            "points": points, "events": len(smap.events), "ok": report.ok,
+            "ms_per_point": 1e3 * seconds * available_cores() / max(points, 1),
+            "counts": smap.counts()}
+
+
 def sweep_case(workers: int) -> dict:
     spec = PanoramaSpec(m_m=(2, 3, 4, 5, 6, 7), wb_min=0.97, wb_max=0.99,
                         options=ContinuationOptions(step=0.0025))
@@ -55,6 +147,7 @@ def sweep_case(workers: int) -> dict:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", action="store_true")
+    parser.add_argument("--no-map", action="store_true", help="skip the 20 x 20 map")
     args = parser.parse_args()
     branch_case("1", "secant", True, False)  # compile / warm the numba cache
     rows = [branch_case(r, p, s, c)
@@ -63,8 +156,12 @@ def main() -> None:
                             ("secant", False, False), ("secant", True, True))]
     sweeps = [sweep_case(0), sweep_case(available_cores())]
     speedup = sweeps[0]["seconds"] / sweeps[1]["seconds"]
+    arcs = [arclength_case(r, 0.0025) for r in ("1", "10/3")]
+    events = event_case()
+    smap = None if args.no_map else map_case()
     if args.json:
-        print(json.dumps({"branches": rows, "sweeps": sweeps, "speedup": speedup}, indent=1))
+        print(json.dumps({"branches": rows, "sweeps": sweeps, "speedup": speedup,
+                          "arclength": arcs, "events": events, "map": smap}, indent=1))
         return
     print("branch: wb 0.98 -> 0.955, step 0.0025, ST in phase, N = 16")
     for r in rows:
@@ -76,6 +173,19 @@ def main() -> None:
         print(f"sweep ({s['backend']}, workers={s['workers']}): {s['branches']} branches, "
               f"{s['points']} points, {s['seconds']:.2f} s")
     print(f"speed-up of the process pool: {speedup:.2f}x on {available_cores()} cores")
+    for r in arcs:
+        print(f"  ratio {r['ratio']:>4} arclength step {r['step']}: {r['points']} points, "
+              f"{r['ms_per_point']:.1f} ms/point with spectrum ({r['stop']})")
+    e = events
+    print(f"event search ({e['event']}): {e['search_seconds']:.3f} s, error "
+          f"{e['search_error']:.1e}; grid of {e['grid_points']} points (spacing "
+          f"{e['grid_spacing']:g}): {e['grid_seconds']:.2f} s, error "
+          f"{e['grid_error']:.1e}; a grid for 1e-8 would take {e['grid_seconds_for_1e-8']:.0f} s "
+          f"({e['speedup_at_1e-8']:.0f}x the search)")
+    if smap is not None:
+        print(f"stability map {smap['grid'][0]} x {smap['grid'][1]} on {smap['workers']} "
+              f"workers: {smap['seconds']:.1f} s, {smap['points']} branch points, "
+              f"{smap['ms_per_point']:.1f} ms per point and core, {smap['events']} events")
 
 
 if __name__ == "__main__":

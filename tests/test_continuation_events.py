@@ -332,3 +332,54 @@ def test_old_branch_files_load_without_events(tmp_path):
     # positions of old points follow the parameter
     pos = [p.position(branch.origin) for p in branch.points]
     assert np.all(np.diff(pos) > 0)
+
+
+# -- the fast turn of the single-site family at wb/Omega = 10 -------------------------------
+@pytest.mark.slow
+def test_arclength_follows_the_fast_turn_at_ratio_10():
+    """Near wb = 0.9504 the in-phase ST family's centre amplitude rises steeply while wb
+    keeps decreasing and the excitation spreads to the neighbours; arclength goes through
+    without jumping to another family (coding and continuity at every point) and agrees
+    with fixed-wb Newton solutions there."""
+    problem = fb.BreatherProblem.create(0.9518, "10", "in")
+    branch = continue_in_parameter(problem, "wb", 0.9499, ContinuationOptions(
+        step=0.01, max_step=0.05, predictor="arclength", events=False, max_points=400))
+    assert branch.end("down").code == "end"
+    pts = sorted(branch.points, key=lambda p: -p.value)
+    centre = problem.center_site
+    uc = np.array([p.u0[centre] for p in pts])
+    wb = np.array([p.value for p in pts])
+    top = int(np.argmax(uc))
+    assert uc[0] < 10 and uc[top] > 18  # the centre rises to about 20 ...
+    assert 0 < top < len(uc) - 1 and uc[-1] < uc[top] - 1  # ... and turns back
+    slope = np.abs(np.diff(uc) / np.diff(wb))
+    assert slope.max() > 1e3  # the fast part
+    for a, b in zip(pts[:-1], pts[1:], strict=True):
+        assert b.value <= a.value + 1e-12  # wb keeps decreasing: no fold here
+        assert np.max(np.abs(b.u0 - a.u0)) < 0.5 * np.max(np.abs(a.u0))
+    for p in pts:
+        assert p.u0[centre] > 0 and int(np.argmax(np.abs(p.u0))) == centre
+        assert p.residual < 1e-10
+    steep = np.argsort(slope)[-3:]
+    for k in steep:
+        target, neighbour = pts[int(k)], pts[int(k) + 1]
+        found = newton_shooting(problem.with_(wb=target.value), neighbour.u0, neighbour.p0)
+        assert found.status.converged
+        assert np.max(np.abs(found.u0 - target.u0)) < 1e-8
+
+
+def test_arclength_branch_resumes_point_for_point(tmp_path):
+    from floquet_breathers.continuation import resume_branch
+
+    problem = fold_problem(0.001)
+    options = ContinuationOptions(step=0.01, predictor="arclength", shooting=FIXED_GRID)
+    whole = continue_in_parameter(problem, "wb", 0.75, options)
+    part = continue_in_parameter(problem, "wb", 0.75, options.with_(step=0.01, max_points=6),
+                                 path=tmp_path / "b.h5")
+    assert part.end("down").code == "max_points"
+    again = resume_branch(tmp_path / "b.h5", 0.75, options)
+    assert len(again) == len(whole)
+    assert np.allclose([p.value for p in again.points], [p.value for p in whole.points],
+                       atol=1e-12, rtol=0)
+    assert [e.type for e in again.events] == [e.type for e in whole.events]
+    assert abs(again.events[0].value - whole.events[0].value) < 1e-12

@@ -75,12 +75,7 @@ def advance_arclength(branch: Branch, stop: float, window: tuple[float, float],
     branch = branch.with_target(stop)
     side = branch.side_of(stop)
     direction = 1.0 if side == "up" else -1.0
-    if side == "up":
-        anchor = branch.points[-1]
-        previous = branch.points[-2] if len(branch) > 1 else None
-    else:
-        anchor = branch.points[0]
-        previous = branch.points[1] if len(branch) > 1 else None
+    anchor, previous = branch.side_end(side)
     lower, upper = window
     system = PathSystem.create(branch.problem, branch.parameter, branch.form, anchor.value,
                                options, getattr(anchor, "null_vectors", None))

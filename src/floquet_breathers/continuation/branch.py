@@ -33,8 +33,13 @@ import numpy as np
 
 from floquet_breathers._repr import html_table, number, short_repr
 from floquet_breathers.continuation.event_record import events_arrays, events_from
-from floquet_breathers.continuation.family import family_by_kind, family_of, point_spectrum
-from floquet_breathers.continuation.options import ContinuationOptions
+from floquet_breathers.continuation.family import (
+    family_of,
+    point_spectrum,
+    problem_attrs,
+    problem_from_attrs,
+)
+from floquet_breathers.continuation.options import ContinuationError, ContinuationOptions
 from floquet_breathers.continuation.parameter import Problem, problem_at
 from floquet_breathers.io import read_result, write_result
 from floquet_breathers.model.params import LatticeParams
@@ -375,6 +380,24 @@ class Branch:
         """The end of ``side`` ("up" / "down"), None if that side has not stopped."""
         return next((e for e in self.ends if e.side == side), None)
 
+    def event(self, which: Any) -> Any:
+        """An event given as itself or by its index in :attr:`events`
+        (:class:`ContinuationError` for an index out of range)."""
+        if not isinstance(which, int | np.integer):
+            return which
+        try:
+            return self.events[int(which)]
+        except IndexError:
+            raise ContinuationError(f"the branch has {len(self.events)} events; event index "
+                                    f"{int(which)} does not exist") from None
+
+    def side_end(self, side: str) -> tuple[BranchPoint, BranchPoint | None]:
+        """The last point on ``side`` ("up": the highest position, "down": the lowest) and
+        its neighbour (None for a one-point branch): where a run on that side goes on."""
+        if side == "up":
+            return self.points[-1], self.points[-2] if len(self) > 1 else None
+        return self.points[0], self.points[1] if len(self) > 1 else None
+
     @property
     def pending_targets(self) -> tuple[float, ...]:
         """Requested end values whose side has not stopped yet (an interrupted run)."""
@@ -573,8 +596,7 @@ class Branch:
                                        for p in self.points], dtype=int),
                 "null_vectors": self._null_stack(),
             })
-        attrs = {f"problem_{k}": v for k, v in family.to_dict(self.problem).items()}
-        attrs["problem_kind"] = family.kind
+        attrs = problem_attrs(self.problem)
         attrs.update({
             "parameter": self.parameter, "form": self.form, "symmetry": self.symmetry or "",
             "options_json": json.dumps(self.options.to_dict()), "origin": float(self.origin),
@@ -590,11 +612,7 @@ class Branch:
     def load(cls, path: str | os.PathLike[str]) -> Branch:
         """Read a file written by :meth:`save`."""
         arrays, parameters, attrs = read_result(path, KIND)
-        params = LatticeParams.from_dict(parameters)
-        prob = {k[len("problem_"):]: v for k, v in attrs.items() if k.startswith("problem_")
-                and k != "problem_kind"}
-        family = family_by_kind(str(attrs.get("problem_kind", "Breather")))
-        problem = family.from_dict(params, prob)
+        problem = problem_from_attrs(LatticeParams.from_dict(parameters), attrs)
         options = ContinuationOptions.from_dict(json.loads(attrs["options_json"]))
         symmetry = str(attrs.get("symmetry", "")) or None
         n_pts = int(attrs["points"])

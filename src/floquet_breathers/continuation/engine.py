@@ -125,12 +125,7 @@ def _advance(branch: Branch, stop: float, save: Callable[[Branch], None] | None,
     branch = branch.with_target(stop)
     side = branch.side_of(stop)
     direction = 1.0 if side == "up" else -1.0
-    if side == "up":
-        anchor = branch.points[-1]
-        previous = branch.points[-2] if len(branch) > 1 else None
-    else:
-        anchor = branch.points[0]
-        previous = branch.points[1] if len(branch) > 1 else None
+    anchor, previous = branch.side_end(side)
     # a side that was started before goes on with the step it had reached
     step = abs(anchor.step) if anchor.step != 0.0 else options.step
     step = min(max(step, options.min_step), options.max_step)

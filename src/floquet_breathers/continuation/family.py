@@ -461,6 +461,24 @@ def family_by_kind(kind: str) -> OrbitFamily:
                                 f"{', '.join(FAMILIES)}") from None
 
 
+def problem_attrs(problem: Any) -> dict[str, Any]:
+    """The ``problem_*`` attributes of a result file holding ``problem`` (read back by
+    :func:`problem_from_attrs`)."""
+    family = family_of(problem)
+    out = {f"problem_{k}": v for k, v in family.to_dict(problem).items()}
+    out["problem_kind"] = family.kind
+    return out
+
+
+def problem_from_attrs(params: LatticeParams, attrs: dict[str, Any]) -> Any:
+    """The problem stored in a result file's ``problem_*`` attributes (``problem_kind`` names
+    its family; files without it hold stationary breathers)."""
+    family = family_by_kind(str(attrs.get("problem_kind", "Breather")))
+    fields = {k[len("problem_"):]: v for k, v in attrs.items() if k.startswith("problem_")
+              and k != "problem_kind"}
+    return family.from_dict(params, fields)
+
+
 __all__ = ["FAMILIES", "SYMMETRY_BREAKING", "BreatherFamily", "Correction", "OrbitFamily",
-           "TravelingFamily", "family_by_kind", "family_of", "point_spectrum",
-           "traveling_spectrum"]
+           "TravelingFamily", "family_by_kind", "family_of", "point_spectrum", "problem_attrs",
+           "problem_from_attrs", "traveling_spectrum"]

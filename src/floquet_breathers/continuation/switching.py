@@ -101,12 +101,7 @@ def switch_branch(branch: Branch, event: BranchEvent | int, stop: float,
     """
     from floquet_breathers.continuation.engine import _advance, _finish, _saver
 
-    if isinstance(event, int | np.integer):
-        try:
-            event = branch.events[int(event)]
-        except IndexError:
-            raise ContinuationError(f"the branch has {len(branch.events)} events; event index "
-                                    f"{int(event)} does not exist") from None
+    event = branch.event(event)
     if event.type not in SWITCHABLE:
         raise ContinuationError(f"cannot switch branches at a {event.type!r} event; use a "
                                 "period-doubling or a (symmetry-breaking) real event")

@@ -40,7 +40,11 @@ from floquet_breathers.continuation.bordered import (
 from floquet_breathers.continuation.branch import Branch
 from floquet_breathers.continuation.event_record import BranchEvent
 from floquet_breathers.continuation.events import locate_between
-from floquet_breathers.continuation.family import family_by_kind, family_of
+from floquet_breathers.continuation.family import (
+    family_of,
+    problem_attrs,
+    problem_from_attrs,
+)
 from floquet_breathers.continuation.options import ContinuationError, ContinuationOptions
 from floquet_breathers.continuation.parameter import (
     Problem,
@@ -132,9 +136,8 @@ class EventCurve:
         return "\n".join(lines)
 
     def save(self, path: str | os.PathLike[str]) -> Path:
-        family = family_of(self.problem)
-        attrs = {f"problem_{k}": v for k, v in family.to_dict(self.problem).items()}
-        attrs.update({"problem_kind": family.kind, "type": self.type,
+        attrs = problem_attrs(self.problem)
+        attrs.update({"type": self.type,
                       "parameter": self.parameter, "second": self.second, "form": self.form,
                       "symmetry": self.symmetry or "", "end_json": json.dumps(self.end),
                       "options_json": json.dumps(self.options.to_dict())})
@@ -147,12 +150,9 @@ class EventCurve:
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> EventCurve:
         arrays, parameters, attrs = read_result(path, KIND)
-        params = LatticeParams.from_dict(parameters)
-        family = family_by_kind(str(attrs.get("problem_kind", "Breather")))
-        prob = {k[len("problem_"):]: v for k, v in attrs.items() if k.startswith("problem_")
-                and k != "problem_kind"}
+        problem = problem_from_attrs(LatticeParams.from_dict(parameters), attrs)
         return cls(str(attrs["type"]), str(attrs["parameter"]), str(attrs["second"]),
-                   family.from_dict(params, prob), str(attrs["form"]),
+                   problem, str(attrs["form"]),
                    str(attrs["symmetry"]) or None,
                    *(np.asarray(arrays[k]) for k in ("second_values", "values",
                                                       "amplitudes", "u0", "p0",
@@ -246,12 +246,7 @@ def continue_event(branch: Branch, event: BranchEvent | int, second: str,
         First half-width of the bracket in arclength (default a quarter of the branch's
         step).
     """
-    if isinstance(event, int | np.integer):
-        try:
-            event = branch.events[int(event)]
-        except IndexError:
-            raise ContinuationError(f"the branch has {len(branch.events)} events; event index "
-                                    f"{int(event)} does not exist") from None
+    event = branch.event(event)
     if event.type not in CONTINUABLE:
         raise ContinuationError(f"cannot continue a {event.type!r} event in a second "
                                 f"parameter; continuable: {', '.join(CONTINUABLE)}")

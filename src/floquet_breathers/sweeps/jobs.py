@@ -16,6 +16,7 @@ Layout of an output folder:
 
 from __future__ import annotations
 
+import json
 import os
 import re
 from collections.abc import Callable, Mapping
@@ -26,7 +27,7 @@ from typing import Any
 import h5py
 import numpy as np
 
-from floquet_breathers.io import read_result, write_result
+from floquet_breathers.io import read_result, write_json_atomic, write_result
 
 _KEY = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$")
 #: ``kind`` of the files written for dict results.
@@ -77,6 +78,21 @@ def check_jobs(jobs: list[Job]) -> list[Job]:
     return jobs
 
 
+def claim_folder(out_dir: Path, spec_file: str, spec: dict[str, Any],
+                 read: Callable[[Path], dict[str, Any]], what: str) -> None:
+    """Create ``out_dir`` and write ``spec`` to ``out_dir/spec_file``, or check that the
+    spec already there (read by ``read``, which names a bad file) is the same: a folder
+    made with other settings is refused, its files would be mixed up."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    spec_path = out_dir / spec_file
+    if spec_path.exists():
+        if read(spec_path) != json.loads(json.dumps(spec)):
+            raise SweepError(f"{out_dir} holds a {what} with other settings ({spec_file} "
+                             "differs); use another --out folder or delete that one")
+    else:
+        write_json_atomic(spec_path, spec)
+
+
 def result_path(out_dir: str | os.PathLike[str], key: str) -> Path:
     return Path(out_dir) / f"{key}.h5"
 
@@ -112,5 +128,6 @@ def load_dict_result(path: str | os.PathLike[str]) -> dict[str, Any]:
     return {**scalars, **arrays}
 
 
-__all__ = ["DICT_KIND", "Job", "SweepError", "check_jobs", "failure_path", "is_done",
+__all__ = ["DICT_KIND", "Job", "SweepError", "check_jobs", "claim_folder", "failure_path",
+           "is_done",
            "load_dict_result", "result_path", "save_result"]

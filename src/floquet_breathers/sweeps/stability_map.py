@@ -30,10 +30,16 @@ from floquet_breathers.continuation.parameter import (
     problem_at,
     validate_target,
 )
-from floquet_breathers.io import read_result, write_json_atomic, write_result
+from floquet_breathers.io import read_result, write_result
 from floquet_breathers.model.params import LatticeParams
 from floquet_breathers.orbits import BreatherProblem
-from floquet_breathers.sweeps.jobs import Job, SweepError, failure_path, result_path
+from floquet_breathers.sweeps.jobs import (
+    Job,
+    SweepError,
+    claim_folder,
+    failure_path,
+    result_path,
+)
 from floquet_breathers.sweeps.runner import SweepReport, run_sweep
 
 KIND = "StabilityMap"
@@ -336,17 +342,7 @@ def run_stability_map(spec: StabilityMapSpec, out_dir: str | os.PathLike[str],
     """Run (or resume) the map's rows into ``out_dir`` and collect them; a folder holding
     a map with other settings is refused."""
     out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    spec_path = out_dir / SPEC_FILE
-    mine = spec.to_dict()
-    if spec_path.exists():
-        theirs = read_spec_file(spec_path)
-        if theirs != json.loads(json.dumps(mine)):
-            raise SweepError(f"{out_dir} holds a stability map with other settings "
-                             f"({SPEC_FILE} differs); use another --out folder or delete "
-                             "that one")
-    else:
-        write_json_atomic(spec_path, mine)
+    claim_folder(out_dir, SPEC_FILE, spec.to_dict(), read_spec_file, "stability map")
     report = run_sweep(spec.jobs(), out_dir, workers=workers, scheduler=scheduler,
                        progress=progress, retry_failed=retry_failed)
     return StabilityMap.from_dir(out_dir, spec), report
