@@ -763,6 +763,27 @@ def _traveling_existence(d: Mapping[str, Any]) -> Finding:
                    + "; the paper states no existence range")
 
 
+def _doubled_map(d: Mapping[str, Any]) -> Finding:
+    """Sec. 7 (wb = Omega/2: in phase stable, in quadrature unstable) over the (wb, d2)
+    plane of ext_stability_map."""
+    in_codes = np.asarray(d["in_codes"], int)
+    quad_codes = np.asarray(d["quad_codes"], int)
+    quad_stable = int(np.count_nonzero(quad_codes == 0))
+    rows_with_stable = int(np.count_nonzero(np.any(in_codes == 0, axis=1)))
+    agreement = float(d.get("onset_agreement", -1.0))
+    ok = quad_stable == 0 and rows_with_stable == in_codes.shape[0]
+    window = ("; the in-phase oscillatory window opens at the located Krein collision, "
+              f"continued in d2 to within {agreement:.1e} of the rows' own events"
+              if agreement >= 0 else "")
+    return Finding(AGREES if ok else DIFFERS,
+                   f"quadrature stable at {quad_stable} of {quad_codes.size} grid points; "
+                   f"in phase stable somewhere in {rows_with_stable} of {in_codes.shape[0]} "
+                   "rows",
+                   "in quadrature real-unstable over the whole (wb, d2) grid; in phase stable "
+                   "at low wb in every row, with an oscillatory window and real instability "
+                   "near the band" + window)
+
+
 REPRO = "floquet-breathers reproduce --only"
 EXAMPLE = "python examples/paper_breathers.py"
 
@@ -891,6 +912,9 @@ CLAIMS: tuple[Claim, ...] = (
     Claim("S7-doubled-quad", "Sec. 7, fig_doubled_br_evolution", "wb = Omega/2 in quadrature: "
           "'unstable for all frequencies, with unstable multipliers in the positive real line'",
           "fig_doubled_br_evolution", f"{REPRO} fig_doubled_br_evolution", _doubled_quad),
+    Claim("S7-doubled-map", "Sec. 7", "wb = Omega/2: the in-phase breather is stable, the "
+          "in-quadrature one unstable", "ext_stability_map", f"{REPRO} ext_stability_map",
+          _doubled_map),
     Claim("S7-halved", "Sec. 7", "wb = 2 Omega: 'the in-quadrature breather is again stable, "
           "and the in-phase ones are unstable'", "claims", f"{EXAMPLE} --group sec7", _halved),
     Claim("A-P", "App. A, fig_thermalspace", "at equilibrium P = N/2, 'a few particles above or "

@@ -74,6 +74,8 @@ def compute(quick: bool, work_dir: str | Path | None = None) -> dict[str, Any]:
         out[f"{family}_curve_q"] = (np.concatenate([c[2] for c in curves]) if curves
                                     else np.zeros(0))
         out[f"{family}_events"] = len(smap.events)
+        if family == "in":
+            collisions = [e for e in smap.events if e["type"] == "krein-collision"]
     wb, d2, step = grids(quick)
     out["wb"], out["d2"] = wb, d2
     # the in-phase onset of the oscillatory instability, continued in d2 from the top row
@@ -88,6 +90,14 @@ def compute(quick: bool, work_dir: str | Path | None = None) -> dict[str, Any]:
         out["onset_wb"], out["onset_d2"] = curve.values, curve.second_values
     else:
         out["onset_wb"], out["onset_d2"] = np.zeros(0), np.zeros(0)
+    # the rows' own located collisions nearest the curve (the two must agree)
+    rows = []
+    for q, w in zip(out["onset_d2"], out["onset_wb"], strict=True):
+        near = [e["value"] for e in collisions if abs(e["q"] - q) < 1e-12]
+        rows.append(min(near, key=lambda v: abs(v - w)) if near else np.nan)
+    out["onset_row_wb"] = np.array(rows, float)
+    out["onset_agreement"] = float(np.nanmax(np.abs(out["onset_row_wb"] - out["onset_wb"]))
+                                   ) if rows and np.any(np.isfinite(rows)) else -1.0
     out.update({"kappa": top.params.kappa, "N": top.params.N, "ratio": "1/2",
                 "d0": top.params.d0, "step": step})
     return out

@@ -172,7 +172,7 @@ CONTINUATION_NOTES: tuple[FigureNote, ...] = (
                "at wb/Omega = 1/2 in the (wb, d2) plane, in phase (a) and in quadrature (b): "
                "every grid point by its class, the located events of neighbouring rows "
                "joined, and the in-phase onset of the oscillatory instability continued in "
-               "d2 (dashed).", (),
+               "d2 (dashed).", ("S7-doubled-map",),
                (("kappa", "kappa"), ("d0", "d0"), ("wb/Omega", "ratio"), ("N", "N")),
                (("step in wb", "step"), ("events (in phase)", "in_events"),
                 ("events (quadrature)", "quad_events"))),
