@@ -45,9 +45,11 @@ from floquet_breathers.sweeps import PanoramaSpec, available_cores, run_panorama
 from floquet_breathers.sweeps.stability_map import StabilityMapSpec, run_stability_map
 
 
-def branch_case(ratio: str, predictor: str, spectrum: bool, checkpoint: bool) -> dict:
+def branch_case(ratio: str, predictor: str, spectrum: bool, checkpoint: bool,
+                events: bool = False) -> dict:
     problem = BreatherProblem.create(0.98, ratio, "in", "st")
-    options = ContinuationOptions(step=0.0025, predictor=predictor, spectrum=spectrum)
+    options = ContinuationOptions(step=0.0025, predictor=predictor, spectrum=spectrum,
+                                  events=events)
     with tempfile.TemporaryDirectory() as folder:
         path = Path(folder) / "b.h5" if checkpoint else None
         start = time.perf_counter()
@@ -55,7 +57,8 @@ def branch_case(ratio: str, predictor: str, spectrum: bool, checkpoint: bool) ->
         seconds = time.perf_counter() - start
     points = len(branch)
     return {"ratio": ratio, "predictor": predictor, "spectrum": spectrum,
-            "checkpoint": checkpoint, "points": points, "stop": branch.stop_code,
+            "checkpoint": checkpoint, "events": len(branch.events) if events else None,
+            "points": points, "stop": branch.stop_code,
             "seconds": seconds, "ms_per_point": 1e3 * seconds / max(points, 1),
             "newton_per_point": float(branch.iterations[:-1].mean()) if points > 1 else 0.0}
 
@@ -70,7 +73,9 @@ def arclength_case(ratio: str, step: float) -> dict:
     points = len(branch)
     return {"ratio": ratio, "predictor": "arclength", "step": step, "points": points,
             "stop": branch.stop_code, "seconds": seconds,
-            "ms_per_point": 1e3 * seconds / max(points, 1)}
+            "ms_per_point": 1e3 * seconds / max(points, 1),
+            "newton_per_point": float(branch.iterations[1:].mean()) if points > 1 else 0.0,
+            "wb_per_point": (branch.values.max() - branch.values.min()) / max(points - 1, 1)}
 
 
 def event_case() -> dict:
@@ -150,13 +155,14 @@ def main() -> None:
     parser.add_argument("--no-map", action="store_true", help="skip the 20 x 20 map")
     args = parser.parse_args()
     branch_case("1", "secant", True, False)  # compile / warm the numba cache
-    rows = [branch_case(r, p, s, c)
+    rows = [branch_case(r, p, s, c, e)
             for r in ("1", "10/3")
-            for p, s, c in (("secant", True, False), ("natural", True, False),
-                            ("secant", False, False), ("secant", True, True))]
+            for p, s, c, e in (("secant", True, False, False), ("natural", True, False, False),
+                               ("secant", False, False, False), ("secant", True, True, False),
+                               ("secant", True, False, True))]
     sweeps = [sweep_case(0), sweep_case(available_cores())]
     speedup = sweeps[0]["seconds"] / sweeps[1]["seconds"]
-    arcs = [arclength_case(r, 0.0025) for r in ("1", "10/3")]
+    arcs = [arclength_case(r, 0.02) for r in ("1", "10/3")]
     events = event_case()
     smap = None if args.no_map else map_case()
     if args.json:
@@ -166,7 +172,8 @@ def main() -> None:
     print("branch: wb 0.98 -> 0.955, step 0.0025, ST in phase, N = 16")
     for r in rows:
         print(f"  ratio {r['ratio']:>4} {r['predictor']:>7} spectrum={r['spectrum']!s:5} "
-              f"checkpoint={r['checkpoint']!s:5}: {r['points']} points, "
+              f"checkpoint={r['checkpoint']!s:5} events={r['events']!s:4}: "
+              f"{r['points']} points, "
               f"{r['ms_per_point']:.1f} ms/point, {r['newton_per_point']:.2f} Newton/point "
               f"({r['stop']})")
     for s in sweeps:
@@ -174,8 +181,9 @@ def main() -> None:
               f"{s['points']} points, {s['seconds']:.2f} s")
     print(f"speed-up of the process pool: {speedup:.2f}x on {available_cores()} cores")
     for r in arcs:
-        print(f"  ratio {r['ratio']:>4} arclength step {r['step']}: {r['points']} points, "
-              f"{r['ms_per_point']:.1f} ms/point with spectrum ({r['stop']})")
+        print(f"  ratio {r['ratio']:>4} arclength step {r['step']}: {r['points']} points "
+              f"(mean wb step {r['wb_per_point']:.2g}), {r['ms_per_point']:.1f} ms/point with "
+              f"spectrum, {r['newton_per_point']:.2f} polishing Newton/point ({r['stop']})")
     e = events
     print(f"event search ({e['event']}): {e['search_seconds']:.3f} s, error "
           f"{e['search_error']:.1e}; grid of {e['grid_points']} points (spacing "

@@ -113,7 +113,7 @@ class Census:
         return cls(int(np.count_nonzero(on_axis & (mu.real > thr))),
                    int(np.count_nonzero(on_axis & (mu.real < -2.0 - thr))),
                    int(np.count_nonzero(~on_axis)),
-                   int(np.asarray(point.internal_angles).size))
+                   int(np.asarray(getattr(point, "internal_angles", ())).size))
 
 
 # -- orbits between two points -------------------------------------------------------------
