@@ -383,3 +383,26 @@ def test_arclength_branch_resumes_point_for_point(tmp_path):
                        atol=1e-12, rtol=0)
     assert [e.type for e in again.events] == [e.type for e in whole.events]
     assert abs(again.events[0].value - whole.events[0].value) < 1e-12
+
+
+def test_arclength_continues_a_traveling_breather():
+    """The same engine through the traveling family's adapter: the surfing breather
+    (N = 32, saved seed) continued in d2 by arclength steps, with its free direction as a
+    phase condition; every point is an orbit of S_s Phi_T_F."""
+    from pathlib import Path
+
+    from floquet_breathers.io import read_result
+    from floquet_breathers.orbits import TravelingProblem
+
+    seeds = Path(__file__).parents[1] / "benchmarks" / "data" / "traveling_seeds.h5"
+    arrays, _, _ = read_result(seeds, "TravelingSeeds")
+    problem = TravelingProblem.create(1, 9, 0, T_F=57.84785, N=32, kappa=0.1,
+                                      h=2 * math.pi / 32, d2=0.35)
+    branch = continue_in_parameter(problem, "d2", 0.37, ContinuationOptions(
+        step=0.01, predictor="arclength", max_points=4),
+        seed=(arrays["surf_min_u0"], arrays["surf_min_p0"]))
+    assert len(branch) == 4
+    values = [p.value for p in branch.points]
+    assert np.all(np.diff(values) > 0) and values[-1] > 0.36
+    assert max(p.residual for p in branch.points) < 1e-10
+    assert all(p.stability == "stable" for p in branch.points)
