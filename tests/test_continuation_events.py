@@ -28,7 +28,7 @@ from floquet_breathers.continuation import (
     ContinuationOptions,
     continue_in_parameter,
 )
-from floquet_breathers.continuation.events import Census, pair_mu
+from floquet_breathers.continuation.events import Census, band_angles, pair_mu
 from floquet_breathers.continuation.switching import switch_branch
 from floquet_breathers.continuation.two_parameter import EventCurve, continue_event
 from floquet_breathers.integrators import evolve
@@ -223,8 +223,12 @@ def test_krein_collision_sits_at_the_hill_band_edge():
         first_order = abs(float(np.angle(np.exp(1j * at.period))))
         assert abs(first_order - edge) > 0.02  # the modulation moves the edge
         offsets.append(edge - theta)
-        # the rest lattice's spectrum in the branch point (4-site ring) has the same edge
-        assert any(abs(b - edge) < 1e-7 for b in branch.points[0].band_angles) or True
+        # the band edges the band events use (the rest lattice by the tangent map, a 4-site
+        # ring) are the Hill equation's
+        edges = band_angles(at, event.n_steps, ContinuationOptions())
+        assert float(np.min(np.abs(edges - edge))) < 1e-8
+        assert float(np.min(np.abs(edges - _hill_edge_angle(at, 1 + 4 * at.params.kappa)))
+                     ) < 1e-8
     assert 0 < offsets[1] < offsets[0] < 1.5e-3
 
 

@@ -120,9 +120,9 @@ class BranchPoint:
         Arclength points: the unit tangent ``(dx, ds)`` of the curve, oriented towards
         increasing :attr:`arclength` (empty for natural steps).
     internal_angles, band_angles : arrays
-        Arguments in ``[0, pi]`` of the localized (internal) modes on the unit circle and
-        of the multipliers of the lattice at rest (the phonon band and its replicas) at
-        this point (with events on; empty otherwise).
+        Arguments in ``[0, pi]`` of the localized (internal) modes on the unit circle (with
+        events on) and of the multipliers of the lattice at rest (the phonon band and its
+        replicas; empty unless given: the event search computes them where it needs them).
 
     For a traveling breather ``wb`` holds ``omega_i``, ``period`` the fundamental time
     ``T_F`` and ``background`` the relative wing amplitude.

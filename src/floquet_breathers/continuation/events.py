@@ -521,7 +521,10 @@ def _track_band(segment: Segment, census_a: Census, census_b: Census) -> list[Br
     angles = np.asarray(outer.internal_angles, float)
     if not angles.size:
         return []
-    dist = _band_distance(angles, np.asarray(outer.band_angles, float))
+    band = {id(p): np.asarray(p.band_angles, float) if np.asarray(p.band_angles).size else
+            band_angles(segment.system.problem(p.value), p.n_steps, segment.options)
+            for p in (a, b)}
+    dist = _band_distance(angles, band[id(outer)])
     k = int(np.argmin(np.abs(dist)))
     if dist[k] <= 0:
         return []
@@ -530,18 +533,18 @@ def _track_band(segment: Segment, census_a: Census, census_b: Census) -> list[Br
     if not circle.size:
         return []
     tracked_in = float(circle[np.argmin(np.abs(circle - tracked_out))])
-    if _band_distance(np.array([tracked_in]), np.asarray(inner_pt.band_angles, float))[0] >= 0:
+    if _band_distance(np.array([tracked_in]), band[id(inner_pt)])[0] >= 0:
         return []  # the count changed by the mode's localization only
     ref_a, ref_b = (tracked_out, tracked_in) if more_a else (tracked_in, tracked_out)
-    g_a = float(_band_distance(np.array([ref_a]), np.asarray(a.band_angles, float))[0])
-    g_b = float(_band_distance(np.array([ref_b]), np.asarray(b.band_angles, float))[0])
+    g_a = float(_band_distance(np.array([ref_a]), band[id(a)])[0])
+    g_b = float(_band_distance(np.array([ref_b]), band[id(b)])[0])
     if g_a * g_b >= 0:
         return []
 
     def test(probe: Probe) -> float | None:
         spec = segment.spectrum(probe)
-        _, band = internal_and_band(segment.system.problem(probe.value), spec,
-                                    segment.system.n_steps, segment.options)
+        band = band_angles(segment.system.problem(probe.value), segment.system.n_steps,
+                           segment.options)
         circle = _circle_angles(spec.multipliers)
         if not circle.size:
             return None
@@ -608,8 +611,9 @@ def locate_between(branch: Any, a: Any, b: Any, options: ContinuationOptions
         found += _track_real(Segment(branch, a, b, options), -2.0, "period-doubling", ca, cb)
     if ca.complex != cb.complex:
         found += _track_collision(Segment(branch, a, b, options), ca, cb)
-    if ca.internal != cb.internal and a.band_angles.size and b.band_angles.size:
-        found += _track_band(Segment(branch, a, b, options), ca, cb)
+    if ca.internal != cb.internal:
+        segment = Segment(branch, a, b, options)
+        found += _track_band(segment, ca, cb)
     return found
 
 
@@ -635,18 +639,22 @@ def locate_delocalization(branch: Any, a: Any, value: float, u0: np.ndarray, p0:
                  np.zeros(0, complex), np.zeros((2 * u0.size, 0), complex), np.zeros(0, int))
 
 
-def internal_and_band(problem: Any, spectrum: FloquetSpectrum, n_steps: int,
-                      options: ContinuationOptions) -> tuple[np.ndarray, np.ndarray]:
-    """Arguments in ``[0, pi]`` of the localized modes on the unit circle and of the
-    multipliers of the lattice at rest (phonon band and replicas) on the same grid (for a
-    uniform even ring, of a 4-site ring: the same band edges)."""
+def internal_angles(spectrum: FloquetSpectrum) -> np.ndarray:
+    """Arguments in ``[0, pi]`` of the localized modes on the unit circle (pairs at +-1
+    excluded)."""
     lam = spectrum.multipliers
     on_circle = np.abs(np.abs(lam) - 1.0) <= np.maximum(spectrum.thresholds, 1e-9)
     angle = np.abs(np.angle(lam))
     # pairs at +-1 (the phase mode of an unmodulated orbit, events of their own) excluded
     keep = (on_circle & np.asarray(spectrum.localized, bool) & (lam.imag >= 0)
             & (angle > AXIS_GAP) & (angle < np.pi - AXIS_GAP))
-    internal = np.sort(angle[keep])
+    return np.sort(angle[keep])
+
+
+def band_angles(problem: Any, n_steps: int, options: ContinuationOptions) -> np.ndarray:
+    """Arguments in ``[0, pi]`` of the multipliers of the lattice at rest (phonon band and
+    replicas) on the orbit's grid (for a uniform even ring, of a 4-site ring: the same band
+    edges).  Computed only where a band event is looked for."""
     params = problem.params
     shift = getattr(problem, "step", 0)
     if params.h == 0 and params.boundary == "periodic" and params.N % 2 == 0 and not shift:
@@ -656,9 +664,15 @@ def internal_and_band(problem: Any, spectrum: FloquetSpectrum, n_steps: int,
     n = params.N
     rest = floquet_spectrum(params, np.zeros(n), np.zeros(n), 0.0, problem.period,
                             int(n_steps), scheme=options.shooting.scheme, shift=shift)
-    band = np.abs(np.angle(rest.multipliers[rest.multipliers.imag >= 0]))
-    return internal, np.sort(band)
+    return np.sort(np.abs(np.angle(rest.multipliers[rest.multipliers.imag >= 0])))
 
 
-__all__ = ["MAX_EVALUATIONS", "Census", "centre_amplitude", "internal_and_band",
+def internal_and_band(problem: Any, spectrum: FloquetSpectrum, n_steps: int,
+                      options: ContinuationOptions) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`internal_angles` and :func:`band_angles` of one orbit."""
+    return internal_angles(spectrum), band_angles(problem, n_steps, options)
+
+
+__all__ = ["MAX_EVALUATIONS", "Census", "band_angles", "centre_amplitude", "internal_and_band",
+           "internal_angles",
            "locate_between", "locate_delocalization", "pair_mu", "point_mu"]

@@ -138,10 +138,9 @@ def _with_spectrum(point: Any, spec: FloquetSpectrum, problem: Any = None,
                     stability=spec.stability, max_abs=float(spec.max_abs),
                     tolerance=float(spec.tolerance), spectrum_message=spec.message)
     if options is not None and options.events and problem is not None:
-        from floquet_breathers.continuation.events import internal_and_band
+        from floquet_breathers.continuation.events import internal_angles
 
-        internal, band = internal_and_band(problem, spec, point.n_steps, options)
-        point = replace(point, internal_angles=internal, band_angles=band)
+        point = replace(point, internal_angles=internal_angles(spec))
     return point
 
 

@@ -116,6 +116,28 @@ def stability_legend(fig: Figure, classes: Sequence[str], *, loc: str = "outside
                    handletextpad=0.3, columnspacing=1.0)
 
 
+def draw_branch_events(ax_mod: Axes, ax_arg: Axes, events: Sequence[Any]) -> None:
+    """Located events as dotted vertical lines (colour of their kind) with the multipliers
+    involved marked on both panels."""
+    from floquet_breathers.plotting.stability_map import DRAWN, EVENT_STYLE
+
+    for event in events:
+        kind = "krein" if event.type in ("krein-collision", "restabilization") else event.type
+        if kind not in DRAWN:
+            continue
+        style = EVENT_STYLE[kind]
+        for ax in (ax_mod, ax_arg):
+            ax.axvline(event.value, color=style["color"], ls=":", lw=0.8, zorder=1,
+                       gid=f"event-{kind}")
+        lam = np.asarray(event.multipliers, complex)
+        if lam.size:
+            x = np.full(lam.size, event.value)
+            ax_mod.scatter(x, np.abs(lam), marker=style["marker"], color=style["color"], s=30,
+                           zorder=6)
+            ax_arg.scatter(x, np.angle(lam), marker=style["marker"], color=style["color"],
+                           s=30, zorder=6)
+
+
 @styled
 def plot_branch_evolution(branch: Any, axes: Sequence[Axes] | None = None,
                           title: str | None = None, zoom_arg: bool = False) -> Figure:
@@ -130,6 +152,7 @@ def plot_branch_evolution(branch: Any, axes: Sequence[Axes] | None = None,
     draw_multiplier_evolution(ax_mod, ax_arg, branch.values, branch.multipliers, branch.krein,
                               xlabel=xlabel, zoom_arg=zoom_arg)
     draw_stability_strip(ax_mod, branch.values, branch.stability)
+    draw_branch_events(ax_mod, ax_arg, getattr(branch, "events", ()))
     if title is None:
         pr = branch.problem
         title = (f"{pr.mode} {'in phase' if pr.family == 'in' else 'in quadrature'}, "
@@ -265,5 +288,6 @@ def plot_panorama(panorama: Any, title: str | None = None) -> Figure:
 
 
 __all__ = ["STABILITY_STYLE", "band_handles", "band_strips", "draw_band_replicas",
+           "draw_branch_events",
            "draw_multiplier_evolution", "draw_panorama", "draw_stability_strip",
            "plot_branch_evolution", "plot_evolution_pair", "plot_panorama", "stability_legend"]

@@ -110,7 +110,7 @@ def plot_stability_map(stability_map: Any, title: str | None = None) -> Figure:
     from floquet_breathers.sweeps.stability_map import event_curves
 
     spec = stability_map.spec
-    fig = Figure(figsize=(3.4, 3.0), layout="constrained")
+    fig = Figure(figsize=(4.6, 4.0), layout="constrained")
     ax = fig.subplots()
     drawn = draw_stability_map(ax, np.asarray(spec.values), np.asarray(spec.second_values),
                                stability_map.codes, event_curves(stability_map))
