@@ -32,8 +32,14 @@ from typing import Any
 import numpy as np
 
 from floquet_breathers._repr import html_table, number, short_repr
-from floquet_breathers.continuation.family import family_by_kind, family_of, point_spectrum
-from floquet_breathers.continuation.options import ContinuationOptions
+from floquet_breathers.continuation.event_record import events_arrays, events_from
+from floquet_breathers.continuation.family import (
+    family_of,
+    point_spectrum,
+    problem_attrs,
+    problem_from_attrs,
+)
+from floquet_breathers.continuation.options import ContinuationError, ContinuationOptions
 from floquet_breathers.continuation.parameter import Problem, problem_at
 from floquet_breathers.io import read_result, write_result
 from floquet_breathers.model.params import LatticeParams
@@ -106,6 +112,17 @@ class BranchPoint:
     null_vectors : (k, 2N) array
         Traveling breathers: the free directions, used as phase conditions by the next
         step.
+    arclength : float
+        Position along the branch (the branch's order; negative on the "down" side).
+        Natural steps add the parameter step, arclength steps the weighted length of
+        :mod:`.bordered`; NaN in files written before it existed (then ``value - origin``).
+    tangent : (n + 1,) array
+        Arclength points: the unit tangent ``(dx, ds)`` of the curve, oriented towards
+        increasing :attr:`arclength` (empty for natural steps).
+    internal_angles, band_angles : arrays
+        Arguments in ``[0, pi]`` of the localized (internal) modes on the unit circle (with
+        events on) and of the multipliers of the lattice at rest (the phonon band and its
+        replicas; empty unless given: the event search computes them where it needs them).
 
     For a traveling breather ``wb`` holds ``omega_i``, ``period`` the fundamental time
     ``T_F`` and ``background`` the relative wing amplitude.
@@ -138,6 +155,15 @@ class BranchPoint:
     core_amplitude: float = math.nan
     singular_values: np.ndarray = field(default_factory=lambda: np.zeros(0))
     null_vectors: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
+    arclength: float = math.nan
+    tangent: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    internal_angles: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    band_angles: np.ndarray = field(default_factory=lambda: np.zeros(0))
+
+    def position(self, origin: float) -> float:
+        """Place along the branch: :attr:`arclength`, or ``value - origin`` for points of
+        files that predate it."""
+        return self.arclength if math.isfinite(self.arclength) else self.value - origin
 
 
 @dataclass(frozen=True)
@@ -168,6 +194,35 @@ def _traveling_fields(arrays: dict[str, np.ndarray], i: int) -> dict[str, Any]:
         count = int(arrays["near_null"][i])
         out["null_vectors"] = np.asarray(arrays["null_vectors"][i][:count], float)
     return out
+
+
+def _optional_fields(arrays: dict[str, np.ndarray], i: int) -> dict[str, Any]:
+    """Point ``i``'s arclength and event records (absent in older files: defaults)."""
+    out: dict[str, Any] = {}
+    if "arclength" in arrays:
+        out["arclength"] = float(arrays["arclength"][i])
+    for name in RAGGED:
+        if name in arrays and arrays[name].ndim == 2 and f"{name}_count" in arrays:
+            count = int(arrays[f"{name}_count"][i])
+            out[name] = np.asarray(arrays[name][i][:count], float)
+    return out
+
+
+#: Per-point records of varying length, stored zero-padded with their counts.
+RAGGED = ("tangent", "internal_angles", "band_angles")
+
+
+def _ragged(name: str, rows: list[np.ndarray]) -> dict[str, np.ndarray]:
+    """``name`` as (k, width) zero-padded rows and ``name_count`` (k,) (files hold only
+    finite numbers)."""
+    width = max((np.asarray(r).size for r in rows), default=0)
+    out = np.zeros((len(rows), width))
+    counts = np.zeros(len(rows), int)
+    for i, r in enumerate(rows):
+        r = np.asarray(r, float).reshape(-1)
+        out[i, :r.size] = r
+        counts[i] = r.size
+    return {name: out, f"{name}_count": counts}
 
 
 def _strings(values: list[str]) -> np.ndarray:
@@ -205,8 +260,12 @@ class Branch:
         Why each side stopped (at most one per side, "down" first).  A side with a target
         but no end is still running (a file saved mid-run, e.g. before a crash): see
         :attr:`pending_targets` and :func:`.engine.resume_branch`.
+    events : tuple of BranchEvent
+        Located events (:mod:`.events`) in branch order.
 
-    The points are kept in increasing parameter order whatever the direction of the runs.
+    The points are kept in branch order (:meth:`BranchPoint.position`): increasing
+    parameter for natural continuation, increasing arclength for pseudo-arclength
+    continuation, which may turn back in the parameter at folds.
     """
 
     problem: Problem
@@ -218,6 +277,7 @@ class Branch:
     origin: float
     targets: tuple[float, ...] = ()
     ends: tuple[BranchEnd, ...] = ()
+    events: tuple[Any, ...] = ()
 
     # -- containers -------------------------------------------------------------------------
     def __len__(self) -> int:
@@ -320,6 +380,24 @@ class Branch:
         """The end of ``side`` ("up" / "down"), None if that side has not stopped."""
         return next((e for e in self.ends if e.side == side), None)
 
+    def event(self, which: Any) -> Any:
+        """An event given as itself or by its index in :attr:`events`
+        (:class:`ContinuationError` for an index out of range)."""
+        if not isinstance(which, int | np.integer):
+            return which
+        try:
+            return self.events[int(which)]
+        except IndexError:
+            raise ContinuationError(f"the branch has {len(self.events)} events; event index "
+                                    f"{int(which)} does not exist") from None
+
+    def side_end(self, side: str) -> tuple[BranchPoint, BranchPoint | None]:
+        """The last point on ``side`` ("up": the highest position, "down": the lowest) and
+        its neighbour (None for a one-point branch): where a run on that side goes on."""
+        if side == "up":
+            return self.points[-1], self.points[-2] if len(self) > 1 else None
+        return self.points[0], self.points[1] if len(self) > 1 else None
+
     @property
     def pending_targets(self) -> tuple[float, ...]:
         """Requested end values whose side has not stopped yet (an interrupted run)."""
@@ -368,6 +446,38 @@ class Branch:
         return family_of(self.problem).spectrum(self.problem_at(index), self.points[index],
                                                 self.symmetry, self.options.shooting.scheme)
 
+    def stability_intervals(self) -> list[dict[str, Any]]:
+        """The stability runs with located boundaries: ``{"stability", "start", "stop"}``
+        where a run's ends are the located events between it and its neighbours (the
+        event whose classes below/above match, else the first one there) and the branch's
+        end points otherwise."""
+        runs = self.stability_runs()
+        pts = self.points
+        out = [{"stability": r["stability"], "start": r["start"], "stop": r["stop"]}
+               for r in runs]
+        index = 0
+        for k in range(len(runs) - 1):
+            index += runs[k]["points"]
+            a, b = pts[index - 1], pts[index]
+            lo, hi = sorted((a.position(self.origin), b.position(self.origin)))
+            between = [e for e in self.events if lo <= e.arclength <= hi and e.type != "fold"]
+            if not between:
+                continue
+            classes = {a.stability, b.stability}
+            match = [e for e in between if {e.stability_below, e.stability_above} == classes]
+            value = (match or between)[0].value
+            out[k]["stop"] = value
+            out[k + 1]["start"] = value
+        return out
+
+    def stability_text(self) -> str:
+        """E.g. ``"stable 0.955-0.96946918, oscillatory 0.96946918-0.97772734, ..."``."""
+        short = {"stable": "stable", "real instability": "real",
+                 "period-doubling instability": "period-doubling",
+                 "oscillatory instability": "oscillatory", "": "no spectrum"}
+        return ", ".join(f"{short.get(r['stability'], r['stability'])} {r['start']:.8g}-"
+                         f"{r['stop']:.8g}" for r in self.stability_intervals())
+
     def stability_runs(self) -> list[dict[str, Any]]:
         """Maximal runs of consecutive points with the same class, in point order:
         ``{"stability", "start", "stop", "points", "max_abs"}`` (``max_abs`` the largest
@@ -387,8 +497,13 @@ class Branch:
     # -- building -----------------------------------------------------------------------------
     def with_points(self, new: list[BranchPoint] | tuple[BranchPoint, ...]) -> Branch:
         """A copy with ``new`` points merged in (kept in increasing parameter order)."""
-        pts = sorted((*self.points, *new), key=lambda p: p.value)
+        pts = sorted((*self.points, *new), key=lambda p: p.position(self.origin))
         return replace(self, points=tuple(pts))
+
+    def with_events(self, new: list[Any] | tuple[Any, ...]) -> Branch:
+        """A copy with ``new`` events merged in (branch order)."""
+        return replace(self, events=tuple(sorted((*self.events, *new),
+                                                 key=lambda e: e.arclength)))
 
     def with_end(self, end: BranchEnd) -> Branch:
         """A copy with the end of ``end.side`` set (replacing an earlier one)."""
@@ -414,7 +529,9 @@ class Branch:
             "values": self.values.tolist(), "stability": self.stability,
             "max_abs": self.max_abs.tolist(), "iterations": self.iterations.tolist(),
             "residual": self.residual.tolist(), "background": self.background.tolist(),
-            "runs": self.stability_runs(), "options": self.options.to_dict(),
+            "runs": self.stability_runs(), "intervals": self.stability_intervals(),
+            "events": [e.to_dict(states) for e in self.events],
+            "options": self.options.to_dict(),
             "params": self.problem.params.to_dict(),
         }
         if states:
@@ -437,6 +554,10 @@ class Branch:
             lines.append(f"  {run['start']:.6g} .. {run['stop']:.6g}: "
                          f"{run['stability'] or 'no spectrum'} ({run['points']} points, "
                          f"max |lambda| up to {run['max_abs']:.6g})")
+        if any(p.stability for p in self.points):
+            lines.append(f"  stability: {self.stability_text()}")
+        for e in self.events:
+            lines.append(f"  event: {e.describe()}")
         lines.append(f"  Newton updates per point: mean {float(np.mean(self.iterations)):.2f}, "
                      f"max residual {float(np.max(self.residual)):.1e}")
         lines.append(f"  stopped: {self.stop_reason}")
@@ -460,7 +581,11 @@ class Branch:
             "wall_time": self._stack("wall_time"),
             "status": _strings([p.status for p in self.points]),
             "spectrum_message": _strings([p.spectrum_message for p in self.points]),
+            "arclength": np.array([p.position(self.origin) for p in self.points], float),
         }
+        for name in RAGGED:
+            arrays.update(_ragged(name, [getattr(p, name) for p in self.points]))
+        arrays.update(events_arrays(self.events, n))
         family = family_of(self.problem)
         if family.kind == "TravelingBreather":  # the records only traveling points have
             arrays.update({
@@ -471,14 +596,14 @@ class Branch:
                                        for p in self.points], dtype=int),
                 "null_vectors": self._null_stack(),
             })
-        attrs = {f"problem_{k}": v for k, v in family.to_dict(self.problem).items()}
-        attrs["problem_kind"] = family.kind
+        attrs = problem_attrs(self.problem)
         attrs.update({
             "parameter": self.parameter, "form": self.form, "symmetry": self.symmetry or "",
             "options_json": json.dumps(self.options.to_dict()), "origin": float(self.origin),
             "targets_json": json.dumps([float(t) for t in self.targets]),
             "ends_json": json.dumps([e.to_dict() for e in self.ends]),
             "stop_code": self.stop_code, "points": n_pts,
+            "events_json": json.dumps([e.to_dict() for e in self.events]),
         })
         return write_result(path, KIND, arrays=arrays, parameters=self.problem.params.to_dict(),
                             extra_attrs=attrs)
@@ -487,11 +612,7 @@ class Branch:
     def load(cls, path: str | os.PathLike[str]) -> Branch:
         """Read a file written by :meth:`save`."""
         arrays, parameters, attrs = read_result(path, KIND)
-        params = LatticeParams.from_dict(parameters)
-        prob = {k[len("problem_"):]: v for k, v in attrs.items() if k.startswith("problem_")
-                and k != "problem_kind"}
-        family = family_by_kind(str(attrs.get("problem_kind", "Breather")))
-        problem = family.from_dict(params, prob)
+        problem = problem_from_attrs(LatticeParams.from_dict(parameters), attrs)
         options = ContinuationOptions.from_dict(json.loads(attrs["options_json"]))
         symmetry = str(attrs.get("symmetry", "")) or None
         n_pts = int(attrs["points"])
@@ -519,12 +640,14 @@ class Branch:
                 tolerance=float(arrays["tolerance"][i]), spectrum_message=messages[i],
                 background=float(arrays["background"][i]),
                 in_band=bool(arrays["in_band"][i]), in_replica=bool(arrays["in_replica"][i]),
-                wall_time=float(arrays["wall_time"][i]), **_traveling_fields(arrays, i)))
+                wall_time=float(arrays["wall_time"][i]), **_traveling_fields(arrays, i),
+                **_optional_fields(arrays, i)))
         ends = tuple(BranchEnd(str(e["side"]), str(e["code"]), str(e["reason"]),
                                float(e["value"])) for e in json.loads(attrs["ends_json"]))
         targets = tuple(float(t) for t in json.loads(attrs["targets_json"]))
+        events = events_from(json.loads(str(attrs.get("events_json", "[]"))), arrays)
         return cls(problem, str(attrs["parameter"]), tuple(points), str(attrs["form"]), symmetry,
-                   options, float(attrs["origin"]), targets, ends)
+                   options, float(attrs["origin"]), targets, ends, events)
 
 
     # -- display ------------------------------------------------------------------------------

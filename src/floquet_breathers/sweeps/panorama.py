@@ -30,10 +30,16 @@ from floquet_breathers.continuation import (
     ContinuationOptions,
     continue_both_ways,
 )
-from floquet_breathers.io import read_result, write_json_atomic, write_result
+from floquet_breathers.io import read_result, write_result
 from floquet_breathers.model.params import LatticeParams
 from floquet_breathers.orbits import FAMILIES, BreatherProblem, FrequencyRatio, parse_coding
-from floquet_breathers.sweeps.jobs import Job, SweepError, failure_path, result_path
+from floquet_breathers.sweeps.jobs import (
+    Job,
+    SweepError,
+    claim_folder,
+    failure_path,
+    result_path,
+)
 from floquet_breathers.sweeps.runner import SweepReport, run_sweep
 
 KIND = "Panorama"
@@ -180,6 +186,9 @@ class Panorama:
         Keys with no result file (not run yet, or failed: see ``failures``).
     failures : dict
         ``key -> error message`` of failed jobs.
+    events : list of dict
+        The located events of every branch: ``{"m_m", "family", "type", "wb", "Omega",
+        "amplitude"}``.
     """
 
     spec: PanoramaSpec
@@ -192,6 +201,7 @@ class Panorama:
     branches: dict[str, dict[str, Any]]
     missing: tuple[str, ...] = ()
     failures: dict[str, str] = field(default_factory=dict)
+    events: list[dict[str, Any]] = field(default_factory=list)
 
     def __len__(self) -> int:
         return int(self.wb.size)
@@ -203,7 +213,13 @@ class Panorama:
         cols: dict[str, list] = {k: [] for k in ("m_m", "family", "Omega", "wb", "max_abs",
                                                  "stability")}
         info = {}
+        events: list[dict[str, Any]] = []
         for (m, fam), branch in sorted(found.items()):
+            ratio = spec.ratio(m)
+            events += [{"m_m": int(m), "family": fam, "type": e.type, "wb": float(e.value),
+                        "Omega": float(ratio.omega_for(e.value)),
+                        "amplitude": float(e.amplitude)} for e in branch.events
+                       if branch.parameter == "wb"]
             info[spec.key(m, fam)] = {
                 "points": len(branch), "stop_reason": branch.stop_reason,
                 "wb_range": [float(branch.wb.min()), float(branch.wb.max())] if len(branch)
@@ -218,7 +234,7 @@ class Panorama:
         return cls(spec, np.array(cols["m_m"], int), np.array(cols["family"], dtype=str),
                    np.array(cols["Omega"], float), np.array(cols["wb"], float),
                    np.array(cols["max_abs"], float), np.array(cols["stability"], dtype=str),
-                   info, tuple(missing), dict(failures or {}))
+                   info, tuple(missing), dict(failures or {}), events)
 
     @classmethod
     def from_dir(cls, out_dir: str | os.PathLike[str], spec: PanoramaSpec | None = None
@@ -257,7 +273,7 @@ class Panorama:
     def to_dict(self) -> dict[str, Any]:
         return {"spec": self.spec.to_dict(), "points": len(self), "counts": self.counts(),
                 "branches": self.branches, "missing": list(self.missing),
-                "failures": self.failures}
+                "failures": self.failures, "events": self.events}
 
     def save(self, path: str | os.PathLike[str]) -> Path:
         """One HDF5 file with the point table (``kind = "Panorama"``)."""
@@ -270,7 +286,8 @@ class Panorama:
         attrs = {"spec_json": json.dumps(self.spec.to_dict()),
                  "branches_json": json.dumps(self.branches),
                  "missing_json": json.dumps(list(self.missing)),
-                 "failures_json": json.dumps(self.failures)}
+                 "failures_json": json.dumps(self.failures),
+                 "events_json": json.dumps(self.events)}
         return write_result(path, KIND, arrays=arrays, parameters=self.spec.params.to_dict(),
                             extra_attrs=attrs)
 
@@ -288,7 +305,8 @@ class Panorama:
                    np.asarray(arrays["max_abs"], float), text(arrays["stability"]),
                    json.loads(attrs["branches_json"]),
                    tuple(json.loads(attrs["missing_json"])),
-                   json.loads(attrs["failures_json"]))
+                   json.loads(attrs["failures_json"]),
+                   json.loads(str(attrs.get("events_json", "[]"))))
 
 
 def read_spec_file(path: Path) -> dict[str, Any]:
@@ -317,16 +335,7 @@ def run_panorama(spec: PanoramaSpec, out_dir: str | os.PathLike[str],
     refused (its files would be mixed up) - use a new folder.
     """
     out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    spec_path = out_dir / SPEC_FILE
-    mine = spec.to_dict()
-    if spec_path.exists():
-        theirs = read_spec_file(spec_path)
-        if theirs != json.loads(json.dumps(mine)):
-            raise SweepError(f"{out_dir} holds a panorama with other settings ({SPEC_FILE} "
-                             "differs); use another --out folder or delete that one")
-    else:
-        write_json_atomic(spec_path, mine)
+    claim_folder(out_dir, SPEC_FILE, spec.to_dict(), read_spec_file, "panorama")
     report = run_sweep(spec.jobs(), out_dir, workers=workers, scheduler=scheduler,
                        progress=progress, retry_failed=retry_failed)
     return Panorama.from_dir(out_dir, spec), report

@@ -1,0 +1,678 @@
+"""Events along a branch: detected between neighbouring points, located by secant/bisection.
+
+Every point of a branch carries its Floquet spectrum.  For each pair ``lambda, 1/lambda``
+the number ``mu = (lambda + 1/lambda)/2 - 1`` (the eigenvalues of the half-period
+reduction ``P - I`` of reversible orbits, :mod:`floquet_breathers.stability.reversible`;
+from the multipliers, one per pair, otherwise) is real in ``[-2, 0]`` on the unit circle,
+real ``> 0`` for a real pair beyond +1, real ``< -2`` beyond -1 and complex for a
+quadruplet.  So each kind of change is the sign change of a smooth scalar test function
+of one or two tracked ``mu`` (resolved: ``|mu|`` beyond the point's stated resolution on
+both sides, so a pair unresolved at +1 - slow modulation - makes no event):
+
+==================== ===================================================== ==============
+type                 detected (a count changes between two points)         test function
+==================== ===================================================== ==============
+``fold``             the tangent's parameter component changes sign        ``t_s``
+``real``             number of real ``mu > 0``                             ``mu``
+``period-doubling``  number of real ``mu < -2``                            ``mu + 2``
+``krein-collision``  number of complex ``mu`` grows                        ``(mu_1 - mu_2)^2``
+``restabilization``  number of complex ``mu`` falls                        ``(mu_1 - mu_2)^2``
+``band-entry/exit``  number of localized modes on the circle falls / grows distance to band
+``delocalized``      the background passes ``max_background`` (branch end) background - max
+==================== ===================================================== ==============
+
+For the Krein collision the two colliding ``mu`` (real, distinct) turn into a complex
+pair, so ``(mu_1 - mu_2)^2`` goes from positive to negative through the double
+eigenvalue.  The band is where the multipliers of the lattice at rest sit (phonon band
+and its modulation replicas, which coincide on the unit circle since ``Omega T = 2 pi
+m_m``); a localized mode's argument at its distance from the nearest band edge.
+
+**Location.**  Between the points ``z_a = (x_a, s_a)`` and ``z_b`` the orbits on the
+planes ``<c, z - z_a - sigma c>_W = 0`` (``c = z_b - z_a``, bordered Newton of
+:mod:`.bordered`) parametrize the branch by ``sigma`` in ``[0, 1]`` also through a fold.
+The root of the test function is found by Brent's method (secant and inverse quadratic
+steps with bisection safeguards; each evaluation: one orbit solve and its spectrum) to
+``event_tol`` in the parameter (for a fold, where the parameter is stationary, to
+``sqrt(event_tol)`` in arclength, i.e. ``~event_tol`` in the parameter).  Nothing is
+refined on a grid.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+from types import SimpleNamespace
+from typing import Any
+
+import numpy as np
+import scipy.optimize
+
+from floquet_breathers.continuation.bordered import PathSystem, point_z, solve_on_plane, tangent
+from floquet_breathers.continuation.event_record import BranchEvent
+from floquet_breathers.continuation.family import family_of
+from floquet_breathers.continuation.options import ContinuationOptions
+from floquet_breathers.orbits import Breather, SolverStatus
+from floquet_breathers.stability import FloquetSpectrum, floquet_spectrum
+from floquet_breathers.stability.classify import multipliers_from_mu
+
+#: Largest number of orbit solves spent locating one event.
+MAX_EVALUATIONS = 60
+#: Arguments this close to 0 or pi are not band events (multipliers at +-1).
+AXIS_GAP = 1e-4
+#: Smallest resolution used for mu (round-off of a well-conditioned spectrum).
+MU_FLOOR = 1e-12
+
+
+# -- the spectrum as pairs -------------------------------------------------------------------
+def pair_mu(multipliers: np.ndarray) -> np.ndarray:
+    """One ``mu = (lambda + 1/lambda)/2 - 1`` per pair ``lambda, 1/lambda`` (greedy
+    matching of the equal values each pair gives)."""
+    lam = np.asarray(multipliers, complex).reshape(-1)
+    if not lam.size:
+        return np.zeros(0, complex)
+    values = 0.5 * (lam + 1.0 / lam) - 1.0
+    left = list(range(values.size))
+    out = []
+    while left:
+        i = left.pop(0)
+        if left:
+            j = min(left, key=lambda k: abs(values[k] - values[i]))
+            left.remove(j)
+            out.append(0.5 * (values[i] + values[j]))
+        else:
+            out.append(values[i])
+    return np.array(out, complex)
+
+
+def point_mu(point: Any) -> np.ndarray:
+    """The ``mu`` of a point (its reduced spectrum, else from its multipliers)."""
+    mu = np.asarray(getattr(point, "mu", np.zeros(0)), complex)
+    return mu if mu.size else pair_mu(point.multipliers)
+
+
+def resolution(point: Any) -> float:
+    tol = float(getattr(point, "tolerance", math.nan))
+    return max(tol if math.isfinite(tol) else 0.0, MU_FLOOR)
+
+
+@dataclass(frozen=True)
+class Census:
+    """Counts of a point's spectrum (module docstring)."""
+
+    real: int
+    doubling: int
+    complex: int
+    internal: int
+
+    @classmethod
+    def of(cls, point: Any) -> Census:
+        mu = point_mu(point)
+        thr = resolution(point)
+        on_axis = np.abs(mu.imag) <= thr
+        return cls(int(np.count_nonzero(on_axis & (mu.real > thr))),
+                   int(np.count_nonzero(on_axis & (mu.real < -2.0 - thr))),
+                   int(np.count_nonzero(~on_axis)),
+                   int(np.asarray(getattr(point, "internal_angles", ())).size))
+
+
+# -- orbits between two points -------------------------------------------------------------
+@dataclass
+class Probe:
+    """An orbit solved on a plane between two points, with its spectrum on demand."""
+
+    z: np.ndarray
+    u0: np.ndarray
+    p0: np.ndarray
+    value: float
+    residual: float
+    _spectrum: FloquetSpectrum | None = None
+
+
+class Segment:
+    """The branch between two accepted points ``a`` and ``b`` (module docstring)."""
+
+    def __init__(self, branch: Any, a: Any, b: Any, options: ContinuationOptions) -> None:
+        self.branch = branch
+        self.a, self.b = a, b
+        self.options = options
+        self.family = family_of(branch.problem)
+        rows = getattr(a, "null_vectors", None)
+        self.system = PathSystem.create(branch.problem, branch.parameter, branch.form,
+                                        a.value, options, phase_rows=rows,
+                                        n_steps=max(int(a.n_steps), int(b.n_steps)))
+        self.za = point_z(self.system, a)
+        self.zb = point_z(self.system, b)
+        self.chord = self.zb - self.za
+        self.evaluations = 0
+
+    def probe(self, sigma: float) -> Probe | None:
+        """The orbit on the plane at ``sigma`` (None if Newton fails there)."""
+        self.evaluations += 1
+        guess = self.za + sigma * self.chord
+        result = solve_on_plane(self.system, guess, self.chord, guess, self.options,
+                                phase_anchor=self.za[:-1])
+        if not result.converged or not np.all(np.isfinite(result.x)):
+            return None
+        z = result.x
+        u0, p0 = self.system.state(z[:-1], float(z[-1]))
+        return Probe(z, u0, p0, float(z[-1]), float(np.max(np.abs(result.residual))))
+
+    def spectrum(self, probe: Probe) -> FloquetSpectrum:
+        if probe._spectrum is None:
+            problem = self.system.problem(probe.value)
+            point = SimpleNamespace(u0=probe.u0, p0=probe.p0, n_steps=self.system.n_steps)
+            probe._spectrum = self.family.spectrum(problem, point, self.branch.symmetry,
+                                                   self.options.shooting.scheme)
+        return probe._spectrum
+
+    def background(self, probe: Probe) -> float:
+        problem = self.system.problem(probe.value)
+        if self.family.kind == "Breather":
+            return Breather(problem, probe.u0, probe.p0, SolverStatus(True, "")
+                            ).background().relative
+        from floquet_breathers.orbits.traveling import motion_of
+
+        return motion_of(problem, probe.u0, probe.p0, self.system.n_steps,
+                         self.options.shooting.scheme).wing_relative
+
+
+# -- root finding ----------------------------------------------------------------------------
+class _Lost(Exception):
+    """The orbit or its tracked multiplier was lost inside the bracket."""
+
+
+def find_root(segment: Segment, test: Callable[[Probe], float | None], g_a: float,
+              g_b: float, tol: float, stationary: bool = False, prefer_negative: bool = False
+              ) -> tuple[Probe | None, float]:
+    """Brent's method (secant / inverse quadratic steps safeguarded by bisection,
+    :func:`scipy.optimize.brentq`) on ``sigma`` in ``[0, 1]`` for ``test`` (values ``g_a``,
+    ``g_b`` of opposite signs at the ends), to a ``sigma`` tolerance that is ``tol`` in the
+    parameter (``stationary``: a fold, where the parameter is stationary, ``sqrt(tol)`` in
+    arclength).  Returns the probe at the root (``prefer_negative``: the nearest one with a
+    negative value) and its test value; (None, nan) if the orbit is lost."""
+    span = abs(segment.b.value - segment.a.value)
+    length = segment.system.norm(segment.chord)
+    if stationary:
+        xtol = math.sqrt(tol) / max(length, 1e-300)
+    else:
+        xtol = tol / max(span, 1e-300)
+    seen: dict[float, tuple[Probe, float]] = {}
+
+    def g(sigma: float) -> float:
+        if sigma <= 0.0:
+            return g_a
+        if sigma >= 1.0:
+            return g_b
+        if segment.evaluations >= MAX_EVALUATIONS:
+            raise _Lost
+        probe = segment.probe(sigma)
+        value = None if probe is None else test(probe)
+        if probe is None or value is None or not math.isfinite(value):
+            raise _Lost
+        seen[sigma] = (probe, value)
+        return value
+
+    try:
+        root = scipy.optimize.brentq(g, 0.0, 1.0, xtol=min(max(xtol, 1e-15), 0.1),
+                                     rtol=4 * np.finfo(float).eps, maxiter=MAX_EVALUATIONS)
+    except (_Lost, RuntimeError, ValueError):
+        root = None
+    if not seen:
+        return None, math.nan
+    if root is None:
+        return (None, math.nan)
+    pool = [(abs(k - root), v) for k, v in seen.items()
+            if not prefer_negative or v[1] < 0] or [(abs(k - root), v) for k, v in seen.items()]
+    if not prefer_negative and root not in seen:
+        pool = [(0.0, (segment.probe(root), None))] + pool
+        probe0 = pool[0][1][0]
+        if probe0 is not None:
+            value = test(probe0)
+            if value is not None:
+                return probe0, float(value)
+        pool = pool[1:]
+    return min(pool, key=lambda item: item[0])[1]
+
+
+# -- tracked multipliers ---------------------------------------------------------------------
+def _nearest(values: np.ndarray, target: complex, count: int = 1) -> np.ndarray:
+    return np.argsort(np.abs(values - target))[:count]
+
+
+def _mu_pairs_of(spectrum: FloquetSpectrum) -> np.ndarray:
+    return spectrum.mu if spectrum.mu.size else pair_mu(spectrum.multipliers)
+
+
+def _involved(spectrum: FloquetSpectrum, mus: list[complex]) -> tuple[np.ndarray, np.ndarray,
+                                                                        np.ndarray]:
+    """Multipliers (upper half plane / modulus >= 1 representative), eigenvectors and
+    Krein signs of the pairs of the given ``mu``."""
+    lam = spectrum.multipliers
+    picked: list[int] = []
+    for mu in mus:
+        plus = multipliers_from_mu(np.array([mu]))[0]
+        for i in _nearest(lam, plus, lam.size):
+            if int(i) not in picked:
+                picked.append(int(i))
+                break
+    idx = np.array(picked, int)
+    return lam[idx], spectrum.eigenvectors[:, idx], np.asarray(spectrum.krein)[idx]
+
+
+def _krein_on_circle(point: Any, mus: list[complex]) -> np.ndarray:
+    """Krein signatures stored at a point for the multipliers of the given real ``mu``
+    (the upper-half-plane member of each pair on the circle)."""
+    lam = np.asarray(point.multipliers, complex)
+    krein = np.asarray(point.krein, int)
+    if not lam.size:
+        return np.zeros(0, int)
+    out = []
+    for mu in mus:
+        m = float(np.real(mu))
+        target = complex(1.0 + m, math.sqrt(max(-m * (2.0 + m), 0.0)))
+        out.append(int(krein[int(_nearest(lam, target)[0])]))
+    return np.array(out, int)
+
+
+def _collision_signatures(point: Any, where: complex) -> np.ndarray:
+    """The Krein signatures of the two multipliers on the unit circle nearest the
+    collision point ``where``, at a point where they are still (or again) on the circle:
+    of the four nearest there, the closest two of opposite signature (else the closest
+    two)."""
+    lam = np.asarray(point.multipliers, complex)
+    krein = np.asarray(point.krein, int)
+    if not lam.size:
+        return np.zeros(0, int)
+    target = complex(math.cos(np.angle(where)), abs(math.sin(np.angle(where))))
+    upper = np.flatnonzero((np.abs(np.abs(lam) - 1.0) <= 1e-6) & (lam.imag >= 0))
+    order = upper[np.argsort(np.abs(lam[upper] - target))][:4]
+    signs = krein[order]
+    for x in range(order.size):
+        for y in range(x + 1, order.size):
+            if signs[x] * signs[y] < 0:
+                return np.array([signs[x], signs[y]], int)
+    return signs[:2]
+
+
+def _parity(problem: Any, vector: np.ndarray, u0: np.ndarray, p0: np.ndarray) -> float:
+    """``<v, R v> / <v, v>`` for the reflection ``R`` about the orbit's largest site."""
+    n = u0.size
+    amp = np.hypot(u0, p0)
+    c = int(np.argmax(amp))
+    refl = (2 * c - np.arange(n)) % n
+    v = np.asarray(vector, complex).reshape(2, n)
+    rv = v[:, refl]
+    norm = float(np.real(np.vdot(v, v)))
+    return float(np.real(np.vdot(v, rv))) / norm if norm > 0 else 0.0
+
+
+def centre_amplitude(problem: Any, u0: np.ndarray, p0: np.ndarray) -> float:
+    """``sqrt(u_c^2 + (p_c / w)^2)`` at the largest site (``w``: wb or omega_i)."""
+    w = float(getattr(problem, "wb", getattr(problem, "omega_i", 1.0)))
+    return float(np.max(np.hypot(u0, p0 / w)))
+
+
+# -- the events of one segment --------------------------------------------------------------
+def _ordered_classes(a: Any, b: Any) -> tuple[str, str]:
+    return (a.stability, b.stability) if a.value <= b.value else (b.stability, a.stability)
+
+
+def _make(segment: Segment, kind: str, probe: Probe, g: float, detail: str,
+          lam: np.ndarray, vec: np.ndarray, krein: np.ndarray) -> BranchEvent:
+    a, b = segment.a, segment.b
+    below, above = _ordered_classes(a, b)
+    frac = float(np.clip((probe.z - segment.za) @ (segment.system.weights(probe.z.size)
+                                                  * segment.chord)
+                         / max(segment.system.norm(segment.chord) ** 2, 1e-300), 0.0, 1.0))
+    pos_a = a.position(segment.branch.origin)
+    pos_b = b.position(segment.branch.origin)
+    return BranchEvent(kind, segment.branch.parameter, probe.value,
+                       pos_a + frac * (pos_b - pos_a), np.asarray(lam, complex),
+                       np.asarray(vec, complex).reshape(2 * probe.u0.size, -1),
+                       np.asarray(krein, int), probe.u0, probe.p0,
+                       centre_amplitude(segment.system.problem(probe.value), probe.u0,
+                                        probe.p0),
+                       detail, below, above, (float(a.value), float(b.value)), float(g),
+                       segment.evaluations, segment.system.n_steps, probe.residual)
+
+
+def _ordered_real(mu: np.ndarray, target: float) -> np.ndarray:
+    """Real ``mu`` (``|Im mu| <= 1e-9 (1 + |mu|)``) as distances beyond ``target``
+    (``mu`` for +1, ``-2 - mu`` for -1), largest first."""
+    real = mu[np.abs(mu.imag) <= 1e-9 * (1.0 + np.abs(mu))].real
+    beyond = real - target if target == 0.0 else -2.0 - real
+    return np.sort(beyond)[::-1]
+
+
+def _track_real(segment: Segment, target: float, kind: str, census_a: Census,
+                census_b: Census) -> list[BranchEvent]:
+    """Real ``mu`` through ``target`` (0: +1, -2: -1), one event per change of the count.
+
+    The test function of the crossing from ``k`` to ``k + 1`` pairs beyond ``target`` is
+    the ``(k + 1)``-th largest distance beyond it (an order statistic: continuous, and
+    robust when several pairs - degenerate phonons - cross in one interval)."""
+    a, b = segment.a, segment.b
+    count_a = census_a.real if target == 0.0 else census_a.doubling
+    count_b = census_b.real if target == 0.0 else census_b.doubling
+    found = []
+    low, high = sorted((count_a, count_b))
+    for level in range(low, high):
+        def test(probe: Probe, level: int = level) -> float | None:
+            d = _ordered_real(_mu_pairs_of(segment.spectrum(probe)), target)
+            return float(d[level]) if d.size > level else None
+
+        d_a = _ordered_real(point_mu(a), target)
+        d_b = _ordered_real(point_mu(b), target)
+        if d_a.size <= level or d_b.size <= level:
+            continue
+        g_a, g_b = float(d_a[level]), float(d_b[level])
+        if g_a * g_b >= 0:
+            continue
+        segment.evaluations = 0
+        probe, g = find_root(segment, test, g_a, g_b, segment.options.event_tol)
+        if probe is None:
+            continue
+        spec = segment.spectrum(probe)
+        mu = _mu_pairs_of(spec)
+        tracked = (g + target) if target == 0.0 else (-2.0 - g)
+        lam, vec, krein = _involved(spec, [mu[_nearest(mu, tracked)[0]]])
+        if krein.size and krein[0] == 0:  # at the collision: the signature before it
+            krein = _krein_on_circle(a if count_a < count_b else b, [tracked])
+        detail = "onset" if (count_b > count_a) == (b.value >= a.value) else "end"
+        if kind == "real" and vec.size:
+            parity = _parity(segment.system.problem(probe.value), vec[:, 0], probe.u0,
+                             probe.p0)
+            detail += ("; symmetry-breaking (eigenvector odd about the centre)"
+                       if parity < -0.5 else "; symmetric eigenvector" if parity > 0.5
+                       else "")
+        found.append(_make(segment, kind, probe, g, detail, lam, vec, krein))
+    return _merge(found, segment.options.event_tol)
+
+
+def _merge(events: list[BranchEvent], tol: float) -> list[BranchEvent]:
+    """One event for coincident ones of a type (a degenerate pair crossing together)."""
+    out: list[BranchEvent] = []
+    for e in events:
+        twin = next((o for o in out if o.type == e.type and abs(o.value - e.value) < 10 * tol),
+                    None)
+        if twin is None:
+            out.append(e)
+        else:
+            count = int(twin.extra.get("multiplicity", 1)) + 1
+            out[out.index(twin)] = replace(twin, extra={**twin.extra, "multiplicity": count})
+    return out
+
+
+def _sigma_of(segment: Segment, probe: Probe) -> float:
+    w = segment.system.weights(probe.z.size)
+    return float((probe.z - segment.za) @ (w * segment.chord)
+                 / max(float(segment.chord @ (w * segment.chord)), 1e-300))
+
+
+def _collision_centres(a: Any, b: Any, census_a: Census, census_b: Census
+                       ) -> tuple[float, float]:
+    """Where on the real mu axis the new complex pair sits at the end that has it, and the
+    nearest non-degenerate close pair at the other end."""
+    grows = census_b.complex > census_a.complex
+    cplx_pt, real_pt = (b, a) if grows else (a, b)
+    mu_c = point_mu(cplx_pt)
+    cand = np.flatnonzero(np.abs(mu_c.imag) > resolution(cplx_pt))
+    c_complex = float(mu_c[cand[np.argmin(np.abs(mu_c[cand].imag))]].real) if cand.size else 0.0
+    mu_r = np.sort(point_mu(real_pt).real)
+    gaps = np.diff(mu_r)
+    mids = 0.5 * (mu_r[1:] + mu_r[:-1])
+    ok = gaps > 1e-9 * (1.0 + np.abs(mids))
+    c_real = float(mids[int(np.argmin(np.where(ok, np.abs(mids - c_complex) + gaps, np.inf)))]
+                   ) if np.any(ok) else c_complex
+    return (c_real, c_complex) if grows else (c_complex, c_real)
+
+
+def _track_collision(segment: Segment, census_a: Census, census_b: Census
+                     ) -> list[BranchEvent]:
+    """Two real ``mu`` colliding into a complex pair (or the reverse), one event per new
+    pair.  Test function: ``-(Im mu)^2`` of the ``k``-th complex pair (by decreasing
+    ``|Im mu|``) where it exists, and before the collision the squared gap ``(mu_1 -
+    mu_2)^2`` of the nearest non-degenerate neighbours next to the collision point (ring
+    phonons come in equal pairs): both linear in the distance from the collision, of
+    opposite signs."""
+    a, b = segment.a, segment.b
+    low, high = sorted((census_a.complex // 2, census_b.complex // 2))
+    found = []
+    centres = _collision_centres(a, b, census_a, census_b)
+    for level in range(low, high):
+        def signed(mu: np.ndarray, thr: float, centre: float, level: int = level) -> float:
+            imag = np.sort(np.abs(mu.imag[mu.imag > thr]))[::-1]
+            if imag.size > level:
+                return -float(imag[level]) ** 2
+            # still real: the squared gap of the nearest non-degenerate neighbours (ring
+            # phonons come in equal pairs) next to where the pair will collide
+            real = np.sort(mu.real[np.abs(mu.imag) <= thr])
+            gaps = np.diff(real)
+            mids = 0.5 * (real[1:] + real[:-1])
+            ok = gaps > 1e-9 * (1.0 + np.abs(mids))
+            if not np.any(ok):
+                return 1e-6
+            k = int(np.argmin(np.where(ok, np.abs(mids - centre), np.inf)))
+            return float(gaps[k]) ** 2
+
+        def test(probe: Probe, level: int = level) -> float:
+            spec = segment.spectrum(probe)
+            thr = max(float(spec.mu_tolerance) if math.isfinite(spec.mu_tolerance) else 0.0,
+                      MU_FLOOR)
+            sigma = _sigma_of(segment, probe)
+            centre = centres[0] + sigma * (centres[1] - centres[0])
+            return signed(_mu_pairs_of(spec), thr, centre, level)
+
+        def value(point: Any, centre: float, level: int = level) -> float:
+            return signed(point_mu(point), resolution(point), centre, level)
+
+        g_a, g_b = value(a, centres[0]), value(b, centres[1])
+        if g_a * g_b >= 0:
+            continue
+        segment.evaluations = 0
+        probe, g = find_root(segment, test, g_a, g_b, segment.options.event_tol,
+                             prefer_negative=True)
+        if probe is None:
+            continue
+        spec = segment.spectrum(probe)
+        mu = _mu_pairs_of(spec)
+        # the colliding pair: the complex one with the smallest |Im| (or, at the collision,
+        # the closest two real ones not degenerate with each other)
+        real_side = a if g_a > 0 else b
+        width = math.sqrt(max(-g, 0.0))
+        i = int(np.argmin(np.abs(np.abs(mu.imag) - width) + 1e3 * (mu.imag < 0)))
+        pair = [mu[i], np.conj(mu[i])]
+        lam, vec, _ = _involved(spec, pair)
+        krein = _collision_signatures(real_side, complex(lam[0]) if lam.size else 1.0)
+        # named in increasing parameter: the onset of the oscillatory instability
+        grows = census_b.complex > census_a.complex
+        kind = "krein-collision" if (grows == (b.value >= a.value)) else "restabilization"
+        detail = ("opposite Krein signatures" if krein.size == 2 and krein[0] * krein[1] < 0
+                  else "Krein signatures " + "/".join(f"{int(k):+d}" for k in krein))
+        found.append(_make(segment, kind, probe, g, detail, lam, vec, krein))
+    return _merge(found, segment.options.event_tol)
+
+
+def _band_distance(internal: np.ndarray, band: np.ndarray) -> np.ndarray:
+    """Signed distance of each argument from the band set (positive outside the arc
+    ``[min band, max band]``, negative inside)."""
+    if not band.size:
+        return np.full(internal.size, np.inf)
+    lo, hi = float(np.min(band)), float(np.max(band))
+    inside = (internal >= lo) & (internal <= hi)
+    outside = np.minimum(np.abs(internal - lo), np.abs(internal - hi))
+    return np.where(inside, -np.minimum(internal - lo, hi - internal), outside)
+
+
+def _circle_angles(multipliers: np.ndarray) -> np.ndarray:
+    lam = np.asarray(multipliers, complex)
+    keep = (np.abs(np.abs(lam) - 1.0) <= 1e-6) & (lam.imag >= 0)
+    return np.abs(np.angle(lam[keep]))
+
+
+def _track_band(segment: Segment, census_a: Census, census_b: Census) -> list[BranchEvent]:
+    """A localized mode entering (count falls) or leaving (grows) the band.  Test
+    function: the signed distance from the band arc of the multiplier on the circle
+    followed from the localized mode's argument (interpolated between the two points)."""
+    a, b = segment.a, segment.b
+    more_a = census_a.internal > census_b.internal
+    outer, inner_pt = (a, b) if more_a else (b, a)
+    angles = np.asarray(outer.internal_angles, float)
+    if not angles.size:
+        return []
+    band = {id(p): np.asarray(p.band_angles, float) if np.asarray(p.band_angles).size else
+            band_angles(segment.system.problem(p.value), p.n_steps, segment.options)
+            for p in (a, b)}
+    dist = _band_distance(angles, band[id(outer)])
+    k = int(np.argmin(np.abs(dist)))
+    if dist[k] <= 0:
+        return []
+    tracked_out = float(angles[k])
+    circle = _circle_angles(inner_pt.multipliers)
+    if not circle.size:
+        return []
+    tracked_in = float(circle[np.argmin(np.abs(circle - tracked_out))])
+    if _band_distance(np.array([tracked_in]), band[id(inner_pt)])[0] >= 0:
+        return []  # the count changed by the mode's localization only
+    ref_a, ref_b = (tracked_out, tracked_in) if more_a else (tracked_in, tracked_out)
+    g_a = float(_band_distance(np.array([ref_a]), band[id(a)])[0])
+    g_b = float(_band_distance(np.array([ref_b]), band[id(b)])[0])
+    if g_a * g_b >= 0:
+        return []
+
+    def test(probe: Probe) -> float | None:
+        spec = segment.spectrum(probe)
+        band = band_angles(segment.system.problem(probe.value), segment.system.n_steps,
+                           segment.options)
+        circle = _circle_angles(spec.multipliers)
+        if not circle.size:
+            return None
+        ref = ref_a + _sigma_of(segment, probe) * (ref_b - ref_a)
+        return float(_band_distance(circle[np.argmin(np.abs(circle - ref))][None], band)[0])
+
+    probe, g = find_root(segment, test, g_a, g_b, segment.options.event_tol)
+    if probe is None:
+        return []
+    spec = segment.spectrum(probe)
+    lam = spec.multipliers
+    ref = ref_a + _sigma_of(segment, probe) * (ref_b - ref_a)
+    k = int(np.argmin(np.abs(np.angle(lam) - ref)))
+    kind = "band-entry" if more_a == (b.value >= a.value) else "band-exit"
+    return [_make(segment, kind, probe, g, "localized mode at the band edge", lam[k:k + 1],
+                  spec.eigenvectors[:, k:k + 1], np.asarray(spec.krein)[k:k + 1])]
+
+
+def _track_fold(segment: Segment) -> BranchEvent | None:
+    ta, tb = np.asarray(segment.a.tangent), np.asarray(segment.b.tangent)
+    sign = 1.0
+
+    def test(probe: Probe) -> float | None:
+        t = tangent(segment.system, probe.z, segment.chord)
+        return sign * float(t[-1])
+
+    g_a = float(tangent(segment.system, segment.za, segment.chord)[-1]) if ta.size else 1.0
+    g_b = float(tangent(segment.system, segment.zb, segment.chord)[-1]) if tb.size else -1.0
+    if g_a * g_b >= 0:
+        return None
+    probe, g = find_root(segment, test, g_a, g_b, segment.options.event_tol, stationary=True)
+    if probe is None:
+        return None
+    t = tangent(segment.system, probe.z, segment.chord)
+    vec = np.concatenate(segment.system.state(t[:-1], probe.value)).astype(complex)
+    vec /= max(float(np.linalg.norm(vec)), 1e-300)
+    spec = segment.spectrum(probe) if segment.options.spectrum else None
+    lam = np.zeros(0, complex)
+    krein = np.zeros(0, int)
+    if spec is not None:
+        k = int(np.argmin(np.abs(spec.multipliers - 1.0)))
+        lam, krein = spec.multipliers[k:k + 1], np.asarray(spec.krein)[k:k + 1]
+    return _make(segment, "fold", probe, g, f"tangent's {segment.branch.parameter} component "
+                                            "changes sign", lam, vec[:, None], krein)
+
+
+def locate_between(branch: Any, a: Any, b: Any, options: ContinuationOptions
+                   ) -> list[BranchEvent]:
+    """The events between the neighbouring points ``a`` and ``b`` of ``branch``."""
+    found: list[BranchEvent] = []
+    ta, tb = np.asarray(a.tangent), np.asarray(b.tangent)
+    if ta.size and tb.size and float(ta[-1]) * float(tb[-1]) < 0:
+        event = _track_fold(Segment(branch, a, b, options))
+        if event is not None:
+            found.append(event)
+    if not (a.stability and b.stability):
+        return found
+    if options.event_scope == "changes" and a.stability == b.stability:
+        return found
+    ca, cb = Census.of(a), Census.of(b)
+    if ca.real != cb.real:
+        found += _track_real(Segment(branch, a, b, options), 0.0, "real", ca, cb)
+    if ca.doubling != cb.doubling:
+        found += _track_real(Segment(branch, a, b, options), -2.0, "period-doubling", ca, cb)
+    if ca.complex != cb.complex:
+        found += _track_collision(Segment(branch, a, b, options), ca, cb)
+    if ca.internal != cb.internal:
+        segment = Segment(branch, a, b, options)
+        found += _track_band(segment, ca, cb)
+    return found
+
+
+def locate_delocalization(branch: Any, a: Any, value: float, u0: np.ndarray, p0: np.ndarray,
+                          n_steps: int, options: ContinuationOptions) -> BranchEvent | None:
+    """Where the background passes ``max_background`` between the accepted point ``a``
+    and a converged but delocalized orbit ``(u0, p0)`` at ``value``."""
+    b = SimpleNamespace(value=value, u0=u0, p0=p0, n_steps=n_steps, stability="",
+                        arclength=math.nan, null_vectors=getattr(a, "null_vectors", None),
+                        position=lambda origin: value - origin)
+    segment = Segment(branch, a, b, options)
+    limit = options.max_background
+
+    def test(probe: Probe) -> float:
+        return segment.background(probe) - limit
+
+    probe, g = find_root(segment, test, float(a.background) - limit,
+                         segment.background(Probe(segment.zb, u0, p0, value, 0.0)) - limit,
+                         options.event_tol)
+    if probe is None:
+        return None
+    return _make(segment, "delocalized", probe, g, f"background {limit:g} of the core",
+                 np.zeros(0, complex), np.zeros((2 * u0.size, 0), complex), np.zeros(0, int))
+
+
+def internal_angles(spectrum: FloquetSpectrum) -> np.ndarray:
+    """Arguments in ``[0, pi]`` of the localized modes on the unit circle (pairs at +-1
+    excluded)."""
+    lam = spectrum.multipliers
+    on_circle = np.abs(np.abs(lam) - 1.0) <= np.maximum(spectrum.thresholds, 1e-9)
+    angle = np.abs(np.angle(lam))
+    # pairs at +-1 (the phase mode of an unmodulated orbit, events of their own) excluded
+    keep = (on_circle & np.asarray(spectrum.localized, bool) & (lam.imag >= 0)
+            & (angle > AXIS_GAP) & (angle < np.pi - AXIS_GAP))
+    return np.sort(angle[keep])
+
+
+def band_angles(problem: Any, n_steps: int, options: ContinuationOptions) -> np.ndarray:
+    """Arguments in ``[0, pi]`` of the multipliers of the lattice at rest (phonon band and
+    replicas) on the orbit's grid (for a uniform even ring, of a 4-site ring: the same band
+    edges).  Computed only where a band event is looked for."""
+    params = problem.params
+    shift = getattr(problem, "step", 0)
+    if params.h == 0 and params.boundary == "periodic" and params.N % 2 == 0 and not shift:
+        # a uniform ring at rest: its band edges are the q = 0 and q = pi modes, which a
+        # ring of 4 sites has too (a quarter of the cost)
+        params = params.with_(N=4)
+    n = params.N
+    rest = floquet_spectrum(params, np.zeros(n), np.zeros(n), 0.0, problem.period,
+                            int(n_steps), scheme=options.shooting.scheme, shift=shift)
+    return np.sort(np.abs(np.angle(rest.multipliers[rest.multipliers.imag >= 0])))
+
+
+def internal_and_band(problem: Any, spectrum: FloquetSpectrum, n_steps: int,
+                      options: ContinuationOptions) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`internal_angles` and :func:`band_angles` of one orbit."""
+    return internal_angles(spectrum), band_angles(problem, n_steps, options)
+
+
+__all__ = ["MAX_EVALUATIONS", "Census", "band_angles", "centre_amplitude", "internal_and_band",
+           "internal_angles",
+           "locate_between", "locate_delocalization", "pair_mu", "point_mu"]
