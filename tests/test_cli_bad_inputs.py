@@ -181,6 +181,14 @@ def _cases(f: Path) -> list[tuple[list[str], str]]:
         (["thermalize", "--plot", "adir"], "--plot adir is a directory"),
         (["thermalize", "--init", "random-positions", "--kinetic-energy", "1"],
          "--kinetic-energy"),
+        # -- --threads (one flag, every command) -----------------------------------------
+        *[([cmd, *extra, "--threads", bad], "argument --threads")
+          for cmd, extra in (("simulate", []), ("params", []), ("bands", []),
+                             ("breather", []), ("dispersion", []), ("thermalize", []),
+                             ("continue", ["--ratio", "10", "--wb-stop", "0.97"]),
+                             ("panorama", ["--out", "pan"]), ("traveling", []),
+                             ("reproduce", ["--out", "figs"]))
+          for bad in ("-1", "1.5", "x")],
         # -- reproduce ------------------------------------------------------------------
         (["reproduce", "--only", "fig_nope", "--out", "figs"], "argument --only"),
         (["reproduce", "--out", "afile"], "--out afile is a file"),

@@ -79,3 +79,57 @@ def test_a_pool_worker_reports_one_thread():
     ctx = multiprocessing.get_context("spawn")
     with ctx.Pool(1, initializer=threads.single_thread_worker) as pool:
         assert pool.map(_worker_threads, [0]) == [1]
+
+
+def test_a_dask_worker_reports_one_thread(tmp_path):
+    """The Dask backend runs every job on one kernel thread, whatever the worker's
+    environment says."""
+    distributed = pytest.importorskip("dask.distributed",
+                                      reason="dask[distributed] is not installed")
+    from floquet_breathers.sweeps.runner import execute_job_one_thread
+
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
+                                  dashboard_address=None, worker_dashboard_address=None,
+                                  env={threads.ENV_VARIABLE: "2"}) as cluster, \
+            distributed.Client(cluster) as client:
+        before = client.submit(_worker_threads, 0, pure=False).result()
+        answer = client.submit(execute_job_one_thread, _worker_threads, {"_": 0},
+                               pure=False).result()
+    assert before == min(2, threads.available_threads())
+    assert answer["result"] == 1
+
+
+def test_the_process_pool_of_sweeps_runs_one_thread_per_worker(tmp_path):
+    from floquet_breathers.sweeps import Job, run_sweep
+    from floquet_breathers.sweeps.jobs import load_dict_result
+
+    jobs = [Job(key=f"j{i}", function=_threads_dict, kwargs={"i": i}) for i in range(2)]
+    report = run_sweep(jobs, tmp_path, workers=2, progress=False)
+    assert report.ok
+    for i in range(2):
+        assert load_dict_result(tmp_path / f"j{i}.h5")["threads"] == 1
+
+
+def _threads_dict(i):
+    return {"threads": threads.get_threads(), "i": i}
+
+
+@pytest.mark.parametrize("value, expected", [("1", 1), ("0", None)])
+def test_the_threads_flag_sets_the_process_setting(value, expected, monkeypatch):
+    from floquet_breathers.cli import common
+
+    seen = []
+    monkeypatch.setattr(threads, "set_threads", lambda n: seen.append(n))
+    parser = common.Parser()
+    common.add_threads_argument(parser)
+    common.apply_threads_argument(parser.parse_args(["--threads", value]))
+    assert seen == [expected]
+
+
+def test_a_bad_thread_environment_is_refused_with_exit_2(monkeypatch, capsys):
+    from floquet_breathers.cli.main import main
+
+    monkeypatch.setenv(threads.ENV_VARIABLE, "many")
+    assert main(["params", "--json"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error:") and "FLOQUET_BREATHERS_THREADS" in err

@@ -283,6 +283,35 @@ COUNT = Number(1, integer=True)
 SEED = Number(0, 2**63 - 1, integer=True)
 
 
+THREADS = Number(0, integer=True)
+
+
+def add_threads_argument(parser: argparse.ArgumentParser) -> None:
+    """``--threads N``: kernel threads of this run, the same flag in every command
+    (``0`` or absent: the default policy, :mod:`floquet_breathers.integrators.threads`)."""
+    parser.add_argument("--threads", type=THREADS, default=0, metavar="N",
+                        help="threads of the compiled kernels: 0 (default) = the environment "
+                             "variable FLOQUET_BREATHERS_THREADS or all cores, with small "
+                             "lattices on one thread; sweep workers always use one each")
+
+
+def apply_threads_argument(args: argparse.Namespace) -> None:
+    """Make ``--threads`` the process setting (:func:`~floquet_breathers.integrators.threads.
+    set_threads`); more threads than numba has are reduced to that number with a note."""
+    from floquet_breathers.integrators import threads
+
+    wanted = int(getattr(args, "threads", 0) or 0)
+    if wanted == 0:
+        threads.get_threads()  # a bad FLOQUET_BREATHERS_THREADS is refused before computing
+        threads.set_threads(None)
+        return
+    available = threads.available_threads()
+    if wanted > available:
+        notify(args, f"--threads {wanted}: this machine runs at most {available} kernel "
+                     f"threads (cores or NUMBA_NUM_THREADS); using {available}")
+    threads.set_threads(min(wanted, available))
+
+
 def parse_modulation_phase(text: str) -> float:
     """``--modulation-phase``: ``0``/``max``, ``pi``/``min`` or any number expression."""
     value = str(text).strip().lower()

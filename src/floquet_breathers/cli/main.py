@@ -3,9 +3,10 @@
 Around every subcommand :func:`main` does what all of them share, in this order:
 
 1. parse (a bad flag: one line ``error: ...``, exit code 2, nothing written);
-2. check every output path the command declared (:func:`common.add_output_flag`) and
-   take its lock (``<output>.lock``; another live writer: refuse with its PID, exit 2,
-   or wait with ``--wait-lock``), before any computing;
+2. apply ``--threads`` (every command has it); check every output path the command
+   declared (:func:`common.add_output_flag`) and take its lock (``<output>.lock``;
+   another live writer: refuse with its PID, exit 2, or wait with ``--wait-lock``),
+   before any computing;
 3. run the command; refused input and numerical trouble (a blow-up, non-finite
    numbers) end in ``error: ...`` with exit code 2, Ctrl-C in ``interrupted; kept ...``
    with exit code 130 (SIGTERM: 143), a closed output pipe silently;
@@ -31,11 +32,13 @@ from floquet_breathers.cli.common import (
     NumericalTrouble,
     OutputSpec,
     Parser,
+    add_threads_argument,
+    apply_threads_argument,
     check_output_path,
     explicit_dests,
     notify,
 )
-from floquet_breathers.integrators import IntegrationBlowUp
+from floquet_breathers.integrators import IntegrationBlowUp, threads
 from floquet_breathers.io.lock import LockBusy, OutputLock
 
 #: Subcommand modules of this package; each defines ``register(subparsers)`` which adds
@@ -75,6 +78,8 @@ def build_parser() -> argparse.ArgumentParser:
     for name in COMMAND_MODULES:
         module = importlib.import_module(f"floquet_breathers.cli.{name}_cmd")
         module.register(subparsers)
+    for sub in subparsers.choices.values():  # one --threads flag, the same in every command
+        add_threads_argument(sub)
     parser.set_defaults(commands=subparsers.choices)
     return parser
 
@@ -164,6 +169,7 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError:  # not the main thread
         pass
     try:
+        apply_threads_argument(args)
         outputs.check()
         outputs.lock()
         return int(args.func(args) or 0)
@@ -199,6 +205,7 @@ def main(argv: list[str] | None = None) -> int:
         outputs.close()
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)
+        threads.set_threads(None)
 
 
 if __name__ == "__main__":

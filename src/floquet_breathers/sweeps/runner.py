@@ -19,6 +19,10 @@ Backends:
   or terminated, so only the finished jobs (already saved) remain;
 * ``scheduler="tcp://host:8786"``: a Dask distributed cluster through
   ``dask.distributed.Client(scheduler)``.  Dask is optional and imported only then.
+
+Every worker (pool process or Dask task) runs the kernels on one thread
+(:func:`~floquet_breathers.integrators.threads.single_thread_worker`): the sweep is
+parallel over jobs, and threads inside the workers would only oversubscribe the cores.
 """
 
 from __future__ import annotations
@@ -39,6 +43,7 @@ from typing import Any
 
 from tqdm import tqdm
 
+from floquet_breathers.integrators.threads import single_thread_worker
 from floquet_breathers.io import write_json_atomic
 from floquet_breathers.sweeps.jobs import (
     Job,
@@ -165,8 +170,18 @@ def _watch_parent(parent: int) -> None:
             os._exit(1)
 
 
+def execute_job_one_thread(function: Callable[..., Any], kwargs: Mapping[str, Any]
+                           ) -> dict[str, Any]:
+    """:func:`execute_job` on one kernel thread (:func:`threads.single_thread_worker`):
+    what a Dask worker runs, so workers sharing a machine do not oversubscribe it."""
+    single_thread_worker()
+    return execute_job(function, kwargs)
+
+
 def _worker_init(parent: int) -> None:
-    """Initializer of a pool worker: die with the parent, leave Ctrl-C to the parent."""
+    """Initializer of a pool worker: one kernel thread, die with the parent, leave Ctrl-C
+    to the parent."""
+    single_thread_worker()
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     if sys.platform.startswith("linux"):
@@ -236,7 +251,7 @@ def _dask(jobs: list[Job], scheduler: str) -> Iterator[tuple[Job, dict[str, Any]
                          ) from None
     try:
         stamp = _dt.datetime.now().strftime("%Y%m%d%H%M%S%f")
-        futures = {client.submit(execute_job, job.function, dict(job.kwargs),
+        futures = {client.submit(execute_job_one_thread, job.function, dict(job.kwargs),
                                  key=f"floquet-{job.key}-{stamp}", pure=False): job
                    for job in jobs}
         for future in distributed.as_completed(list(futures)):
