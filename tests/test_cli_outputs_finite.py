@@ -120,8 +120,8 @@ def test_a_blow_up_fails_and_keeps_only_the_finite_samples(tmp_path, monkeypatch
 def test_a_step_beyond_the_stability_limit_is_refused_before_computing(tmp_path, monkeypatch,
                                                                        capsys):
     monkeypatch.chdir(tmp_path)
-    code = main(["simulate", "--N", "16", "--kappa", "1e6", "--t-final", "20", "--out",
-                 "run.h5", "--json", "--quiet"])
+    code = main(["simulate", "--N", "16", "--kappa", "1e6", "--t-final", "20", "--dt", "0.05",
+                 "--out", "run.h5", "--json", "--quiet"])
     captured = capsys.readouterr()
     assert code == 2 and captured.out == ""
     assert "beyond the stability limit" in captured.err and "omega_max = 2000" in captured.err

@@ -9,7 +9,6 @@ from pathlib import Path
 import numpy as np
 
 from floquet_breathers.cli.common import (
-    COUNT,
     NONNEGATIVE,
     POSITIVE,
     SEED,
@@ -28,7 +27,25 @@ from floquet_breathers.cli.common import (
     show_progress,
     warn,
 )
-from floquet_breathers.integrators import DEFAULT_SCHEME, SCHEMES, Trajectory, integrate
+from floquet_breathers.cli.streaming import (
+    add_sampling_arguments,
+    add_step_arguments,
+    add_stream_arguments,
+    check_stream_arguments,
+    choose_dt,
+    report_tolerance,
+    resumed_arguments,
+    sample_dt_estimate,
+    sampling,
+    stream_run,
+)
+from floquet_breathers.integrators import (
+    DEFAULT_SCHEME,
+    SCHEMES,
+    Trajectory,
+    check_dt,
+    integrate,
+)
 from floquet_breathers.io import ResultFileError, read_result
 from floquet_breathers.model.energy import hamiltonian
 from floquet_breathers.model.params import LatticeParams
@@ -37,6 +54,8 @@ from floquet_breathers.thermal.initial import InitialStateError, load_breather_s
 INIT_CHOICES = ("random-positions", "random-velocities", "zero")
 #: Bytes per site and sample held by a run (u, p, local energies and their copies).
 BYTES_PER_SITE_SAMPLE = 8 * 6
+#: Bytes of samples a streamed run holds before it writes them (about).
+STREAM_BUFFER = 96 * 2**20
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -59,13 +78,15 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                      help="seed (>= 0) of the random initial state")
     run.add_argument("--t-final", type=POSITIVE, default=1000.0,
                      help="length of the run (default 1000)")
-    run.add_argument("--dt", type=POSITIVE, default=0.05, help="time step (default 0.05)")
+    add_step_arguments(run)
     run.add_argument("--scheme", choices=sorted(SCHEMES), default=DEFAULT_SCHEME)
-    run.add_argument("--sample-every", type=COUNT, default=20, help="steps between samples")
+    add_sampling_arguments(run)
     out = parser.add_argument_group("output")
-    add_output_flag(parser, out, "--out", "HDF5 data file to write")
+    add_output_flag(parser, out, "--out", "HDF5 data file, written as the run goes (chunked, "
+                                          "compressed; a valid file at every checkpoint)")
     add_output_flag(parser, out, "--plot", "energy-density plot (PNG)")
     out.add_argument("--json", action="store_true", help="print a JSON summary")
+    add_stream_arguments(out)
     add_lock_arguments(parser)
     add_quiet_arguments(parser)
     parser.set_defaults(func=run_simulate)
@@ -157,25 +178,34 @@ def cut_at_blow_up(run: Trajectory) -> Trajectory:
 
 
 def run_simulate(args: argparse.Namespace) -> int:
+    checkpoint = resumed_arguments(args) if args.resume else None
     state = None
-    if args.init not in INIT_CHOICES:
+    if checkpoint is None and args.init not in INIT_CHOICES:
         state = read_initial_file(args.init)
     source = f"--init {args.init}" if state is not None and state.params is not None else None
-    params = params_from_args(args, base=state.params if state else None, source=source)
+    if checkpoint is not None:
+        params = params_from_args(args, base=checkpoint.params, source=f"--resume {args.out}")
+        if params != checkpoint.params:
+            raise CommandError(f"--resume: {args.out} holds another lattice than the flags give "
+                               "(N, kappa, ...); resume with the same model flags or none")
+    else:
+        params = params_from_args(args, base=state.params if state else None, source=source)
     if state is not None and given(args, "amplitude"):
         warn("--amplitude has no effect with a state read from --init")
-    steps = args.t_final / args.dt
-    samples = steps / args.sample_every + 1
-    check_budget(f"--t-final {args.t_final:g} with --dt {args.dt:g}", steps=steps,
-                 fix="use a larger --dt or a shorter --t-final")
-    check_budget(f"--N {params.N} with {samples:.3g} samples", memory=samples * params.N
-                 * BYTES_PER_SITE_SAMPLE, fix="use a larger --sample-every or a smaller --N")
-    if args.sample_every > max(1, round(steps)):
-        raise CommandError(f"--sample-every {args.sample_every} exceeds the {round(steps)} "
-                           "steps of the run; give a smaller --sample-every or a longer "
-                           "--t-final")
-    u0, p0 = initial_state(params, args.init, args.amplitude, args.seed, state)
-    t0 = state.t0 if state is not None else 0.0
+    check_stream_arguments(args, params)
+    streamed = args.out is not None or args.plot is None
+    # memory before anything is computed (the probe of --tol runs on the whole lattice)
+    held = (min(args.t_final / sample_dt_estimate(args), STREAM_BUFFER / (8 * params.N)) + 1
+            if streamed else args.t_final / sample_dt_estimate(args) + 1)
+    check_budget(f"--N {params.N} with {held:.3g} samples in memory",
+                 memory=(held + 8) * params.N * BYTES_PER_SITE_SAMPLE,
+                 fix="give --out (streamed to the file) or a larger --sample-every / "
+                     "--sample-dt, or a smaller --N")
+    if checkpoint is not None:
+        u0, p0, t0 = checkpoint.u0, checkpoint.p0, checkpoint.t0
+    else:
+        u0, p0 = initial_state(params, args.init, args.amplitude, args.seed, state)
+        t0 = state.t0 if state is not None else 0.0
     with np.errstate(all="ignore"):
         energy = float(hamiltonian(params, u0, p0, t0))
     if not np.isfinite(energy):
@@ -183,25 +213,50 @@ def run_simulate(args: argparse.Namespace) -> int:
         raise CommandError(f"{flag}: the initial energy is not finite (H = {energy}: the state "
                            "overflows the model's energy); use a smaller --amplitude or a "
                            "finite state")
+    dt, choice = choose_dt(args, params, u0, p0, t0, args.t_final)
+    dt, sample_every = sampling(args, dt, chosen=choice is not None)
+    check_dt(params, dt, args.scheme)
+    steps = args.t_final / dt
+    samples = steps / sample_every + 1
+    check_budget(f"--t-final {args.t_final:g} with dt {dt:.4g}", steps=steps,
+                 fix="use a larger --dt (or --tol) or a shorter --t-final")
+    if not streamed:
+        check_budget(f"--N {params.N} with {samples:.3g} samples in memory",
+                     memory=samples * params.N * BYTES_PER_SITE_SAMPLE,
+                     fix="give --out (streamed to the file) or a larger --sample-every")
+    if sample_every > max(1, round(steps)):
+        raise CommandError(f"--sample-every {sample_every} exceeds the {round(steps)} "
+                           "steps of the run; give a smaller --sample-every or a longer "
+                           "--t-final")
     seam = seam_warning(params)
     if seam:
         warn(seam)
-    trajectory = integrate(params, u0, p0, t_final=t0 + args.t_final, dt=args.dt, t0=t0,
-                           scheme=args.scheme, sample_every=args.sample_every,
-                           progress=show_progress(args), stop_on_blow_up=False)
-    with np.errstate(all="ignore"):
-        trajectory = cut_at_blow_up(trajectory)
-    trajectory.metadata.update({"init": args.init, "amplitude": args.amplitude,
-                                "seed": args.seed})
-    summary = trajectory.summary()
-    ok = trajectory.status == "ok"
+    metadata = {"init": args.init, "amplitude": args.amplitude, "seed": args.seed}
+    if checkpoint is not None:
+        metadata = checkpoint.metadata
+    if streamed:
+        summary, status = stream_run(args, params, u0, p0, t0, dt, sample_every, metadata,
+                                     checkpoint)
+        trajectory = None
+    else:
+        trajectory = integrate(params, u0, p0, t_final=t0 + args.t_final, dt=dt, t0=t0,
+                               scheme=args.scheme, sample_every=sample_every,
+                               progress=show_progress(args), stop_on_blow_up=False)
+        with np.errstate(all="ignore"):
+            trajectory = cut_at_blow_up(trajectory)
+        trajectory.metadata.update(metadata)
+        summary, status = trajectory.summary(), trajectory.status
+    report_tolerance(args, summary, choice)
+    ok = status == "ok"
     if args.out is not None:
-        trajectory.save(args.out)
         summary["out"] = str(args.out)
     if args.plot is not None and ok:
-        energies = trajectory.local_energies()
+        if trajectory is None:
+            times, energies = _plot_samples(args.out)
+        else:
+            times, energies = trajectory.times, trajectory.local_energies()
         require_finite("the local energies to plot", energies, "use a smaller --dt")
-        _plot(args, params, trajectory, energies)
+        _plot(args, params, times, energies)
         summary["plot"] = str(args.plot)
     if args.json:
         print_json(summary)
@@ -210,27 +265,44 @@ def run_simulate(args: argparse.Namespace) -> int:
               f"to t={summary['t_final']:g} in {summary['wall_time_s']:.3g} s")
         print(f"  max relative error of K = H + E: {summary['max_relative_K_error']:.3e}")
         print(f"  H(0) = {summary['H_initial']:.10g}, H(t_final) = {summary['H_final']:.10g}")
-        print(f"  status: {trajectory.status}")
+        print(f"  status: {status}")
         for key in ("out", "plot"):
             if key in summary:
                 print(f"  wrote {summary[key]}")
     if not ok:
-        kept = (f"kept the {trajectory.times.size} samples up to t = "
-                f"{trajectory.times[-1]:.6g} in {args.out} with the status"
+        kept = (f"kept the {summary['samples']} samples up to t = "
+                f"{summary['t_final']:.6g} in {args.out} with the status"
                 if args.out is not None else "nothing saved (no --out)")
-        raise NumericalTrouble(f"{trajectory.status}; {kept}"
+        raise NumericalTrouble(f"{status}; {kept}"
                                + ("; no plot drawn" if args.plot is not None else ""))
     return 0
 
 
-def _plot(args: argparse.Namespace, params: LatticeParams, trajectory: Trajectory,
+#: Most samples and sites read back from a streamed file for the plot.
+PLOT_SAMPLES = 2000
+PLOT_SITES = 4000
+
+
+def _plot_samples(path: Path) -> tuple[np.ndarray, np.ndarray]:
+    """Times and local energies of a streamed file for the plot, thinned to at most
+    :data:`PLOT_SAMPLES` x :data:`PLOT_SITES` (the file is never read whole)."""
+    import h5py
+
+    with h5py.File(path, "r") as handle:
+        rows, width = handle["local_energies"].shape
+        every = max(1, -(-rows // PLOT_SAMPLES))
+        stride = max(1, -(-width // PLOT_SITES))
+        return handle["times"][::every], handle["local_energies"][::every, ::stride]
+
+
+def _plot(args: argparse.Namespace, params: LatticeParams, times: np.ndarray,
           energies: np.ndarray) -> None:
     import matplotlib.pyplot as plt
 
     from floquet_breathers.plotting.thermal import plot_energy_density
 
     fig, ax = plt.subplots(figsize=(6.4, 4.2), constrained_layout=True)
-    plot_energy_density(ax, trajectory.times, energies)
+    plot_energy_density(ax, times, energies)
     ax.set_title(f"N={params.N}, kappa={params.kappa:g}, delta={params.modulation_depth:.4g}, "
                  f"Omega={params.Omega:g}, h={params.h:g} ({params.potential})", fontsize=9)
     args.plot.parent.mkdir(parents=True, exist_ok=True)

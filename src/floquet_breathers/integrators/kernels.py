@@ -382,17 +382,20 @@ def evolve_tangent_blocks(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt
 
 
 @njit(cache=True)
-def evolve_sampled(u, p, energy, t0, dt, steps_per_sample, n_samples, kick, drift, stage_time,
-                   fsal, model, threaded, u_out, p_out, e_out):
+def evolve_sampled(u, p, energy, t0, dt, steps_per_sample, first, n_samples, kick, drift,
+                   stage_time, fsal, model, threaded, u_out, p_out, e_out):
     """Like :func:`evolve` (:func:`evolve_threaded` when ``threaded``), storing the state
     after every ``steps_per_sample`` steps.
 
-    Row ``j`` of ``u_out``, ``p_out``, ``e_out`` holds the state at
-    ``t0 + (j + 1) * steps_per_sample * dt``.  Stops early (returning the number of rows
-    written) when the state stops being finite.
+    The state is that of sample ``first`` of a run started at ``t0``; row ``j`` of
+    ``u_out``, ``p_out``, ``e_out`` holds sample ``first + j + 1``, at
+    ``t0 + (first + j + 1) * steps_per_sample * dt``.  Every stage time is computed from
+    ``t0`` and the sample and step indices, so a run cut into calls of any length
+    (streamed, checkpointed, resumed) takes exactly the same steps.  Stops early
+    (returning the number of rows written) when the state stops being finite.
     """
     for j in range(n_samples):
-        t_start = t0 + j * steps_per_sample * dt
+        t_start = t0 + (first + j) * steps_per_sample * dt
         if threaded:
             evolve_threaded(u, p, energy, t_start, dt, steps_per_sample, kick, drift, stage_time,
                             fsal, model)
@@ -431,7 +434,7 @@ def warm_up() -> None:
     model = test_model()
     evolve(u, p, e, 0.0, 0.1, 1, k, d, c, True, model)
     out = np.zeros((1, 3))
-    evolve_sampled(u, p, e, 0.0, 0.1, 1, 1, k, d, c, True, model, False, out, out.copy(),
+    evolve_sampled(u, p, e, 0.0, 0.1, 1, 0, 1, k, d, c, True, model, False, out, out.copy(),
                    np.zeros(1))
     du = np.eye(3)
     dp = np.zeros((3, 3))

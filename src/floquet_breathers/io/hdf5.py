@@ -4,8 +4,12 @@ A result file holds named arrays (datasets) and attributes.  Every file carries 
 attributes ``kind`` (what object it stores), ``package_version``, ``code_version``
 (version and git commit, :mod:`floquet_breathers.io.provenance`), ``created`` and the
 parameters as individual attributes and as one JSON string ``parameters_json`` so any
-HDF5 or netCDF reader sees them.  Files are written to a temporary name in the same
-folder and renamed into place, so a crash never leaves a half-written result.
+HDF5 or netCDF reader sees them (a parameter that is ``None`` appears only in the JSON).
+Every dataset has named dimensions, units and long names, with the coordinates ``t``
+and ``n`` (:mod:`floquet_breathers.io.netcdf`), so ``xarray.open_dataset(path,
+engine="h5netcdf")`` (or :func:`open_dataset`) reads the file as it is.  Files are
+written to a temporary name in the same folder and renamed into place, so a crash never
+leaves a half-written result.
 """
 
 from __future__ import annotations
@@ -21,6 +25,7 @@ import h5py
 import numpy as np
 
 from floquet_breathers.io.atomic import atomic_path
+from floquet_breathers.io.netcdf import ADDED_ATTRIBUTE, added_variables, annotate, attribute_value
 from floquet_breathers.io.provenance import code_version
 
 
@@ -34,17 +39,38 @@ def _version() -> str:
     return __version__
 
 
-def _attr_value(value: Any) -> Any:
-    if value is None:
-        return "None"
-    if isinstance(value, bool | int | float | str | np.number):
-        return value
-    return json.dumps(value, default=float)
+def write_header(handle: h5py.File, kind: str, parameters: Mapping[str, Any],
+                 extra_attrs: Mapping[str, Any] | None = None) -> None:
+    """The attributes every result file carries (module docstring)."""
+    handle.attrs["kind"] = kind
+    handle.attrs["package_version"] = _version()
+    handle.attrs["code_version"] = code_version()
+    handle.attrs["created"] = _dt.datetime.now(_dt.timezone.utc).isoformat()
+    handle.attrs["parameters_json"] = json.dumps(dict(parameters), default=float)
+    set_attributes(handle, {f"param_{k}": v for k, v in parameters.items()})
+    set_attributes(handle, extra_attrs or {})
+
+
+def set_attributes(handle: h5py.File | h5py.Group, values: Mapping[str, Any]) -> None:
+    """Set attributes; a ``None`` value removes the attribute (no 'None' strings)."""
+    for key, value in values.items():
+        if value is None:
+            if key in handle.attrs:
+                del handle.attrs[key]
+            continue
+        handle.attrs[key] = attribute_value(value)
+
+
+def n_sites_of(parameters: Mapping[str, Any]) -> int | None:
+    """The lattice size of a parameter set (for the ``site`` dimension), if it has one."""
+    n = parameters.get("N")
+    return int(n) if isinstance(n, int | np.integer) and not isinstance(n, bool) else None
 
 
 def write_result(path: str | os.PathLike[str], kind: str, arrays: Mapping[str, Any],
                  parameters: Mapping[str, Any], extra_attrs: Mapping[str, Any] | None = None,
-                 groups: Mapping[str, Mapping[str, Any]] | None = None) -> Path:
+                 groups: Mapping[str, Mapping[str, Any]] | None = None,
+                 dims: Mapping[str, tuple[str, ...] | str] | None = None) -> Path:
     """Write arrays and attributes to ``path`` atomically.
 
     Parameters
@@ -61,26 +87,36 @@ def write_result(path: str | os.PathLike[str], kind: str, arrays: Mapping[str, A
         Further scalar or JSON-able attributes.
     groups : mapping, optional
         Group name -> mapping of dataset name -> array.
+    dims : mapping, optional
+        Dataset name -> its dimension names (or the name of its leading dimension) where
+        the conventions of :mod:`floquet_breathers.io.netcdf` do not name them.
     """
     path = Path(path)
     with atomic_path(path) as tmp_name:
         with h5py.File(tmp_name, "w") as handle:
-            handle.attrs["kind"] = kind
-            handle.attrs["package_version"] = _version()
-            handle.attrs["code_version"] = code_version()
-            handle.attrs["created"] = _dt.datetime.now(_dt.timezone.utc).isoformat()
-            handle.attrs["parameters_json"] = json.dumps(dict(parameters), default=float)
-            for key, value in parameters.items():
-                handle.attrs[f"param_{key}"] = _attr_value(value)
-            for key, value in (extra_attrs or {}).items():
-                handle.attrs[key] = _attr_value(value)
+            write_header(handle, kind, parameters, extra_attrs)
             for name, array in arrays.items():
                 handle.create_dataset(name, data=np.asarray(array))
             for group_name, members in (groups or {}).items():
                 group = handle.create_group(group_name)
                 for name, array in members.items():
                     group.create_dataset(name, data=np.asarray(array))
+            annotate(handle, n_sites_of(parameters), dims)
     return path
+
+
+def open_dataset(path: str | os.PathLike[str], **kwargs: Any) -> Any:
+    """The result file ``path`` as an :class:`xarray.Dataset` (engine ``h5netcdf``):
+    named dimensions, the coordinates ``t``, ``n``, ``q``, ``w`` where the file has them,
+    units, long names and the parameters as attributes.  Needs the optional extra
+    ``pip install 'floquet-breathers[xarray]'``."""
+    try:
+        import xarray
+    except ImportError as exc:
+        raise ImportError(f"open_dataset needs xarray and h5netcdf ({exc}); install them with "
+                          "pip install 'floquet-breathers[xarray]'") from None
+    kwargs.setdefault("engine", "h5netcdf")
+    return xarray.open_dataset(path, **kwargs)
 
 
 def read_result(path: str | os.PathLike[str], kind: str | None = None
@@ -105,12 +141,14 @@ def read_result(path: str | os.PathLike[str], kind: str | None = None
                 f"{path}: holds a {found!r}, expected a {kind!r}; pass a file written by the "
                 f"matching command")
         arrays: dict[str, np.ndarray] = {}
+        skip = added_variables(handle)
 
         def visit(name: str, obj: Any) -> None:
-            if isinstance(obj, h5py.Dataset):
+            if isinstance(obj, h5py.Dataset) and name not in skip:
                 arrays[name] = obj[()]
 
         handle.visititems(visit)
         parameters = json.loads(handle.attrs.get("parameters_json", "{}"))
-        attrs = {k: (v.decode() if isinstance(v, bytes) else v) for k, v in handle.attrs.items()}
+        attrs = {k: (v.decode() if isinstance(v, bytes) else v) for k, v in handle.attrs.items()
+                 if k != ADDED_ATTRIBUTE}
     return arrays, parameters, attrs

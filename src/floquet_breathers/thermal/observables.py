@@ -59,6 +59,26 @@ def participation(e: Any) -> np.ndarray:
     return np.sum(e, axis=-1) ** 2 / square
 
 
+def energy_centre(e: Any, periodic: bool = True) -> np.ndarray:
+    """Energy centre over the last axis (sites), in site units.
+
+    On a ring the circular mean ``N/(2 pi) arg sum_n e_n exp(2 pi i n/N)`` (in ``[0, N)``,
+    continuous across the seam between sites N - 1 and 0); on an open chain
+    ``sum_n n e_n / sum_n e_n``.
+    """
+    e = _energies(e)
+    n_sites = e.shape[-1]
+    sites = np.arange(n_sites)
+    if not periodic:
+        total = np.sum(e, axis=-1)
+        if np.any(total == 0):
+            raise ThermalDataError("the energy centre of a state with no energy is undefined")
+        return np.sum(e * sites, axis=-1) / total
+    phase = np.exp(2j * np.pi * sites / n_sites)
+    angle = np.angle(np.sum(e * phase, axis=-1))
+    return np.mod(angle * n_sites / (2 * np.pi), n_sites)
+
+
 def temperature(p: Any) -> float:
     """mu = kT = twice the mean kinetic energy, ``<p_n^2>`` over all samples and sites."""
     p = _energies(p)

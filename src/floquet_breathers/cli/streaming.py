@@ -1,0 +1,306 @@
+"""Flags and helpers of long runs, shared by the commands that integrate: the step
+(``--dt`` or ``--tol``), the sampling (``--sample-every`` or ``--sample-dt``), and the
+streamed output (``--save``, ``--sites``, ``--observables``, ``--checkpoint-every``,
+``--resume``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import functools
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from floquet_breathers.cli.common import (
+    COUNT,
+    POSITIVE,
+    CommandError,
+    Number,
+    given,
+    notify,
+    show_progress,
+    warn,
+)
+from floquet_breathers.integrators import StreamSummary, integrate_stream
+from floquet_breathers.integrators.stream import SAVE_CHOICES, TrajectoryWriter
+from floquet_breathers.integrators.tolerance import DEFAULT_TOL, StepChoice, dt_for_tolerance
+from floquet_breathers.io import ResultFileError
+from floquet_breathers.io.stream import StreamWriter
+from floquet_breathers.model.params import LatticeParams
+from floquet_breathers.thermal.observables import energy_centre, participation
+
+#: Running observables ``--observables`` offers: functions of the local energies.
+OBSERVABLES = {"P": participation, "energy_centre": energy_centre}
+#: Default wall time between checkpoints of a streamed file (seconds).
+CHECKPOINT_SECONDS = 60.0
+
+
+# -- the step -----------------------------------------------------------------------------------
+def add_step_arguments(group: Any) -> None:
+    """``--dt`` (a fixed step) or ``--tol`` (the step from a tolerance)."""
+    group.add_argument("--dt", type=POSITIVE, default=None,
+                       help="fixed time step (default: chosen for --tol)")
+    group.add_argument("--tol", type=Number(0.0, 1.0, low_open=True, high_open=True),
+                       default=None,
+                       help=f"relative K error over the run (default {DEFAULT_TOL:g}): dt is "
+                            "chosen from a short probe run using the scheme's order; the "
+                            "achieved error is reported, with a warning when it is missed")
+
+
+def choose_dt(args: argparse.Namespace, params: LatticeParams, u0: np.ndarray, p0: np.ndarray,
+              t0: float, duration: float) -> tuple[float, StepChoice | None]:
+    """The step of the run: ``--dt``, or the one :func:`dt_for_tolerance` picks."""
+    if given(args, "dt") and given(args, "tol"):
+        raise CommandError("--dt and --tol both given: give --dt for a fixed step or --tol "
+                           "for a step chosen from the tolerance, not both")
+    if args.dt is not None:
+        return float(args.dt), None
+    tol = DEFAULT_TOL if args.tol is None else float(args.tol)
+    try:
+        choice = dt_for_tolerance(params, u0, p0, tol, t0=t0, duration=duration,
+                                  scheme=args.scheme)
+    except ValueError as exc:
+        raise CommandError(f"--tol {tol:g}: {exc}") from None
+    probe = choice.probes[-1]
+    notify(args, f"--tol {tol:g}: dt = {choice.dt:.4g} ({args.scheme}, order {choice.order}; "
+                 f"K error {probe[1]:.2e} at dt = {probe[0]:.4g} over a probe of "
+                 f"t = {choice.probe_time:.4g}"
+                 + ("; the largest stable step" if choice.limited else "") + ")")
+    return choice.dt, choice
+
+
+def report_tolerance(args: argparse.Namespace, summary: dict[str, Any],
+                     choice: StepChoice | None) -> None:
+    """Put the tolerance and the choice in the summary; warn when the run missed it."""
+    tol = choice.tol if choice is not None else getattr(args, "tol", None)
+    if choice is not None:
+        summary["tol"] = choice.tol
+        summary["dt_choice"] = choice.summary()
+    achieved = summary.get("max_relative_K_error")
+    if str(summary.get("status", "ok")).startswith("blow-up"):
+        return  # the blow-up is the message
+    if tol is not None and achieved is not None and achieved > tol:
+        warn(f"the relative K error {achieved:.2e} of the run missed --tol {tol:g}; rerun with "
+             f"a smaller --tol or a --dt below {summary['dt']:.4g}")
+
+
+# -- sampling -----------------------------------------------------------------------------------
+#: Time between samples when neither --sample-every nor --sample-dt is given and the
+#: step comes from --tol (with --dt the default is 20 steps).
+DEFAULT_SAMPLE_DT = 1.0
+
+
+def add_sampling_arguments(group: Any, every: int = 20) -> None:
+    """``--sample-every STEPS`` or ``--sample-dt TIME``."""
+    group.add_argument("--sample-every", type=COUNT, default=every,
+                       help=f"steps between samples (default: {every} with --dt, else "
+                            f"--sample-dt {DEFAULT_SAMPLE_DT:g})")
+    group.add_argument("--sample-dt", type=POSITIVE, default=None,
+                       help="time between samples (rounded to a whole number of steps); "
+                            "instead of --sample-every")
+
+
+def sample_dt_estimate(args: argparse.Namespace) -> float:
+    """Time between samples as far as it is known before the step is chosen."""
+    if args.sample_dt is not None:
+        return float(args.sample_dt)
+    if args.dt is not None:
+        return float(args.sample_every) * float(args.dt)
+    return DEFAULT_SAMPLE_DT
+
+
+def sampling(args: argparse.Namespace, dt: float, chosen: bool) -> tuple[float, int]:
+    """``(dt, steps between samples)`` from ``--sample-every`` or ``--sample-dt``.
+
+    A step ``chosen`` for a tolerance is shortened to a whole fraction of the sampling
+    time (so samples fall exactly ``--sample-dt`` apart and the tolerance still holds); a
+    ``--dt`` is kept and the sampling rounded to whole steps.
+    """
+    if args.sample_dt is not None and given(args, "sample_every"):
+        raise CommandError("--sample-every and --sample-dt both given: give one of them")
+    if args.sample_dt is None and (not chosen or given(args, "sample_every")):
+        return dt, int(args.sample_every)
+    every_t = DEFAULT_SAMPLE_DT if args.sample_dt is None else float(args.sample_dt)
+    if chosen:
+        steps = max(1, math.ceil(every_t / dt - 1e-9))
+        return every_t / steps, steps
+    return dt, max(1, round(every_t / dt))
+
+
+# -- streamed output ----------------------------------------------------------------------------
+def _save_list(text: str) -> tuple[str, ...]:
+    items = tuple(s.strip() for s in str(text).split(",") if s.strip())
+    bad = [s for s in items if s not in SAVE_CHOICES]
+    if bad or not items:
+        raise argparse.ArgumentTypeError(
+            f"{text!r}: give a comma list of {','.join(SAVE_CHOICES)} (e.g. u,H,K); "
+            f"{'unknown: ' + ', '.join(bad) if bad else 'empty'}")
+    return items
+
+
+def _observable_list(text: str) -> tuple[str, ...]:
+    items = tuple(s.strip() for s in str(text).split(",") if s.strip())
+    bad = [s for s in items if s not in OBSERVABLES]
+    if bad:
+        raise argparse.ArgumentTypeError(f"{text!r}: unknown {', '.join(bad)}; give a comma "
+                                         f"list of {','.join(OBSERVABLES)}")
+    return items
+
+
+def _site_range(text: str) -> tuple[int, int]:
+    parts = str(text).split(":")
+    try:
+        if len(parts) != 2:
+            raise ValueError
+        start, stop = int(parts[0]), int(parts[1])
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a site range; give START:STOP "
+                                         "(half open, e.g. 0:100)") from None
+    if not 0 <= start < stop:
+        raise argparse.ArgumentTypeError(f"{text!r}: need 0 <= START < STOP")
+    return start, stop
+
+
+def add_stream_arguments(group: Any) -> None:
+    """``--save``, ``--sites``, ``--observables``, ``--checkpoint-every``, ``--resume``."""
+    group.add_argument("--save", type=_save_list, default=SAVE_CHOICES, metavar="LIST",
+                       help=f"what --out keeps at every sample: a comma list of "
+                            f"{','.join(SAVE_CHOICES)} (e = local energies; default all; "
+                            "times and E are always kept)")
+    group.add_argument("--sites", type=_site_range, default=None, metavar="START:STOP",
+                       help="keep u, p, e of these sites only (half open; default all)")
+    group.add_argument("--observables", type=_observable_list, default=(), metavar="LIST",
+                       help=f"running observables kept at every sample, from the local energies "
+                            f"of all sites: {','.join(OBSERVABLES)} (with --save H,K only, no "
+                            "u or p is stored at all)")
+    group.add_argument("--checkpoint-every", type=POSITIVE, default=CHECKPOINT_SECONDS,
+                       metavar="SECONDS",
+                       help=f"wall time between checkpoints of --out (default "
+                            f"{CHECKPOINT_SECONDS:g} s; a kill keeps the last one)")
+    group.add_argument("--resume", action="store_true",
+                       help="continue the interrupted run in --out from its last checkpoint "
+                            "(same flags; ends bit-identical to an uninterrupted run)")
+
+
+def check_stream_arguments(args: argparse.Namespace, params: LatticeParams) -> None:
+    """Refuse stream flags that cannot apply, before computing."""
+    if args.out is None:
+        for dest in ("save", "sites", "observables", "checkpoint_every", "resume"):
+            if given(args, dest):
+                flag = "--" + dest.replace("_", "-")
+                raise CommandError(f"{flag} applies to the file of --out; give --out FILE")
+    if args.sites is not None and args.sites[1] > params.N:
+        raise CommandError(f"--sites {args.sites[0]}:{args.sites[1]} is beyond the lattice's "
+                           f"N = {params.N} sites; give STOP <= {params.N}")
+    if args.plot is not None and args.out is not None and "e" not in args.save:
+        raise CommandError("--plot draws the local energies: add e to --save (or drop --plot)")
+
+
+@dataclass(frozen=True)
+class Resumed:
+    """What ``--resume`` takes from the file: lattice, run times, state, metadata."""
+
+    params: LatticeParams
+    t0: float
+    t_final: float
+    u0: np.ndarray
+    p0: np.ndarray
+    metadata: dict[str, Any]
+
+
+def resumed_arguments(args: argparse.Namespace) -> Resumed:
+    """Read the checkpoint of ``--out`` and set the run flags not given to the file's."""
+    if args.out is None:
+        raise CommandError("--resume continues the file of --out; give --out FILE")
+    try:
+        checkpoint = StreamWriter.read_checkpoint(args.out, "Trajectory")
+    except ResultFileError as exc:
+        raise CommandError(f"--resume: {exc}") from None
+    attrs = checkpoint.file_attrs
+    status = str(attrs.get("run_status", ""))
+    if not status.startswith(("running", "interrupted", "terminated")):
+        raise CommandError(f"--resume: {args.out} holds a finished run (status: {status}); "
+                           "nothing to resume - start a new file without --resume")
+    import json
+
+    params = LatticeParams.from_dict(json.loads(attrs["parameters_json"]))
+    for dest, key, kind in (("scheme", "stream_scheme", str), ("dt", "stream_dt", float),
+                            ("sample_every", "stream_sample_every", int)):
+        if not given(args, dest):
+            setattr(args, dest, kind(attrs[key]))
+    args.sample_dt = None
+    if not given(args, "save"):
+        args.save = tuple(s for s in str(attrs["stream_save"]).split(",") if s)
+    if not given(args, "sites"):
+        start, stop = (int(x) for x in str(attrs["stream_sites"]).split(":"))
+        args.sites = None if (start, stop) == (0, params.N) else (start, stop)
+    if not given(args, "observables"):
+        args.observables = tuple(s for s in str(attrs["stream_observables"]).split(",") if s)
+    t0, t_final = float(attrs["stream_t0"]), float(attrs["stream_t_final"])
+    if not given(args, "t_final"):
+        args.t_final = t_final - t0
+    meta = {k[5:]: v for k, v in attrs.items() if k.startswith("meta_")}
+    notify(args, f"--resume: continuing {args.out} from t = "
+                 f"{float(checkpoint.attrs['time']):.6g} ({checkpoint.rows} samples kept)")
+    return Resumed(params, t0, t_final, checkpoint.arrays["u"], checkpoint.arrays["p"], meta)
+
+
+def _observable(name: str, params: LatticeParams) -> Any:
+    if name == "energy_centre":
+        return functools.partial(energy_centre, periodic=params.is_periodic)
+    return OBSERVABLES[name]
+
+
+class _Discard:
+    """Sink of a run without ``--out``: only the summary is kept."""
+
+    def write(self, block: Any, state: Any) -> None:
+        pass
+
+
+def stream_run(args: argparse.Namespace, params: LatticeParams, u0: np.ndarray, p0: np.ndarray,
+               t0: float, dt: float, sample_every: int, metadata: dict[str, Any],
+               resumed: Resumed | None) -> tuple[dict[str, Any], str]:
+    """Integrate with the samples streamed to ``--out`` (or discarded); a Ctrl-C or
+    SIGTERM first writes everything up to the last block.  Returns (summary, status)."""
+    t_final = resumed.t_final if resumed is not None else t0 + args.t_final
+    run = {"scheme": args.scheme, "dt": dt, "t0": t0, "t_final": t_final,
+           "sample_every": sample_every}
+    writer: TrajectoryWriter | None = None
+    sink: Any = _Discard()
+    if args.out is not None:
+        try:
+            writer = TrajectoryWriter(
+                params, args.out, run, save=args.save, sites=args.sites,
+                observables={name: _observable(name, params) for name in args.observables},
+                metadata=metadata, resume=resumed is not None,
+                checkpoint_seconds=args.checkpoint_every)
+        except ResultFileError as exc:
+            raise CommandError(f"--resume: {exc}") from None
+        sink = writer
+    try:
+        done: StreamSummary = integrate_stream(
+            params, u0, p0, t_final, dt, sink, scheme=args.scheme, sample_every=sample_every,
+            t0=t0, progress=show_progress(args),
+            resume=writer.state if (writer is not None and resumed is not None) else None)
+    except KeyboardInterrupt as exc:  # Ctrl-C, and SIGTERM (main's Terminated)
+        if writer is not None:
+            writer.interrupted("terminated" if type(exc).__name__ == "Terminated"
+                               else "interrupted")
+        raise
+    if writer is not None:
+        writer.finish(done)
+    summary = done.summary()
+    if writer is not None:
+        summary["samples"] = int(writer.rows)
+        summary["checkpoints"] = int(writer.writer.checkpoints)
+    return summary, done.status
+
+
+__all__ = ["OBSERVABLES", "Resumed", "add_sampling_arguments", "add_step_arguments",
+           "sample_dt_estimate",
+           "add_stream_arguments", "check_stream_arguments", "choose_dt", "report_tolerance",
+           "resumed_arguments", "sampling", "stream_run"]
