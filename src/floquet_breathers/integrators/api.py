@@ -247,6 +247,67 @@ def propagate_tangent(params: LatticeParams, u0, p0, t0: float, duration: float,
     return u, p, float(energy[0]), out
 
 
+#: Most bytes :func:`record_orbit` stores (one curvature per site and kick).
+MAX_RECORD_BYTES = 2 * 2**30
+
+
+@dataclass(frozen=True)
+class RecordedOrbit:
+    """An orbit with the on-site curvature of every site at every kick stored
+    (:func:`record_orbit`): tangent columns then move along it without recomputing the
+    state, the same arithmetic as :func:`propagate_tangent` (for harmonic bonds), at a
+    fraction of its cost per column when the state is the expensive part."""
+
+    params: LatticeParams
+    scheme: Scheme
+    duration: float
+    n_steps: int
+    curvatures: np.ndarray
+    u: np.ndarray
+    p: np.ndarray
+    energy: float
+
+    def apply(self, tangent: np.ndarray, threads: int | None = None) -> np.ndarray:
+        """The tangent columns (``2N`` rows, ``(u, p)`` ordering) at the end."""
+        n = self.params.N
+        tangent = np.asarray(tangent, dtype=np.float64)
+        if tangent.ndim != 2 or tangent.shape[0] != 2 * n:
+            raise ValueError(f"tangent must have {2 * n} rows, got shape {tangent.shape}")
+        du = np.array(tangent[:n], order="C", copy=True)
+        dp = np.array(tangent[n:], order="C", copy=True)
+        kick, drift, _ = self.scheme.arrays()
+        apply_threads(threads_for(n, tangent.shape[1], threads))
+        kernels.replay_tangent(self.curvatures, du, dp, self.duration / self.n_steps,
+                               int(self.n_steps), kick, drift, self.scheme.first_same_as_last,
+                               float(self.params.kappa),
+                               kernels.BOUNDARY_CODES[self.params.boundary])
+        return np.vstack([du, dp])
+
+
+def record_orbit(params: LatticeParams, u0, p0, t0: float, duration: float, n_steps: int,
+                 scheme: str | Scheme = DEFAULT_SCHEME) -> RecordedOrbit | None:
+    """Integrate the orbit once and store its kick curvatures (:class:`RecordedOrbit`);
+    ``None`` when the bonds are not harmonic and unmodulated or the record would exceed
+    :data:`MAX_RECORD_BYTES`."""
+    _check_steps(duration, n_steps)
+    if params.coupling_epsilon or params.coupling_alpha or params.coupling_beta:
+        return None
+    chosen = get_scheme(scheme)
+    c = _Compiled.build(params, chosen)
+    kicks_per_step = int(np.count_nonzero(c.kick)) - (1 if c.fsal and c.kick[0] else 0)
+    rows = kicks_per_step * n_steps + 1
+    if rows * params.N * 8 > MAX_RECORD_BYTES:
+        return None
+    u, p = _state(params, u0, p0)
+    energy = np.zeros(1)
+    curvatures = np.empty((rows, params.N))
+    used = kernels.record_curvatures(u, p, energy, float(t0), duration / n_steps, int(n_steps),
+                                     c.kick, c.drift, c.stage_time, c.fsal, c.model,
+                                     curvatures)
+    return RecordedOrbit(params, chosen, float(duration), int(n_steps), curvatures[:used], u, p,
+                         float(energy[0]))
+
+
 def monodromy(params: LatticeParams, u0, p0, t0: float, duration: float, n_steps: int,
               extended: bool = False, scheme: str | Scheme = DEFAULT_SCHEME,
               threads: int | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

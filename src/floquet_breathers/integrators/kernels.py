@@ -381,6 +381,95 @@ def evolve_tangent_blocks(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt
     energy[0] = energies[0]
 
 
+@njit(cache=True, inline="always")
+def _stage_weight(kick, i, k, n_steps, fsal):
+    """Kick weight of stage ``i`` of step ``k`` (FSAL: the last kick of a step merged with
+    the first of the next), as in :func:`_evolve_tangent`."""
+    n_stages = kick.shape[0]
+    w = kick[i]
+    if fsal and i == 0 and k > 0:
+        w = 0.0
+    if fsal and i == n_stages - 1 and k < n_steps - 1:
+        w += kick[0]
+    return w
+
+
+@njit(cache=True)
+def record_curvatures(u, p, energy, t0, dt, n_steps, kick, drift, stage_time, fsal, model,
+                      curvatures):
+    """Advance the state like :func:`evolve` and store, at every kick, the on-site
+    curvature ``d2V_n/du_n^2`` of every site (row ``r`` of ``curvatures`` for the ``r``-th
+    kick), so that :func:`replay_tangent` can move tangent columns along the same orbit
+    without recomputing it.  Only for unmodulated harmonic bonds (``eps = alpha3 = beta4
+    = 0``); returns the number of kicks stored."""
+    (kind, coef, a, c, b0, b1, omega, cos_alpha, sin_alpha, kappa, eps, alpha3, beta4,
+     boundary, cos_beta, sin_beta, user_value, user_slope, user_curvature) = model
+    user = (user_value, user_slope, user_curvature)
+    n_sites = u.shape[0]
+    row = 0
+    for k in range(n_steps):
+        for i in range(kick.shape[0]):
+            w = _stage_weight(kick, i, k, n_steps, fsal)
+            if w != 0.0:
+                t = t0 + (k + stage_time[i]) * dt
+                c_om = math.cos(omega * t)
+                s_om = math.sin(omega * t)
+                wk = w * dt
+                dvdt = 0.0
+                for n in range(n_sites):
+                    un = u[n]
+                    left, right = _neighbours(u, n, n_sites, boundary)
+                    cos_th = cos_alpha[n] * c_om + sin_alpha[n] * s_om
+                    sin_th = sin_alpha[n] * c_om - cos_alpha[n] * s_om
+                    force, dv, curv, _, _ = _onsite_terms(kind, coef, un, cos_th, sin_th, a, c,
+                                                          b0, b1, user)
+                    curvatures[row, n] = curv
+                    p[n] += wk * (force + kappa * (left + right - 2.0 * un))
+                    dvdt += dv
+                energy[0] -= wk * omega * dvdt
+                row += 1
+            if drift[i] != 0.0:
+                wd = drift[i] * dt
+                for n in range(n_sites):
+                    u[n] += wd * p[n]
+    return row
+
+
+@njit(cache=True, parallel=True)
+def replay_tangent(curvatures, du, dp, dt, n_steps, kick, drift, fsal, kappa, boundary):
+    """Move tangent columns (in place) with the kicks and drifts of the orbit whose
+    curvatures :func:`record_curvatures` stored: the arithmetic of the tangent part of
+    :func:`_evolve_tangent` for harmonic bonds, with the columns spread over the threads."""
+    n_sites = du.shape[0]
+    m = du.shape[1]
+    for j in prange(m):
+        row = 0
+        for k in range(n_steps):
+            for i in range(kick.shape[0]):
+                w = _stage_weight(kick, i, k, n_steps, fsal)
+                if w != 0.0:
+                    wk = w * dt
+                    # the tangent update of a kick uses the columns before it: a copy of
+                    # the neighbour values is not needed since dp (not du) changes
+                    for n in range(n_sites):
+                        k_l = 0.0 if (n == 0 and boundary == FREE) else kappa
+                        k_r = 0.0 if (n + 1 == n_sites and boundary == FREE) else kappa
+                        diag = -curvatures[row, n] - k_l - k_r
+                        il = n - 1 if n > 0 else n_sites - 1
+                        ir = n + 1 if n + 1 < n_sites else 0
+                        nl = k_l if (n > 0 or boundary == PERIODIC) else 0.0
+                        nr = k_r if (n + 1 < n_sites or boundary == PERIODIC) else 0.0
+                        if nl == nr:
+                            dp[n, j] += wk * (diag * du[n, j] + nl * (du[il, j] + du[ir, j]))
+                        else:
+                            dp[n, j] += wk * (diag * du[n, j] + nl * du[il, j] + nr * du[ir, j])
+                    row += 1
+                if drift[i] != 0.0:
+                    wd = drift[i] * dt
+                    for n in range(n_sites):
+                        du[n, j] += wd * dp[n, j]
+
+
 @njit(cache=True)
 def evolve_sampled(u, p, energy, t0, dt, steps_per_sample, first, n_samples, kick, drift,
                    stage_time, fsal, model, threaded, u_out, p_out, e_out):

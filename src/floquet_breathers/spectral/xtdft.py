@@ -234,7 +234,8 @@ class DispersionMap:
     def load(cls, path: str | os.PathLike[str]) -> DispersionMap:
         arrays, parameters, attrs = read_result(path, KIND)
         params = LatticeParams.from_dict(parameters) if bool(attrs["has_params"]) else None
-        window = None if attrs["window"] == "None" else str(attrs["window"])
+        # no attribute (or "None" in files written before) is no window
+        window = None if attrs.get("window", "None") == "None" else str(attrs["window"])
         meta = {k[5:]: v for k, v in attrs.items() if k.startswith("meta_")}
         return cls(arrays["q"], arrays["w"], arrays["intensity"], float(attrs["peak"]),
                    float(attrs["sample_dt"]), float(attrs["t_record"]), int(attrs["n_samples"]),

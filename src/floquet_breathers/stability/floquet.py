@@ -45,6 +45,7 @@ from floquet_breathers.stability.classify import (
     pairing_error,
 )
 from floquet_breathers.stability.krein import krein_signatures
+from floquet_breathers.stability.krylov import choose_method, krylov_spectrum
 from floquet_breathers.stability.localization import localization, orbit_center
 from floquet_breathers.stability.precision import (
     SAFETY,
@@ -244,7 +245,8 @@ def floquet_spectrum(params: LatticeParams | Breather, u0: ArrayLike | None = No
                      symmetry: str | None = None, extended: bool = False,
                      scheme: str = DEFAULT_SCHEME, *, center: int | None = None,
                      localization_radius: int = 2, shift: int = 0,
-                     operator: np.ndarray | None = None) -> FloquetSpectrum:
+                     operator: np.ndarray | None = None, method: str = "auto",
+                     n_multipliers: int = 20) -> FloquetSpectrum:
     """Floquet multipliers, Krein signatures and stability of a T-periodic orbit.
 
     ``floquet_spectrum(breather)`` takes a :class:`~floquet_breathers.orbits.Breather`
@@ -286,6 +288,14 @@ def floquet_spectrum(params: LatticeParams | Breather, u0: ArrayLike | None = No
         grid when it is already known, e.g. from the last Newton matrix of the solver; only
         the orbit is integrated (for its periodicity defect), not the tangent map.  Not with
         ``symmetry`` or ``extended``.
+    method : {"auto", "dense", "krylov"}
+        ``dense``: the whole monodromy and all ``2N`` multipliers; ``krylov``: matrix-free
+        (:mod:`.krylov`), the ``n_multipliers`` of largest modulus, those nearest +1 and -1
+        and the localized modes, for large lattices (the half-period reduction and the
+        extended system are dense only); ``auto``: Krylov above
+        :data:`.krylov.AUTO_KRYLOV_SITES` sites without ``symmetry``/``extended``/``operator``.
+    n_multipliers : int
+        Multipliers of largest modulus the Krylov method computes.
 
     Returns
     -------
@@ -295,7 +305,7 @@ def floquet_spectrum(params: LatticeParams | Breather, u0: ArrayLike | None = No
     """
     if isinstance(params, Breather):
         return _breather_spectrum(params, u0, p0, period, n_steps, symmetry, extended,
-                                  center, localization_radius)
+                                  center, localization_radius, method, n_multipliers)
     if u0 is None or p0 is None or period is None:
         raise TypeError("floquet_spectrum(params, u0, p0, t0, period, ...) needs u0, p0 and "
                         "period (or pass a Breather alone)")
@@ -309,6 +319,19 @@ def floquet_spectrum(params: LatticeParams | Breather, u0: ArrayLike | None = No
         raise ValueError(f"u0 and p0 must have N = {params.N} entries, got {u0.size} and "
                          f"{p0.size}")
     n = params.N
+    chosen = choose_method(method, n)
+    if method == "auto" and (symmetry is not None or extended or operator is not None):
+        chosen = "dense"
+    if chosen == "krylov":
+        if extended or operator is not None:
+            raise ValueError("method='krylov' is matrix-free: the extended system and a given "
+                             "operator need method='dense'")
+        centre = orbit_center(u0, p0) if center is None else int(center)
+        return krylov_spectrum(params, u0, p0, t0, period, n_steps, scheme, centre,
+                               localization_radius, int(shift), count=int(n_multipliers),
+                               notes=[f"the {symmetry} reversor's half-period reduction is "
+                                      "dense only; verdict from the multipliers"]
+                               if symmetry is not None else None)
     notes: list[str] = []
     mu = np.zeros(0, dtype=complex)
     mu_thresholds = np.zeros(0)
@@ -401,8 +424,8 @@ def floquet_spectrum(params: LatticeParams | Breather, u0: ArrayLike | None = No
 
 def _breather_spectrum(breather: Breather, u0: ArrayLike | None, p0: ArrayLike | None,
                        period: float | None, n_steps: int | None, symmetry: str | None,
-                       extended: bool, center: int | None, localization_radius: int
-                       ) -> FloquetSpectrum:
+                       extended: bool, center: int | None, localization_radius: int,
+                       method: str = "auto", n_multipliers: int = 20) -> FloquetSpectrum:
     """:func:`floquet_spectrum` of a :class:`Breather` (its state, grid, family, centre)."""
     given = [name for name, value in (("u0", u0), ("p0", p0), ("period", period),
                                       ("n_steps", n_steps), ("symmetry", symmetry),
@@ -417,4 +440,5 @@ def _breather_spectrum(breather: Breather, u0: ArrayLike | None, p0: ArrayLike |
                             symmetry=breather.family if problem.is_reversible else None,
                             extended=extended, scheme=breather.scheme,
                             center=problem.center_site,
-                            localization_radius=localization_radius)
+                            localization_radius=localization_radius, method=method,
+                            n_multipliers=n_multipliers)
