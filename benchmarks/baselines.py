@@ -75,3 +75,27 @@ def shifted_newton_dop853(params: LatticeParams, x0: np.ndarray, t_f: float, ste
         dx, *_ = np.linalg.lstsq(operator - np.eye(2 * n), -r, rcond=rcond)
         x = x + dx
     return x, residual, iterations, np.linalg.eigvals(operator)
+
+
+def thread_scaling(run, repeat: int = 5, counts=(1, 2)) -> dict:
+    """Best-of-``repeat`` wall time of ``run(threads)`` for each thread count (interleaved,
+    so load from other processes hits both alike), the speedups against one thread, the
+    spread of the repeats (max/min) and the load average before: on a shared machine a
+    busy core caps what a second thread can give."""
+    import os
+    import time as _time
+
+    load = os.getloadavg()[0]
+    times: dict[int, list[float]] = {k: [] for k in counts}
+    for k in counts:
+        run(k)  # compile / warm up
+    for _ in range(repeat):
+        for k in counts:
+            start = _time.perf_counter()
+            run(k)
+            times[k].append(_time.perf_counter() - start)
+    best = {k: min(v) for k, v in times.items()}
+    return {"seconds": {str(k): best[k] for k in counts},
+            "spread": {str(k): max(v) / min(v) for k, v in times.items()},
+            "speedup": {str(k): best[counts[0]] / best[k] for k in counts},
+            "load_average_before": load, "repeats": repeat}

@@ -19,10 +19,11 @@ import math
 import time
 
 import numpy as np
+from baselines import thread_scaling
 from numba import njit
 from scipy.integrate import solve_ivp
 
-from floquet_breathers.integrators import evolve
+from floquet_breathers.integrators import evolve, integrate
 from floquet_breathers.integrators.kernels import warm_up
 from floquet_breathers.model import LatticeParams, force, hamiltonian, hamiltonian_time_derivative
 
@@ -145,6 +146,22 @@ def site_steps_per_second(n_sites: int, budget: float = 0.3) -> dict[str, float]
     return result
 
 
+def threads_simulate(quick: bool) -> dict:
+    """(c) ``integrate`` at N = 10^5 (50 steps of srkn14a, sampling every 10) on 1 and 2
+    kernel threads (target: >= 1.7x with 2)."""
+    n = 100_000
+    params = LatticeParams(N=n, kappa=0.1, Omega=0.05, h=2 * math.pi / n)
+    u0, p0 = initial_state(n)
+    steps = 20 if quick else 50
+
+    def run(k: int) -> None:
+        integrate(params, u0, p0, steps * 0.3, 0.3, sample_every=10, threads=k)
+
+    result = thread_scaling(run, repeat=3 if quick else 5)
+    result.update({"N": n, "steps": steps, "target_speedup": 1.7})
+    return result
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", action="store_true")
@@ -176,10 +193,16 @@ def main() -> None:
             "speedup_vs_numpy_leapfrog": numpy_s / ours_s,
         },
         "b_site_steps_per_second": {str(n): site_steps_per_second(n) for n in (16, 160, 1600)},
+        "c_threads_simulate_N1e5": threads_simulate(args.quick),
     }
     if args.json:
         print(json.dumps(report, indent=2))
         return
+    c = report["c_threads_simulate_N1e5"]
+    print(f"(c) N=1e5 simulate, {c['steps']} steps: 1 thread {c['seconds']['1']:.3f} s, 2 threads "
+          f"{c['seconds']['2']:.3f} s: {c['speedup']['2']:.2f}x (target 1.7x; load average "
+          f"before {c['load_average_before']:.2f}, spread of repeats {c['spread']['1']:.2f} / "
+          f"{c['spread']['2']:.2f})")
     a = report["a_keep_K_1e-9"]
     print(f"(a) N={PARAMS.N}, t={t_final:g}, |K error| < {TARGET:g}:")
     print(f"    ours srkn14a dt={ours_dt:.3g}: {ours_s:.3f} s (K err {ours_err:.1e})")

@@ -35,7 +35,7 @@ import json
 import time
 
 import numpy as np
-from baselines import variational_rhs
+from baselines import thread_scaling, variational_rhs
 from scipy.integrate import solve_ivp
 
 from floquet_breathers.integrators import monodromy, symplectic_form, symplecticity_error
@@ -167,6 +167,20 @@ def run_case(label: str, ratio: str, n_sites: int, columns: int | None, repeat: 
     }
 
 
+def thread_case(repeat: int) -> dict:
+    """The N = 160 monodromy (default steps) on 1 and 2 kernel threads: the 2N columns
+    split in one block per thread (target >= 1.7x)."""
+    params, u0, p0, period = breather_state("20", 160)[:4]
+    n_steps = default_steps(period, params=params)
+
+    def run(k: int) -> None:
+        monodromy(params, u0, p0, 0.0, period, n_steps, threads=k)
+
+    result = thread_scaling(run, repeat=repeat)
+    result.update({"n_steps": n_steps, "target_speedup": 1.7})
+    return result
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", action="store_true", help="print one JSON object")
@@ -176,11 +190,20 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=3, help="best of this many of our runs")
     args = parser.parse_args()
     rows = [run_case("N=16, wb/Omega=10", "10", 16, None, args.repeat)]
+    threads = None
     if not args.quick:
         rows.append(run_case("N=160, wb/Omega=20", "20", 160, args.columns, args.repeat))
+        threads = thread_case(args.repeat)
     if args.json:
-        print(json.dumps({"benchmark": "monodromy", "rows": rows}, indent=2))
+        print(json.dumps({"benchmark": "monodromy", "rows": rows, "threads_N160": threads},
+                         indent=2))
         return
+    if threads is not None:
+        print(f"N=160 monodromy (default steps {threads['n_steps']}): 1 thread "
+              f"{threads['seconds']['1']:.3f} s, 2 threads {threads['seconds']['2']:.3f} s: "
+              f"{threads['speedup']['2']:.2f}x (target 1.7x; load average before "
+              f"{threads['load_average_before']:.2f}; spread {threads['spread']['1']:.2f} / "
+              f"{threads['spread']['2']:.2f})")
     for row in rows:
         print(f"{row['case']}: T = {row['period']:.6g}")
         for r in row["ours"]:
