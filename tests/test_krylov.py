@@ -18,10 +18,11 @@ def _breather(ratio: str, n: int):
     return breather
 
 
-def _compare(breather):
+def _compare(breather, symmetry=None):
     args = (breather.params, breather.u0, breather.p0, 0.0, breather.period, breather.n_steps)
     dense = floquet_spectrum(*args, scheme=breather.scheme, method="dense")
-    krylov = floquet_spectrum(*args, scheme=breather.scheme, method="krylov")
+    krylov = floquet_spectrum(*args, scheme=breather.scheme, method="krylov",
+                              symmetry=symmetry)
     assert krylov.stability == dense.stability
     # |lambda| to 1e-10 or to the dense path's own resolution of that multiplier
     top = int(np.argmax(np.abs(dense.multipliers)))
@@ -40,32 +41,42 @@ def _compare(breather):
     return dense, krylov
 
 
+@pytest.mark.parametrize("symmetry", [None, "in"])
 @pytest.mark.parametrize("ratio, stability", [("10", "stable"), ("1", "real instability")])
-def test_krylov_equals_dense_at_small_n(ratio, stability):
-    dense, krylov = _compare(_breather(ratio, 40))
+def test_krylov_equals_dense_at_small_n(ratio, stability, symmetry):
+    dense, krylov = _compare(_breather(ratio, 40), symmetry)
     assert dense.stability == stability
     assert "Krylov (matrix-free)" in krylov.message
+    if symmetry:  # the multipliers nearest +1 and -1 are among those found
+        for target in (1.0, -1.0):
+            nearest = dense.multipliers[np.argmin(np.abs(dense.multipliers - target))]
+            assert np.min(np.abs(krylov.multipliers - nearest)) <= max(
+                1e-10, float(dense.thresholds[np.argmin(np.abs(dense.multipliers - nearest))]))
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("ratio, stability", [("10", "stable"), ("1", "real instability")])
 def test_krylov_equals_dense_at_n_160(ratio, stability):
-    dense, _ = _compare(_breather(ratio, 160))
+    dense, _ = _compare(_breather(ratio, 160), "in")
     assert dense.stability == stability
 
 
 @pytest.mark.parametrize("fields", [{}, {"boundary": "fixed"},
                                     {"boundary": "free", "potential": "sine-gordon",
                                      "delta": 0.05}])
-def test_the_replayed_tangent_map_is_the_integrated_one(fields):
+def test_the_replayed_tangent_map_is_the_integrated_one(fields, monkeypatch):
+    from floquet_breathers.integrators import threads as thread_setting
+
+    monkeypatch.setattr(thread_setting, "MIN_WORK_PER_THREAD", 1)  # small: still two blocks
     params = LatticeParams(N=30, kappa=0.1, Omega=0.3, h=0.5, **fields)
     rng = np.random.default_rng(2)
     u0, p0 = rng.uniform(-0.4, 0.4, 30), rng.uniform(-0.1, 0.1, 30)
     record = record_orbit(params, u0, p0, 0.0, 10.0, 200)
     tangent = rng.standard_normal((60, 7))
     _, _, _, integrated = propagate_tangent(params, u0, p0, 0.0, 10.0, 200, tangent=tangent)
-    replayed = record.apply(tangent)
-    assert np.max(np.abs(replayed - integrated)) <= 1e-12 * np.max(np.abs(integrated))
+    for threads in (1, min(2, thread_setting.available_threads())):  # one block or two
+        replayed = record.apply(tangent, threads=threads)
+        assert np.max(np.abs(replayed - integrated)) <= 1e-12 * np.max(np.abs(integrated))
 
 
 def test_modulated_bonds_are_not_recorded():

@@ -276,11 +276,12 @@ class RecordedOrbit:
         du = np.array(tangent[:n], order="C", copy=True)
         dp = np.array(tangent[n:], order="C", copy=True)
         kick, drift, _ = self.scheme.arrays()
-        apply_threads(threads_for(n, tangent.shape[1], threads))
+        used = threads_for(n, tangent.shape[1], threads)
+        apply_threads(used)
         kernels.replay_tangent(self.curvatures, du, dp, self.duration / self.n_steps,
                                int(self.n_steps), kick, drift, self.scheme.first_same_as_last,
                                float(self.params.kappa),
-                               kernels.BOUNDARY_CODES[self.params.boundary])
+                               kernels.BOUNDARY_CODES[self.params.boundary], used)
         return np.vstack([du, dp])
 
 

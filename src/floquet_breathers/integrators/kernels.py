@@ -436,21 +436,25 @@ def record_curvatures(u, p, energy, t0, dt, n_steps, kick, drift, stage_time, fs
 
 
 @njit(cache=True, parallel=True)
-def replay_tangent(curvatures, du, dp, dt, n_steps, kick, drift, fsal, kappa, boundary):
+def replay_tangent(curvatures, du, dp, dt, n_steps, kick, drift, fsal, kappa, boundary,
+                   n_blocks):
     """Move tangent columns (in place) with the kicks and drifts of the orbit whose
     curvatures :func:`record_curvatures` stored: the arithmetic of the tangent part of
-    :func:`_evolve_tangent` for harmonic bonds, with the columns spread over the threads."""
+    :func:`_evolve_tangent` for harmonic bonds.  The columns are split into ``n_blocks``
+    contiguous blocks run on the threads; within a block every kick reads its row of
+    curvatures once for all the block's columns (the record is the large array)."""
     n_sites = du.shape[0]
     m = du.shape[1]
-    for j in prange(m):
+    n_blocks = max(1, min(n_blocks, m))
+    for b in prange(n_blocks):
+        j0 = (b * m) // n_blocks
+        j1 = ((b + 1) * m) // n_blocks
         row = 0
         for k in range(n_steps):
             for i in range(kick.shape[0]):
                 w = _stage_weight(kick, i, k, n_steps, fsal)
                 if w != 0.0:
                     wk = w * dt
-                    # the tangent update of a kick uses the columns before it: a copy of
-                    # the neighbour values is not needed since dp (not du) changes
                     for n in range(n_sites):
                         k_l = 0.0 if (n == 0 and boundary == FREE) else kappa
                         k_r = 0.0 if (n + 1 == n_sites and boundary == FREE) else kappa
@@ -460,14 +464,19 @@ def replay_tangent(curvatures, du, dp, dt, n_steps, kick, drift, fsal, kappa, bo
                         nl = k_l if (n > 0 or boundary == PERIODIC) else 0.0
                         nr = k_r if (n + 1 < n_sites or boundary == PERIODIC) else 0.0
                         if nl == nr:
-                            dp[n, j] += wk * (diag * du[n, j] + nl * (du[il, j] + du[ir, j]))
+                            for j in range(j0, j1):
+                                dp[n, j] += wk * (diag * du[n, j] + nl * (du[il, j]
+                                                                          + du[ir, j]))
                         else:
-                            dp[n, j] += wk * (diag * du[n, j] + nl * du[il, j] + nr * du[ir, j])
+                            for j in range(j0, j1):
+                                dp[n, j] += wk * (diag * du[n, j] + nl * du[il, j]
+                                                  + nr * du[ir, j])
                     row += 1
                 if drift[i] != 0.0:
                     wd = drift[i] * dt
                     for n in range(n_sites):
-                        du[n, j] += wd * dp[n, j]
+                        for j in range(j0, j1):
+                            du[n, j] += wd * dp[n, j]
 
 
 @njit(cache=True)

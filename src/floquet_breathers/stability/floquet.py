@@ -326,12 +326,14 @@ def floquet_spectrum(params: LatticeParams | Breather, u0: ArrayLike | None = No
         if extended or operator is not None:
             raise ValueError("method='krylov' is matrix-free: the extended system and a given "
                              "operator need method='dense'")
+        if symmetry is not None:
+            check_reversible(params, t0, symmetry, u0, p0)
         centre = orbit_center(u0, p0) if center is None else int(center)
         return krylov_spectrum(params, u0, p0, t0, period, n_steps, scheme, centre,
                                localization_radius, int(shift), count=int(n_multipliers),
                                notes=[f"the {symmetry} reversor's half-period reduction is "
                                       "dense only; verdict from the multipliers"]
-                               if symmetry is not None else None)
+                               if symmetry is not None else None, symmetry=symmetry)
     notes: list[str] = []
     mu = np.zeros(0, dtype=complex)
     mu_thresholds = np.zeros(0)

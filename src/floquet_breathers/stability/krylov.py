@@ -53,7 +53,10 @@ DEFAULT_CORE_WIDTH = 6
 ARPACK_TOL = 1e-13
 #: ARPACK's restarts before it stops with the pairs converged so far.
 MAX_RESTARTS = 300
-#: Residual below which a core-block eigenvector is accepted as a localized mode.
+#: Restarts of the search of M's largest moduli when (M + M^-1)/2 gave the extremes.
+FEW_RESTARTS = 10
+#: Residual below which a Ritz pair (a core-block eigenvector, a Rayleigh-Ritz pair) is
+#: accepted as an eigenpair of the whole lattice.
 LOCALIZED_RESIDUAL = 1e-8
 
 
@@ -119,8 +122,8 @@ class KrylovEigen:
         return np.maximum(SAFETY * self.uncertainty, 100 * EPS)
 
 
-def _arpack(op: MonodromyOperator, k: int, which: str, v0: np.ndarray
-            ) -> tuple[np.ndarray, np.ndarray, bool]:
+def _arpack(op: MonodromyOperator, k: int, which: str, v0: np.ndarray,
+            restarts: int = 300) -> tuple[np.ndarray, np.ndarray, bool]:
     """ARPACK's ``k`` eigenpairs of ``op`` selected by ``which``; converged ones only when
     it runs out of iterations (then the flag is False)."""
     dim = op.shape[0]
@@ -130,14 +133,63 @@ def _arpack(op: MonodromyOperator, k: int, which: str, v0: np.ndarray
     ncv = min(dim, max(3 * k + 1, 60))
     try:
         values, vectors = eigs(op, k=k, which=which, tol=ARPACK_TOL, v0=v0, ncv=ncv,
-                               maxiter=MAX_RESTARTS)
+                               maxiter=restarts)
     except ArpackNoConvergence as exc:
+        if exc.eigenvalues.size == 0 and restarts < MAX_RESTARTS:
+            return np.zeros(0, complex), np.zeros((dim, 0), complex), False
         if exc.eigenvalues.size == 0:
             raise KrylovError(f"ARPACK found none of the {k} multipliers ({which}) after "
                               f"{op.products} products; compute fewer multipliers or use "
                               "method='dense'") from None
         return np.asarray(exc.eigenvalues, complex), np.asarray(exc.eigenvectors, complex), False
     return np.asarray(values, complex), np.asarray(vectors, complex), True
+
+
+def _reversible_extremes(op: MonodromyOperator, symmetry: str, k: int, v0: np.ndarray
+                         ) -> tuple[np.ndarray, np.ndarray, bool]:
+    """Multipliers nearest +1 and -1 of a reversible orbit, through
+    ``A = (M + M^-1)/2 = (M + R M R)/2``.
+
+    For a time-reversible orbit started on the fixed set of its reversor ``R``
+    (``diag(I, -I)`` in phase, ``diag(-I, I)`` in quadrature) ``M^-1 = R M R``, so ``A``
+    costs two products.  A multiplier ``e^{i theta}`` on the unit circle becomes the real
+    ``cos theta`` and a real ``lambda`` the ``(lambda + 1/lambda)/2`` outside [-1, 1]: the
+    eigenvalues of ``A`` of largest modulus are the real instabilities and the
+    multipliers nearest +1 and -1, well separated where ``M``'s own moduli (all 1 on a
+    stable spectrum) are not.  The multipliers themselves come from a Rayleigh-Ritz step
+    of ``M`` on the span of the eigenvectors of ``A`` and their images (it holds each
+    invariant pair ``lambda``, ``conj(lambda)``).
+    """
+    n = op.shape[0] // 2
+    sign = np.r_[np.ones(n), -np.ones(n)] if symmetry == "in" else np.r_[-np.ones(n),
+                                                                          np.ones(n)]
+
+    def average(block: np.ndarray) -> np.ndarray:
+        block = np.asarray(block).reshape(op.shape[0], -1)
+        both = op.matmat(np.hstack([block, sign[:, None] * block]))
+        m = block.shape[1]
+        return 0.5 * (both[:, :m] + sign[:, None] * both[:, m:])
+
+    transform = LinearOperator(op.shape, matvec=lambda v: average(v).reshape(-1),
+                               matmat=average, dtype=np.float64)
+    k = min(k, op.shape[0] - 2)
+    ok = True
+    try:
+        _, vectors = eigs(transform, k=k, which="LM", tol=ARPACK_TOL, v0=v0,
+                          ncv=min(op.shape[0], max(3 * k + 1, 60)), maxiter=MAX_RESTARTS)
+    except ArpackNoConvergence as exc:
+        vectors, ok = exc.eigenvectors, False
+    basis = _orthonormal(np.hstack([vectors.real, vectors.imag]))
+    basis = _orthonormal(np.hstack([basis, op.matmat(basis)]))
+    images = op.matmat(basis)
+    values, small = scipy.linalg.eig(basis.T @ images)
+    return values.astype(complex), (basis @ small).astype(complex), ok
+
+
+def _orthonormal(block: np.ndarray) -> np.ndarray:
+    """An orthonormal basis of the columns of ``block`` (rank from the SVD)."""
+    u, s, _ = np.linalg.svd(block, full_matrices=False)
+    return u[:, s > 1e-10 * s.max(initial=0.0)] if s.size else u
 
 
 def _core_modes(op: MonodromyOperator, center: int, width: int
@@ -178,8 +230,16 @@ def _merge(values: list[np.ndarray], vectors: list[np.ndarray], labels: list[str
 
 def krylov_eigen(op: MonodromyOperator, count: int = DEFAULT_COUNT, near: int = DEFAULT_NEAR,
                  center: int | None = None, core_width: int = DEFAULT_CORE_WIDTH,
-                 seed: int = 0) -> KrylovEigen:
-    """The multipliers of the module docstring, with residuals and uncertainties."""
+                 seed: int = 0, symmetry: str | None = None) -> KrylovEigen:
+    """The multipliers of the module docstring, with residuals and uncertainties.
+
+    With the ``symmetry`` of a reversible orbit (``"in"``, ``"quad"``) the ``count``
+    multipliers of largest modulus are sought through ``(M + M^-1)/2``
+    (:func:`_reversible_extremes`): the real instabilities and those nearest +-1, where
+    ARPACK on ``M`` itself converges slowly when every multiplier has modulus 1.
+    ``M``'s own largest moduli are then computed with a few restarts only, for the
+    oscillatory instabilities (complex quadruplets) that need not be extreme in ``A``.
+    """
     if not (isinstance(count, int) and count >= 1):
         raise ValueError(f"count must be a positive integer, got {count!r}")
     dim = op.shape[0]
@@ -187,14 +247,21 @@ def krylov_eigen(op: MonodromyOperator, count: int = DEFAULT_COUNT, near: int = 
     v0 = np.random.default_rng(seed).standard_normal(dim)
     found_v, found_x, labels = [], [], []
     converged = True
-    for k, which, label in ((count, "LM", "largest"), (near, "LR", "near +1"),
-                            (near, "SR", "near -1")):
+    searches = ((count, "LM", "largest"), (near, "LR", "near +1"), (near, "SR", "near -1"))
+    if symmetry is not None:
+        values, vectors, converged = _reversible_extremes(op, symmetry, count + 2 * near, v0)
+        found_v.append(values)
+        found_x.append(vectors)
+        labels.append("near +-1 (M + M^-1)/2")
+        searches = ((count, "LM", "largest"),)
+    for k, which, label in searches:
         if k:
-            values, vectors, ok = _arpack(op, k, which, v0)
+            values, vectors, ok = _arpack(op, k, which, v0,
+                                          restarts=FEW_RESTARTS if symmetry else MAX_RESTARTS)
             found_v.append(values)
             found_x.append(vectors)
             labels.append(label)
-            converged = converged and ok
+            converged = converged and (ok or symmetry is not None)
     notes = [] if converged else [f"warning: not every wanted multiplier converged after "
                                   f"{op.products} products; their residuals set their "
                                   "uncertainty"]
@@ -206,12 +273,14 @@ def krylov_eigen(op: MonodromyOperator, count: int = DEFAULT_COUNT, near: int = 
     values, vectors, found_by = _merge(found_v, found_x, labels)
     images = op.matmat(vectors)
     residuals = np.linalg.norm(images - vectors * values[None, :], axis=0)
-    keep = np.array([b != "localized" or r <= LOCALIZED_RESIDUAL
-                     for b, r in zip(found_by, residuals, strict=True)], dtype=bool)
-    dropped = int(np.count_nonzero(~keep))
+    # a reported multiplier is an eigenpair of the whole lattice to LOCALIZED_RESIDUAL
+    keep = residuals <= LOCALIZED_RESIDUAL * np.maximum(1.0, np.abs(values))
+    dropped = [b for b, k in zip(found_by, keep, strict=True) if not k]
     if dropped:
-        notes.append(f"{dropped} core-block vectors were not modes of the whole lattice "
-                     f"(residual > {LOCALIZED_RESIDUAL:g}) and were dropped")
+        counts = {b: dropped.count(b) for b in dict.fromkeys(dropped)}
+        notes.append("dropped as not eigenpairs of the whole lattice (residual > "
+                     f"{LOCALIZED_RESIDUAL:g}): " + ", ".join(f"{v} {k}"
+                                                             for k, v in counts.items()))
     values, vectors, residuals = values[keep], vectors[:, keep], residuals[keep]
     found_by = [b for b, k in zip(found_by, keep, strict=True) if k]
     norm = max(1.0, float(np.max(np.linalg.norm(images[:, keep], axis=0), initial=1.0)),
@@ -258,7 +327,8 @@ def krylov_spectrum(params: LatticeParams, u0: np.ndarray, p0: np.ndarray, t0: f
                     period: float, n_steps: int, scheme: str, center: int,
                     localization_radius: int = 2, shift: int = 0,
                     count: int = DEFAULT_COUNT, near: int = DEFAULT_NEAR,
-                    threads: int | None = None, notes: list[str] | None = None) -> Any:
+                    threads: int | None = None, notes: list[str] | None = None,
+                    symmetry: str | None = None) -> Any:
     """A :class:`~floquet_breathers.stability.FloquetSpectrum` of the multipliers
     :func:`krylov_eigen` finds (not all ``2N``): the verdict and ``max |lambda|`` from the
     ``count`` of largest modulus, Krein signatures, localization and groups as for the
@@ -276,7 +346,8 @@ def krylov_spectrum(params: LatticeParams, u0: np.ndarray, p0: np.ndarray, t0: f
 
     n = params.N
     op = MonodromyOperator(params, u0, p0, t0, period, n_steps, scheme, shift, threads)
-    found = krylov_eigen(op, count=count, near=near, center=center)
+    found = krylov_eigen(op, count=count, near=near, center=center,
+                         symmetry=symmetry if shift == 0 else None)
     lam, vectors, thresholds = found.values, found.vectors, found.thresholds
     images = vectors * lam[None, :]  # M X = X Lambda up to the residuals
     jm = np.vstack([images[n:], -images[:n]])
