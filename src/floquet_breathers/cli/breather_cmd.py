@@ -35,6 +35,7 @@ from floquet_breathers.orbits import (
     find_breather,
 )
 from floquet_breathers.orbits.harmonic_balance import default_harmonics
+from floquet_breathers.stability.krylov import AUTO_KRYLOV_SITES
 
 #: Bytes per harmonic and squared site of the Fourier Newton solver (ring blocks).
 FOURIER_BYTES = 64
@@ -69,6 +70,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     o.add_argument("--extended", action="store_true",
                    help="also the multipliers of the extended autonomous system")
     o.add_argument("--no-spectrum", action="store_true", help="skip the Floquet analysis")
+    o.add_argument("--spectrum-method", choices=("auto", "dense", "krylov"), default="auto",
+                   help="dense: the whole monodromy, all 2N multipliers; krylov: matrix-free, "
+                        "the --multipliers of largest modulus, those nearest +1 and -1 and "
+                        f"the localized modes; auto (default): krylov above "
+                        f"{AUTO_KRYLOV_SITES} sites")
+    o.add_argument("--multipliers", type=COUNT, default=20,
+                   help="multipliers of largest modulus the krylov method computes "
+                        "(default 20)")
     o.add_argument("--json", action="store_true", help="print one JSON object")
     add_output_flag(parser, o, "--out", "write the breather (HDF5); the spectrum goes to "
                     "<stem>_spectrum.h5")
@@ -149,7 +158,7 @@ def check_breather_budget(args: argparse.Namespace, wb: float, ratio: str, N: in
                      fix="use fewer --n-harmonics, a smaller --N or --method shooting")
 
 
-def _spectrum(breather: Breather, extended: bool):
+def _spectrum(breather: Breather, extended: bool, method: str = "auto", count: int = 20):
     from floquet_breathers.stability.floquet import floquet_spectrum
 
     symmetry = breather.family if breather.form == "reduced" or (
@@ -158,7 +167,8 @@ def _spectrum(breather: Breather, extended: bool):
         symmetry = None
     return floquet_spectrum(breather.params, breather.u0, breather.p0, 0.0, breather.period,
                             breather.n_steps, symmetry=symmetry, extended=extended,
-                            scheme=breather.scheme, center=breather.problem.center_site)
+                            scheme=breather.scheme, center=breather.problem.center_site,
+                            method="dense" if extended else method, n_multipliers=count)
 
 
 def _pairs(values) -> list[list[float]]:
@@ -173,6 +183,9 @@ def spectrum_path(out: Path, extended: bool = False) -> Path:
 def run_breather(args: argparse.Namespace) -> int:
     if args.plot is not None and args.no_spectrum:
         raise CommandError("--plot draws the Floquet multipliers: drop --no-spectrum")
+    if args.extended and args.spectrum_method == "krylov":
+        raise CommandError("--extended needs the dense monodromy: give --spectrum-method dense "
+                           "or auto (the extended spectrum is always dense)")
     if args.out is not None:  # the spectrum files written beside --out
         for extended in (False, True):
             check_output_path(f"--out {args.out}: the spectrum file",
@@ -196,7 +209,8 @@ def run_breather(args: argparse.Namespace) -> int:
                    "try a smaller --dt-max or another seed")
     spectrum = extended = None
     if breather.converged and not args.no_spectrum:
-        spectrum = _spectrum(breather, extended=False)
+        spectrum = _spectrum(breather, extended=False, method=args.spectrum_method,
+                             count=args.multipliers)
         if args.extended:
             extended = _spectrum(breather, extended=True)
         for which in (spectrum, extended):

@@ -293,7 +293,7 @@ def floquet_spectrum(params: LatticeParams | Breather, u0: ArrayLike | None = No
         (:mod:`.krylov`), the ``n_multipliers`` of largest modulus, those nearest +1 and -1
         and the localized modes, for large lattices (the half-period reduction and the
         extended system are dense only); ``auto``: Krylov above
-        :data:`.krylov.AUTO_KRYLOV_SITES` sites without ``symmetry``/``extended``/``operator``.
+        :data:`.krylov.AUTO_KRYLOV_SITES` sites unless ``extended`` or ``operator``.
     n_multipliers : int
         Multipliers of largest modulus the Krylov method computes.
 
@@ -320,7 +320,7 @@ def floquet_spectrum(params: LatticeParams | Breather, u0: ArrayLike | None = No
                          f"{p0.size}")
     n = params.N
     chosen = choose_method(method, n)
-    if method == "auto" and (symmetry is not None or extended or operator is not None):
+    if method == "auto" and (extended or operator is not None):
         chosen = "dense"
     if chosen == "krylov":
         if extended or operator is not None:
