@@ -211,19 +211,22 @@ def _onsite_terms(kind, coef, un, cos_th, sin_th, a, c, b0, b1, user, need_curva
 
 
 def _evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt, n_steps, kick, drift,
-                    stage_time, fsal, model, steps_per_sample, u_out, p_out, e_out):
+                    stage_time, fsal, model, steps_per_sample, u_out, p_out, e_out,
+                    first_step):
     """Advance the state and its tangent columns together (in place); ``du`` with no
     columns advances the state alone.  Returns the number of samples written.
 
     Samples: with ``steps_per_sample > 0`` the state after every ``steps_per_sample``
     steps goes into row ``j`` of ``u_out``, ``p_out``, ``e_out`` (the state at
-    ``t0 + (j + 1) steps_per_sample dt``); the first and last kicks are not merged across
-    a sample, so every sample is a complete step, and the run stops at the first sample
-    that is not finite.
+    ``t0 + (first_step + (j + 1) steps_per_sample) dt``); the first and last kicks are not
+    merged across a sample, so every sample is a complete step, and the run stops at the
+    first sample that is not finite.
 
     A step is the composition of kicks and drifts of the scheme (``kick``, ``drift``,
     ``stage_time``: :meth:`.schemes.Scheme.arrays`).  Stage times are computed from the
-    step index, ``t = t0 + (k + c_i) dt``, so no round-off accumulates in ``t``.  With
+    step index, ``t = t0 + (first_step + k + c_i) dt``, so no round-off accumulates in
+    ``t`` and a run cut at samples into calls (``first_step`` the steps already taken:
+    streamed, checkpointed, resumed) takes exactly the steps of an uncut one.  With
     ``fsal`` the last kick of a step is merged with the first kick of the next one.
 
     A kick (``p += w F(u, t)``, ``E -= w dV/dt``) leaves u unchanged, so the state and the
@@ -263,7 +266,7 @@ def _evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt, n_st
             if i == n_stages - 1 and merge_after:
                 w += kick[0]
             if w != 0.0:
-                t = t0 + (k + stage_time[i]) * dt
+                t = t0 + (first_step + k + stage_time[i]) * dt
                 c_om = math.cos(omega * t)
                 s_om = math.sin(omega * t)
                 wk = w * dt
@@ -426,7 +429,7 @@ def evolve_tangent_blocks(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt
         deb = de_row[j0:j1].copy()
         no_samples = np.empty((0, 0))  # (module constants would be read-only here)
         evolve_tangent(ub, pb, eb, dub, dpb, dtb, deb, extended, t0, dt, n_steps, kick, drift,
-                       stage_time, fsal, model, 0, no_samples, no_samples, np.empty(0))
+                       stage_time, fsal, model, 0, no_samples, no_samples, np.empty(0), 0)
         du[:, j0:j1] = dub
         dp[:, j0:j1] = dpb
         dt_row[j0:j1] = dtb
@@ -437,6 +440,104 @@ def evolve_tangent_blocks(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt
     u[:] = states_u[0]
     p[:] = states_p[0]
     energy[0] = energies[0]
+
+
+@njit(cache=True, inline="always")
+def _stage_weight(kick, i, k, n_steps, fsal):
+    """Kick weight of stage ``i`` of step ``k`` (FSAL: the last kick of a step merged with
+    the first of the next), as in :func:`_evolve_tangent`."""
+    n_stages = kick.shape[0]
+    w = kick[i]
+    if fsal and i == 0 and k > 0:
+        w = 0.0
+    if fsal and i == n_stages - 1 and k < n_steps - 1:
+        w += kick[0]
+    return w
+
+
+@njit(cache=True)
+def record_curvatures(u, p, energy, t0, dt, n_steps, kick, drift, stage_time, fsal, model,
+                      curvatures):
+    """Advance the state like :func:`evolve_tangent` and store, at every kick, the on-site
+    curvature ``d2V_n/du_n^2`` of every site (row ``r`` of ``curvatures`` for the ``r``-th
+    kick), so that :func:`replay_tangent` can move tangent columns along the same orbit
+    without recomputing it.  Only for unmodulated harmonic bonds (``eps = alpha3 = beta4
+    = 0``); returns the number of kicks stored."""
+    (kind, coef, a, c, b0, b1, omega, cos_alpha, sin_alpha, kappa, eps, alpha3, beta4,
+     boundary, cos_beta, sin_beta, user_value, user_slope, user_curvature) = model
+    user = (user_value, user_slope, user_curvature)
+    n_sites = u.shape[0]
+    row = 0
+    for k in range(n_steps):
+        for i in range(kick.shape[0]):
+            w = _stage_weight(kick, i, k, n_steps, fsal)
+            if w != 0.0:
+                t = t0 + (k + stage_time[i]) * dt
+                c_om = math.cos(omega * t)
+                s_om = math.sin(omega * t)
+                wk = w * dt
+                dvdt = 0.0
+                for n in range(n_sites):
+                    un = u[n]
+                    left, right = _neighbours(u, n, n_sites, boundary)
+                    cos_th = cos_alpha[n] * c_om + sin_alpha[n] * s_om
+                    sin_th = sin_alpha[n] * c_om - cos_alpha[n] * s_om
+                    force, dv, curv, _, _ = _onsite_terms(kind, coef, un, cos_th, sin_th, a, c,
+                                                          b0, b1, user)
+                    curvatures[row, n] = curv
+                    p[n] += wk * (force + kappa * (left + right - 2.0 * un))
+                    dvdt += dv
+                energy[0] -= wk * omega * dvdt
+                row += 1
+            if drift[i] != 0.0:
+                wd = drift[i] * dt
+                for n in range(n_sites):
+                    u[n] += wd * p[n]
+    return row
+
+
+@njit(cache=True, parallel=True)
+def replay_tangent(curvatures, du, dp, dt, n_steps, kick, drift, fsal, kappa, boundary,
+                   n_blocks):
+    """Move tangent columns (in place) with the kicks and drifts of the orbit whose
+    curvatures :func:`record_curvatures` stored: the arithmetic of the tangent part of
+    :func:`_evolve_tangent` for harmonic bonds.  The columns are split into ``n_blocks``
+    contiguous blocks run on the threads; within a block every kick reads its row of
+    curvatures once for all the block's columns (the record is the large array)."""
+    n_sites = du.shape[0]
+    m = du.shape[1]
+    n_blocks = max(1, min(n_blocks, m))
+    for b in prange(n_blocks):
+        j0 = (b * m) // n_blocks
+        j1 = ((b + 1) * m) // n_blocks
+        row = 0
+        for k in range(n_steps):
+            for i in range(kick.shape[0]):
+                w = _stage_weight(kick, i, k, n_steps, fsal)
+                if w != 0.0:
+                    wk = w * dt
+                    for n in range(n_sites):
+                        k_l = 0.0 if (n == 0 and boundary == FREE) else kappa
+                        k_r = 0.0 if (n + 1 == n_sites and boundary == FREE) else kappa
+                        diag = -curvatures[row, n] - k_l - k_r
+                        il = n - 1 if n > 0 else n_sites - 1
+                        ir = n + 1 if n + 1 < n_sites else 0
+                        nl = k_l if (n > 0 or boundary == PERIODIC) else 0.0
+                        nr = k_r if (n + 1 < n_sites or boundary == PERIODIC) else 0.0
+                        if nl == nr:
+                            for j in range(j0, j1):
+                                dp[n, j] += wk * (diag * du[n, j] + nl * (du[il, j]
+                                                                          + du[ir, j]))
+                        else:
+                            for j in range(j0, j1):
+                                dp[n, j] += wk * (diag * du[n, j] + nl * du[il, j]
+                                                  + nr * du[ir, j])
+                    row += 1
+                if drift[i] != 0.0:
+                    wd = drift[i] * dt
+                    for n in range(n_sites):
+                        for j in range(j0, j1):
+                            du[n, j] += wd * dp[n, j]
 
 
 def test_model(n_sites: int = 3, kind: int = KIND_CANTILEVER) -> tuple:
@@ -462,11 +563,11 @@ def warm_up(threaded: bool = False) -> None:
     row = np.empty(0)
     out = np.zeros((1, 3))
     evolve_tangent(u, p, e, none, none, row, row, False, 0.0, 0.1, 1, k, d, c, True, model, 1,
-                   out, out.copy(), np.zeros(1))
+                   out, out.copy(), np.zeros(1), 0)
     evolve_tangent(u, p, e, np.eye(3), np.zeros((3, 3)), np.zeros(3), np.zeros(3), True, 0.0,
-                   0.1, 1, k, d, c, True, model, 0, NO_SAMPLES, NO_SAMPLES, NO_ENERGIES)
+                   0.1, 1, k, d, c, True, model, 0, NO_SAMPLES, NO_SAMPLES, NO_ENERGIES, 0)
     if threaded:
         evolve_tangent_threaded(u, p, e, none, none, row, row, False, 0.0, 0.1, 1, k, d, c, True,
-                                model, 0, NO_SAMPLES, NO_SAMPLES, NO_ENERGIES)
+                                model, 0, NO_SAMPLES, NO_SAMPLES, NO_ENERGIES, 0)
         evolve_tangent_blocks(u, p, e, np.eye(3), np.zeros((3, 3)), np.zeros(3), np.zeros(3),
                               True, 0.0, 0.1, 1, k, d, c, True, model, 2)
