@@ -99,3 +99,30 @@ def test_a_pair_at_plus_one_within_its_uncertainty_is_stable_within_resolution()
     s2 = floquet_spectrum(fast.params, b2.u0, b2.p0, 0.0, fast.period, b2.n_steps,
                           symmetry="in")
     assert s2.verdict == "stable" and s2.resolution == 0.0 and s2.max_abs_resolved
+
+
+def test_branch_points_carry_the_verdict_and_its_resolution(tmp_path):
+    """A short branch at ratio 10 (the remnant phase pair within its uncertainty of +1):
+    every stable point says "stable within resolution R" with R the spectrum's own, in the
+    summary, the JSON and the file; at ratio 1/2 the verdict is plain "stable"."""
+    from floquet_breathers.continuation import Branch, ContinuationOptions, continue_in_parameter
+
+    slow = BreatherProblem.create(0.98, "10")
+    options = ContinuationOptions(step=0.0005, events=False)
+    branch = continue_in_parameter(slow, "wb", 0.979, options)
+    assert len(branch) >= 2
+    for i, point in enumerate(branch.points):
+        spec = branch.spectrum(i)
+        assert point.resolution == pytest.approx(spec.resolution, rel=1e-6, abs=1e-15)
+        assert point.verdict == spec.verdict
+    unresolved = [p for p in branch.points if p.stability == "stable" and p.resolution > 0]
+    assert unresolved, "ratio 10 should leave the phase pair unresolved"
+    assert "stable within resolution" in branch.summary()
+    data = branch.to_dict()
+    assert data["verdicts"] == [p.verdict for p in branch.points]
+    assert max(r["resolution"] for r in data["runs"]) == pytest.approx(
+        max(p.resolution for p in branch.points))
+    again = Branch.load(branch.save(tmp_path / "b.h5"))
+    assert [p.verdict for p in again.points] == [p.verdict for p in branch.points]
+    fast = continue_in_parameter(BreatherProblem.create(0.98, "1/2"), "wb", 0.979, options)
+    assert all(p.verdict == p.stability and p.resolution == 0.0 for p in fast.points)

@@ -159,6 +159,15 @@ class BranchPoint:
     tangent: np.ndarray = field(default_factory=lambda: np.zeros(0))
     internal_angles: np.ndarray = field(default_factory=lambda: np.zeros(0))
     band_angles: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    resolution: float = 0.0
+
+    @property
+    def verdict(self) -> str:
+        """The class, qualified when it rests on a pair within its own uncertainty of +-1:
+        ``"stable within resolution 1.4e-06"`` (as :attr:`.FloquetSpectrum.verdict`)."""
+        if self.stability == "stable" and self.resolution > 0:
+            return f"stable within resolution {self.resolution:.2g}"
+        return self.stability
 
     def position(self, origin: float) -> float:
         """Place along the branch: :attr:`arclength`, or ``value - origin`` for points of
@@ -201,6 +210,8 @@ def _optional_fields(arrays: dict[str, np.ndarray], i: int) -> dict[str, Any]:
     out: dict[str, Any] = {}
     if "arclength" in arrays:
         out["arclength"] = float(arrays["arclength"][i])
+    if "resolution" in arrays:
+        out["resolution"] = float(arrays["resolution"][i])
     for name in RAGGED:
         if name in arrays and arrays[name].ndim == 2 and f"{name}_count" in arrays:
             count = int(arrays[f"{name}_count"][i])
@@ -480,8 +491,9 @@ class Branch:
 
     def stability_runs(self) -> list[dict[str, Any]]:
         """Maximal runs of consecutive points with the same class, in point order:
-        ``{"stability", "start", "stop", "points", "max_abs"}`` (``max_abs`` the largest
-        over the run)."""
+        ``{"stability", "start", "stop", "points", "max_abs", "resolution"}`` (``max_abs``
+        and ``resolution`` the largest over the run: a stable run with a resolution above
+        0 is "stable within resolution R")."""
         runs: list[dict[str, Any]] = []
         for p in self.points:
             if runs and runs[-1]["stability"] == p.stability:
@@ -489,9 +501,10 @@ class Branch:
                 run["stop"] = p.value
                 run["points"] += 1
                 run["max_abs"] = max(run["max_abs"], p.max_abs)
+                run["resolution"] = max(run["resolution"], p.resolution)
             else:
                 runs.append({"stability": p.stability, "start": p.value, "stop": p.value,
-                             "points": 1, "max_abs": p.max_abs})
+                             "points": 1, "max_abs": p.max_abs, "resolution": p.resolution})
         return runs
 
     # -- building -----------------------------------------------------------------------------
@@ -527,6 +540,8 @@ class Branch:
             "stop_reason": self.stop_reason,
             "ends": [e.to_dict() for e in self.ends],
             "values": self.values.tolist(), "stability": self.stability,
+            "verdicts": [p.verdict for p in self.points],
+            "resolution": self._stack("resolution").tolist(),
             "max_abs": self.max_abs.tolist(), "iterations": self.iterations.tolist(),
             "residual": self.residual.tolist(), "background": self.background.tolist(),
             "runs": self.stability_runs(), "intervals": self.stability_intervals(),
@@ -551,9 +566,11 @@ class Branch:
         lines = [f"branch in {self.parameter}: {len(self)} points from {v[0]:.6g} to {v[-1]:.6g}"
                  f" ({family_of(pr).label(pr)}, N = {pr.params.N})"]
         for run in self.stability_runs():
-            lines.append(f"  {run['start']:.6g} .. {run['stop']:.6g}: "
-                         f"{run['stability'] or 'no spectrum'} ({run['points']} points, "
-                         f"max |lambda| up to {run['max_abs']:.6g})")
+            label = run["stability"] or "no spectrum"
+            if run["stability"] == "stable" and run["resolution"] > 0:
+                label = f"stable within resolution {run['resolution']:.2g}"
+            lines.append(f"  {run['start']:.6g} .. {run['stop']:.6g}: {label} "
+                         f"({run['points']} points, max |lambda| up to {run['max_abs']:.6g})")
         if any(p.stability for p in self.points):
             lines.append(f"  stability: {self.stability_text()}")
         for e in self.events:
@@ -582,6 +599,7 @@ class Branch:
             "status": _strings([p.status for p in self.points]),
             "spectrum_message": _strings([p.spectrum_message for p in self.points]),
             "arclength": np.array([p.position(self.origin) for p in self.points], float),
+            "resolution": self._stack("resolution"),
         }
         for name in RAGGED:
             arrays.update(_ragged(name, [getattr(p, name) for p in self.points]))

@@ -136,7 +136,8 @@ def _with_spectrum(point: Any, spec: FloquetSpectrum, problem: Any = None,
     point = replace(point, multipliers=np.asarray(spec.multipliers),
                     krein=np.asarray(spec.krein, int), mu=np.asarray(spec.mu, complex),
                     stability=spec.stability, max_abs=float(spec.max_abs),
-                    tolerance=float(spec.tolerance), spectrum_message=spec.message)
+                    tolerance=float(spec.tolerance), spectrum_message=spec.message,
+                    resolution=float(spec.resolution))
     if options is not None and options.events and problem is not None:
         from floquet_breathers.continuation.events import internal_angles
 

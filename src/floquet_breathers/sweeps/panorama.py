@@ -189,6 +189,10 @@ class Panorama:
     events : list of dict
         The located events of every branch: ``{"m_m", "family", "type", "wb", "Omega",
         "amplitude"}``.
+    resolution : (k,) float
+        Resolution of each point's verdict (:attr:`.BranchPoint.verdict`): above 0 for a
+        stable point whose pair is within its own uncertainty of +-1 ("stable within
+        resolution R"); zeros for files that predate it.
     """
 
     spec: PanoramaSpec
@@ -202,6 +206,7 @@ class Panorama:
     missing: tuple[str, ...] = ()
     failures: dict[str, str] = field(default_factory=dict)
     events: list[dict[str, Any]] = field(default_factory=list)
+    resolution: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
     def __len__(self) -> int:
         return int(self.wb.size)
@@ -211,7 +216,7 @@ class Panorama:
                       missing: tuple[str, ...] = (), failures: dict[str, str] | None = None
                       ) -> Panorama:
         cols: dict[str, list] = {k: [] for k in ("m_m", "family", "Omega", "wb", "max_abs",
-                                                 "stability")}
+                                                 "stability", "resolution")}
         info = {}
         events: list[dict[str, Any]] = []
         for (m, fam), branch in sorted(found.items()):
@@ -231,10 +236,12 @@ class Panorama:
                 cols["wb"].append(p.wb)
                 cols["max_abs"].append(p.max_abs)
                 cols["stability"].append(p.stability)
+                cols["resolution"].append(p.resolution)
         return cls(spec, np.array(cols["m_m"], int), np.array(cols["family"], dtype=str),
                    np.array(cols["Omega"], float), np.array(cols["wb"], float),
                    np.array(cols["max_abs"], float), np.array(cols["stability"], dtype=str),
-                   info, tuple(missing), dict(failures or {}), events)
+                   info, tuple(missing), dict(failures or {}), events,
+                   np.array(cols["resolution"], float))
 
     @classmethod
     def from_dir(cls, out_dir: str | os.PathLike[str], spec: PanoramaSpec | None = None
@@ -262,11 +269,15 @@ class Panorama:
         return cls.from_branches(spec, found, tuple(missing), failures)
 
     def counts(self) -> dict[str, dict[str, int]]:
-        """Points per stability class for each family."""
+        """Points per stability class for each family (a stable point whose verdict rests
+        on an unresolved pair counts as "stable within resolution")."""
         out: dict[str, dict[str, int]] = {}
+        resolution = self.resolution if self.resolution.size == self.wb.size else np.zeros(
+            self.wb.size)
+        labels = np.where((self.stability == "stable") & (resolution > 0),
+                          "stable within resolution", self.stability)
         for fam in self.spec.families:
-            sel = self.family == fam
-            classes, n = np.unique(self.stability[sel], return_counts=True)
+            classes, n = np.unique(labels[self.family == fam], return_counts=True)
             out[fam] = {str(c): int(k) for c, k in zip(classes, n, strict=True)}
         return out
 
@@ -282,7 +293,9 @@ class Panorama:
                 0, "S1")
 
         arrays = {"m_m": self.m_m, "family": text(self.family), "Omega": self.Omega,
-                  "wb": self.wb, "max_abs": self.max_abs, "stability": text(self.stability)}
+                  "wb": self.wb, "max_abs": self.max_abs, "stability": text(self.stability),
+                  "resolution": (self.resolution if self.resolution.size == self.wb.size
+                                 else np.zeros(self.wb.size))}
         attrs = {"spec_json": json.dumps(self.spec.to_dict()),
                  "branches_json": json.dumps(self.branches),
                  "missing_json": json.dumps(list(self.missing)),
@@ -306,7 +319,8 @@ class Panorama:
                    json.loads(attrs["branches_json"]),
                    tuple(json.loads(attrs["missing_json"])),
                    json.loads(attrs["failures_json"]),
-                   json.loads(str(attrs.get("events_json", "[]"))))
+                   json.loads(str(attrs.get("events_json", "[]"))),
+                   np.asarray(arrays.get("resolution", np.zeros(len(arrays["wb"]))), float))
 
 
 def read_spec_file(path: Path) -> dict[str, Any]:
