@@ -55,3 +55,54 @@ def test_every_registered_figure_has_its_paper_label():
         assert label == spec.label and label.startswith(("fig_", "ext_"))
         assert callable(spec.compute) and callable(spec.plot)
     assert sum(label.startswith("fig_") for label in specs) >= 16
+
+
+def test_paper_convention_draws_the_mirrored_figure(tmp_path, monkeypatch):
+    """``paper_convention`` draws a spec's ``paper_plot`` (where it has one) from the same
+    data file; specs without one are drawn as usual."""
+    drawn: list[str] = []
+
+    def plot(name: str):
+        def draw(data: dict) -> Figure:
+            drawn.append(name)
+            fig = Figure()
+            fig.add_subplot().plot(data["x"], data["x"])
+            return fig
+        return draw
+
+    specs = {"fig_q": FigureSpec("fig_q", "q", lambda quick: {"x": np.arange(3.0)},
+                                 plot("ours"), paper_plot=plot("paper")),
+             "fig_plain": FigureSpec("fig_plain", "plain", lambda quick: {"x": np.arange(3.0)},
+                                     plot("plain"))}
+    monkeypatch.setattr(rep, "figure_specs", lambda: specs)
+    rep.reproduce(tmp_path, quick=True)
+    rep.reproduce(tmp_path, quick=True, paper_convention=True)
+    assert drawn == ["ours", "plain", "paper", "plain"]
+
+
+def test_fig_mod_spt_paper_convention_mirrors_q():
+    """The paper-convention panel draws every band at 2 pi - q of ours."""
+    from floquet_breathers.figures import fig_mod_spt
+
+    q = np.linspace(0, 2 * np.pi, 64, endpoint=False)
+    w = np.linspace(0.5, 1.6, 40)
+    bands = np.vstack([np.sqrt(1 + 0.2 * (1 - np.cos(q + m * 0.5))) - m * 0.05
+                       for m in (-1, 0, 1)])
+    data = {"q": q, "w": w, "intensity": np.ones((w.size, q.size)), "w_lo": 0.5, "w_hi": 1.6,
+            "bands": bands, "theory": "first-order", "exact_bands": bands, "kappa": 0.1}
+    ours = fig_mod_spt.plot(data)
+    paper = fig_mod_spt.plot_paper_convention(data)
+
+    def points(fig: Figure) -> np.ndarray:
+        rows = [np.column_stack(line.get_data()) for line in fig.axes[0].lines]
+        xy = np.vstack(rows).astype(float)
+        return xy[np.isfinite(xy).all(axis=1)]
+
+    ours_xy, paper_xy = points(ours), points(paper)
+    assert len(ours_xy) >= 3 * q.size and len(paper_xy) == len(ours_xy)
+    mirrored = np.column_stack([np.mod(2 * np.pi - ours_xy[:, 0], 2 * np.pi), ours_xy[:, 1]])
+    gap = np.min(np.abs(paper_xy[:, None, :] - mirrored[None, :, :]).max(axis=2), axis=1)
+    assert np.max(gap) < 1e-12
+    # and the bands are not mirror-symmetric, so the check could fail
+    self_gap = np.min(np.abs(ours_xy[:, None, :] - mirrored[None, :, :]).max(axis=2), axis=1)
+    assert np.max(self_gap) > 1e-3

@@ -40,6 +40,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--only", type=_labels, default=None,
                         help="comma-separated figure labels (see --list)")
     parser.add_argument("--force", action="store_true", help="recompute existing data files")
+    parser.add_argument("--paper-convention", action="store_true",
+                        help="draw the figures whose sign convention differs from the "
+                             "paper's in the paper's (fig_mod_spt: q mirrored)")
     parser.add_argument("--list", action="store_true", help="list the figures and exit")
     parser.add_argument("--json", action="store_true", help="print the outcomes as one JSON "
                                                            "object")
@@ -66,7 +69,7 @@ def run(args: argparse.Namespace) -> int:
               f"{outcome.image_path}", flush=True)
 
     outcomes = reproduce(args.out, quick=args.quick, only=args.only, force=args.force,
-                         report=report)
+                         report=report, paper_convention=args.paper_convention)
     failed = [o for o in outcomes if o.status.startswith("failed")]
     if args.json:
         print_json({"out": str(args.out), "mode": "quick" if args.quick else "full",

@@ -74,4 +74,4 @@ def plot_paper_convention(data: dict[str, Any]):
 
 SPEC = FigureSpec("fig_mod_spt",
                   "XTDFT after thermalization with space-time modulation, with first-order bands",
-                  compute, plot)
+                  compute, plot, paper_plot=plot_paper_convention)

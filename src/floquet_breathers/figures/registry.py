@@ -61,12 +61,17 @@ class FigureSpec:
         ``compute(quick) -> dict`` of numpy arrays and scalars (str, int, float, bool).
     plot : callable
         ``plot(data) -> matplotlib.figure.Figure``.
+    paper_plot : callable or None
+        The same figure in the paper's own sign convention where ours differs (e.g. the
+        wavenumber mirrored), drawn by ``reproduce --paper-convention``; ``None`` where
+        the conventions agree.
     """
 
     label: str
     title: str
     compute: Callable[[bool], dict[str, Any]]
     plot: Callable[[dict[str, Any]], Any]
+    paper_plot: Callable[[dict[str, Any]], Any] | None = None
 
 
 def figure_specs() -> dict[str, FigureSpec]:

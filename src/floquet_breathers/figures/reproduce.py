@@ -94,9 +94,10 @@ def work_dir_of(out_dir: Path, label: str, quick: bool) -> Path:
     return out_dir / label / mode_name(quick)
 
 
-def make_figure(spec: FigureSpec, out_dir: Path, quick: bool, force: bool = False
-                ) -> FigureOutcome:
-    """Compute (unless a matching data file exists), save, and plot one figure."""
+def make_figure(spec: FigureSpec, out_dir: Path, quick: bool, force: bool = False,
+                paper_convention: bool = False) -> FigureOutcome:
+    """Compute (unless a matching data file exists), save, and plot one figure (in the
+    paper's sign convention with ``paper_convention``, where the figure has one)."""
     data_path = out_dir / f"{spec.label}.h5"
     image_path = out_dir / f"{spec.label}.png"
     start = time.perf_counter()
@@ -114,7 +115,7 @@ def make_figure(spec: FigureSpec, out_dir: Path, quick: bool, force: bool = Fals
             kwargs["work_dir"] = work
         save_figure_data(data_path, spec.label, spec.compute(quick, **kwargs), quick)
         status = "made"
-    save_figure_files(spec, data_path, image_path, quick)
+    save_figure_files(spec, data_path, image_path, quick, paper_convention)
     return FigureOutcome(spec.label, status, data_path, image_path, time.perf_counter() - start,
                          note)
 
@@ -131,13 +132,16 @@ def select_specs(only: list[str] | None = None) -> dict[str, FigureSpec]:
     return specs
 
 
-def save_figure_files(spec: FigureSpec, data_path: Path, image_path: Path, quick: bool) -> None:
+def save_figure_files(spec: FigureSpec, data_path: Path, image_path: Path, quick: bool,
+                      paper_convention: bool = False) -> None:
     """Draw ``spec`` from its data file and write the PDF (vector) and the 300 dpi PNG;
-    figures of quick runs carry a visible "quick run" tag."""
+    figures of quick runs carry a visible "quick run" tag.  ``paper_convention`` draws
+    :attr:`FigureSpec.paper_plot` where the figure has one."""
     from floquet_breathers.figures.report import file_attributes, recorded_mode
     from floquet_breathers.plotting.style import quick_tag, save_figure
 
-    figure = spec.plot(load_figure_data(data_path))
+    draw = spec.paper_plot if paper_convention and spec.paper_plot else spec.plot
+    figure = draw(load_figure_data(data_path))
     mode = recorded_mode(file_attributes(data_path)) or ("quick" if quick else "full")
     if mode == "quick":
         quick_tag(figure)
@@ -159,9 +163,11 @@ def write_report_files(out_dir: Path, quick: bool) -> None:
 
 
 def reproduce(out_dir: str | Path, quick: bool = True, only: list[str] | None = None,
-              force: bool = False, report: Callable[[FigureOutcome], None] | None = None
-              ) -> list[FigureOutcome]:
-    """Make every registered figure (or those in ``only``); a failure does not stop the rest."""
+              force: bool = False, report: Callable[[FigureOutcome], None] | None = None,
+              paper_convention: bool = False) -> list[FigureOutcome]:
+    """Make every registered figure (or those in ``only``); a failure does not stop the
+    rest.  ``paper_convention`` draws the figures whose sign convention differs from the
+    paper's (:attr:`FigureSpec.paper_plot`) in the paper's."""
     out_dir = Path(out_dir)
     specs = select_specs(only)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -169,7 +175,7 @@ def reproduce(out_dir: str | Path, quick: bool = True, only: list[str] | None = 
     for spec in specs.values():
         start = time.perf_counter()
         try:
-            outcome = make_figure(spec, out_dir, quick, force)
+            outcome = make_figure(spec, out_dir, quick, force, paper_convention)
         except Exception as exc:  # keep going: report which figure failed and why
             outcome = FigureOutcome(spec.label, f"failed: {type(exc).__name__}: {exc}",
                                     out_dir / f"{spec.label}.h5", out_dir / f"{spec.label}.png",
