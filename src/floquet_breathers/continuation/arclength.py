@@ -101,7 +101,7 @@ def advance_arclength(branch: Branch, stop: float, window: tuple[float, float],
         start = time.perf_counter()
         outcome = _correct(branch, system, z_a, z_pred, t, edge, anchor, options)
         if isinstance(outcome, tuple):
-            point_problem, corrected, z_new, t_new, value = outcome
+            point_problem, corrected, z_new, t_new, value, bordered = outcome
             band = family.stop_before(point_problem, options)
             if band is not None:
                 end = BranchEnd(side, "band", band, anchor.value)
@@ -120,15 +120,19 @@ def advance_arclength(branch: Branch, stop: float, window: tuple[float, float],
                                  branch.symmetry, options, start)
             point = replace(point, arclength=anchor.position(branch.origin) + direction * length,
                             tangent=direction * t_new)
+            # the point's Newton work: the bordered corrector's and the polish's
             point = replace(point, step=math.copysign(h, value - anchor.value)
-                            if value != anchor.value else h)
+                            if value != anchor.value else h,
+                            iterations=point.iterations + bordered.iterations,
+                            jacobian_evaluations=(point.jacobian_evaluations
+                                                  + bordered.jacobian_evaluations))
             branch = branch.with_points([point])
             branch = events(branch, anchor, point)
             anchor, t = point, t_new
             system = PathSystem.create(branch.problem, branch.parameter, branch.form,
                                        anchor.value, options,
                                        getattr(anchor, "null_vectors", None))
-            if corrected.result.iterations <= options.easy_iterations:
+            if bordered.iterations <= options.easy_iterations:
                 step = min(options.max_step, h * options.grow)
             if save is not None:
                 save(branch)
@@ -152,9 +156,10 @@ def advance_arclength(branch: Branch, stop: float, window: tuple[float, float],
 
 def _correct(branch: Branch, system: PathSystem, z_a: np.ndarray, z_pred: np.ndarray,
              t: np.ndarray, edge: float | None, anchor: BranchPoint, options: Any
-             ) -> tuple[Any, Any, np.ndarray, np.ndarray, float] | tuple[str, str]:
+             ) -> tuple[Any, Any, np.ndarray, np.ndarray, float, Any] | tuple[str, str]:
     """Corrector (module docstring): the problem, the family's correction, ``z``, the new
-    tangent and the parameter value - or a refusal ``(code, reason)``."""
+    tangent, the parameter value and the bordered Newton's result - or a refusal
+    ``(code, reason)``."""
     family = family_of(branch.problem)
     if edge is not None:  # land on the window's edge: the plane s = edge
         frac = (edge - z_a[-1]) / (z_pred[-1] - z_a[-1])
@@ -187,7 +192,7 @@ def _correct(branch: Branch, system: PathSystem, z_a: np.ndarray, z_pred: np.nda
     z_new = np.concatenate([polished.unknowns(corrected.result.u0, corrected.result.p0),
                             [value]])
     t_new = tangent(polished, z_new, t)
-    return problem, corrected, z_new, t_new, value
+    return problem, corrected, z_new, t_new, value, result
 
 
 __all__ = ["advance_arclength"]

@@ -329,6 +329,8 @@ def floquet_spectrum(params: LatticeParams | Breather, u0: ArrayLike | None = No
         if symmetry is not None:
             check_reversible(params, t0, symmetry, u0, p0)
         centre = orbit_center(u0, p0) if center is None else int(center)
+        if centre is None:  # the lattice at rest: no centre, its modes are extended anyway
+            centre = 0
         return krylov_spectrum(params, u0, p0, t0, period, n_steps, scheme, centre,
                                localization_radius, int(shift), count=int(n_multipliers),
                                notes=[f"the {symmetry} reversor's half-period reduction is "
