@@ -4,7 +4,6 @@
 from __future__ import annotations
 
 import argparse
-from typing import Any
 
 from floquet_breathers.cli.breather_cmd import check_breather_budget
 from floquet_breathers.cli.common import (
@@ -17,10 +16,10 @@ from floquet_breathers.cli.common import (
     add_output_flag,
     add_quiet_arguments,
     params_from_args,
-    print_json,
     require_finite,
     show_progress,
 )
+from floquet_breathers.cli.sweep_output import finish_sweep
 from floquet_breathers.continuation import BAND_STOPS, ContinuationOptions
 from floquet_breathers.orbits import MODES, ShootingOptions
 from floquet_breathers.sweeps import PanoramaSpec, reduced_ratio, run_panorama
@@ -126,29 +125,10 @@ def run_panorama_cmd(args: argparse.Namespace) -> int:
                                     retry_failed=not args.no_retry)
     require_finite(f"the panorama's branches in {args.out}", {"max_abs": panorama.max_abs},
                    "rerun the failing branches with a smaller --dt-max")
-    table = panorama.save(args.out / "panorama.h5")
-    files = {"folder": str(args.out), "table": str(table)}
-    if args.plot is not None:
-        from floquet_breathers.plotting.continuation import plot_panorama
+    from floquet_breathers.plotting.continuation import plot_panorama
 
-        fig = plot_panorama(panorama)
-        args.plot.parent.mkdir(parents=True, exist_ok=True)
-        fig.savefig(args.plot, dpi=130)
-        import matplotlib.pyplot as plt
-
-        plt.close(fig)
-        files["plot"] = str(args.plot)
-    out: dict[str, Any] = {**panorama.to_dict(), "sweep": report.to_dict(), "files": files}
-    if args.json:
-        print_json(out)
-    else:
-        print(report.summary())
-        print(f"panorama: {len(panorama)} breathers on {len(panorama.branches)} branches")
-        for fam, counts in panorama.counts().items():
-            print(f"  {fam}: " + ", ".join(f"{k or 'no spectrum'} {v}" for k, v in
-                                            sorted(counts.items())))
-        if panorama.missing:
-            print(f"  missing (not finished): {', '.join(panorama.missing)}")
-        for name, path in files.items():
-            print(f"  wrote {name}: {path}")
-    return 0 if report.ok else 1
+    lines = [f"panorama: {len(panorama)} breathers on {len(panorama.branches)} branches"]
+    lines += [f"  {fam}: " + ", ".join(f"{k or 'no spectrum'} {v}" for k, v in
+                                       sorted(counts.items()))
+              for fam, counts in panorama.counts().items()]
+    return finish_sweep(args, panorama, report, "panorama.h5", plot_panorama, lines)

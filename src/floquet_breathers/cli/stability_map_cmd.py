@@ -5,7 +5,6 @@ with the located events drawn on top."""
 from __future__ import annotations
 
 import argparse
-from typing import Any
 
 import numpy as np
 
@@ -24,10 +23,10 @@ from floquet_breathers.cli.common import (
     add_quiet_arguments,
     given,
     parse_number,
-    print_json,
     require_finite,
     show_progress,
 )
+from floquet_breathers.cli.sweep_output import finish_sweep
 from floquet_breathers.continuation import PARAMETERS, ContinuationError, ContinuationOptions
 from floquet_breathers.orbits import ProblemError, ShootingOptions
 from floquet_breathers.sweeps.jobs import SweepError
@@ -130,28 +129,9 @@ def run_stability_map_cmd(args: argparse.Namespace) -> int:
                                      retry_failed=not args.no_retry)
     require_finite(f"the stability map's rows in {args.out}", {"max_abs": smap.max_abs},
                    "rerun the failing rows with a smaller --dt-max")
-    table = smap.save(args.out / "stability_map.h5")
-    files = {"folder": str(args.out), "table": str(table)}
-    if args.plot is not None:
-        import matplotlib.pyplot as plt
+    from floquet_breathers.plotting.stability_map import plot_stability_map
 
-        from floquet_breathers.plotting.stability_map import plot_stability_map
-
-        fig = plot_stability_map(smap)
-        args.plot.parent.mkdir(parents=True, exist_ok=True)
-        fig.savefig(args.plot, dpi=130)
-        plt.close(fig)
-        files["plot"] = str(args.plot)
-    out: dict[str, Any] = {**smap.to_dict(), "sweep": report.to_dict(), "files": files}
-    if args.json:
-        print_json(out)
-    else:
-        print(report.summary())
-        print(f"stability map: {len(second)} x {len(values)} grid points, "
-              + ", ".join(f"{k} {v}" for k, v in smap.counts().items()))
-        print(f"  {len(smap.events)} located events")
-        if smap.missing:
-            print(f"  missing (not finished): {', '.join(smap.missing)}")
-        for name, path in files.items():
-            print(f"  wrote {name}: {path}")
-    return 0 if report.ok else 1
+    lines = [f"stability map: {len(second)} x {len(values)} grid points, "
+             + ", ".join(f"{k} {v}" for k, v in smap.counts().items()),
+             f"  {len(smap.events)} located events"]
+    return finish_sweep(args, smap, report, "stability_map.h5", plot_stability_map, lines)
