@@ -71,6 +71,7 @@ def advance_arclength(branch: Branch, stop: float, window: tuple[float, float],
     """Extend ``branch`` from its end on the side of ``stop`` by pseudo-arclength steps
     (module docstring); ``events`` adds the events between two new neighbours."""
     options = branch.options
+    min_step, max_step = options.step_range
     family = family_of(branch.problem)
     branch = branch.with_target(stop)
     side = branch.side_of(stop)
@@ -85,7 +86,7 @@ def advance_arclength(branch: Branch, stop: float, window: tuple[float, float],
         branch = replace(branch, points=tuple(anchor if p is branch.points[
             -1 if side == "up" else 0] else p for p in branch.points))
     step = abs(anchor.step) if anchor.step != 0.0 and anchor.tangent.size else options.step
-    step = min(max(step, options.min_step), options.max_step)
+    step = min(max(step, min_step), max_step)
     end: BranchEnd | None = None
     while end is None:
         if len(branch) >= options.max_points:
@@ -100,7 +101,7 @@ def advance_arclength(branch: Branch, stop: float, window: tuple[float, float],
             edge = upper if z_pred[-1] > upper else lower
         start = time.perf_counter()
         outcome = _correct(branch, system, z_a, z_pred, t, edge, anchor, options)
-        if isinstance(outcome, tuple):
+        if len(outcome) == 6:
             point_problem, corrected, z_new, t_new, value, bordered = outcome
             band = family.stop_before(point_problem, options)
             if band is not None:
@@ -133,7 +134,7 @@ def advance_arclength(branch: Branch, stop: float, window: tuple[float, float],
                                        anchor.value, options,
                                        getattr(anchor, "null_vectors", None))
             if bordered.iterations <= options.easy_iterations:
-                step = min(options.max_step, h * options.grow)
+                step = min(max_step, h * options.grow)
             if save is not None:
                 save(branch)
             if progress is not None:
@@ -145,7 +146,7 @@ def advance_arclength(branch: Branch, stop: float, window: tuple[float, float],
                         f"reached {branch.parameter} = {edge:.8g}")
                 end = BranchEnd(side, "end", what, value)
             continue
-        if 0.5 * h >= options.min_step * (1.0 - 1e-9):
+        if 0.5 * h >= min_step * (1.0 - 1e-9):
             step = 0.5 * h
             continue
         code, reason = refusal

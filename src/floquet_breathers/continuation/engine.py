@@ -117,6 +117,7 @@ def _advance(branch: Branch, stop: float, save: Callable[[Branch], None] | None,
     """Extend ``branch`` from its end on the side of ``stop`` until one of the stop
     conditions (module docstring); the end is recorded on the returned branch."""
     options = branch.options
+    min_step, max_step = options.step_range
     if options.predictor == "arclength":
         targeted = branch.with_target(stop)
         return advance_arclength(branch, stop, _window(targeted), save, progress,
@@ -128,7 +129,7 @@ def _advance(branch: Branch, stop: float, save: Callable[[Branch], None] | None,
     anchor, previous = branch.side_end(side)
     # a side that was started before goes on with the step it had reached
     step = abs(anchor.step) if anchor.step != 0.0 else options.step
-    step = min(max(step, options.min_step), options.max_step)
+    step = min(max(step, min_step), max_step)
     tiny = 1e-12 * max(1.0, abs(stop))
     end: BranchEnd | None = None
     while end is None:
@@ -162,7 +163,7 @@ def _advance(branch: Branch, stop: float, save: Callable[[Branch], None] | None,
             branch = _with_events(branch.with_points([point]), anchor, point)
             previous, anchor = anchor, point
             if corrected.result.iterations <= options.easy_iterations:
-                step = min(options.max_step, h * options.grow)
+                step = min(max_step, h * options.grow)
             else:
                 step = h
             if save is not None:
@@ -170,7 +171,7 @@ def _advance(branch: Branch, stop: float, save: Callable[[Branch], None] | None,
             if progress is not None:
                 progress(branch)
             continue
-        if 0.5 * h >= options.min_step * (1.0 - 1e-9):
+        if 0.5 * h >= min_step * (1.0 - 1e-9):
             step = 0.5 * h
             continue
         code, reason = refusal

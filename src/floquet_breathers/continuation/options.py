@@ -157,6 +157,12 @@ class ContinuationOptions:
         if not isinstance(self.shooting, ShootingOptions):
             raise ContinuationError("shooting must be a ShootingOptions")
 
+    @property
+    def step_range(self) -> tuple[float, float]:
+        """``(min_step, max_step)`` as resolved at construction (never ``None``)."""
+        assert self.min_step is not None and self.max_step is not None
+        return self.min_step, self.max_step
+
     def with_(self, **changes: Any) -> ContinuationOptions:
         """A copy with some fields changed (``min_step``/``max_step`` follow a new
         ``step`` unless given)."""

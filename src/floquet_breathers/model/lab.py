@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass
+from typing import Any
 
 from floquet_breathers.model.params import LatticeParams, ParameterError
 
@@ -118,7 +119,7 @@ class ScaledModel:
                        "(u = 0 unstable there); reduce --I-AC")
         return out
 
-    def lattice(self, N: int = 16, **overrides: float) -> LatticeParams:
+    def lattice(self, N: int = 16, **overrides: Any) -> LatticeParams:
         """A :class:`LatticeParams` with these scaled values."""
         return LatticeParams(N=N, kappa=self.kappa, d0=self.d0bar, d2=self.d2, **overrides)
 

@@ -361,15 +361,16 @@ def find_breather(problem: BreatherProblem, method: str = "shooting",
         result = None
         if continuation != "kappa":
             result = newton_shooting(problem, *seed_state, form=chosen, options=options)
-        if (continuation == "kappa" or (continuation == "auto" and seed is None
-                                         and not result.status.converged
-                                         and problem.params.kappa > 0)):
+        if (result is None or (continuation == "auto" and seed is None
+                               and not result.status.converged
+                               and problem.params.kappa > 0)):
             direct = result
             result = continue_in_kappa(problem, form=chosen, options=options)
             if direct is not None:
                 note = f"direct Newton failed ({direct.status.reason}); continued in kappa"
                 result = replace(result, status=replace(
                     result.status, reason=f"{result.status.reason} [{note}]"))
+    assert result is not None  # every path above solved
     breather = _from_shooting(problem, result, method, options.scheme)
     return replace(breather, wall_time=_time.perf_counter() - start)
 

@@ -24,8 +24,9 @@ A breather frequency inside the phonon band or one of its replicas
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import Any, Literal, cast
 
 import numpy as np
 
@@ -122,6 +123,7 @@ def phonon_resonances(params: LatticeParams, wb: float, Omega: float) -> tuple[R
     found = []
     for sign in (1, -1):
         target = sign * wb
+        candidates: Sequence[int]
         if Omega == 0:
             candidates = [0]
         else:
@@ -289,6 +291,7 @@ class BreatherProblem:
     @property
     def sites(self) -> np.ndarray:
         """Indices of the coded sites (``len(coding)`` consecutive sites, periodic)."""
+        assert self.first_site is not None  # resolved at construction
         return (self.first_site + np.arange(len(self.coding))) % self.params.N
 
     @property
@@ -328,13 +331,15 @@ class BreatherProblem:
     def with_(self, **changes: Any) -> BreatherProblem:
         """A copy with problem fields (``wb``, ``ratio``, ``family``, ``coding``) or
         lattice fields (``kappa``, ``N``, ...) changed; ``Omega`` follows wb and ratio."""
-        own = {k: changes.pop(k) for k in ("wb", "ratio", "family", "coding", "first_site",
-                                           "turning") if k in changes}
+        own: dict[str, Any] = {k: changes.pop(k) for k in ("wb", "ratio", "family", "coding",
+                                                           "first_site", "turning")
+                               if k in changes}
         if "mode" in changes:
             own["coding"] = parse_coding(changes.pop("mode"))
         params = self.params.with_(Omega=0.0, **changes)
-        fields = dict(params=params, wb=self.wb, ratio=self.ratio, family=self.family,
-                      coding=self.coding, first_site=self.first_site, turning=self.turning)
+        fields: dict[str, Any] = dict(params=params, wb=self.wb, ratio=self.ratio,
+                                      family=self.family, coding=self.coding,
+                                      first_site=self.first_site, turning=self.turning)
         if ("coding" in own or "N" in changes) and "first_site" not in own:
             fields["first_site"] = None  # re-centre on the new lattice / coding
         fields.update(own)
@@ -353,7 +358,7 @@ class BreatherProblem:
         if isinstance(coding, str):
             coding = parse_coding(coding)
         return cls(params, float(data["wb"]), FrequencyRatio.parse(str(data["ratio"])),
-                   str(data["family"]), tuple(int(x) for x in coding),
+                   cast(Family, str(data["family"])), tuple(int(x) for x in coding),
                    int(data["first_site"]), int(data.get("turning", 1)))
 
 

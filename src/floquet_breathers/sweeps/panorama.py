@@ -21,7 +21,7 @@ import os
 from dataclasses import asdict, dataclass, field, fields
 from fractions import Fraction
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -33,6 +33,7 @@ from floquet_breathers.continuation import (
 from floquet_breathers.io import read_result, write_result
 from floquet_breathers.model.params import LatticeParams
 from floquet_breathers.orbits import FAMILIES, BreatherProblem, FrequencyRatio, parse_coding
+from floquet_breathers.orbits.problem import Family
 from floquet_breathers.sweeps.jobs import (
     Job,
     SweepError,
@@ -159,7 +160,8 @@ def panorama_branch(ratio: str, family: str, mode: str, params: LatticeParams,
     branch of the last seed is returned; its ``stop_reason`` says why."""
     branch = None
     for wb in seeds:
-        problem = BreatherProblem(params, wb, ratio, family, parse_coding(mode))
+        problem = BreatherProblem(params, wb, FrequencyRatio.parse(ratio),
+                                  cast(Family, family), parse_coding(mode))
         branch = continue_both_ways(problem, wb_min, wb_max, options=options)
         if len(branch):
             return branch

@@ -35,7 +35,7 @@ import sys
 import threading
 import time
 import traceback
-from collections.abc import Callable, Iterable, Iterator, Mapping
+from collections.abc import Callable, Generator, Iterable, Mapping
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
@@ -155,7 +155,11 @@ def available_cores() -> int:
         return max(1, os.cpu_count() or 1)
 
 
-def _inline(jobs: list[Job]) -> Iterator[tuple[Job, dict[str, Any]]]:
+#: What a backend yields: each job with its worker's answer, as they finish.
+Answers = Generator[tuple[Job, dict[str, Any]], None, None]
+
+
+def _inline(jobs: list[Job]) -> Answers:
     for job in jobs:
         yield job, execute_job(job.function, job.kwargs)
 
@@ -207,7 +211,7 @@ def _kill_workers(executor: ProcessPoolExecutor) -> None:
             continue
 
 
-def _process_pool(jobs: list[Job], workers: int) -> Iterator[tuple[Job, dict[str, Any]]]:
+def _process_pool(jobs: list[Job], workers: int) -> Answers:
     executor = ProcessPoolExecutor(max_workers=workers, initializer=_worker_init,
                                    initargs=(os.getpid(),))
     try:
@@ -241,7 +245,7 @@ def import_distributed():
     return distributed
 
 
-def _dask(jobs: list[Job], scheduler: str) -> Iterator[tuple[Job, dict[str, Any]]]:
+def _dask(jobs: list[Job], scheduler: str) -> Answers:
     distributed = import_distributed()
     try:
         client = distributed.Client(scheduler)
