@@ -14,20 +14,28 @@ The main entry points are available at the top level (imported on first use, so
 task                       names
 =========================  ====================================================
 model                      :class:`LatticeParams`, :func:`linear_lattice`,
-                           :class:`LabParameters`, :func:`scale`
+                           :class:`LabParameters`, :func:`scale`,
+                           :func:`parse_potential`, :class:`UserPotential`
 simulate                   :func:`integrate`, :func:`evolve`, :func:`monodromy`,
-                           :func:`propagate_tangent`, :class:`Trajectory`
+                           :func:`propagate_tangent`, :class:`Trajectory`,
+                           :func:`integrate_stream`, :class:`TrajectoryWriter`,
+                           :func:`dt_for_tolerance`, :func:`set_threads`,
+                           :func:`open_dataset`
 breathers                  :class:`BreatherProblem`, :func:`find_breather`,
-                           :class:`Breather`, :class:`FrequencyRatio`
+                           :class:`Breather`, :class:`FrequencyRatio`,
+                           :class:`TravelingProblem`, :func:`find_traveling_breather`,
+                           :class:`TravelingBreather`
 stability                  :func:`floquet_spectrum`, :class:`FloquetSpectrum`
 continuation               :func:`continue_in_frequency`,
                            :func:`continue_in_parameter`, :func:`continue_both_ways`,
-                           :class:`Branch`, :class:`ContinuationOptions`
+                           :class:`Branch`, :class:`ContinuationOptions`,
+                           :func:`switch_branch`, :func:`continue_event`
 bands                      :func:`first_order_bands`, :func:`floquet_bloch_bands`,
                            :func:`bands`, :func:`xtdft`
 thermal                    :func:`thermalize`, :class:`ThermalSetup`,
                            :func:`noisy_breather`, :func:`dispersion_experiment`
-sweeps                     :func:`run_sweep`, :class:`PanoramaSpec`, :func:`run_panorama`
+sweeps                     :func:`run_sweep`, :class:`PanoramaSpec`, :func:`run_panorama`,
+                           :class:`StabilityMapSpec`, :func:`run_stability_map`
 figures                    :func:`reproduce`
 =========================  ====================================================
 """
@@ -76,6 +84,20 @@ _EXPORTS: dict[str, str] = {
     "PanoramaSpec": "floquet_breathers.sweeps.panorama",
     "run_panorama": "floquet_breathers.sweeps.panorama",
     "reproduce": "floquet_breathers.figures.reproduce",
+    "parse_potential": "floquet_breathers.model.potentials",
+    "UserPotential": "floquet_breathers.model.potentials",
+    "integrate_stream": "floquet_breathers.integrators.api",
+    "TrajectoryWriter": "floquet_breathers.integrators.stream",
+    "dt_for_tolerance": "floquet_breathers.integrators.tolerance",
+    "set_threads": "floquet_breathers.integrators.threads",
+    "TravelingProblem": "floquet_breathers.orbits.traveling_problem",
+    "find_traveling_breather": "floquet_breathers.orbits.traveling",
+    "TravelingBreather": "floquet_breathers.orbits.traveling",
+    "switch_branch": "floquet_breathers.continuation.switching",
+    "continue_event": "floquet_breathers.continuation.two_parameter",
+    "StabilityMapSpec": "floquet_breathers.sweeps.stability_map",
+    "run_stability_map": "floquet_breathers.sweeps.stability_map",
+    "open_dataset": "floquet_breathers.io.hdf5",
 }
 #: Aliases: top-level name -> (module, attribute).
 _ALIASES: dict[str, tuple[str, str]] = {
@@ -93,27 +115,41 @@ __all__ = [
     "LabParameters",
     "LatticeParams",
     "PanoramaSpec",
+    "StabilityMapSpec",
     "ThermalSetup",
     "Trajectory",
+    "TrajectoryWriter",
+    "TravelingBreather",
+    "TravelingProblem",
+    "UserPotential",
     "bands",
     "continue_both_ways",
+    "continue_event",
     "continue_in_frequency",
     "continue_in_parameter",
     "dispersion_experiment",
+    "dt_for_tolerance",
     "evolve",
     "find_breather",
+    "find_traveling_breather",
     "first_order_bands",
     "floquet_bloch_bands",
     "floquet_spectrum",
     "integrate",
+    "integrate_stream",
     "linear_lattice",
     "monodromy",
     "noisy_breather",
+    "open_dataset",
+    "parse_potential",
     "propagate_tangent",
     "reproduce",
     "run_panorama",
+    "run_stability_map",
     "run_sweep",
     "scale",
+    "set_threads",
+    "switch_branch",
     "thermalize",
     "xtdft",
 ]
@@ -126,14 +162,29 @@ if TYPE_CHECKING:  # for type checkers and IDEs; at run time the names load on f
         continue_in_parameter,
     )
     from floquet_breathers.continuation.options import ContinuationOptions
+    from floquet_breathers.continuation.switching import switch_branch
+    from floquet_breathers.continuation.two_parameter import continue_event
     from floquet_breathers.figures.reproduce import reproduce
-    from floquet_breathers.integrators.api import evolve, integrate, monodromy, propagate_tangent
+    from floquet_breathers.integrators.api import (
+        evolve,
+        integrate,
+        integrate_stream,
+        monodromy,
+        propagate_tangent,
+    )
+    from floquet_breathers.integrators.stream import TrajectoryWriter
+    from floquet_breathers.integrators.threads import set_threads
+    from floquet_breathers.integrators.tolerance import dt_for_tolerance
     from floquet_breathers.integrators.trajectory import Trajectory
+    from floquet_breathers.io.hdf5 import open_dataset
     from floquet_breathers.model.lab import LabParameters, scale
     from floquet_breathers.model.params import LatticeParams, linear_lattice
+    from floquet_breathers.model.potentials import UserPotential, parse_potential
     from floquet_breathers.orbits.breather import Breather, find_breather
     from floquet_breathers.orbits.problem import BreatherProblem
     from floquet_breathers.orbits.ratio import FrequencyRatio
+    from floquet_breathers.orbits.traveling import TravelingBreather, find_traveling_breather
+    from floquet_breathers.orbits.traveling_problem import TravelingProblem
     from floquet_breathers.spectral.bands import first_order_bands
     from floquet_breathers.spectral.hill import floquet_bloch_bands
     from floquet_breathers.spectral.hill import floquet_bloch_bands as bands
@@ -142,6 +193,7 @@ if TYPE_CHECKING:  # for type checkers and IDEs; at run time the names load on f
     from floquet_breathers.stability.spectrum import FloquetSpectrum
     from floquet_breathers.sweeps.panorama import PanoramaSpec, run_panorama
     from floquet_breathers.sweeps.runner import run_sweep
+    from floquet_breathers.sweeps.stability_map import StabilityMapSpec, run_stability_map
     from floquet_breathers.thermal.dispersion import dispersion_experiment
     from floquet_breathers.thermal.run import ThermalSetup, noisy_breather, thermalize
 
