@@ -12,6 +12,12 @@ everything saved the file is the one :meth:`Trajectory.save` writes, and
 The file carries a checkpoint (the full state, sample index, ``K(0)`` and the largest
 ``|K - K(0)|`` so far) at every :meth:`~floquet_breathers.io.stream.StreamWriter.checkpoint`,
 so :meth:`TrajectoryWriter.resume` continues the run exactly where the file ends.
+
+Runs made of several phases or with accumulated results (a thermalization before a
+record, a spectrum summed sample by sample) use the same writer: another ``kind`` with
+``static`` arrays, ``extra_series`` on their own growing axis (:meth:`append_extra`),
+file attributes (:attr:`extra_attrs`) and what the checkpoint must hold besides the
+state (:attr:`state_attrs`, :attr:`state_arrays`, read back from :attr:`resumed`).
 """
 
 from __future__ import annotations
@@ -26,7 +32,7 @@ import numpy as np
 from floquet_breathers.integrators.api import RunState, SampleBlock, StreamSummary
 from floquet_breathers.integrators.trajectory import KIND
 from floquet_breathers.io.hdf5 import ResultFileError
-from floquet_breathers.io.stream import Series, StreamWriter
+from floquet_breathers.io.stream import Checkpoint, Series, StreamWriter
 from floquet_breathers.model.energy import local_energies
 from floquet_breathers.model.params import LatticeParams
 
@@ -59,6 +65,14 @@ class TrajectoryWriter:
         Stored as ``meta_*`` attributes (seed, initial state ...).
     buffer_bytes, checkpoint_seconds
         When to checkpoint (:class:`~floquet_breathers.io.stream.StreamWriter`).
+    kind : str
+        The file's kind (default a Trajectory).
+    static : mapping, optional
+        Arrays written once when the file is created (e.g. the initial state).
+    extra_series : mapping, optional
+        Series on other growing axes than ``time`` (:meth:`append_extra`).
+    extra_attrs : mapping, optional
+        File attributes written with every checkpoint (:attr:`extra_attrs` may change).
     """
 
     def __init__(self, params: LatticeParams, path: str | os.PathLike[str],
@@ -66,7 +80,10 @@ class TrajectoryWriter:
                  sites: tuple[int, int] | None = None,
                  observables: Mapping[str, Observable] | None = None,
                  metadata: Mapping[str, Any] | None = None, *, resume: bool = False,
-                 buffer_bytes: int = 64 * 2**20, checkpoint_seconds: float = 60.0):
+                 buffer_bytes: int = 64 * 2**20, checkpoint_seconds: float = 60.0,
+                 kind: str = KIND, static: Mapping[str, np.ndarray] | None = None,
+                 extra_series: Mapping[str, Series] | None = None,
+                 extra_attrs: Mapping[str, Any] | None = None):
         unknown = [s for s in save if s not in SAVE_CHOICES]
         if unknown:
             raise ValueError(f"save: {', '.join(unknown)} not among {', '.join(SAVE_CHOICES)}")
@@ -86,12 +103,21 @@ class TrajectoryWriter:
             series[DATASETS[key]] = (Series((width,), ("site",)) if key in ("u", "p", "e")
                                      else Series())
         series.update({name: Series() for name in self.observables})
+        series.update(extra_series or {})
         self.series = series
+        self.kind = kind
+        self.extra_attrs: dict[str, Any] = dict(extra_attrs or {})
+        #: checkpoint attributes and arrays besides the state (phase, accumulators ...)
+        self.state_attrs: dict[str, Any] = {}
+        self.state_arrays: dict[str, np.ndarray] = {}
+        #: the checkpoint a resumed writer started from (None for a new file)
+        self.resumed: Checkpoint | None = None
         options = {"buffer_bytes": buffer_bytes, "checkpoint_seconds": checkpoint_seconds}
         self.state: RunState | None = None
         self.last_time = float(run["t0"])
         if resume:
-            self.writer, checkpoint = StreamWriter.resume(self.path, KIND, series, **options)
+            self.writer, checkpoint = StreamWriter.resume(self.path, kind, series, **options)
+            self.resumed = checkpoint
             self._check_resume(checkpoint.file_attrs)
             a = checkpoint.attrs
             self.state = RunState(int(a["sample"]), checkpoint.arrays["u"],
@@ -100,8 +126,8 @@ class TrajectoryWriter:
             self.last_time = float(a["time"])
         else:
             self.writer = StreamWriter.create(
-                self.path, KIND, series, params.to_dict(), self._attrs("running"),
-                sites=np.arange(start, stop), **options)
+                self.path, kind, series, params.to_dict(), self._attrs("running"),
+                static=static, sites=np.arange(start, stop), **options)
 
     def _attrs(self, status: str, summary: StreamSummary | None = None) -> dict[str, Any]:
         attrs: dict[str, Any] = {f"stream_{k}": v for k, v in self.run.items()}
@@ -119,6 +145,7 @@ class TrajectoryWriter:
                           "run_n_steps": int(done * int(self.run["sample_every"])),
                           "run_wall_time": 0.0})
         attrs.update({f"meta_{k}": v for k, v in self.metadata.items()})
+        attrs.update(self.extra_attrs)
         return attrs
 
     def _check_resume(self, attrs: Mapping[str, Any]) -> None:
@@ -171,15 +198,26 @@ class TrajectoryWriter:
         if self.writer.needs_checkpoint or self.writer.checkpoints == 0:
             self.checkpoint("running")  # the first one at once: resumable from the start
 
+    def append_extra(self, axis: str, rows: Mapping[str, np.ndarray], state: RunState,
+                     time: float) -> None:
+        """Buffer rows of the ``extra_series`` of ``axis`` (another phase of the run) with
+        the state after them; checkpoint as :meth:`write` does."""
+        self.writer.append(rows, axis=axis)
+        self.state = state
+        self.last_time = float(time)
+        if self.writer.needs_checkpoint or self.writer.checkpoints == 0:
+            self.checkpoint("running")
+
     def checkpoint(self, status: str, summary: StreamSummary | None = None) -> None:
         """Write what is buffered with the state after it and ``status``."""
         if self.state is None:
             return
         s = self.state
         self.writer.checkpoint(
-            {"u": s.u, "p": s.p},
+            {"u": s.u, "p": s.p, **self.state_arrays},
             {"sample": int(s.sample), "energy": float(s.energy), "k_start": float(s.k_start),
-             "k_deviation": float(s.k_deviation), "time": self.last_time},
+             "k_deviation": float(s.k_deviation), "time": self.last_time,
+             **self.state_attrs},
             self._attrs(status, summary))
 
     def finish(self, summary: StreamSummary) -> Path:

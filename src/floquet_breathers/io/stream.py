@@ -30,7 +30,7 @@ import os
 import signal
 import time
 from collections.abc import Iterator, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -51,12 +51,15 @@ COMPRESSION_LEVEL = 1
 
 @dataclass(frozen=True)
 class Series:
-    """A growing dataset: its row shape (``()`` for one number per sample) and the
-    dimensions of the row axes (the leading axis is ``time``)."""
+    """A growing dataset: its row shape (``()`` for one number per sample), the
+    dimensions of the row axes and the growing leading axis (``time`` unless given:
+    series of one ``axis`` have the same number of rows, those of another axis, e.g. the
+    thermalization samples before a record, grow on their own)."""
 
     row_shape: tuple[int, ...] = ()
     dims: tuple[str, ...] = ()
     dtype: str = "f8"
+    axis: str = "time"
 
     @property
     def row_bytes(self) -> int:
@@ -72,6 +75,7 @@ class Checkpoint:
     attrs: dict[str, Any]
     rows: int
     file_attrs: dict[str, Any]
+    axis_rows: dict[str, int] = field(default_factory=dict)
 
 
 class StreamWriter:
@@ -83,8 +87,9 @@ class StreamWriter:
         The result file.
     series : mapping
         Series name -> :class:`Series`.
-    rows : int
-        Rows already in the file (0 for a new one; set by :meth:`resume`).
+    rows : int or mapping
+        Rows already in the file (0 for a new one; set by :meth:`resume`): one number
+        for the ``time`` axis, or axis -> rows.
     buffer_bytes : int
         Rows held in memory before :meth:`append` asks for a checkpoint
         (:attr:`needs_checkpoint`).
@@ -92,11 +97,14 @@ class StreamWriter:
         Wall time after which :attr:`needs_checkpoint` is true anyway.
     """
 
-    def __init__(self, path: str | os.PathLike[str], series: Mapping[str, Series], rows: int = 0,
-                 buffer_bytes: int = 64 * 2**20, checkpoint_seconds: float = 60.0):
+    def __init__(self, path: str | os.PathLike[str], series: Mapping[str, Series],
+                 rows: int | Mapping[str, int] = 0, buffer_bytes: int = 64 * 2**20,
+                 checkpoint_seconds: float = 60.0):
         self.path = Path(path)
         self.series = dict(series)
-        self.rows = int(rows)
+        axes = {spec.axis for spec in self.series.values()} | {"time"}
+        given = rows if isinstance(rows, Mapping) else {"time": rows}
+        self.axis_rows = {axis: int(given.get(axis, 0)) for axis in axes}
         self.buffer_bytes = int(buffer_bytes)
         self.checkpoint_seconds = float(checkpoint_seconds)
         self._buffers: dict[str, list[np.ndarray]] = {name: [] for name in self.series}
@@ -122,8 +130,9 @@ class StreamWriter:
                                       compression_opts=COMPRESSION_LEVEL, shuffle=True)
             for name, array in (static or {}).items():
                 handle.create_dataset(name, data=np.asarray(array))
-            dims = {name: ("time", *spec.dims) for name, spec in series.items()}
-            annotate(handle, n_sites_of(parameters), dims, growing=("time",), sites=sites)
+            dims = {name: (spec.axis, *spec.dims) for name, spec in series.items()}
+            growing = tuple({"time"} | {spec.axis for spec in series.values()})
+            annotate(handle, n_sites_of(parameters), dims, growing=growing, sites=sites)
             handle.create_group(CHECKPOINT_GROUP)
         return cls(path, series, 0, **options)
 
@@ -152,33 +161,45 @@ class StreamWriter:
                 file_attrs = {k: (v.decode() if isinstance(v, bytes) else v)
                               for k, v in handle.attrs.items()}
                 rows = int(group.attrs["rows"])
+                axis_rows = {k[len("rows_"):]: int(v) for k, v in group.attrs.items()
+                             if k.startswith("rows_")}
         except OSError as exc:
             raise ResultFileError(f"{path}: cannot be read ({exc}); the run was probably "
                                   "killed while it wrote a checkpoint - start it again "
                                   "without --resume") from None
-        return Checkpoint(arrays, attrs, rows, file_attrs)
+        return Checkpoint(arrays, attrs, rows, file_attrs, {"time": rows, **axis_rows})
 
     @classmethod
     def resume(cls, path: str | os.PathLike[str], kind: str, series: Mapping[str, Series],
                **options: Any) -> tuple[StreamWriter, Checkpoint]:
         """Reopen a streamed file at its checkpoint (rows past it are dropped)."""
         checkpoint = cls.read_checkpoint(path, kind)
+        rows = {spec.axis: checkpoint.axis_rows.get(spec.axis, 0) for spec in series.values()}
+        rows["time"] = checkpoint.rows
         with h5py.File(path, "r+") as handle:
-            for name in series:
+            for name, spec in series.items():
                 if name not in handle:
                     raise ResultFileError(f"{path}: has no series {name!r}; resume with the "
                                           "same --save, --sites and observables")
-                handle[name].resize(checkpoint.rows, axis=0)
-            _resize_scales(handle, checkpoint.rows)
-        return cls(path, series, checkpoint.rows, **options), checkpoint
+                handle[name].resize(rows[spec.axis], axis=0)
+            _resize_scales(handle, rows)
+        return cls(path, series, rows, **options), checkpoint
 
     # -- writing ------------------------------------------------------------------------------
-    def append(self, rows: Mapping[str, np.ndarray]) -> None:
-        """Buffer rows (copies) of every series; all series get the same number of rows."""
-        counts = {len(np.asarray(rows[name])) for name in self.series}
+    @property
+    def rows(self) -> int:
+        """Rows written along the ``time`` axis."""
+        return self.axis_rows["time"]
+
+    def append(self, rows: Mapping[str, np.ndarray], axis: str = "time") -> None:
+        """Buffer rows (copies) of every series of ``axis``; they all get the same number
+        of rows."""
+        names = [name for name, spec in self.series.items() if spec.axis == axis]
+        counts = {len(np.asarray(rows[name])) for name in names}
         if len(counts) != 1:
-            raise ValueError(f"every series needs the same number of rows, got {counts}")
-        for name in self.series:
+            raise ValueError(f"every series of {axis!r} needs the same number of rows, got "
+                             f"{counts}")
+        for name in names:
             block = np.array(rows[name], dtype=self.series[name].dtype, copy=True)
             self._buffers[name].append(block)
             self._buffered += block.nbytes
@@ -194,16 +215,19 @@ class StreamWriter:
         """Write the buffered rows, the resume state and ``attrs``; close the file."""
         pending = {name: (np.concatenate(parts) if parts else None)
                    for name, parts in self._buffers.items()}
-        new = 0 if not self.series else next(
-            (len(v) for v in pending.values() if v is not None), 0)
+        total = dict(self.axis_rows)
+        for name, block in pending.items():
+            if block is not None:
+                total[self.series[name].axis] = self.axis_rows[self.series[name].axis] + len(block)
         with deferred_signals(), h5py.File(self.path, "r+") as handle:
             for name, block in pending.items():
                 if block is None:
                     continue
                 ds = handle[name]
-                ds.resize(self.rows + new, axis=0)
-                ds[self.rows:] = block
-            _resize_scales(handle, self.rows + new)
+                start = self.axis_rows[self.series[name].axis]
+                ds.resize(start + len(block), axis=0)
+                ds[start:] = block
+            _resize_scales(handle, total)
             group = handle[CHECKPOINT_GROUP]
             for name, array in state.items():
                 array = np.asarray(array)
@@ -213,9 +237,10 @@ class StreamWriter:
                     if name in group:
                         del group[name]
                     group.create_dataset(name, data=array)
-            set_attributes(group, {**state_attrs, "rows": self.rows + new})
+            set_attributes(group, {**state_attrs, "rows": total["time"],
+                                   **{f"rows_{a}": n for a, n in total.items() if a != "time"}})
             set_attributes(handle, attrs or {})
-        self.rows += new
+        self.axis_rows = total
         self._buffers = {name: [] for name in self.series}
         self._buffered = 0
         self._last = time.monotonic()
@@ -249,11 +274,11 @@ def deferred_signals() -> Iterator[None]:
                 signal.raise_signal(number)
 
 
-def _resize_scales(handle: h5py.File, rows: int) -> None:
-    """The ``time`` scale and every other growing 1-D dataset follow the series."""
-    for name in ("time",):
+def _resize_scales(handle: h5py.File, rows: Mapping[str, int]) -> None:
+    """The scale of every growing axis (``time``, ...) follows its series."""
+    for name, count in rows.items():
         if name in handle and handle[name].maxshape[0] is None:
-            handle[name].resize(rows, axis=0)
+            handle[name].resize(count, axis=0)
 
 
 __all__ = ["CHECKPOINT_GROUP", "Checkpoint", "Series", "StreamWriter"]

@@ -286,6 +286,13 @@ def xtdft(u_samples: Any, sample_dt: float, *, params: LatticeParams | None = No
     n_t, n = u.shape
     check_sampling(sample_dt, n_t, params=params, w_max=w_max, longest_period=longest_period)
     f = _xtdft_full(u, window)[: n_t // 2 + 1]
+    return _dispersion_map(f, sample_dt, n_t, window, params, metadata)
+
+
+def _dispersion_map(f: np.ndarray, sample_dt: float, n_t: int, window: str | None,
+                    params: LatticeParams | None, metadata: dict | None) -> DispersionMap:
+    """The normalized map of ``F`` on the kept half ``r = 0 .. N_t/2``."""
+    n = f.shape[1]
     power = np.abs(f) ** 2
     peak = float(power.max())
     intensity = power / peak if peak > 0 else power
@@ -294,6 +301,109 @@ def xtdft(u_samples: Any, sample_dt: float, *, params: LatticeParams | None = No
     w = 2 * math.pi * np.arange(n_t // 2 + 1) / t_record
     return DispersionMap(q, w, intensity, peak, float(sample_dt), float(t_record), n_t,
                          window=window, params=params, metadata=dict(metadata or {}))
+
+
+class XtdftAccumulator:
+    r"""The XTDFT of eq. ``XTDFTdef`` summed sample by sample, without storing the record.
+
+    With ``N_t`` known in advance (and so the grid ``w_r = 2 pi r / (N_t dt)`` and the
+    window ``W_l``), each sample adds its spatial transform to every kept frequency,
+
+    .. math::
+
+        F(q_k, \omega_r) \mathrel{+}= \frac{W_l\, e^{-2\pi i\, r l / N_t}}{\sqrt{N_t N}}
+            \sum_n e^{i q_k n} u_n(t_l), \qquad r = 0 .. N_t/2,
+
+    so memory is the map itself, ``(N_t/2 + 1) x N`` complex numbers, whatever the run
+    holds.  Samples are summed in groups aligned to multiples of ``group`` (one matrix
+    product per group; the partial group is part of :meth:`state`), so a stream cut
+    anywhere and resumed gives the same numbers.  It agrees with :func:`xtdft` of the
+    stored samples to round-off.
+
+    Parameters
+    ----------
+    n_sites, n_samples : int
+        Sites N and record samples N_t (samples from ``n_samples`` on are ignored).
+    sample_dt : float
+    window : {None, "hann"}
+    group : int
+        Samples per matrix product.
+    """
+
+    def __init__(self, n_sites: int, n_samples: int, sample_dt: float,
+                 window: str | None = None, group: int = 256):
+        if n_sites < 2 or n_samples < 2:
+            raise SpectralInputError(f"the XTDFT needs at least 2 sites and 2 samples, got "
+                                     f"N = {n_sites}, N_t = {n_samples}")
+        self.n_sites, self.n_samples = int(n_sites), int(n_samples)
+        self.sample_dt = float(sample_dt)
+        self.window = window
+        self.weights = _window(window, self.n_samples)
+        self.group = int(group)
+        self.f = np.zeros((self.n_samples // 2 + 1, self.n_sites), dtype=complex)
+        self.pending = np.zeros((self.group, self.n_sites))
+        self.done = 0  # samples added to f (a multiple of group until the end)
+        self.held = 0  # samples in pending
+
+    @property
+    def added(self) -> int:
+        """Samples taken so far."""
+        return self.done + self.held
+
+    def add(self, first: int, u_rows: np.ndarray) -> None:
+        """Take samples ``first, first + 1, ...`` (``first`` must be :attr:`added`)."""
+        u_rows = np.asarray(u_rows, dtype=np.float64)
+        if first != self.added:
+            raise ValueError(f"samples must come in order: expected sample {self.added}, "
+                             f"got {first}")
+        u_rows = u_rows[:max(0, self.n_samples - first)]
+        while u_rows.shape[0]:
+            take = min(self.group - self.held, u_rows.shape[0])
+            self.pending[self.held:self.held + take] = u_rows[:take]
+            self.held += take
+            u_rows = u_rows[take:]
+            if self.held == self.group or self.added == self.n_samples:
+                self._flush()
+
+    def _flush(self) -> None:
+        rows = self.pending[:self.held]
+        index = np.arange(self.done, self.done + self.held)
+        x = rows * self.weights[index, None]
+        spatial = np.fft.ifft(x, axis=1) * self.n_sites
+        r = np.arange(self.f.shape[0])
+        # exact phases: (r l) mod N_t in integers before the float division
+        phase = np.exp(-2j * np.pi * (np.outer(r, index) % self.n_samples) / self.n_samples)
+        self.f += phase @ spatial
+        self.done += self.held
+        self.held = 0
+
+    def state(self) -> tuple[dict[str, int], dict[str, np.ndarray]]:
+        """(attributes, arrays) to resume from (:meth:`restore`)."""
+        return ({"xtdft_done": self.done, "xtdft_held": self.held},
+                {"xtdft_real": self.f.real, "xtdft_imag": self.f.imag,
+                 "xtdft_pending": self.pending[:self.held]})
+
+    def restore(self, attrs: dict[str, Any], arrays: dict[str, np.ndarray]) -> None:
+        """Continue from a :meth:`state`."""
+        self.done, self.held = int(attrs["xtdft_done"]), int(attrs["xtdft_held"])
+        self.f = np.asarray(arrays["xtdft_real"]) + 1j * np.asarray(arrays["xtdft_imag"])
+        self.pending[:self.held] = arrays["xtdft_pending"]
+
+    def result(self, *, params: LatticeParams | None = None, w_max: float | None = None,
+               longest_period: float | None = None, metadata: dict | None = None
+               ) -> DispersionMap:
+        """The map (the checks and normalization of :func:`xtdft`)."""
+        if self.added != self.n_samples:
+            raise SpectralInputError(f"the XTDFT took {self.added} of its {self.n_samples} "
+                                     "samples; the run ended early")
+        check_sampling(self.sample_dt, self.n_samples, params=params, w_max=w_max,
+                       longest_period=longest_period)
+        f = self.f / math.sqrt(self.n_samples * self.n_sites)
+        if not np.all(np.isfinite(f)):
+            raise SpectralInputError("the accumulated XTDFT is not finite; the run blew up - "
+                                     "rerun with a smaller dt")
+        return _dispersion_map(f, self.sample_dt, self.n_samples, self.window, params,
+                               metadata)
 
 
 def site_summed_spectrum(u_samples: Any, sample_dt: float, *, params: LatticeParams | None = None,

@@ -19,7 +19,12 @@ from typing import Any
 
 import numpy as np
 
-from floquet_breathers.integrators import DEFAULT_SCHEME, get_scheme, integrate
+from floquet_breathers.integrators import (
+    DEFAULT_SCHEME,
+    IntegrationBlowUp,
+    get_scheme,
+    integrate_stream,
+)
 from floquet_breathers.io import read_result, write_result
 from floquet_breathers.model.energy import local_energies
 from floquet_breathers.model.params import LatticeParams
@@ -338,53 +343,154 @@ class ThermalDiagnosis:
 
 
 # -- running -----------------------------------------------------------------------------------
-def run_from_state(params: LatticeParams, u0: Any, p0: Any, setup: ThermalSetup, *,
-                   initial: InitialRecord | None = None, core: Any = None,
-                   progress: bool = False) -> ThermalRun:
-    """Thermalize from ``(u0, p0)`` at t = 0 for ``t_therm``, then record ``t_record``.
+@dataclass(frozen=True)
+class Phase:
+    """One integration of a thermal run: from ``t0`` to ``t_end`` with step ``dt``,
+    sampled every ``every`` steps (``samples`` after the initial one)."""
 
-    Uses :func:`floquet_breathers.integrators.integrate` for both phases (the clock runs
-    on, so the modulation phase is continuous).  ``core`` is a boolean mask of breather
-    sites left out of the "outside the core" diagnostics.
+    t0: float
+    t_end: float
+    dt: float
+    every: int
+
+    @property
+    def samples(self) -> int:
+        """Samples after the initial one (those of :func:`integrate`)."""
+        return max(1, round((self.t_end - self.t0) / self.dt)) // self.every
+
+
+def thermal_phases(setup: ThermalSetup) -> tuple[Phase | None, Phase]:
+    """(thermalization or None, record) of a run.
+
+    ``t_therm`` is a whole number of (adjusted) sampling intervals, so the last sample of
+    the thermalization is the state at ``t_therm`` where the record starts (the clock runs
+    on, so the modulation phase is continuous).
     """
-    wall = _time.perf_counter()
-    n = params.N
-    u0 = np.asarray(u0, dtype=float).reshape(-1)
-    p0 = np.asarray(p0, dtype=float).reshape(-1)
+    therm = None
+    if setup.t_therm > 0:
+        interval = setup.t_therm / max(1, round(setup.t_therm / setup.therm_sample_dt))
+        every, dt = setup.steps_per_sample(interval)
+        therm = Phase(0.0, setup.t_therm, dt, every)
+    every, dt = setup.steps_per_sample(setup.sample_dt)
+    record = Phase(setup.t_therm, setup.t_therm + setup.n_record * setup.sample_dt, dt, every)
+    return therm, record
+
+
+class ParticipationPath:
+    """Sink of the thermalization phase: P(t) of all sites and of the sites outside the
+    core at every sample but the last (the record's first), handed to ``keep(rows, state,
+    time)``.  Without a core every site is outside it (as in :attr:`ThermalRun.outside`)."""
+
+    def __init__(self, params: LatticeParams, core: np.ndarray, samples: int,
+                 keep: Any):
+        self.params, self.outside, self.samples, self.keep = params, ~core, samples, keep
+
+    def write(self, block: Any, state: Any) -> None:
+        count = max(0, min(block.times.size, self.samples - block.first))
+        e = local_energies(self.params, block.u[:count], block.p[:count], block.times[:count])
+        rows = {"therm_times": block.times[:count],
+                "therm_participation": participation(e) if count else np.zeros(0),
+                "therm_participation_outside": (participation(e[:, self.outside]) if count
+                                                else np.zeros(0))}
+        self.keep(rows, state, float(block.times[-1]))
+
+
+class _Collect:
+    """In-memory sink: the record's times, u and p."""
+
+    def __init__(self) -> None:
+        self.parts: dict[str, list[np.ndarray]] = {"times": [], "u": [], "p": []}
+
+    def write(self, block: Any, state: Any) -> None:
+        for name in self.parts:
+            self.parts[name].append(np.array(getattr(block, name), copy=True))
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        return {k: np.concatenate(v) for k, v in self.parts.items()}
+
+
+def run_phases(params: LatticeParams, u0: np.ndarray, p0: np.ndarray, setup: ThermalSetup,
+               core: np.ndarray, therm_sink: Any, record_sink: Any, *,
+               progress: bool | Any = False, resume: tuple[str, Any] | None = None,
+               ) -> tuple[Any, Any]:
+    """Integrate the thermalization (into ``therm_sink``, e.g. a
+    :class:`ParticipationPath`) and the record (into ``record_sink``) with
+    :func:`~floquet_breathers.integrators.integrate_stream`: the samples of
+    :func:`~floquet_breathers.integrators.integrate`, in bounded memory.
+
+    ``resume = (phase, RunState)`` continues a run cut in ``"therm"`` or ``"record"``.
+    Returns the two :class:`~floquet_breathers.integrators.StreamSummary` (the first None
+    without thermalization or when resumed in the record); the second is None when the
+    thermalization ended early (a blow-up: its status says so).
+    """
+    therm, record = thermal_phases(setup)
+    first = None
+    start_u, start_p = u0, p0
+    if therm is not None and (resume is None or resume[0] == "therm"):
+        first = integrate_stream(params, u0, p0, therm.t_end, therm.dt, therm_sink,
+                                 scheme=setup.scheme, sample_every=therm.every,
+                                 progress=progress,
+                                 resume=resume[1] if resume is not None else None)
+        if first.status.startswith("blow-up"):
+            return first, None
+        start_u, start_p = first.state.u, first.state.p
+    second = integrate_stream(params, start_u, start_p, record.t_end, record.dt, record_sink,
+                              scheme=setup.scheme, sample_every=record.every, t0=record.t0,
+                              progress=progress,
+                              resume=resume[1] if resume is not None and resume[0] == "record"
+                              else None)
+    return first, second
+
+
+def check_core(n: int, core: Any) -> np.ndarray:
+    """The core mask of ``n`` sites (none by default), refused when it covers them all."""
     core = np.zeros(n, dtype=bool) if core is None else np.asarray(core, dtype=bool)
     if core.shape != (n,):
         raise ThermalSetupError(f"core mask must have N = {n} entries, got {core.shape}")
     if core.all():
         raise ThermalSetupError("the core covers every site; leave sites outside it")
+    return core
+
+
+def run_from_state(params: LatticeParams, u0: Any, p0: Any, setup: ThermalSetup, *,
+                   initial: InitialRecord | None = None, core: Any = None,
+                   progress: bool = False) -> ThermalRun:
+    """Thermalize from ``(u0, p0)`` at t = 0 for ``t_therm``, then record ``t_record``.
+
+    The phases of :func:`thermal_phases` through :func:`run_phases` (the samples of
+    :func:`floquet_breathers.integrators.integrate`), the record kept in memory.  ``core``
+    is a boolean mask of breather sites left out of the "outside the core" diagnostics.
+    A blow-up raises :class:`~floquet_breathers.integrators.IntegrationBlowUp`.
+    """
+    wall = _time.perf_counter()
+    n = params.N
+    u0 = np.asarray(u0, dtype=float).reshape(-1)
+    p0 = np.asarray(p0, dtype=float).reshape(-1)
+    core = check_core(n, core)
     initial = initial or InitialRecord("given")
-    k_errors = []
-    u_start, p_start = u0, p0
-    if setup.t_therm > 0:
-        # t_therm is a whole number of (adjusted) sampling intervals, so the last sample
-        # is the state at t_therm.
-        interval = setup.t_therm / max(1, round(setup.t_therm / setup.therm_sample_dt))
-        every, dt = setup.steps_per_sample(interval)
-        therm = integrate(params, u0, p0, setup.t_therm, dt, scheme=setup.scheme,
-                          sample_every=every, progress=progress)
-        e = therm.local_energies()
-        therm_times = therm.times[:-1]
-        therm_p = participation(e[:-1])
-        # without a core every site is outside it (as in ThermalRun.outside): no NaN
-        # placeholder in the file
-        therm_p_out = participation(e[:-1, ~core])
-        k_errors.append(therm.max_relative_k_error)
-        u_start, p_start = therm.u[-1], therm.p[-1]
-    else:
-        therm_times = therm_p = therm_p_out = np.zeros(0)
-    every, dt = setup.steps_per_sample(setup.sample_dt)
-    t_end = setup.t_therm + setup.n_record * setup.sample_dt
-    record = integrate(params, u_start, p_start, t_end, dt,
-                       scheme=setup.scheme, sample_every=every, t0=setup.t_therm,
-                       progress=progress)
-    k_errors.append(record.max_relative_k_error)
-    return ThermalRun(params, setup, initial, u0, p0, core, therm_times, therm_p, therm_p_out,
-                      record.times, record.u, record.p, float(max(k_errors)),
-                      _time.perf_counter() - wall, record.status)
+    therm, _ = thermal_phases(setup)
+    path: dict[str, list[np.ndarray]] = {"therm_times": [], "therm_participation": [],
+                                         "therm_participation_outside": []}
+
+    def keep(rows: dict[str, np.ndarray], state: Any, time: float) -> None:
+        for name, values in rows.items():
+            path[name].append(np.array(values, copy=True))
+
+    collect = _Collect()
+    first, second = run_phases(params, u0, p0, setup, core,
+                               ParticipationPath(params, core, therm.samples if therm else 0,
+                                                 keep), collect, progress=progress)
+    for done in (first, second):
+        if done is not None and done.status.startswith("blow-up"):
+            raise IntegrationBlowUp(done.status, done.t_final)
+    assert second is not None
+    k_errors = [d.max_relative_k_error for d in (first, second) if d is not None]
+    arrays = {k: (np.concatenate(v) if v else np.zeros(0)) for k, v in path.items()}
+    record = collect.arrays()
+    return ThermalRun(params, setup, initial, u0, p0, core, arrays["therm_times"],
+                      arrays["therm_participation"], arrays["therm_participation_outside"],
+                      record["times"], record["u"], record["p"], float(max(k_errors)),
+                      _time.perf_counter() - wall, second.status)
 
 
 def thermalize(params: LatticeParams, setup: ThermalSetup | None = None, *,
