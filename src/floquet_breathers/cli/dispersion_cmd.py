@@ -12,11 +12,13 @@ from floquet_breathers.cli.common import (
     SEED,
     CommandError,
     Number,
+    NumericalTrouble,
     add_lock_arguments,
     add_model_arguments,
     add_output_flag,
     add_quiet_arguments,
     check_budget,
+    notify,
     params_from_args,
     print_json,
     require_finite,
@@ -24,13 +26,27 @@ from floquet_breathers.cli.common import (
     show_progress,
     warn,
 )
+from floquet_breathers.cli.streaming import (
+    add_stream_arguments,
+    check_resumable,
+    check_stream_arguments,
+    observable_functions,
+)
 from floquet_breathers.integrators import DEFAULT_SCHEME, SCHEMES
-from floquet_breathers.thermal import INIT_KINDS, ThermalSetup
+from floquet_breathers.io import ResultFileError
+from floquet_breathers.spectral.xtdft import (
+    SpectralInputError,
+    XtdftAccumulator,
+    check_sampling,
+)
+from floquet_breathers.thermal import INIT_KINDS, ThermalSetup, random_state
 from floquet_breathers.thermal.dispersion import (
     THEORIES,
+    RecordInfo,
+    compare_with_theory,
     default_w_range,
-    dispersion_experiment,
 )
+from floquet_breathers.thermal.streamed import StreamedThermalRun
 
 
 def add_run_arguments(parser: argparse.ArgumentParser, init: str, t_therm: float,
@@ -65,18 +81,49 @@ def setup_from_args(args: argparse.Namespace, **more: float) -> ThermalSetup:
 BYTES_PER_SITE_SAMPLE = 8 * 10
 
 
-def check_thermal_run(args: argparse.Namespace, params, setup: ThermalSetup) -> None:
-    """Refuse runs over the step or memory limits; warn about a seam in the modulation."""
+def check_thermal_run(args: argparse.Namespace, params, setup: ThermalSetup,
+                      record_held: bool = True) -> None:
+    """Refuse runs over the step or memory limits; warn about a seam in the modulation
+    (``record_held``: the record is kept in memory, not only streamed)."""
     check_budget(f"--t-therm {setup.t_therm:g} + --t-record {setup.t_record:g} with --dt "
                  f"{setup.dt:g}", steps=(setup.t_therm + setup.t_record) / setup.dt,
                  fix="use a larger --dt or shorter times")
-    samples = setup.t_record / setup.sample_dt + setup.t_therm / setup.therm_sample_dt
+    samples = (setup.t_record / setup.sample_dt if record_held
+               else setup.t_record / setup.sample_dt / 4)  # the map: half the w grid, complex
+    samples += setup.t_therm / setup.therm_sample_dt
     check_budget(f"--N {params.N} with {samples:.3g} samples",
                  memory=samples * params.N * BYTES_PER_SITE_SAMPLE,
                  fix="use a larger --sample-dt, a shorter --t-record or a smaller --N")
     seam = seam_warning(params)
     if seam:
         warn(seam)
+
+
+def stream_thermal_run(args: argparse.Namespace, path, params, setup: ThermalSetup, u0, p0,
+                       record, core, xtdft: XtdftAccumulator | None) -> tuple[float, float]:
+    """Run both phases streamed to ``path`` (or to no file), resuming with ``--resume``;
+    a blow-up keeps the file with its status and exits with code 2.  Returns (largest
+    relative K error, wall time)."""
+    import time
+
+    if args.resume:
+        check_resumable(path, "ThermalRun")
+    try:
+        streamed = StreamedThermalRun(
+            params, setup, u0, p0, path, initial=record, core=core, save=args.save,
+            sites=getattr(args, "sites", None),
+            observables=observable_functions(args.observables, params), xtdft=xtdft,
+            resume=args.resume, checkpoint_seconds=args.checkpoint_every)
+    except ResultFileError as exc:
+        raise CommandError(f"--resume: {exc}") from None
+    if args.resume:
+        notify(args, f"--resume: continuing {path} from t = {streamed.writer.last_time:.6g}")
+    wall = time.perf_counter()
+    _, k_error, status = streamed.run(u0, p0, progress=show_progress(args))
+    if status.startswith("blow-up"):
+        kept = f"kept the samples before it in {path} with the status" if path else "no file"
+        raise NumericalTrouble(f"{status}; {kept}")
+    return k_error, time.perf_counter() - wall
 
 
 def add_thermal_outputs(parser: argparse.ArgumentParser, out) -> None:
@@ -109,16 +156,20 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     out = parser.add_argument_group("output")
     add_output_flag(parser, out, "--out", "HDF5 file for the dispersion map (DispersionMap)")
     add_output_flag(parser, out, "--save-run",
-                    "HDF5 file for the whole run (ThermalRun: record, P(t), seed)")
+                    "HDF5 file for the whole run (ThermalRun: record, P(t), seed), written "
+                    "as the run goes; the map is summed sample by sample, so --save none "
+                    "keeps no u or p at all")
     add_output_flag(parser, out, "--plot", "contour plot (PNG)")
     add_thermal_outputs(parser, out)
+    add_stream_arguments(out, target="--save-run", save=("u", "p"))
     parser.set_defaults(func=run_dispersion)
 
 
 def run_dispersion(args: argparse.Namespace) -> int:
     params = params_from_args(args)
     setup = setup_from_args(args)
-    check_thermal_run(args, params, setup)
+    check_stream_arguments(args, params, target="save_run", plot_energies=False)
+    check_thermal_run(args, params, setup, record_held=False)
     orders = range(-args.orders, args.orders + 1)
     w_range = None
     if args.w_min is not None or args.w_max is not None:
@@ -127,21 +178,30 @@ def run_dispersion(args: argparse.Namespace) -> int:
                    else args.w_max)
         if not w_range[0] < w_range[1]:
             raise CommandError(f"--w-min must be below --w-max, got {w_range}")
-    experiment = dispersion_experiment(
-        params, setup, init=args.init,
-        amplitude=0.5 if args.amplitude is None else args.amplitude,
-        kinetic_energy=args.kinetic_energy, seed=args.seed, theory=args.theory, orders=orders,
-        w_range=w_range, window=None if args.window == "none" else args.window,
-        progress=show_progress(args))
+    try:
+        # refuse an aliasing sampling or a too short record before the run, not after
+        check_sampling(setup.sample_dt, setup.n_record, params=params)
+    except SpectralInputError as exc:
+        raise CommandError(f"--sample-dt / --t-record: {exc}") from None
+    u0, p0, record = random_state(params.N, args.init,
+                                  amplitude=0.5 if args.amplitude is None else args.amplitude,
+                                  kinetic_energy=args.kinetic_energy, seed=args.seed)
+    accumulator = XtdftAccumulator(params.N, setup.n_record, setup.sample_dt,
+                                   window=None if args.window == "none" else args.window)
+    k_error, wall = stream_thermal_run(args, args.save_run, params, setup, u0, p0, record,
+                                       None, accumulator)
+    dmap = accumulator.result(params=params, metadata={"seed": record.seed,
+                                                       "init": record.kind,
+                                                       "t_therm": setup.t_therm})
+    experiment = compare_with_theory(RecordInfo(params, setup, record, k_error, wall), dmap,
+                                     args.theory, orders, w_range)
     summary = experiment.summary()
-    require_finite("the thermal run", {"u": experiment.run.u, "p": experiment.run.p,
-                                       "summary": summary}, "use a smaller --dt")
+    require_finite("the thermal run", {"summary": summary}, "use a smaller --dt")
     require_finite("the dispersion map", experiment.map.intensity, "use a smaller --dt")
     if args.out is not None:
         experiment.map.save(args.out)
         summary["out"] = str(args.out)
     if args.save_run is not None:
-        experiment.run.save(args.save_run)
         summary["run_file"] = str(args.save_run)
     if args.plot is not None:
         from floquet_breathers.plotting.dispersion import plot_dispersion

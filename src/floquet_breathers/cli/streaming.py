@@ -132,11 +132,13 @@ def sampling(args: argparse.Namespace, dt: float, chosen: bool) -> tuple[float, 
 
 # -- streamed output ----------------------------------------------------------------------------
 def _save_list(text: str) -> tuple[str, ...]:
+    if str(text).strip() == "none":
+        return ()
     items = tuple(s.strip() for s in str(text).split(",") if s.strip())
     bad = [s for s in items if s not in SAVE_CHOICES]
     if bad or not items:
         raise argparse.ArgumentTypeError(
-            f"{text!r}: give a comma list of {','.join(SAVE_CHOICES)} (e.g. u,H,K); "
+            f"{text!r}: give none or a comma list of {','.join(SAVE_CHOICES)} (e.g. u,H,K); "
             f"{'unknown: ' + ', '.join(bad) if bad else 'empty'}")
     return items
 
@@ -164,39 +166,68 @@ def _site_range(text: str) -> tuple[int, int]:
     return start, stop
 
 
-def add_stream_arguments(group: Any) -> None:
-    """``--save``, ``--sites``, ``--observables``, ``--checkpoint-every``, ``--resume``."""
-    group.add_argument("--save", type=_save_list, default=SAVE_CHOICES, metavar="LIST",
-                       help=f"what --out keeps at every sample: a comma list of "
-                            f"{','.join(SAVE_CHOICES)} (e = local energies; default all; "
-                            "times and E are always kept)")
-    group.add_argument("--sites", type=_site_range, default=None, metavar="START:STOP",
-                       help="keep u, p, e of these sites only (half open; default all)")
+def add_stream_arguments(group: Any, target: str = "--out",
+                         save: tuple[str, ...] = SAVE_CHOICES, sites: bool = True) -> None:
+    """``--save``, ``--sites``, ``--observables``, ``--checkpoint-every``, ``--resume`` of the
+    streamed file of ``target`` (``sites=False``: a command that needs every site)."""
+    group.add_argument("--save", type=_save_list, default=save, metavar="LIST",
+                       help=f"what {target} keeps at every sample: none or a comma list of "
+                            f"{','.join(SAVE_CHOICES)} (e = local energies; default "
+                            f"{','.join(save)}; times and E are always kept)")
+    if sites:
+        group.add_argument("--sites", type=_site_range, default=None, metavar="START:STOP",
+                           help="keep u, p, e of these sites only (half open; default all)")
     group.add_argument("--observables", type=_observable_list, default=(), metavar="LIST",
                        help=f"running observables kept at every sample, from the local energies "
                             f"of all sites: {','.join(OBSERVABLES)} (with --save H,K only, no "
                             "u or p is stored at all)")
     group.add_argument("--checkpoint-every", type=POSITIVE, default=CHECKPOINT_SECONDS,
                        metavar="SECONDS",
-                       help=f"wall time between checkpoints of --out (default "
+                       help=f"wall time between checkpoints of {target} (default "
                             f"{CHECKPOINT_SECONDS:g} s; a kill keeps the last one)")
     group.add_argument("--resume", action="store_true",
-                       help="continue the interrupted run in --out from its last checkpoint "
-                            "(same flags; ends bit-identical to an uninterrupted run)")
+                       help=f"continue the interrupted run in {target} from its last "
+                            "checkpoint (same flags; ends bit-identical to an uninterrupted "
+                            "run)")
 
 
-def check_stream_arguments(args: argparse.Namespace, params: LatticeParams) -> None:
-    """Refuse stream flags that cannot apply, before computing."""
-    if args.out is None:
+def check_stream_arguments(args: argparse.Namespace, params: LatticeParams,
+                           target: str = "out", plot_energies: bool = True) -> None:
+    """Refuse stream flags that cannot apply, before computing (``target``: the dest of
+    the streamed file's flag; ``plot_energies``: ``--plot`` draws the saved energies)."""
+    flag_of_target = "--" + target.replace("_", "-")
+    if getattr(args, target) is None:
         for dest in ("save", "sites", "observables", "checkpoint_every", "resume"):
             if given(args, dest):
                 flag = "--" + dest.replace("_", "-")
-                raise CommandError(f"{flag} applies to the file of --out; give --out FILE")
-    if args.sites is not None and args.sites[1] > params.N:
-        raise CommandError(f"--sites {args.sites[0]}:{args.sites[1]} is beyond the lattice's "
+                raise CommandError(f"{flag} applies to the file of {flag_of_target}; give "
+                                   f"{flag_of_target} FILE")
+    sites = getattr(args, "sites", None)
+    if sites is not None and sites[1] > params.N:
+        raise CommandError(f"--sites {sites[0]}:{sites[1]} is beyond the lattice's "
                            f"N = {params.N} sites; give STOP <= {params.N}")
-    if args.plot is not None and args.out is not None and "e" not in args.save:
+    if (plot_energies and args.plot is not None and getattr(args, target) is not None
+            and "e" not in args.save):
         raise CommandError("--plot draws the local energies: add e to --save (or drop --plot)")
+
+
+def check_resumable(path: Any, kind: str) -> Any:
+    """The checkpoint of a streamed file ``--resume`` may continue (a run not finished);
+    :class:`CommandError` otherwise."""
+    try:
+        checkpoint = StreamWriter.read_checkpoint(path, kind)
+    except ResultFileError as exc:
+        raise CommandError(f"--resume: {exc}") from None
+    status = str(checkpoint.file_attrs.get("run_status", ""))
+    if not status.startswith(("running", "interrupted", "terminated")):
+        raise CommandError(f"--resume: {path} holds a finished run (status: {status}); "
+                           "nothing to resume - start a new file without --resume")
+    return checkpoint
+
+
+def observable_functions(names: tuple[str, ...], params: LatticeParams) -> dict[str, Any]:
+    """The running observables named by ``--observables``."""
+    return {name: _observable(name, params) for name in names}
 
 
 @dataclass(frozen=True)
@@ -215,15 +246,8 @@ def resumed_arguments(args: argparse.Namespace) -> Resumed:
     """Read the checkpoint of ``--out`` and set the run flags not given to the file's."""
     if args.out is None:
         raise CommandError("--resume continues the file of --out; give --out FILE")
-    try:
-        checkpoint = StreamWriter.read_checkpoint(args.out, "Trajectory")
-    except ResultFileError as exc:
-        raise CommandError(f"--resume: {exc}") from None
+    checkpoint = check_resumable(args.out, "Trajectory")
     attrs = checkpoint.file_attrs
-    status = str(attrs.get("run_status", ""))
-    if not status.startswith(("running", "interrupted", "terminated")):
-        raise CommandError(f"--resume: {args.out} holds a finished run (status: {status}); "
-                           "nothing to resume - start a new file without --resume")
     import json
 
     params = LatticeParams.from_dict(json.loads(attrs["parameters_json"]))
@@ -275,7 +299,7 @@ def stream_run(args: argparse.Namespace, params: LatticeParams, u0: np.ndarray, 
         try:
             writer = TrajectoryWriter(
                 params, args.out, run, save=args.save, sites=args.sites,
-                observables={name: _observable(name, params) for name in args.observables},
+                observables=observable_functions(args.observables, params),
                 metadata=metadata, resume=resumed is not None,
                 checkpoint_seconds=args.checkpoint_every)
         except ResultFileError as exc:
@@ -301,6 +325,6 @@ def stream_run(args: argparse.Namespace, params: LatticeParams, u0: np.ndarray, 
 
 
 __all__ = ["OBSERVABLES", "Resumed", "add_sampling_arguments", "add_step_arguments",
-           "sample_dt_estimate",
+           "check_resumable", "observable_functions", "sample_dt_estimate",
            "add_stream_arguments", "check_stream_arguments", "choose_dt", "report_tolerance",
            "resumed_arguments", "sampling", "stream_run"]

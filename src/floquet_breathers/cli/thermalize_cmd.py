@@ -23,13 +23,20 @@ from floquet_breathers.cli.dispersion_cmd import (
     add_thermal_outputs,
     check_thermal_run,
     setup_from_args,
+    stream_thermal_run,
 )
+from floquet_breathers.cli.streaming import add_stream_arguments, check_stream_arguments
 from floquet_breathers.thermal import (
+    ThermalRun,
     load_breather_state,
-    noisy_breather,
-    thermalize,
+    noisy_breather_state,
+    random_state,
+    run_from_state,
 )
 from floquet_breathers.thermal.initial import InitialStateError
+
+#: What a streamed thermalize file keeps of the record by default.
+SAVE = ("u", "p", "H", "K")
 
 #: Mean kinetic energy per site of the noise around a breather when none is given.
 DEFAULT_NOISE_KINETIC_ENERGY = 0.002
@@ -68,9 +75,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     analysis.add_argument("--time-axis", choices=["log", "linear"], default=None,
                           help="P(t) time axis (default log; linear with --breather)")
     out = parser.add_argument_group("output")
-    add_output_flag(parser, out, "--out", "HDF5 file for the run (ThermalRun)")
+    add_output_flag(parser, out, "--out", "HDF5 file for the run (ThermalRun), written as the "
+                                          "run goes (chunked, compressed; a valid file at "
+                                          "every checkpoint)")
     add_output_flag(parser, out, "--plot", "P(t), histogram and energy density (PNG)")
     add_thermal_outputs(parser, out)
+    add_stream_arguments(out, save=SAVE, sites=False)
     parser.set_defaults(func=run_thermalize)
 
 
@@ -116,34 +126,45 @@ def embedding_lattice(state, embed_n: int):
 def run_thermalize(args: argparse.Namespace) -> int:
     setup = setup_from_args(args, therm_sample_dt=args.therm_sample_dt)
     progress = show_progress(args)
+    core = None
     if args.breather is not None:
         state = _breather_state(args)
         params = params_from_args(args, base=embedding_lattice(state, args.embed_N),
                                   source=f"--breather {args.breather}", N=args.embed_N)
-        check_thermal_run(args, params, setup)
-        kinetic_energy = args.kinetic_energy
-        if kinetic_energy is None and args.amplitude is None:
-            kinetic_energy = DEFAULT_NOISE_KINETIC_ENERGY
-        run = noisy_breather(params, state.u0, state.p0, setup, core=args.core,
-                             kinetic_energy=kinetic_energy, amplitude=args.amplitude,
-                             seed=args.seed, source=str(args.breather), progress=progress)
     else:
         if args.init == "random-positions" and args.kinetic_energy is not None:
             raise CommandError("--kinetic-energy applies to random velocities; use --amplitude "
                                "with --init random-positions")
         params = params_from_args(args)
-        check_thermal_run(args, params, setup)
-        run = thermalize(params, setup, init=args.init,
-                         amplitude=0.5 if args.amplitude is None else args.amplitude,
-                         kinetic_energy=args.kinetic_energy, seed=args.seed,
-                         progress=progress)
+    check_stream_arguments(args, params, plot_energies=False)
+    if args.out is not None and not {"u", "p"} <= set(args.save):
+        raise CommandError(f"--save {','.join(args.save) or 'none'}: thermalize analyses the "
+                           "record's u and p; keep u,p (and add e, H, K as wanted)")
+    check_thermal_run(args, params, setup)
+    if args.breather is not None:
+        kinetic_energy = args.kinetic_energy
+        if kinetic_energy is None and args.amplitude is None:
+            kinetic_energy = DEFAULT_NOISE_KINETIC_ENERGY
+        u0, p0, core, record = noisy_breather_state(
+            state.u0, state.p0, params.N, core=args.core, kinetic_energy=kinetic_energy,
+            amplitude=args.amplitude, seed=args.seed, source=str(args.breather))
+    else:
+        u0, p0, record = random_state(params.N, args.init,
+                                      amplitude=0.5 if args.amplitude is None
+                                      else args.amplitude,
+                                      kinetic_energy=args.kinetic_energy, seed=args.seed)
+    if args.out is None:
+        run = run_from_state(params, u0, p0, setup, initial=record, core=core,
+                             progress=progress)
+    else:
+        stream_thermal_run(args, args.out, params, setup, u0, p0, record, core, None)
+        run = ThermalRun.load(args.out)
     require_finite("the thermal run", {"u": run.u, "p": run.p}, "use a smaller --dt")
     outside = run.has_core
     test = run.exponential_test(outside_core=outside, method=args.test, bins=args.bins)
     summary = {**run.summary(), "test": test.summary()}
     require_finite("the thermal diagnostics", summary, "use a longer --t-record or more sites")
     if args.out is not None:
-        run.save(args.out)
         summary["out"] = str(args.out)
     if args.plot is not None:
         _plot(run, args, test, outside)

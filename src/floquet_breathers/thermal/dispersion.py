@@ -24,6 +24,7 @@ from floquet_breathers.spectral.xtdft import (
     band_agreement,
     check_sampling,
 )
+from floquet_breathers.thermal.initial import InitialRecord
 from floquet_breathers.thermal.run import ThermalRun, ThermalSetup, thermalize
 
 THEORIES = ("first-order", "exact", "none")
@@ -78,12 +79,26 @@ def theory_bands(params: LatticeParams, q: np.ndarray, theory: str = "first-orde
 
 
 @dataclass(frozen=True)
+class RecordInfo:
+    """What a dispersion experiment needs of a run whose record was not kept (a streamed
+    run with the XTDFT accumulated on the fly): the fields of :class:`ThermalRun` its
+    summary reads."""
+
+    params: LatticeParams
+    setup: ThermalSetup
+    initial: InitialRecord
+    max_relative_k_error: float
+    wall_time: float
+    status: str = "ok"
+
+
+@dataclass(frozen=True)
 class DispersionExperiment:
     """A thermal run, its XTDFT map, the theory curves and their agreement.
 
     Attributes
     ----------
-    run : ThermalRun
+    run : ThermalRun or RecordInfo
     map : DispersionMap
     theory : str
     orders : (n,) int array
@@ -96,7 +111,7 @@ class DispersionExperiment:
         Weight fraction within 2 bins of the curves (None for ``theory="none"``).
     """
 
-    run: ThermalRun
+    run: ThermalRun | RecordInfo
     map: DispersionMap
     theory: str
     orders: np.ndarray
@@ -156,7 +171,17 @@ def dispersion_experiment(params: LatticeParams, setup: ThermalSetup | None = No
         check_sampling(setup.sample_dt, setup.n_record, params=params)
         run = thermalize(params, setup, init=init, amplitude=amplitude,
                          kinetic_energy=kinetic_energy, seed=seed, progress=progress)
-    dmap = run.dispersion(window=window)
+    return compare_with_theory(run, run.dispersion(window=window), theory, orders, w_range)
+
+
+def compare_with_theory(run: ThermalRun | RecordInfo, dmap: DispersionMap,
+                        theory: str = "first-order", orders: Iterable[int] = DEFAULT_ORDERS,
+                        w_range: tuple[float, float] | None = None) -> DispersionExperiment:
+    """The experiment of a map (from :meth:`ThermalRun.dispersion` or an
+    :class:`~floquet_breathers.spectral.xtdft.XtdftAccumulator`): the theory curves and
+    the agreement of :func:`dispersion_experiment`."""
+    if theory not in THEORIES:
+        raise ValueError(f"theory must be one of {THEORIES}, got {theory!r}")
     orders = tuple(orders)
     w_range = default_w_range(run.params, orders) if w_range is None else tuple(w_range)
     ms, bands = theory_bands(run.params, dmap.q, theory, orders)
