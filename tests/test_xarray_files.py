@@ -38,6 +38,11 @@ CASES = {
     "ThermalRun": (["thermalize", "--N", "32", "--t-therm", "20", "--t-record", "20",
                     "--out", "{d}/th.h5", "--no-progress"], "th.h5",
                    {"u": ("time", "site"), "u0": ("site",)}, ("u",)),
+    "ThermalRun (streamed, observables)": (
+        ["dispersion", "--N", "32", "--t-therm", "10", "--t-record", "400", "--save", "H",
+         "--observables", "energy_centre", "--save-run", "{d}/light.h5", "--no-progress"],
+        "light.h5", {"therm_participation": ("therm_time",), "P": ("time",),
+                     "energy_centre": ("time",), "H": ("time",)}, ("P", "H")),
     "DispersionMap": (["dispersion", "--N", "32", "--t-therm", "10", "--t-record", "400",
                        "--out", "{d}/map.h5", "--no-progress"], "map.h5",
                       {"intensity": ("w", "q")}, ("intensity", "q", "w")),
