@@ -264,6 +264,12 @@ def _cases(f: Path) -> list[tuple[list[str], str]]:
         (["dispersion", "--resume", "--out", "m.h5"], "--resume applies to the file of "
                                                       "--save-run"),
         (["dispersion", "--resume", "--save-run", "missing.h5"], "no such file to resume"),
+        (["continue", "--ratio", "10", "--wb-stop", "0.97", "--spectrum-method", "krylov"],
+         "--spectrum-method krylov: the events"),
+        (["continue", "--ratio", "10", "--wb-stop", "0.97", "--spectrum-method", "fast"],
+         "argument --spectrum-method"),
+        (["continue", "--ratio", "10", "--wb-stop", "0.97", "--multipliers", "0"],
+         "argument --multipliers"),
         (["breather", "--spectrum-method", "fast"], "argument --spectrum-method"),
         (["breather", "--multipliers", "0"], "argument --multipliers"),
         (["breather", "--spectrum-method", "krylov", "--extended"], "--extended needs"),

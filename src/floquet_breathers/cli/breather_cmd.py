@@ -14,6 +14,7 @@ from floquet_breathers.cli.common import (
     add_model_arguments,
     add_output_flag,
     add_quiet_arguments,
+    add_spectrum_method_arguments,
     check_budget,
     check_output_path,
     check_seed_state,
@@ -35,7 +36,6 @@ from floquet_breathers.orbits import (
     find_breather,
 )
 from floquet_breathers.orbits.harmonic_balance import default_harmonics
-from floquet_breathers.stability.krylov import AUTO_KRYLOV_SITES
 
 #: Bytes per harmonic and squared site of the Fourier Newton solver (ring blocks).
 FOURIER_BYTES = 64
@@ -70,14 +70,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     o.add_argument("--extended", action="store_true",
                    help="also the multipliers of the extended autonomous system")
     o.add_argument("--no-spectrum", action="store_true", help="skip the Floquet analysis")
-    o.add_argument("--spectrum-method", choices=("auto", "dense", "krylov"), default="auto",
-                   help="dense: the whole monodromy, all 2N multipliers; krylov: matrix-free, "
-                        "the --multipliers of largest modulus, those nearest +1 and -1 and "
-                        f"the localized modes; auto (default): krylov above "
-                        f"{AUTO_KRYLOV_SITES} sites")
-    o.add_argument("--multipliers", type=COUNT, default=20,
-                   help="multipliers of largest modulus the krylov method computes "
-                        "(default 20)")
+    add_spectrum_method_arguments(o)
     o.add_argument("--json", action="store_true", help="print one JSON object")
     add_output_flag(parser, o, "--out", "write the breather (HDF5); the spectrum goes to "
                     "<stem>_spectrum.h5")

@@ -656,3 +656,18 @@ def not_computed_as_null(value: Any, keys: Iterable[str]) -> Any:
 
 
 Runner = Callable[[argparse.Namespace], int]
+
+
+def add_spectrum_method_arguments(group: Any) -> None:
+    """``--spectrum-method auto|dense|krylov`` and ``--multipliers`` (``breather``,
+    ``continue``): how Floquet spectra are computed."""
+    from floquet_breathers.stability.krylov import AUTO_KRYLOV_SITES
+
+    group.add_argument("--spectrum-method", choices=("auto", "dense", "krylov"), default="auto",
+                       help="dense: the whole monodromy, all 2N multipliers; krylov: "
+                            "matrix-free, the --multipliers of largest modulus, those nearest "
+                            "+1 and -1 and the localized modes; auto (default): krylov above "
+                            f"{AUTO_KRYLOV_SITES} sites")
+    group.add_argument("--multipliers", type=COUNT, default=20,
+                       help="multipliers of largest modulus the krylov method computes "
+                            "(default 20)")

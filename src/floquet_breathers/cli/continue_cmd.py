@@ -25,6 +25,7 @@ from floquet_breathers.cli.common import (
     add_model_arguments,
     add_output_flag,
     add_quiet_arguments,
+    add_spectrum_method_arguments,
     flag_of,
     given,
     not_computed_as_null,
@@ -50,7 +51,8 @@ from floquet_breathers.orbits import ShootingOptions
 
 #: Flags of the continuation options -> how each sets a ContinuationOptions field.
 OPTION_FLAGS = ("step", "min_step", "max_step", "predictor", "stop_at_band", "max_background",
-                "max_points", "no_spectrum", "no_events", "dt_max", "scheme")
+                "max_points", "no_spectrum", "no_events", "dt_max", "scheme", "spectrum_method",
+                "multipliers")
 #: Flags that define the branch itself (refused with --resume).
 PROBLEM_FLAGS = (*MODEL_FLAGS.values(), "wb", "ratio", "family", "turning", "mode", "code", "vary",
                  "seed_file")
@@ -113,6 +115,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         "delocalized (default 0.3)")
     c.add_argument("--max-points", type=COUNT, default=2000)
     c.add_argument("--no-spectrum", action="store_true", help="skip the Floquet analysis")
+    add_spectrum_method_arguments(c)
     c.add_argument("--dt-max", type=POSITIVE, default=0.05, help="largest time step (0.05)")
     c.add_argument("--scheme", choices=sorted(SCHEMES), default=DEFAULT_SCHEME)
     o = parser.add_argument_group("output")
@@ -138,8 +141,14 @@ def _options(args: argparse.Namespace, stored: ContinuationOptions | None = None
              "predictor": args.predictor, "stop_at_band": args.stop_at_band,
              "max_background": args.max_background, "max_points": args.max_points,
              "spectrum": not args.no_spectrum,
-             "events": not args.no_events and not args.no_spectrum}
+             "events": not args.no_events and not args.no_spectrum,
+             "spectrum_method": args.spectrum_method, "multipliers": args.multipliers}
     shooting = {"dt_max": args.dt_max, "scheme": args.scheme}
+    if args.spectrum_method == "krylov" and flags["events"] and (
+            stored is None or stored.events or given(args, "no_events")):
+        raise CommandError("--spectrum-method krylov: the events need every Floquet multiplier "
+                           "(the band, Krein collisions), which Krylov does not give; add "
+                           "--no-events or use --spectrum-method dense")
     if stored is None:
         return ContinuationOptions(**flags, shooting=ShootingOptions(**shooting))
     dest_of = {"spectrum": "no_spectrum", "events": "no_events"}

@@ -663,7 +663,8 @@ def band_angles(problem: Any, n_steps: int, options: ContinuationOptions) -> np.
         params = params.with_(N=4)
     n = params.N
     rest = floquet_spectrum(params, np.zeros(n), np.zeros(n), 0.0, problem.period,
-                            int(n_steps), scheme=options.shooting.scheme, shift=shift)
+                            int(n_steps), scheme=options.shooting.scheme, shift=shift,
+                            method="dense")  # the whole band, whatever N
     return np.sort(np.abs(np.angle(rest.multipliers[rest.multipliers.imag >= 0])))
 
 

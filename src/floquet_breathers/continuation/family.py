@@ -146,14 +146,23 @@ def _with_spectrum(point: Any, spec: FloquetSpectrum, problem: Any = None,
 
 # -- stationary breathers ----------------------------------------------------------------------
 def point_spectrum(problem: BreatherProblem, u0: np.ndarray, p0: np.ndarray, n_steps: int,
-                   symmetry: str | None, scheme: str) -> FloquetSpectrum:
+                   symmetry: str | None, scheme: str, method: str = "dense",
+                   n_multipliers: int = 20) -> FloquetSpectrum:
     """Floquet spectrum of the orbit ``(u0, p0)`` of ``problem`` on its own time grid.
 
     ``symmetry`` (the family, for orbits found with the reduced symmetric form) selects
-    the half-period reduction and the verdict on ``mu``.
+    the half-period reduction and the verdict on ``mu``; ``method`` and ``n_multipliers``
+    are those of :func:`~floquet_breathers.stability.floquet_spectrum` (dense by default:
+    the events' test functions need every multiplier).
     """
     return floquet_spectrum(problem.params, u0, p0, 0.0, problem.period, int(n_steps),
-                            symmetry=symmetry, scheme=scheme, center=problem.center_site)
+                            symmetry=symmetry, scheme=scheme, center=problem.center_site,
+                            method=method, n_multipliers=n_multipliers)
+
+
+def spectrum_method_of(options: ContinuationOptions) -> str:
+    """The method of the points' spectra: the option, dense when events are located."""
+    return "dense" if options.events else options.spectrum_method
 
 
 def _amplitudes(problem: BreatherProblem, u0: np.ndarray, p0: np.ndarray) -> np.ndarray:
@@ -252,8 +261,8 @@ class BreatherFamily:
                               in_band=problem.in_band, in_replica=problem.in_replica)
         if options.spectrum:
             point = _with_spectrum(point, point_spectrum(
-                problem, point.u0, point.p0, point.n_steps, symmetry, options.shooting.scheme),
-                problem, options)
+                problem, point.u0, point.p0, point.n_steps, symmetry, options.shooting.scheme,
+                spectrum_method_of(options), options.multipliers), problem, options)
         return replace(point, wall_time=time.perf_counter() - start)
 
     def orbit(self, problem: BreatherProblem, point: Any, form: str, scheme: str) -> Breather:

@@ -93,6 +93,13 @@ class ContinuationOptions:
         branch (the step is refused).
     spectrum : bool
         Compute the Floquet spectrum at every point.
+    spectrum_method : {"auto", "dense", "krylov"}
+        How (:func:`~floquet_breathers.stability.floquet_spectrum`): the dense monodromy,
+        matrix-free Krylov (the ``multipliers`` of largest modulus, those nearest +1 and
+        -1, the localized modes) or by N (auto).  Events need every multiplier, so with
+        ``events`` the points and events use the dense path ("krylov" is refused).
+    multipliers : int
+        Multipliers of largest modulus the Krylov method computes.
     form : {"auto", "reduced", "full"}
         Shooting form (auto: the reduced symmetric form for reversible problems).
     shooting : ShootingOptions
@@ -115,6 +122,8 @@ class ContinuationOptions:
     event_tol: float = 1e-9
     event_scope: str = "all"
     spectrum: bool = True
+    spectrum_method: str = "auto"
+    multipliers: int = 20
     form: str = "auto"
     shooting: ShootingOptions = field(default_factory=ShootingOptions)
 
@@ -152,6 +161,17 @@ class ContinuationOptions:
         if self.event_scope not in EVENT_SCOPES:
             raise ContinuationError(f"unknown event_scope {self.event_scope!r}; use one of "
                                     f"{', '.join(EVENT_SCOPES)}")
+        if self.spectrum_method not in ("auto", "dense", "krylov"):
+            raise ContinuationError(f"unknown spectrum_method {self.spectrum_method!r}; use "
+                                    "auto, dense or krylov")
+        if self.spectrum_method == "krylov" and self.events:
+            raise ContinuationError("events need every Floquet multiplier (the band, Krein "
+                                    "collisions), which the krylov method does not give; turn "
+                                    "events off or use the dense method")
+        if isinstance(self.multipliers, bool) or not isinstance(self.multipliers, int) or \
+                self.multipliers < 1:
+            raise ContinuationError(f"multipliers must be a positive integer, got "
+                                    f"{self.multipliers!r}")
         if self.form not in ("auto", "reduced", "full"):
             raise ContinuationError(f"unknown form {self.form!r}; use auto, reduced or full")
         if not isinstance(self.shooting, ShootingOptions):
@@ -177,7 +197,7 @@ class ContinuationOptions:
         if shoot.get("steps_per_period") in ("None", None):
             shoot["steps_per_period"] = None
         values["shooting"] = ShootingOptions(**shoot)
-        for name in ("easy_iterations", "max_points"):
+        for name in ("easy_iterations", "max_points", "multipliers"):
             if name in values:
                 values[name] = int(values[name])
         values["spectrum"] = bool(values.get("spectrum", True))
