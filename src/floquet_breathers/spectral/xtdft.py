@@ -315,10 +315,13 @@ class XtdftAccumulator:
             \sum_n e^{i q_k n} u_n(t_l), \qquad r = 0 .. N_t/2,
 
     so memory is the map itself, ``(N_t/2 + 1) x N`` complex numbers, whatever the run
-    holds.  Samples are summed in groups aligned to multiples of ``group`` (one matrix
-    product per group; the partial group is part of :meth:`state`), so a stream cut
-    anywhere and resumed gives the same numbers.  It agrees with :func:`xtdft` of the
-    stored samples to round-off.
+    holds.  Samples are summed in groups aligned to multiples of ``group`` (the partial
+    group is part of :meth:`state`), so a stream cut anywhere and resumed gives the same
+    numbers.  A group of ``G`` samples from ``l_0`` on adds
+    ``e^{-2 pi i r l_0 / N_t} sum_j x_{l_0 + j} e^{-2 pi i r j / N_t}``: the second factor
+    is the FFT of the group zero-padded to ``N_t``, so the whole sum costs
+    ``N_t / G`` FFTs of length ``N_t`` instead of the ``N_t^2 / 2`` products of the
+    direct sum.  It agrees with :func:`xtdft` of the stored samples to round-off.
 
     Parameters
     ----------
@@ -326,12 +329,13 @@ class XtdftAccumulator:
         Sites N and record samples N_t (samples from ``n_samples`` on are ignored).
     sample_dt : float
     window : {None, "hann"}
-    group : int
-        Samples per matrix product.
+    group : int or None
+        Samples per group; default ``max(256, N_t / 32)`` (at most 32 FFTs of the whole
+        length; the group's samples are the only record held).
     """
 
     def __init__(self, n_sites: int, n_samples: int, sample_dt: float,
-                 window: str | None = None, group: int = 256):
+                 window: str | None = None, group: int | None = None):
         if n_sites < 2 or n_samples < 2:
             raise SpectralInputError(f"the XTDFT needs at least 2 sites and 2 samples, got "
                                      f"N = {n_sites}, N_t = {n_samples}")
@@ -339,7 +343,7 @@ class XtdftAccumulator:
         self.sample_dt = float(sample_dt)
         self.window = window
         self.weights = _window(window, self.n_samples)
-        self.group = int(group)
+        self.group = int(group) if group is not None else max(256, -(-self.n_samples // 32))
         self.f = np.zeros((self.n_samples // 2 + 1, self.n_sites), dtype=complex)
         self.pending = np.zeros((self.group, self.n_sites))
         self.done = 0  # samples added to f (a multiple of group until the end)
@@ -370,10 +374,12 @@ class XtdftAccumulator:
         index = np.arange(self.done, self.done + self.held)
         x = rows * self.weights[index, None]
         spatial = np.fft.ifft(x, axis=1) * self.n_sites
+        # sum_j spatial_j e^{-2 pi i r j / N_t} for every r: the zero-padded group's FFT
+        block = np.fft.fft(spatial, n=self.n_samples, axis=0)[:self.f.shape[0]]
         r = np.arange(self.f.shape[0])
-        # exact phases: (r l) mod N_t in integers before the float division
-        phase = np.exp(-2j * np.pi * (np.outer(r, index) % self.n_samples) / self.n_samples)
-        self.f += phase @ spatial
+        # the group's start: exact phase, (r l_0) mod N_t in integers before the division
+        start = np.exp(-2j * np.pi * ((r * self.done) % self.n_samples) / self.n_samples)
+        self.f += start[:, None] * block
         self.done += self.held
         self.held = 0
 
