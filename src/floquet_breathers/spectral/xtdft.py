@@ -569,5 +569,6 @@ def band_agreement(dmap: DispersionMap, curves: Curves, *, width_bins: float = 2
     control = _near_mask(w, _fold(grid + control_shift), half)
     return BandAgreement(float(weights[near].sum() / total), float(weights[control].sum() / total),
                          float(width_bins), float(control_shift),
-                         tuple(w_range) if w_range is not None else None, grid.shape[0],
+                         (float(w_range[0]), float(w_range[1])) if w_range is not None
+                         else None, grid.shape[0],
                          float(near.mean()))

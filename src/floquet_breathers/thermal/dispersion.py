@@ -183,7 +183,8 @@ def compare_with_theory(run: ThermalRun | RecordInfo, dmap: DispersionMap,
     if theory not in THEORIES:
         raise ValueError(f"theory must be one of {THEORIES}, got {theory!r}")
     orders = tuple(orders)
-    w_range = default_w_range(run.params, orders) if w_range is None else tuple(w_range)
+    lo, hi = default_w_range(run.params, orders) if w_range is None else w_range
+    window = (float(lo), float(hi))
     ms, bands = theory_bands(run.params, dmap.q, theory, orders)
-    agreement = band_agreement(dmap, bands, w_range=w_range) if bands.size else None
-    return DispersionExperiment(run, dmap, theory, ms, bands, w_range, agreement)
+    agreement = band_agreement(dmap, bands, w_range=window) if bands.size else None
+    return DispersionExperiment(run, dmap, theory, ms, bands, window, agreement)
