@@ -54,6 +54,8 @@ def _real_vector(vec: np.ndarray) -> np.ndarray:
 def switch_problem(branch: Branch, event: BranchEvent) -> BreatherProblem:
     """The problem of the new family at the event (doubled period for period doubling)."""
     problem = problem_at(branch.problem, branch.parameter, event.value)
+    if not isinstance(problem, BreatherProblem):
+        raise ContinuationError("branch switching is for stationary breathers")
     if event.type == "period-doubling":
         return problem.with_(ratio=problem.ratio.doubled())
     return problem
@@ -101,32 +103,32 @@ def switch_branch(branch: Branch, event: BranchEvent | int, stop: float,
     """
     from floquet_breathers.continuation.engine import _advance, _finish, _saver
 
-    event = branch.event(event)
-    if event.type not in SWITCHABLE:
-        raise ContinuationError(f"cannot switch branches at a {event.type!r} event; use a "
+    at_event = branch.event(event)
+    if at_event.type not in SWITCHABLE:
+        raise ContinuationError(f"cannot switch branches at a {at_event.type!r} event; use a "
                                 "period-doubling or a (symmetry-breaking) real event")
     if family_of(branch.problem).kind != "Breather":
         raise ContinuationError("branch switching is for stationary breathers")
-    if not np.asarray(event.eigenvectors).size:
+    if not np.asarray(at_event.eigenvectors).size:
         raise ContinuationError("the event has no eigenvector to start the new family from")
     options = (options or branch.options).with_(predictor="arclength") if (
         options is None or options.predictor != "arclength") else options
-    problem = switch_problem(branch, event)
+    problem = switch_problem(branch, at_event)
     stop = validate_target(problem, branch.parameter, stop)
-    vector = _real_vector(event.eigenvectors[:, 0])
+    vector = _real_vector(at_event.eigenvectors[:, 0])
     chosen = _form(problem, branch, vector, form)
     symmetry = problem.family if chosen == "reduced" else None
     family = family_of(problem)
-    system = PathSystem.create(problem, branch.parameter, chosen, event.value, options)
-    x_star = family.unknowns(problem, event.u0, event.p0, chosen)
+    system = PathSystem.create(problem, branch.parameter, chosen, at_event.value, options)
+    x_star = family.unknowns(problem, at_event.u0, at_event.p0, chosen)
     n = problem.params.N
     v_x = family.unknowns(problem, vector[:n], vector[n:], chosen)
     v_x /= max(float(np.linalg.norm(v_x)), 1e-300)
-    z_star = np.concatenate([x_star, [event.value]])
+    z_star = np.concatenate([x_star, [at_event.value]])
     d = np.concatenate([v_x, [0.0]])
     scale = amplitude * max(float(np.max(np.abs(x_star))), 1e-12) * math.sqrt(x_star.size)
     start = time.perf_counter()
-    empty = Branch(problem, branch.parameter, (), chosen, symmetry, options, event.value)
+    empty = Branch(problem, branch.parameter, (), chosen, symmetry, options, at_event.value)
     first = None
     reason = ""
     for e in (scale, -scale, 0.5 * scale, -0.5 * scale):
@@ -144,8 +146,8 @@ def switch_branch(branch: Branch, event: BranchEvent | int, stop: float,
         break
     if first is None:
         empty = empty.with_target(stop).with_end(BranchEnd(
-            empty.side_of(stop), "failed", f"no new family next to the {event.type} event at "
-            f"{branch.parameter} = {event.value:.10g}: {reason}", event.value))
+            empty.side_of(stop), "failed", f"no new family next to the {at_event.type} event at "
+            f"{branch.parameter} = {at_event.value:.10g}: {reason}", at_event.value))
         return _finish(empty, path)
     z1, e = first
     value = float(z1[-1])
@@ -162,12 +164,12 @@ def switch_branch(branch: Branch, event: BranchEvent | int, stop: float,
                              n_steps=corrected.result.n_steps)
     away = tangent(grid, z_p, math.copysign(1.0, e) * d)
     new = Branch(at, branch.parameter, (), chosen, symmetry, options, value)
-    if (value - event.value) * (stop - event.value) < 0:
+    if (value - at_event.value) * (stop - at_event.value) < 0:
         # the pitchfork's new family lies on the other side of the event
         new = new.with_points([replace(point, arclength=0.0)]).with_target(stop).with_end(
             BranchEnd(new.side_of(stop), "failed", f"the new family lies on the other side "
                       f"of the event ({branch.parameter} = {value:.10g} next to the event at "
-                      f"{event.value:.10g}); give an end value on that side", value))
+                      f"{at_event.value:.10g}); give an end value on that side", value))
         return _finish(new, path)
     direction = 1.0 if new.side_of(stop) == "up" else -1.0
     point = replace(point, arclength=0.0, tangent=direction * away)

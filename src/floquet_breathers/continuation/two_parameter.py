@@ -154,9 +154,9 @@ class EventCurve:
         return cls(str(attrs["type"]), str(attrs["parameter"]), str(attrs["second"]),
                    problem, str(attrs["form"]),
                    str(attrs["symmetry"]) or None,
-                   *(np.asarray(arrays[k]) for k in ("second_values", "values",
-                                                      "amplitudes", "u0", "p0",
-                                                      "multipliers")),
+                   np.asarray(arrays["second_values"]), np.asarray(arrays["values"]),
+                   np.asarray(arrays["amplitudes"]), np.asarray(arrays["u0"]),
+                   np.asarray(arrays["p0"]), np.asarray(arrays["multipliers"]),
                    json.loads(str(attrs["end_json"])),
                    ContinuationOptions.from_dict(json.loads(str(attrs["options_json"]))))
 
@@ -246,16 +246,16 @@ def continue_event(branch: Branch, event: BranchEvent | int, second: str,
         First half-width of the bracket in arclength (default a quarter of the branch's
         step).
     """
-    event = branch.event(event)
-    if event.type not in CONTINUABLE:
-        raise ContinuationError(f"cannot continue a {event.type!r} event in a second "
+    at_event = branch.event(event)
+    if at_event.type not in CONTINUABLE:
+        raise ContinuationError(f"cannot continue a {at_event.type!r} event in a second "
                                 f"parameter; continuable: {', '.join(CONTINUABLE)}")
     check_parameter(second, branch.problem)
     if second == branch.parameter:
         raise ContinuationError(f"the second parameter must differ from the branch's "
                                 f"({branch.parameter})")
     options = (options or branch.options).with_(events=True)
-    base = problem_at(branch.problem, branch.parameter, event.value)
+    base = problem_at(branch.problem, branch.parameter, at_event.value)
     q0 = parameter_value(base, second)
     if values is not None:
         schedule = [float(v) for v in values]
@@ -269,18 +269,19 @@ def continue_event(branch: Branch, event: BranchEvent | int, second: str,
             raise ContinuationError("give stop and step, or the values of the second parameter")
         stop = validate_target(base, second, stop)
         schedule = []
+    target = float(stop) if stop is not None else math.nan  # (only read without values)
     width = width if width is not None else 0.25 * branch.options.step
     family = family_of(base)
-    system = PathSystem.create(base, branch.parameter, branch.form, event.value, options)
-    x_star = family.unknowns(base, event.u0, event.p0, branch.form)
+    system = PathSystem.create(base, branch.parameter, branch.form, at_event.value, options)
+    x_star = family.unknowns(base, at_event.u0, at_event.p0, branch.form)
     null = None
-    if event.type == "fold" and np.asarray(event.eigenvectors).size:
-        v = np.real(np.asarray(event.eigenvectors)[:, 0])
+    if at_event.type == "fold" and np.asarray(at_event.eigenvectors).size:
+        vec = np.real(np.asarray(at_event.eigenvectors)[:, 0])
         n = base.params.N
-        null = family.unknowns(base, v[:n], v[n:], branch.form)
-    curve: list[tuple[float, BranchEvent]] = [(q0, event)]
+        null = family.unknowns(base, vec[:n], vec[n:], branch.form)
+    curve: list[tuple[float, BranchEvent]] = [(q0, at_event)]
     z_prev2: tuple[float, np.ndarray] | None = None
-    z_prev = (q0, np.concatenate([x_star, [event.value]]))
+    z_prev = (q0, np.concatenate([x_star, [at_event.value]]))
     end = {"code": "end", "reason": "", "value": q0}
     h = abs(step) if step is not None else 0.0
     min_h = h / 64.0
@@ -293,24 +294,24 @@ def continue_event(branch: Branch, event: BranchEvent | int, second: str,
                 break
             q = schedule[index]
         else:
-            remaining = (stop - q_last) * (1 if stop >= q0 else -1)
-            if remaining <= 1e-12 * max(1.0, abs(stop)):
-                end = {"code": "end", "reason": f"reached {second} = {stop:.8g}",
+            remaining = (target - q_last) * (1 if target >= q0 else -1)
+            if remaining <= 1e-12 * max(1.0, abs(target)):
+                end = {"code": "end", "reason": f"reached {second} = {target:.8g}",
                        "value": q_last}
                 break
-            q = q_last + math.copysign(min(h, remaining), stop - q0)
+            q = q_last + math.copysign(min(h, remaining), target - q0)
         if z_prev2 is None:
             z_pred = z_prev[1].copy()
         else:
             frac = (q - z_prev[0]) / (z_prev[0] - z_prev2[0])
             z_pred = z_prev[1] + frac * (z_prev[1] - z_prev2[1])
         base_q = problem_at(base, second, q)
-        found = locate_near(branch, base_q, event.type, z_pred, null, width, options)
+        found = locate_near(branch, base_q, at_event.type, z_pred, null, width, options)
         if found is None:
             if values is None and 0.5 * h >= min_h:
                 h *= 0.5
                 continue
-            end = {"code": "failed", "reason": f"the {event.type} was not found at {second} = "
+            end = {"code": "failed", "reason": f"the {at_event.type} was not found at {second} = "
                                                f"{q:.8g} near {branch.parameter} = "
                                                f"{z_pred[-1]:.8g}", "value": q_last}
             break
@@ -318,9 +319,10 @@ def continue_event(branch: Branch, event: BranchEvent | int, second: str,
         z_prev2 = z_prev
         z_prev = (q, np.concatenate([family.unknowns(base_q, found.u0, found.p0, branch.form),
                                      [found.value]]))
-        if event.type == "fold" and np.asarray(found.eigenvectors).size:
-            v = np.real(np.asarray(found.eigenvectors)[:, 0])
-            null = family.unknowns(base_q, v[:base.params.N], v[base.params.N:], branch.form)
+        if at_event.type == "fold" and np.asarray(found.eigenvectors).size:
+            vec = np.real(np.asarray(found.eigenvectors)[:, 0])
+            null = family.unknowns(base_q, vec[:base.params.N], vec[base.params.N:],
+                                   branch.form)
         index += 1
     n = base.params.N
     lam = np.full((len(curve), 2), np.nan, complex)
@@ -328,7 +330,7 @@ def continue_event(branch: Branch, event: BranchEvent | int, second: str,
         m = np.asarray(e.multipliers, complex)[:2]
         lam[i, :m.size] = m
     del system
-    return EventCurve(event.type, branch.parameter, second, base, branch.form, branch.symmetry,
+    return EventCurve(at_event.type, branch.parameter, second, base, branch.form, branch.symmetry,
                       np.array([c[0] for c in curve]), np.array([c[1].value for c in curve]),
                       np.array([c[1].amplitude for c in curve]),
                       np.array([c[1].u0 for c in curve]).reshape(-1, n),

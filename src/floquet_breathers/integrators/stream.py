@@ -185,12 +185,14 @@ class TrajectoryWriter:
         if "e" in self.save or self.observables:
             energies = np.asarray(local_energies(self.params, block.u, block.p, block.times))
         if "e" in self.save:
+            assert energies is not None
             rows["local_energies"] = energies[:, a:b]
         if "H" in self.save:
             rows["H"] = block.hamiltonian
         if "K" in self.save:
             rows["K"] = block.conserved
         for name, function in self.observables.items():
+            assert energies is not None
             rows[name] = np.asarray(function(energies), dtype=float)
         self.writer.append(rows)
         self.state = state

@@ -32,7 +32,7 @@ def available_threads() -> int:
     """Threads numba may use in this process (cores, or ``NUMBA_NUM_THREADS``)."""
     from numba import config
 
-    return int(config.NUMBA_NUM_THREADS)
+    return int(config.NUMBA_NUM_THREADS)  # type: ignore[attr-defined]
 
 
 def _check(threads: int, what: str) -> int:

@@ -400,6 +400,11 @@ class UserPotential(Potential):
     check_range: float = 1.0
     specialize: bool = True
     name: str = field(init=False, default="user")
+    # set in __post_init__: the compiled functions, their dispatchers and ufuncs, evenness
+    _compiled: tuple[Any, ...] = field(init=False, repr=False, default=())
+    _dispatchers: tuple[Any, ...] = field(init=False, repr=False, default=())
+    _ufuncs: tuple[Any, ...] = field(init=False, repr=False, default=())
+    _even: bool = field(init=False, repr=False, default=False)
 
     def __post_init__(self) -> None:
         if not re.fullmatch(r"[A-Za-z0-9_.-]+", str(self.label)):
@@ -430,7 +435,7 @@ class UserPotential(Potential):
         object.__setattr__(self, "_even", even)
 
     def _evaluate(self, index: int, u: ArrayLike) -> Array:
-        return np.asarray(self._ufuncs[index](np.asarray(u, dtype=float)), dtype=float)
+        return np.asarray(self._ufuncs[index](np.asarray(u, dtype=np.float64)), dtype=np.float64)
 
     def value(self, u: ArrayLike) -> Array:
         return self._evaluate(0, u)

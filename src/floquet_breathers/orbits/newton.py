@@ -47,11 +47,16 @@ TRIVIAL_FRACTION = 1e-6
 class NewtonSettings(Protocol):
     """What :func:`newton_solve` reads from its options (e.g. ``ShootingOptions``)."""
 
-    tol: float
-    accept_tol: float
-    max_iter: int
-    rcond: float
-    chord_below: float
+    @property
+    def tol(self) -> float: ...
+    @property
+    def accept_tol(self) -> float: ...
+    @property
+    def max_iter(self) -> int: ...
+    @property
+    def rcond(self) -> float: ...
+    @property
+    def chord_below(self) -> float: ...
 
 
 @dataclass(frozen=True)

@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Literal, Protocol
 
 import numpy as np
 
@@ -39,6 +39,7 @@ from floquet_breathers.integrators import (
     propagate_tangent,
     resolved_steps,
 )
+from floquet_breathers.model.params import LatticeParams
 from floquet_breathers.orbits.newton import newton_solve
 from floquet_breathers.orbits.problem import BreatherProblem, ProblemError
 from floquet_breathers.orbits.status import SolverStatus
@@ -98,7 +99,17 @@ class ShootingOptions:
         get_scheme(self.scheme)
 
 
-def steps_per_period(problem: BreatherProblem, options: ShootingOptions | None = None) -> int:
+class PeriodicProblem(Protocol):
+    """What :func:`steps_per_period` reads: a lattice and the orbit's period (a
+    :class:`BreatherProblem` or a traveling problem)."""
+
+    @property
+    def params(self) -> LatticeParams: ...
+    @property
+    def period(self) -> float: ...
+
+
+def steps_per_period(problem: PeriodicProblem, options: ShootingOptions | None = None) -> int:
     """Even number of steps per common period: ``dt = T / n_steps <= dt_max`` and at least
     ``MIN_STEPS_PER_PERIOD`` steps per modulation period and per period of the fastest
     linear mode (:func:`floquet_breathers.integrators.resolved_steps`; a problem that would

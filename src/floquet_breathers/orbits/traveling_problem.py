@@ -278,7 +278,8 @@ class TravelingProblem:
     def with_(self, **changes: Any) -> TravelingProblem:
         """A copy with ``step, m_b, m_m, T_F`` (or ``V_b`` / ``omega_i``, converted to
         ``T_F``) or lattice fields changed; ``Omega`` follows Lemma 1."""
-        own = {k: changes.pop(k) for k in ("step", "m_b", "m_m", "T_F") if k in changes}
+        own: dict[str, Any] = {k: changes.pop(k) for k in ("step", "m_b", "m_m", "T_F")
+                               if k in changes}
         if "V_b" in changes:
             step = own.get("step", self.step)
             v_b = float(changes.pop("V_b"))
@@ -290,7 +291,8 @@ class TravelingProblem:
         if "Omega" in changes:
             raise ProblemError("Omega follows Lemma 1 from T_F, s and m_m; change one of those")
         params = self.params.with_(Omega=0.0, **changes)
-        fields = dict(params=params, step=self.step, m_b=self.m_b, m_m=self.m_m, T_F=self.T_F)
+        fields: dict[str, Any] = dict(params=params, step=self.step, m_b=self.m_b, m_m=self.m_m,
+                                      T_F=self.T_F)
         fields.update(own)
         return TravelingProblem(**fields)
 
