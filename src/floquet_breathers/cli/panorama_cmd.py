@@ -10,16 +10,12 @@ from floquet_breathers.cli.common import (
     COUNT,
     POSITIVE,
     CommandError,
-    Number,
-    add_lock_arguments,
     add_model_arguments,
-    add_output_flag,
-    add_quiet_arguments,
     params_from_args,
     require_finite,
     show_progress,
 )
-from floquet_breathers.cli.sweep_output import finish_sweep
+from floquet_breathers.cli.sweeps import add_sweep_arguments, finish_sweep
 from floquet_breathers.continuation import BAND_STOPS, ContinuationOptions
 from floquet_breathers.orbits import MODES, ShootingOptions
 from floquet_breathers.sweeps import PanoramaSpec, reduced_ratio, run_panorama
@@ -52,22 +48,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     s.add_argument("--stop-at-band", choices=BAND_STOPS, default="never",
                    help="stop each branch before wb enters the phonon band / a replica")
     s.add_argument("--dt-max", type=POSITIVE, default=0.05, help="largest time step (0.05)")
-    r = parser.add_argument_group("running")
-    add_output_flag(parser, r, "--out", "output folder: one branch file per job, "
-                    "panorama.json, panorama.h5", kind="folder", lock_name=SPEC_FILE,
-                    required=True)
-    r.add_argument("--workers", type=Number(0, integer=True), default=None,
-                   help="local worker processes (default: all cores; 0 = in this process)")
-    r.add_argument("--scheduler", default=None,
-                   help='Dask scheduler address, e.g. tcp://host:8786 (needs '
-                        'pip install "dask[distributed]")')
-    r.add_argument("--no-retry", action="store_true",
-                   help="skip jobs that failed in an earlier run instead of retrying them")
-    o = parser.add_argument_group("output")
-    add_output_flag(parser, o, "--plot", "the panorama figure (PNG)")
-    o.add_argument("--json", action="store_true", help="print one JSON object")
-    add_lock_arguments(parser)
-    add_quiet_arguments(parser)
+    add_sweep_arguments(parser, SPEC_FILE, "one branch file per job, panorama.json, "
+                        "panorama.h5", "jobs", "the panorama figure (PNG)")
     parser.set_defaults(func=run_panorama_cmd)
 
 

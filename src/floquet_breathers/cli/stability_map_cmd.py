@@ -16,17 +16,13 @@ from floquet_breathers.cli.breather_cmd import (
 from floquet_breathers.cli.common import (
     POSITIVE,
     CommandError,
-    Number,
-    add_lock_arguments,
     add_model_arguments,
-    add_output_flag,
-    add_quiet_arguments,
     given,
     parse_number,
     require_finite,
     show_progress,
 )
-from floquet_breathers.cli.sweep_output import finish_sweep
+from floquet_breathers.cli.sweeps import add_sweep_arguments, finish_sweep
 from floquet_breathers.continuation import PARAMETERS, ContinuationError, ContinuationOptions
 from floquet_breathers.orbits import ProblemError, ShootingOptions
 from floquet_breathers.sweeps.jobs import SweepError
@@ -68,22 +64,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     g.add_argument("--step", type=POSITIVE, default=None,
                    help="continuation step (default: the grid spacing of --vary)")
     g.add_argument("--dt-max", type=POSITIVE, default=0.05, help="largest time step (0.05)")
-    r = parser.add_argument_group("running")
-    add_output_flag(parser, r, "--out", "output folder: one branch file per row, "
-                    f"{SPEC_FILE}, stability_map.h5", kind="folder", lock_name=SPEC_FILE,
-                    required=True)
-    r.add_argument("--workers", type=Number(0, integer=True), default=None,
-                   help="local worker processes (default: all cores; 0 = in this process)")
-    r.add_argument("--scheduler", default=None,
-                   help='Dask scheduler address, e.g. tcp://host:8786 (needs '
-                        'pip install "dask[distributed]")')
-    r.add_argument("--no-retry", action="store_true",
-                   help="skip rows that failed in an earlier run instead of retrying them")
-    o = parser.add_argument_group("output")
-    add_output_flag(parser, o, "--plot", "the map with the event curves (PNG)")
-    o.add_argument("--json", action="store_true", help="print one JSON object")
-    add_lock_arguments(parser)
-    add_quiet_arguments(parser)
+    add_sweep_arguments(parser, SPEC_FILE, f"one branch file per row, {SPEC_FILE}, "
+                        "stability_map.h5", "rows", "the map with the event curves (PNG)")
     parser.set_defaults(func=run_stability_map_cmd)
 
 
