@@ -410,3 +410,23 @@ def test_arclength_continues_a_traveling_breather():
     assert np.all(np.diff(values) > 0) and values[-1] > 0.36
     assert max(p.residual for p in branch.points) < 1e-10
     assert all(p.stability == "stable" for p in branch.points)
+
+
+def test_arclength_lands_on_the_end_of_a_parameter_range():
+    """d2 >= 0: the corrector's parameter derivative at d2 = 0 is one-sided (into the
+    range) and equals the central difference inside it; the branch lands on d2 = 0."""
+    from floquet_breathers.continuation.bordered import PathSystem
+
+    problem = fb.BreatherProblem.create(0.98, "1/2").with_(d2=0.04)
+    options = ContinuationOptions(step=0.02, predictor="arclength", events=False)
+    branch = continue_in_parameter(problem, "d2", 0.0, options)
+    assert branch.values.min() == 0.0 and branch.end("down").code == "end"
+    edge = branch.points[int(np.argmin(branch.values))]
+    system = PathSystem.create(problem.with_(d2=0.0), "d2", branch.form, 0.0, options)
+    x = system.unknowns(edge.u0, edge.p0)
+    one_sided = system.parameter_derivative(x, 0.0)
+    inside = PathSystem.create(problem.with_(d2=1e-3), "d2", branch.form, 1e-3, options)
+    central = inside.parameter_derivative(x, 1e-3)
+    # R_s is smooth in d2: the two agree to the curvature term times 1e-3
+    assert np.max(np.abs(one_sided - central)) < 1e-2 * np.max(np.abs(central))
+    assert np.max(np.abs(central)) > 1e-3

@@ -179,7 +179,8 @@ def _correct(branch: Branch, system: PathSystem, z_a: np.ndarray, z_pred: np.nda
                             phase_anchor=z_a[:-1])
     if not result.converged or not np.all(np.isfinite(result.x)):
         return "failed", f"bordered Newton failed: {result.reason}"
-    value = float(result.x[-1])
+    # on the edge's plane s = edge holds up to round-off: land on the edge exactly
+    value = float(edge) if edge is not None else float(result.x[-1])
     try:
         problem = problem_at(branch.problem, branch.parameter, value)
     except ContinuationError as exc:

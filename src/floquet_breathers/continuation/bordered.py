@@ -111,11 +111,25 @@ class PathSystem:
                                              jacobian, self.scheme)
 
     def parameter_derivative(self, x: np.ndarray, value: float) -> np.ndarray:
-        """``R_s`` by the central difference of the module docstring."""
+        """``R_s`` by the central difference of the module docstring; at the edge of the
+        parameter's range (e.g. ``d2 = 0``) the second-order one-sided difference
+        ``(-3 R(s) + 4 R(s + e) - R(s + 2e)) / 2e`` into the range."""
         e = FD_STEP * max(1.0, abs(value))
-        plus, _ = self.residual(x, value + e, False)
-        minus, _ = self.residual(x, value - e, False)
-        return (plus - minus) / (2.0 * e)
+        try:
+            plus, _ = self.residual(x, value + e, False)
+            minus, _ = self.residual(x, value - e, False)
+            return (plus - minus) / (2.0 * e)
+        except ContinuationError:  # one side is outside the range: go into it
+            pass
+        sign = 1.0
+        try:
+            self.problem(value + 2 * e)
+        except ContinuationError:
+            sign = -1.0
+        here, _ = self.residual(x, value, False)
+        one, _ = self.residual(x, value + sign * e, False)
+        two, _ = self.residual(x, value + 2 * sign * e, False)
+        return sign * (-3.0 * here + 4.0 * one - two) / (2.0 * e)
 
     def weights(self, size: int) -> np.ndarray:
         """Diagonal of ``W`` for ``z`` of length ``size`` (``n`` unknowns and ``s``)."""
