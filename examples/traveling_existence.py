@@ -8,9 +8,10 @@ What it computes (N = 32 unless said, s = 1, d2 = 0):
   not move whatever the kick);
 * ``fold``: the exact traveling breather (kicked seed at kappa = 0.1, Newton) for
   m_b = 9 and omega_i = 0.965 .. 0.985 (T_F = 2 pi m_b / omega_i, V_b = 1/T_F), continued
-  in kappa at fixed T_F down to 0.0052 (the traveling family of the continuation engine,
-  steps 0.005 down to 1e-5): where it stops, why, the wing there and the first non-null
-  singular value of S_s M - I (-> 0 at a fold); one case also at N = 48 (finite size).
+  in kappa at fixed T_F towards 0.0052 by pseudo-arclength (the traveling family of the
+  continuation engine, steps 0.005 in the weighted norm): the smallest kappa it reaches,
+  its folds, where and why it ends, the wing and the first non-null singular value of
+  S_s M - I at the lowest kappa (-> 0 at a fold); one case also at N = 48 (finite size).
 
 It prints one line per case and keeps every row in a JSON file (default
 ``traveling_existence.json``) rewritten atomically after each; a rerun skips the cases
@@ -36,6 +37,7 @@ from floquet_breathers.io import write_json_atomic
 from floquet_breathers.model.params import PAPER_KAPPA, LatticeParams
 from floquet_breathers.orbits import (
     BreatherProblem,
+    ShootingOptions,
     TravelingProblem,
     find_breather,
     find_traveling_breather,
@@ -65,19 +67,25 @@ def fold(omega_i: float, n_sites: int = 32) -> dict:
     if not start.converged:
         return {"case": f"fold omega_i={omega_i} N={n_sites}", "converged": False,
                 "reason": start.status.reason}
-    options = ContinuationOptions(step=0.005, min_step=1e-5, max_background=0.3)
+    # pseudo-arclength: the family round its folds (natural steps would land on other
+    # families' orbits across a fold)
+    options = ContinuationOptions(step=0.005, predictor="arclength", max_background=0.3,
+                                  max_points=4000, events=False,
+                                  shooting=ShootingOptions(max_iter=40))
     branch = continue_in_parameter(start.problem, "kappa", PAPER_KAPPA, options, seed=start)
-    end = branch.points[0]
-    null = np.asarray(end.null_vectors).shape[0] if np.asarray(end.null_vectors).size else 0
-    sigma_next = [float(p.singular_values[null]) for p in branch.points[:4]
-                  if p.singular_values.size > null]
+    values = branch.values
+    folds = values[np.nonzero(np.diff(np.sign(np.diff(values))))[0] + 1]
+    lowest = branch.points[int(np.argmin(values))]
+    null = np.asarray(lowest.null_vectors).shape[0] if np.asarray(lowest.null_vectors).size else 0
     stop = branch.end("down")
     return {"case": f"fold omega_i={omega_i} N={n_sites}", "converged": True,
             "omega_i": omega_i, "T_F": problem.T_F, "V_b": problem.V_b, "N": n_sites,
-            "kappa_end": float(end.value), "code": stop.code, "reason": stop.reason,
-            "wing_end": float(end.background), "core_end": float(end.core_amplitude),
-            "sigma_next_last4": sigma_next, "stability_end": end.stability,
-            "max_abs_end": float(end.max_abs), "points": len(branch),
+            "kappa_reach": float(lowest.value), "folds": [float(f) for f in folds],
+            "code": stop.code, "reason": stop.reason, "kappa_end": float(stop.value),
+            "wing_reach": float(lowest.background), "core_reach": float(lowest.core_amplitude),
+            "sigma_next_reach": float(lowest.singular_values[null])
+            if lowest.singular_values.size > null else math.nan,
+            "stability_reach": lowest.stability, "points": len(branch),
             "stable_down_to": float(min((p.value for p in branch.points
                                          if p.stability == "stable"), default=math.nan))}
 
@@ -109,9 +117,10 @@ def main() -> None:
             print(f"{name}: participation {row['participation']:.2f}, max |V| over kicks "
                   f"{row['max_velocity']:.2e}", flush=True)
         elif row.get("converged"):
-            print(f"{name} (T_F = {row['T_F']:.4f}, V_b = {row['V_b']:.5f}): stops at kappa = "
-                  f"{row['kappa_end']:.5f} ({row['code']}), wing {row['wing_end']:.2f} of the "
-                  f"core, next singular values {np.round(row['sigma_next_last4'], 4)}, stable "
+            print(f"{name} (T_F = {row['T_F']:.4f}, V_b = {row['V_b']:.5f}): reaches kappa = "
+                  f"{row['kappa_reach']:.5f} (folds at {np.round(row['folds'], 5)}; ends "
+                  f"{row['code']} at {row['kappa_end']:.5f}), wing {row['wing_reach']:.3f} of "
+                  f"the core there, next singular value {row['sigma_next_reach']:.2e}, stable "
                   f"down to {row['stable_down_to']:.4f}", flush=True)
         else:
             print(f"{name}: no start ({row['reason']})", flush=True)

@@ -57,3 +57,32 @@ def test_surfing_minimum_family_ends_on_the_linear_mode_of_the_moving_well():
     (a0, g0), (a1, g1), (a2, g2) = gaps
     assert a0 < a1 < a2 and g0 < g1 < g2 and g0 < 1e-3
     assert g0 / a0**2 == pytest.approx(g2 / a2**2, rel=0.5)  # amplitude^2 ~ detuning
+
+
+@pytest.mark.slow
+def test_arclength_finds_the_unmodulated_familys_fold_and_natural_steps_jump_it():
+    """Pseudo-arclength follows the family round its first fold (at the same kappa for two
+    step sizes, where the next singular value of S_s M - I is smallest); natural steps go
+    on below the fold only by landing on solutions of other families."""
+    start = find_traveling_breather(TravelingProblem.create(1, 9, 0, T_F=T_F, N=32,
+                                                            kappa=0.1, d2=0.0))
+    folds = []
+    for step in (0.01, 0.005):
+        options = ContinuationOptions(step=step, predictor="arclength", max_background=0.3,
+                                      spectrum=False, events=False)
+        branch = continue_in_parameter(start.problem, "kappa", PAPER_KAPPA, options,
+                                       seed=start)
+        values = branch.values
+        turn = np.nonzero(np.diff(np.sign(np.diff(values))))[0]
+        assert turn.size >= 1  # it turns back towards larger kappa
+        folds.append(float(values[turn[0] + 1]))
+        # at the fold the next singular value of S_s M - I is the smallest along the way
+        sigma = np.array([p.singular_values[2] for p in branch.points])
+        assert int(np.argmin(sigma)) in range(turn[0] - 1, turn[0] + 4)
+    assert folds[0] == pytest.approx(folds[1], abs=2e-5)
+    fold = min(folds)
+    assert fold > 10 * PAPER_KAPPA
+    natural = continue_in_parameter(start.problem, "kappa", PAPER_KAPPA, FINE, seed=start)
+    # natural steps report orbits well below the fold, which the family never reaches:
+    # they are solutions of other families, landed on across the fold
+    assert natural.values.min() < fold - 0.01

@@ -753,14 +753,20 @@ _FAMILIES = ("free", "surf_min", "surf_max", "time")
 
 
 def _traveling_existence(d: Mapping[str, Any]) -> Finding:
-    ends = {f: float(d[f"kappa_{f}_end_value"]) for f in _FAMILIES}
-    codes = {f: str(d[f"kappa_{f}_end_code"]) for f in _FAMILIES}
     paper = float(d["paper_kappa"])
-    reach = [f for f, k in ends.items() if k <= paper * (1 + 1e-9)]
-    return Finding(AMBIGUOUS, f"{len(reach)} of 4 families reach kappa = {paper:g}",
-                   "families continued from kappa = 0.1 end at " + ", ".join(
-                       f"{f}: {ends[f]:.3g} ({codes[f]})" for f in _FAMILIES)
-                   + "; the paper states no existence range")
+
+    def reach(f: str) -> float:  # files before the arclength legs: the end value
+        return float(d.get(f"kappa_{f}_reach", d[f"kappa_{f}_end_value"]))
+
+    def folds(f: str) -> str:
+        turns = np.atleast_1d(d.get(f"kappa_{f}_folds", []))
+        return f", folds at {', '.join(f'{float(t):.4g}' for t in turns)}" if turns.size else ""
+
+    reached = [f for f in _FAMILIES if reach(f) <= paper * (1 + 1e-9)]
+    return Finding(AMBIGUOUS, f"{len(reached)} of 4 families reach kappa = {paper:g}",
+                   "families followed by arclength from kappa = 0.1 reach " + "; ".join(
+                       f"{f}: {reach(f):.4g}{folds(f)} (ends {d[f'kappa_{f}_end_code']})"
+                       for f in _FAMILIES) + "; the paper states no existence range")
 
 
 def _doubled_map(d: Mapping[str, Any]) -> Finding:

@@ -2,20 +2,23 @@
 
 Beyond the paper (its Sec. 4.A-B leaves the numerics open).  The four cases of
 :mod:`._traveling_data` (N = 32, s = 1, m_b = 9, T_F = 57.84785 fixed along the way) are
-continued with the traveling family of the continuation engine, the spectrum of S_s M at
-every point:
+followed by pseudo-arclength continuation (the family past its folds, the spectrum of
+S_s M at every point):
 
 * in kappa from 0.1 towards the paper's 0.0052 (free at d2 = 0; surfing min / max and
   time-modulated at d2 = 0.4);
 * in d2 at kappa = 0.1 from 0 to 0.99 (beyond the paper's 0.6996): surfing min / max and
-  the two Melnikov zeros of the time-modulated case.
+  the two Melnikov zeros of the time-modulated case (full runs only).
 
-Each leg ends where Newton fails at the smallest step (the next singular value of
-S_s M - I going to zero marks a fold), where the orbit delocalizes (wing > 0.3 of the
-core), where it shrinks to zero (the zero state's S_s M then has a multiplier at +1: the
-family is born from a linear mode), or at the end value.  Quick: coarse steps (kappa
-0.02 down to 0.005, d2 0.1 down to 0.025), about 10 s; full: kappa 0.005 down to
-1e-5, d2 0.025 down to 1e-4, several minutes.
+A family's reach is the smallest kappa (largest d2) it attains; its folds are where the
+parameter turns back (the next singular value of S_s M - I goes to zero there).  Each leg
+ends where Newton fails at the smallest step, where the orbit delocalizes (wing > 0.3 of
+the core), where it shrinks to zero (the zero state's S_s M then has a multiplier at +1:
+the family is born from a linear mode), or at an end value.  Natural steps in the
+parameter are not used: near a fold they land on neighbouring solutions of other
+families and so report a reach no single family has.  Arclength steps 0.005 in the
+weighted norm, dt <= 0.05 (full; the folds move by less than 1e-5 from those of steps
+0.01); quick: steps 0.01, dt <= 0.1, the legs in kappa only (under a minute).
 """
 
 from __future__ import annotations
@@ -46,15 +49,22 @@ LABELS = {"free": "unmodulated (d2 = 0)", "surf_min": "surfing, at the minimum",
 D2_STOP = 0.99
 
 
-def _options(parameter: str, quick: bool) -> ContinuationOptions:
-    if parameter == "kappa":
-        step, smallest = (0.02, 0.005) if quick else (0.005, 1e-5)
-    else:
-        step, smallest = (0.1, 0.025) if quick else (0.025, 1e-4)
-    # quick: a corrector that needs more than 12 updates is refused (the step is halved),
-    # which saves time near the ends but may end a leg early; full: the default 40
-    return ContinuationOptions(step=step, min_step=smallest, max_background=0.3,
-                               shooting=ShootingOptions(max_iter=12 if quick else 40))
+def _options(quick: bool) -> ContinuationOptions:
+    # the corrector may need up to 40 updates near a fold; events off (the folds are the
+    # turning points, the classes come with every point's spectrum); quick: dt <= 0.1
+    # (srkn14a keeps the orbits to ~1e-10 there) and half the arclength resolution
+    return ContinuationOptions(step=0.01 if quick else 0.005, predictor="arclength",
+                               max_background=0.3, max_points=4000, events=False,
+                               shooting=ShootingOptions(max_iter=40,
+                                                        dt_max=0.1 if quick else 0.05))
+
+
+def _turns(values: np.ndarray) -> np.ndarray:
+    """Parameter values where a family turns back (folds), in branch order."""
+    v = np.asarray(values, float)
+    if v.size < 3:
+        return np.zeros(0)
+    return v[np.nonzero(np.diff(np.sign(np.diff(v))))[0] + 1]
 
 
 def _zero_state_gap(branch: Branch, index: int) -> float:
@@ -75,7 +85,11 @@ def _leg_fields(prefix: str, branch: Branch, side: str) -> dict[str, Any]:
                   for p in pts]
     end = branch.end(side)
     last = 0 if side == "down" else len(pts) - 1
-    return {f"{prefix}_values": branch.values, f"{prefix}_wing": branch.background,
+    values = branch.values
+    reach = (float(values.min()) if side == "down" else float(values.max())) if len(pts) \
+        else math.nan
+    return {f"{prefix}_values": values, f"{prefix}_wing": branch.background,
+            f"{prefix}_reach": reach, f"{prefix}_folds": _turns(values),
             f"{prefix}_core": np.array([p.core_amplitude for p in pts]),
             f"{prefix}_sigma_next": np.array(sigma_next),
             f"{prefix}_max_abs": branch.max_abs,
@@ -98,15 +112,15 @@ def compute(quick: bool) -> dict[str, Any]:
     data: dict[str, Any] = {"paper_kappa": PAPER_KAPPA, "paper_d2": PAPER_D2, "quick": quick}
     for name in KAPPA_LEGS:
         orbit = case_orbit(name, quick)
-        branch = continue_in_parameter(orbit.problem, "kappa", PAPER_KAPPA,
-                                       _options("kappa", quick), seed=orbit)
+        branch = continue_in_parameter(orbit.problem, "kappa", PAPER_KAPPA, _options(quick),
+                                       seed=orbit)
         data.update(_leg_fields(f"kappa_{name}", branch, "down"))
-    for name in D2_LEGS:
+    for name in D2_LEGS if not quick else ():  # the legs in d2: full runs only
         orbit = _time_max_start(quick) if name == "time_max" else case_orbit(name, quick)
         if orbit is None:
             data[f"d2_{name}_end_code"] = "failed"
             continue
-        branch = continue_both_ways(orbit.problem, 0.0, D2_STOP, "d2", _options("d2", quick),
+        branch = continue_both_ways(orbit.problem, 0.0, D2_STOP, "d2", _options(quick),
                                     seed=orbit)
         data.update(_leg_fields(f"d2_{name}", branch, "up"))
         data[f"d2_{name}_down_code"] = branch.end("down").code if branch.end("down") else ""
@@ -134,6 +148,10 @@ def _draw_leg(ax, data: dict[str, Any], prefix: str, quantity: str, label: str, 
     if math.isfinite(end) and code != "end":
         i = int(np.argmin(np.abs(values - end)))
         ax.plot([values[i]], [y[i]], marker="X", ms=9, color=colour, mec="k", ls="none",
+                zorder=4)
+    for fold in np.atleast_1d(data.get(f"{prefix}_folds", [])):
+        i = int(np.argmin(np.abs(values - float(fold))))
+        ax.plot([values[i]], [y[i]], marker="|", ms=12, mew=1.5, color=colour, ls="none",
                 zorder=4)
 
 
@@ -177,10 +195,15 @@ def plot(data: dict[str, Any]):
         axes[0, 1].set_ylabel(r"core amplitude $\max|u_n|$")
         axes[1, 0].set_ylabel(r"core amplitude $\max|u_n|$")
         axes[1, 1].set_ylabel(r"first non-null $\sigma$ of $S_s M - I$")
-        axes[0, 1].set_title(r"families in $\kappa$ (X: where each stops)")
+        axes[0, 1].set_title(r"families in $\kappa$ (|: folds, X: where each stops)")
         axes[1, 0].set_title(r"families in $\delta_2$")
         axes[1, 1].set_title(r"$\to 0$ at a fold")
-        for ax in (axes[0, 0], axes[1, 0]):
+        with_d2 = any(np.size(data.get(f"d2_{name}_values", [])) for name in D2_LEGS)
+        if not with_d2:
+            axes[1, 0].text(0.5, 0.5, r"the families in $\delta_2$: full run only",
+                            transform=axes[1, 0].transAxes, ha="center", va="center",
+                            fontsize=8)
+        for ax in (axes[0, 0], axes[1, 0]) if with_d2 else (axes[0, 0],):
             ax.legend(fontsize=6.5, loc="best")
         stability_legend(axes[0, 1], present)
         panel_letters(axes.flat)

@@ -162,9 +162,10 @@ TRAVELING_NOTES: tuple[FigureNote, ...] = (
                "modulation only (h = 0, Omega = 2 w_i), placed at a zero of the Melnikov "
                "function.", ("S4B-lemma2",), _TRAVELING, _TRAVELING_RUNS),
     FigureNote("ext_traveling_existence", "Beyond the paper: how far each traveling family "
-               "continues in kappa (towards the paper's 0.0052) and in d2 before it "
-               "delocalizes, vanishes or Newton fails; amplitude, wing and max |lambda| along "
-               "the way.", ("S4-existence",), (("paper kappa", "paper_kappa"),)),
+               "continues in kappa (towards the paper's 0.0052) and in d2, followed by "
+               "pseudo-arclength round its folds, before it delocalizes, vanishes or Newton "
+               "fails; amplitude, wing and max |lambda| along the way, folds marked.",
+               ("S4-existence",), (("paper kappa", "paper_kappa"),)),
 )
 #: Figures beyond the paper: continuation with located events.
 CONTINUATION_NOTES: tuple[FigureNote, ...] = (

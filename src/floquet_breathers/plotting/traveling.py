@@ -132,13 +132,13 @@ def draw_resonant_xtdft(ax: Axes, q: np.ndarray, w: np.ndarray, intensity: np.nd
 def draw_family(ax: Axes, values: np.ndarray, quantity: np.ndarray, stability: Sequence[str], *,
                 label: str, marker: str = "o", end: str | None = None,
                 logy: bool = False, colour: str = "0.5") -> None:
-    """``quantity`` along a family: a line of the family's ``colour`` and ``marker``, the
+    """``quantity`` along a family, in the family's order (a family that turns back at a
+    fold is drawn as it turns): a line of the family's ``colour`` and ``marker``, the
     markers filled with the colour of the stability class; ``end`` (the stop code) goes
     into the legend."""
     v = np.asarray(values, float)
     y = np.asarray(quantity, float)
-    order = np.argsort(v)
-    ax.plot(v[order], y[order], color=colour, lw=1.0, zorder=1, marker=marker, ms=4,
+    ax.plot(v, y, color=colour, lw=1.0, zorder=1, marker=marker, ms=4,
             mfc="none", label=label + (f" [{end}]" if end else ""))
     stab = np.asarray(list(stability), dtype=object)
     for name, fill in STABILITY_COLORS.items():
