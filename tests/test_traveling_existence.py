@@ -22,7 +22,9 @@ FINE = ContinuationOptions(step=0.005, min_step=1e-5, max_background=0.3, spectr
 
 
 @pytest.mark.slow
-def test_unmodulated_family_folds_well_above_the_papers_coupling():
+def test_natural_steps_end_at_a_fold_well_above_the_papers_coupling():
+    """Natural steps (which land on other families across folds, see the arclength test
+    below) still end at a fold: a singular value of S_s M - I going to zero."""
     start = find_traveling_breather(TravelingProblem.create(1, 9, 0, T_F=T_F, N=32,
                                                             kappa=0.1, d2=0.0))
     branch = continue_in_parameter(start.problem, "kappa", PAPER_KAPPA, FINE, seed=start)
