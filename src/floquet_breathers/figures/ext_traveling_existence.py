@@ -60,11 +60,11 @@ def _options(quick: bool) -> ContinuationOptions:
 
 
 def _turns(values: np.ndarray) -> np.ndarray:
-    """Parameter values where a family turns back (folds), in branch order."""
+    """Indices of the points where a family turns back (folds), in branch order."""
     v = np.asarray(values, float)
     if v.size < 3:
-        return np.zeros(0)
-    return v[np.nonzero(np.diff(np.sign(np.diff(v))))[0] + 1]
+        return np.zeros(0, int)
+    return np.nonzero(np.diff(np.sign(np.diff(v))))[0] + 1
 
 
 def _zero_state_gap(branch: Branch, index: int) -> float:
@@ -89,7 +89,8 @@ def _leg_fields(prefix: str, branch: Branch, side: str) -> dict[str, Any]:
     reach = (float(values.min()) if side == "down" else float(values.max())) if len(pts) \
         else math.nan
     return {f"{prefix}_values": values, f"{prefix}_wing": branch.background,
-            f"{prefix}_reach": reach, f"{prefix}_folds": _turns(values),
+            f"{prefix}_reach": reach, f"{prefix}_folds": values[_turns(values)],
+            f"{prefix}_fold_index": _turns(values), f"{prefix}_end_index": last,
             f"{prefix}_core": np.array([p.core_amplitude for p in pts]),
             f"{prefix}_sigma_next": np.array(sigma_next),
             f"{prefix}_max_abs": branch.max_abs,
@@ -146,11 +147,11 @@ def _draw_leg(ax, data: dict[str, Any], prefix: str, quantity: str, label: str, 
                 marker=marker)
     end = float(data[f"{prefix}_end_value"])
     if math.isfinite(end) and code != "end":
-        i = int(np.argmin(np.abs(values - end)))
+        # the end point of the branch (files before the arclength legs: nearest value)
+        i = int(data.get(f"{prefix}_end_index", np.argmin(np.abs(values - end))))
         ax.plot([values[i]], [y[i]], marker="X", ms=9, color=colour, mec="k", ls="none",
                 zorder=4)
-    for fold in np.atleast_1d(data.get(f"{prefix}_folds", [])):
-        i = int(np.argmin(np.abs(values - float(fold))))
+    for i in np.atleast_1d(data.get(f"{prefix}_fold_index", [])).astype(int):
         ax.plot([values[i]], [y[i]], marker="|", ms=12, mew=1.5, color=colour, ls="none",
                 zorder=4)
 
