@@ -309,9 +309,13 @@ __all__ = ["ARPACK_TOL", "AUTO_KRYLOV_SITES", "DEFAULT_CORE_WIDTH", "DEFAULT_COU
 
 
 #: ``method="auto"`` of :func:`~floquet_breathers.stability.floquet_spectrum` goes
-#: matrix-free above this many sites (the dense path is cheaper below, see
-#: ``benchmarks/bench_krylov.py``).
-AUTO_KRYLOV_SITES = 400
+#: matrix-free above this many sites.  The dense path is faster at every size measured
+#: (a single-site breather, wb/Omega = 10: 13 s against 152 s at N = 512, 70 s against
+#: 501 s at N = 1024 on one core); Krylov's cost grows about as N^1.7 (its products as
+#: N^0.8, each O(N)), the dense one as N^2 to N^3, so they meet near 10^4 sites - where
+#: the dense matrix and its eigenvectors (about 3 (2N)^2 complex numbers, 7 GiB at
+#: N = 6000) stop fitting in memory.  Above this the matrix-free path is the only one.
+AUTO_KRYLOV_SITES = 6000
 
 
 def choose_method(method: str, n_sites: int) -> str:
