@@ -33,7 +33,9 @@ and the state with its tangent; the physics of a site is in the inline helpers
 from __future__ import annotations
 
 import math
+import types
 import warnings
+from typing import Any
 
 import numpy as np
 from numba import cfunc, njit, prange
@@ -393,8 +395,20 @@ def _evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt, n_st
     return written
 
 
+def _twin(function: Any, name: str) -> Any:
+    """``function`` under another name.  Numba's on-disk cache is keyed by the function's
+    qualified name and line, not by the ``parallel`` option: two dispatchers of one
+    function would load each other's machine code (the threaded twin the serial one)."""
+    twin = types.FunctionType(function.__code__.replace(co_name=name), function.__globals__,
+                              name, function.__defaults__, function.__closure__)
+    twin.__qualname__ = name
+    twin.__doc__ = function.__doc__
+    return twin
+
+
 evolve_tangent = njit(cache=True)(_evolve_tangent)
-evolve_tangent_threaded = njit(cache=True, parallel=True)(_evolve_tangent)
+evolve_tangent_threaded = njit(cache=True, parallel=True)(
+    _twin(_evolve_tangent, "_evolve_tangent_threaded"))
 
 #: Empty sample buffers (no sampling).
 NO_SAMPLES = np.empty((0, 0))
