@@ -21,6 +21,7 @@ J. Comput. Appl. Math. 142, 313 (2002); Forest & Ruth / Yoshida for the triple j
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -93,7 +94,9 @@ def _step_trace(kick: tuple[float, ...], drift: tuple[float, ...], z: float) -> 
     return float(np.trace(matrix))
 
 
+@functools.lru_cache(maxsize=64)
 def _stability_limit(kick: tuple[float, ...], drift: tuple[float, ...]) -> float:
+    # computed once per scheme (every run checks its dt against it)
     previous = 0.0
     for z in np.arange(0.01, 20.0, 0.01):
         if abs(_step_trace(kick, drift, z)) >= 2.0:
