@@ -183,7 +183,8 @@ def main() -> None:
     for r in arcs:
         print(f"  ratio {r['ratio']:>4} arclength step {r['step']}: {r['points']} points "
               f"(mean wb step {r['wb_per_point']:.2g}), {r['ms_per_point']:.1f} ms/point with "
-              f"spectrum, {r['newton_per_point']:.2f} polishing Newton/point ({r['stop']})")
+              f"spectrum, {r['newton_per_point']:.2f} Newton updates/point (corrector + "
+              f"polish) ({r['stop']})")
     e = events
     print(f"event search ({e['event']}): {e['search_seconds']:.3f} s, error "
           f"{e['search_error']:.1e}; grid of {e['grid_points']} points (spacing "
