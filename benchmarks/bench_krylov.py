@@ -7,7 +7,9 @@ wb/Omega = 10, paper parameters) embedded in rings of N sites.  Measured for eac
 * dense monodromy: the 2N tangent columns over the period (``monodromy``), O(N^2) per step;
 * dense eigenvalues: ``scipy.linalg.eig`` of the 2N x 2N matrix with left and right
   vectors (what ``floquet_spectrum(method="dense")`` does), O(N^3);
-* Krylov: ``floquet_spectrum(method="krylov")``, the 20 multipliers of largest modulus
+* Krylov: ``floquet_spectrum(method="krylov", symmetry="in")`` (the in-phase breather is
+  reversible: its multipliers nearest +-1 through ``(M + M^-1)/2``, what ``breather``
+  uses), the 20 multipliers of largest modulus
   plus 4 nearest +1 and -1 and the localized modes (record of the orbit, ARPACK products).
 
 The dense path is measured up to ``--dense-max`` sites and fitted with ``a N^b`` on its
@@ -69,7 +71,7 @@ def measure(n: int, with_dense: bool, with_krylov: bool) -> dict:
     if with_krylov:
         row["krylov_s"], spectrum = timed(
             lambda: floquet_spectrum(params, u0, p0, 0.0, period, steps, method="krylov",
-                                     n_multipliers=20))
+                                     n_multipliers=20, symmetry="in"))
         row["krylov_multipliers"] = int(spectrum.multipliers.size)
         row["krylov_stability"] = spectrum.stability
         row["krylov_max_abs"] = float(spectrum.max_abs)
