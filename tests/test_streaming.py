@@ -133,18 +133,27 @@ def _default_sigint() -> None:
     signal.signal(signal.SIGINT, signal.SIG_DFL)  # test runners may start us with it ignored
 
 
-def test_kill_9_then_resume_ends_bit_identical(tmp_path):
-    full = subprocess.run([_exe(), *ARGS, "--out", str(tmp_path / "full.h5")],
+def run_whole_and_killed(args: list[str], folder: Path
+                         ) -> tuple[subprocess.CompletedProcess, Path]:
+    """Run the command ``args`` to its end into ``folder/full.h5``, and again into
+    ``folder/cut.h5`` killed with SIGKILL after its first checkpoint; returns the whole
+    run and the cut file."""
+    full = subprocess.run([_exe(), *args, "--out", str(folder / "full.h5")],
                           capture_output=True, text=True, timeout=600)
     assert full.returncode == 0, full.stderr
-    cut = tmp_path / "cut.h5"
-    process = subprocess.Popen([_exe(), *ARGS, "--out", str(cut)], stdout=subprocess.DEVNULL,
+    cut = folder / "cut.h5"
+    process = subprocess.Popen([_exe(), *args, "--out", str(cut)], stdout=subprocess.DEVNULL,
                                stderr=subprocess.DEVNULL)
     try:
         _wait_for_a_checkpoint(cut, process)
         os.kill(process.pid, signal.SIGKILL)
     finally:
         process.wait(timeout=60)
+    return full, cut
+
+
+def test_kill_9_then_resume_ends_bit_identical(tmp_path):
+    full, cut = run_whole_and_killed(ARGS, tmp_path)
     with h5py.File(cut) as f:  # a valid file holding everything to its checkpoint
         kept = f["u"].shape[0]
         assert f.attrs["run_status"].startswith("running")

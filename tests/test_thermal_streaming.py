@@ -5,15 +5,13 @@ sample by sample equals the XTDFT of the stored record."""
 from __future__ import annotations
 
 import json
-import os
-import signal
 import subprocess
 import tracemalloc
 
 import h5py
 import numpy as np
 import pytest
-from test_streaming import _exe, _wait_for_a_checkpoint
+from test_streaming import _exe, run_whole_and_killed
 
 from floquet_breathers.cli.main import main
 from floquet_breathers.model import LatticeParams
@@ -103,25 +101,16 @@ def test_streamed_dispersion_memory_does_not_grow_with_the_run(tmp_path):
     assert long - short < extra / 10
 
 
-ARGS = ["thermalize", "--N", "400", "--t-therm", "3000", "--t-record", "400", "--dt", "0.1",
+# long enough (a few seconds) that the kill lands in the run, not after its end
+ARGS = ["thermalize", "--N", "400", "--t-therm", "12000", "--t-record", "400", "--dt", "0.1",
         "--sample-dt", "1", "--no-progress", "--checkpoint-every", "0.3", "--json"]
 
 
 def test_thermalize_kill_9_then_resume_ends_bit_identical(tmp_path):
-    full = subprocess.run([_exe(), *ARGS, "--out", str(tmp_path / "full.h5")],
-                          capture_output=True, text=True, timeout=600)
-    assert full.returncode == 0, full.stderr
-    cut = tmp_path / "cut.h5"
-    process = subprocess.Popen([_exe(), *ARGS, "--out", str(cut)], stdout=subprocess.DEVNULL,
-                               stderr=subprocess.DEVNULL)
-    try:
-        _wait_for_a_checkpoint(cut, process)
-        os.kill(process.pid, signal.SIGKILL)
-    finally:
-        process.wait(timeout=60)
+    full, cut = run_whole_and_killed(ARGS, tmp_path)
     with h5py.File(cut) as f:
         assert f.attrs["run_status"].startswith("running")
-        assert f["therm_times"].shape[0] + f["times"].shape[0] < 3000 + 401  # cut short
+        assert f["therm_times"].shape[0] + f["times"].shape[0] < 12000 + 401  # cut short
     resumed = subprocess.run([_exe(), *ARGS, "--out", str(cut), "--resume"],
                              capture_output=True, text=True, timeout=600)
     assert resumed.returncode == 0, resumed.stderr
