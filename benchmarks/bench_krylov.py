@@ -18,8 +18,9 @@ figure ``--plot`` (default ``docs/figures/cost_growth.png``, shown in the README
 time against N for the four.  At the sizes both run, the Krylov multipliers are checked
 against the dense ones (largest |lambda| equal to 1e-10 or the dense resolution).
 
-Run: ``.venv/bin/python benchmarks/bench_krylov.py [--json] [--quick]`` (about 10 minutes on
-one core; ``--quick``: N up to 512).
+Run: ``.venv/bin/python benchmarks/bench_krylov.py [--json] [--quick]`` (about 45 minutes on
+one core, most of it the Krylov spectrum at N = 2000; ``--quick``: N up to 512, a few
+minutes).  The README figures: ``--dense-max 1024 --krylov-sizes 512,1024,2000``.
 """
 
 from __future__ import annotations
