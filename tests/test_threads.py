@@ -133,3 +133,16 @@ def test_a_bad_thread_environment_is_refused_with_exit_2(monkeypatch, capsys):
     assert main(["params", "--json"]) == 2
     err = capsys.readouterr().err
     assert err.startswith("error:") and "FLOQUET_BREATHERS_THREADS" in err
+
+
+def test_the_threaded_twin_has_its_own_cache_entry():
+    """Numba's disk cache is keyed by the function's qualified name and line, not by the
+    parallel option: twins of one name would load each other's machine code (the
+    threaded kernel then runs serially).  The twins must differ in name, and only the
+    threaded one is compiled with parfors."""
+    from floquet_breathers.integrators import kernels
+
+    serial, threaded = kernels.evolve_tangent, kernels.evolve_tangent_threaded
+    assert serial.py_func.__qualname__ != threaded.py_func.__qualname__
+    assert threaded.targetoptions.get("parallel") and not serial.targetoptions.get("parallel")
+    assert threaded.py_func.__code__.co_code == serial.py_func.__code__.co_code
