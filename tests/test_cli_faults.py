@@ -125,7 +125,8 @@ def test_continue_killed_then_resumed_equals_an_uninterrupted_branch(tmp_path):
 
 
 def test_ctrl_c_prints_one_line_exits_130_and_keeps_the_branch(tmp_path):
-    proc, err = start([*CONTINUE, "--out", "b.h5"], tmp_path, "b")
+    # small steps: the branch must still be running when the signal comes
+    proc, err = start([*CONTINUE, "--step", "0.0001", "--out", "b.h5"], tmp_path, "b")
     wait_until(lambda: branch_points(tmp_path / "b.h5") >= 3, proc, what="3 points")
     proc.send_signal(signal.SIGINT)
     assert proc.wait(timeout=30) == 130

@@ -58,7 +58,10 @@ def _value(tree) -> float:
     if kind == "neg":
         return -_value(tree[1])
     a, b = _value(tree[1]), _value(tree[2])
-    return {"+": a + b, "-": a - b, "*": a * b}[kind] if kind != "/" else a / b
+    value = {"+": a + b, "-": a - b, "*": a * b}[kind] if kind != "/" else a / b
+    if not math.isfinite(value):  # the parser refuses an overflow on the way, e.g. pi/5e-324
+        raise OverflowError(f"{a} {kind} {b}")
+    return value
 
 
 @settings(max_examples=300, deadline=None)
