@@ -18,8 +18,12 @@ from scipy.optimize import brentq
 from scipy.special import ellipk
 
 from floquet_breathers.integrators import evolve, integrate, monodromy, symplecticity_error
+from floquet_breathers.integrators.lattice_model import (
+    sampled_hamiltonian,
+    sampled_local_energies,
+)
 from floquet_breathers.model import LatticeParams, ParameterError, force
-from floquet_breathers.model.energy import static_potential
+from floquet_breathers.model.energy import hamiltonian, local_energies, static_potential
 from floquet_breathers.model.potentials import PotentialError, UserPotential
 from floquet_breathers.orbits import BreatherProblem, ProblemError, find_breather
 from floquet_breathers.orbits.oscillator import amplitude_for_frequency, oscillator_frequency
@@ -131,8 +135,9 @@ def test_normal_modes_of_free_and_clamped_chains_return_after_one_period(boundar
 @pytest.mark.parametrize("coupling", list(COUPLINGS))
 @pytest.mark.parametrize("model", list(MODELS))
 def test_k_is_conserved_and_tangent_is_the_exact_jacobian(model, coupling, boundary):
-    """K = H + E (numpy H, kernel E) conserved to the scheme's accuracy; the extended tangent
-    map matches central differences of the flow and is symplectic."""
+    """K = H + E (compiled H, equal to the numpy one: next test; kernel E) conserved to the
+    scheme's accuracy; the extended tangent map matches central differences of the flow
+    and is symplectic."""
     params = LatticeParams(N=7, kappa=0.2, Omega=0.7, h=0.9, boundary=boundary,
                            **MODELS[model], **COUPLINGS[coupling])
     rng = np.random.default_rng(7)
@@ -150,6 +155,27 @@ def test_k_is_conserved_and_tangent_is_the_exact_jacobian(model, coupling, bound
     step = 1e-6
     columns = [(flow(x0 + d) - flow(x0 - d)) / (2 * step) for d in step * np.eye(16)]
     assert np.max(np.abs(np.array(columns).T - matrix)) < 1e-7
+
+
+@pytest.mark.parametrize("boundary", ["periodic", "free", "fixed"])
+@pytest.mark.parametrize("coupling", list(COUPLINGS))
+@pytest.mark.parametrize("model", [*MODELS, "user"])
+def test_compiled_energies_equal_the_numpy_energies(model, coupling, boundary):
+    """The compiled local energies and H of sampled states (what runs report and save)
+    against the numpy formulas of ``model.energy``, at several times (the modulation)."""
+    fields = ({"potential": UserPotential(_pendulum, _pendulum_slope, _pendulum_curvature),
+               "delta": 0.05} if model == "user" else MODELS[model])
+    params = LatticeParams(N=9, kappa=0.2, Omega=0.7, h=0.9, boundary=boundary, **fields,
+                           **COUPLINGS[coupling])
+    rng = np.random.default_rng(11)
+    u, p = rng.uniform(-0.6, 0.6, (5, 9)), rng.uniform(-0.6, 0.6, (5, 9))
+    times = np.array([0.0, 0.3, 1.7, 4.0, 9.1])
+    e, h = sampled_local_energies(params, times, u, p)
+    assert np.max(np.abs(e - local_energies(params, u, p, times))) < 1e-14
+    assert np.max(np.abs(h - hamiltonian(params, u, p, times))) < 1e-13
+    assert np.array_equal(sampled_hamiltonian(params, times, u, p), h)
+    h_one = sampled_hamiltonian(params, times[2], u[2], p[2])
+    assert h_one.shape == () and h_one == h[2]
 
 
 @pytest.mark.parametrize("boundary", ["periodic", "free", "fixed"])

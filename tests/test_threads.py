@@ -22,20 +22,54 @@ needs_two = pytest.mark.skipif(not _two_threads_available(),
 @needs_two
 @pytest.mark.parametrize("fields", [{}, {"coupling_epsilon": 0.3, "coupling_beta": 0.2,
                                          "boundary": "free", "potential": "sine-gordon",
-                                         "delta": 0.05}])
+                                         "delta": 0.05},
+                                    {"coupling_epsilon": 0.2, "coupling_alpha": 0.1,
+                                     "boundary": "fixed", "d2": 0.3}])
 def test_threaded_state_equals_the_serial_state(fields):
-    n = 2 * threads.MIN_SITES_PER_THREAD
+    # not a multiple of the block size, so the blocks differ in length
+    n = 2 * threads.MIN_SITES_PER_THREAD + 777
     params = LatticeParams(N=n, kappa=0.1, Omega=0.05, h=0.5, **fields)
     rng = np.random.default_rng(0)
     u0, p0 = rng.uniform(-0.5, 0.5, n), np.zeros(n)
     assert threads.threads_for(n, threads=2) == 2
     u1, p1, e1 = evolve(params, u0, p0, 0.0, 5.0, 100, threads=1)
     u2, p2, e2 = evolve(params, u0, p0, 0.0, 5.0, 100, threads=2)
-    # the same arithmetic per site: identical states; E sums dV/dt in another order
-    assert np.array_equal(u1, u2) and np.array_equal(p1, p2)
-    assert e2 == pytest.approx(e1, rel=1e-12, abs=1e-12)
+    # the same arithmetic per site and the same blocks: identical states and E
+    assert np.array_equal(u1, u2) and np.array_equal(p1, p2) and e1 == e2
     runs = [integrate(params, u0, p0, 5.0, 0.05, sample_every=50, threads=k) for k in (1, 2)]
     assert np.array_equal(runs[0].u, runs[1].u) and np.array_equal(runs[0].p, runs[1].p)
+    assert np.array_equal(runs[0].conserved, runs[1].conserved)
+    assert runs[0].max_relative_k_error < 1e-8
+
+
+def test_the_block_kernel_equals_one_block_and_solve_ivp():
+    """The state-alone kernel in blocks (ghost values at the block ends) is the same map as
+    in one block: the blocks' states agree to round-off with a lattice small enough for
+    one block, integrated as the same ring of copies, and with solve_ivp."""
+    from scipy.integrate import solve_ivp
+
+    from floquet_breathers.integrators.kernels import STATE_BLOCK_SITES
+    from floquet_breathers.model import force
+
+    small = 101  # one block
+    copies = 3 * STATE_BLOCK_SITES // small + 1  # several blocks, cut inside a copy
+    params = LatticeParams(N=small, kappa=0.2, Omega=0.3, h=2 * np.pi / small,
+                           coupling_epsilon=0.2, coupling_beta=0.3)
+    big = params.with_(N=small * copies)
+    rng = np.random.default_rng(4)
+    u0, p0 = rng.uniform(-0.4, 0.4, small), rng.uniform(-0.2, 0.2, small)
+    u1, p1, e1 = evolve(params, u0, p0, 0.0, 6.0, 300)
+    ub, pb, eb = evolve(big, np.tile(u0, copies), np.tile(p0, copies), 0.0, 6.0, 300)
+    assert np.max(np.abs(ub - np.tile(u1, copies))) < 1e-13
+    assert np.max(np.abs(pb - np.tile(p1, copies))) < 1e-13
+    assert eb == pytest.approx(copies * e1, rel=1e-12, abs=1e-12)
+
+    def rhs(t, y):
+        return np.concatenate([y[small:], force(params, y[:small], t)])
+
+    ref = solve_ivp(rhs, (0.0, 6.0), np.concatenate([u0, p0]), method="DOP853", rtol=1e-12,
+                    atol=1e-13)
+    assert np.max(np.abs(ub[:small] - ref.y[:small, -1])) < 1e-9
 
 
 @needs_two
@@ -146,3 +180,31 @@ def test_the_threaded_twin_has_its_own_cache_entry():
     assert serial.py_func.__qualname__ != threaded.py_func.__qualname__
     assert threaded.targetoptions.get("parallel") and not serial.targetoptions.get("parallel")
     assert threaded.py_func.__code__.co_code == serial.py_func.__code__.co_code
+
+
+def test_a_sweep_after_threaded_kernels_spawns_its_workers(tmp_path):
+    """Forking a process that has run OpenMP threads kills the child: a sweep started
+    after a threaded run (a notebook: a large simulation, then a panorama) must still
+    finish, with fresh (spawned) workers.  Run in a separate interpreter, so this test
+    process keeps forking."""
+    import subprocess
+    import sys
+
+    script = f"""
+import numpy as np
+from floquet_breathers.integrators import kernels, threads
+from floquet_breathers.sweeps import Job, run_sweep
+from floquet_breathers.sweeps.jobs import load_dict_result
+from tests.test_threads import _threads_dict
+
+kernels.warm_up(threaded=True)
+assert not threads.fork_is_safe()
+jobs = [Job(key=f"j{{i}}", function=_threads_dict, kwargs={{"i": i}}) for i in range(2)]
+report = run_sweep(jobs, {str(tmp_path)!r}, workers=2, progress=False)
+print(report.ok, [load_dict_result({str(tmp_path)!r} + f"/j{{i}}.h5")["i"] for i in range(2)])
+"""
+    root = __file__.rsplit("/tests/", 1)[0]
+    result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                            cwd=root, timeout=300)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.split() == ["True", "[0,", "1]"], result.stdout + result.stderr

@@ -24,13 +24,12 @@ from typing import Any, Protocol
 import numpy as np
 
 from floquet_breathers.integrators import kernels
+from floquet_breathers.integrators.lattice_model import kernel_model, sampled_hamiltonian
 from floquet_breathers.integrators.schemes import DEFAULT_SCHEME, Scheme, get_scheme
 from floquet_breathers.integrators.threads import apply as apply_threads
 from floquet_breathers.integrators.threads import threads_for
 from floquet_breathers.integrators.trajectory import Trajectory
-from floquet_breathers.model.energy import hamiltonian, site_phases
 from floquet_breathers.model.params import LatticeParams
-from floquet_breathers.model.potentials import UserPotential
 
 
 class IntegrationBlowUp(RuntimeError):
@@ -55,26 +54,6 @@ class _Compiled:
     def build(cls, params: LatticeParams, scheme: Scheme) -> _Compiled:
         kick, drift, stage_time = scheme.arrays()
         return cls(kick, drift, stage_time, scheme.first_same_as_last, kernel_model(params))
-
-
-def kernel_model(params: LatticeParams) -> tuple:
-    """The ``model`` tuple of :mod:`.kernels` (its ``MODEL_FIELDS``) for ``params``."""
-    a, c, b0, b1 = params.onsite_coefficients
-    shape = params.onsite
-    alpha = site_phases(params)
-    # bond phases: entry n is the bond left of site n, entry n + 1 the bond right of it
-    beta = params.h * (np.arange(-1, params.N) + 0.5) + params.phi
-    if params.is_periodic:
-        beta[0] = beta[params.N]  # the bond left of site 0 is bond N - 1
-    if isinstance(shape, UserPotential):
-        user = shape.kernel_functions
-    else:
-        user = (kernels.no_user_function,) * 3
-    return (int(shape.kernel_kind), np.asarray(shape.kernel_coefficients, dtype=np.float64),
-            float(a), float(c), float(b0), float(b1), float(params.Omega), np.cos(alpha),
-            np.sin(alpha), float(params.kappa), float(params.coupling_epsilon),
-            float(params.coupling_alpha), float(params.coupling_beta),
-            kernels.BOUNDARY_CODES[params.boundary], np.cos(beta), np.sin(beta), *user)
 
 
 #: Fewest steps per modulation period and per period of the fastest linear mode.
@@ -598,7 +577,7 @@ def integrate_stream(params: LatticeParams, u0, p0, t_final: float, dt: float,
     energy = np.zeros(1)
     if resume is None:
         u, p = _state(params, u0, p0)
-        h0 = float(hamiltonian(params, u, p, t0))
+        h0 = float(sampled_hamiltonian(params, t0, u, p))
         state = RunState(0, u.copy(), p.copy(), 0.0, h0)
         block = SampleBlock(0, np.array([float(t0)]), u[None, :], p[None, :], np.zeros(1),
                             np.array([h0]))
@@ -620,8 +599,7 @@ def integrate_stream(params: LatticeParams, u0, p0, t_final: float, dt: float,
             params, chosen, u, p, energy, t0, dt_used, sample_every, state.sample, n_samples,
             rows, threads, lambda a, k: (u_buf, p_buf, e_buf), progress):
         times = t0 + np.arange(start + 1, start + got + 1) * sample_every * dt_used
-        with np.errstate(over="ignore", invalid="ignore"):
-            h = np.asarray(hamiltonian(params, u_buf[:got], p_buf[:got], times))
+        h = sampled_hamiltonian(params, times, u_buf[:got], p_buf[:got], threads=threads)
         good = np.isfinite(h) & np.isfinite(e_buf[:got])
         if finite and not good.all():
             status = (f"blow-up: non-finite energy at t = {times[~good][0]:.6g} (the state is "

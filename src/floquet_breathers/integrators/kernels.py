@@ -212,6 +212,33 @@ def _onsite_terms(kind, coef, un, cos_th, sin_th, a, c, b0, b1, user, need_curva
             -cos_th * (c * half_u2 + b1 * big_g))
 
 
+#: Sites per block of the state-alone kernel (the unit of work of a thread).
+STATE_BLOCK_SITES = 2048
+
+
+@njit(cache=True, inline="always")
+def _site_force(un, left, right, cos_alpha_n, sin_alpha_n, cos_beta_l, sin_beta_l, cos_beta_r,
+                sin_beta_r, c_om, s_om, simple_bonds, kind, coef, a, c, b0, b1, user, kappa, eps,
+                alpha3, beta4):
+    """(F_n, dV/dt / Omega) of a site at ``un`` with neighbours ``left``, ``right`` (the
+    state-alone kick).  Harmonic unmodulated bonds (``simple_bonds``, the paper's chain)
+    are the discrete Laplacian; general bonds evaluate both bonds of the site (the right
+    one's ``dV/dt`` is the site's).  Scalars in, scalars out: the hot loops stay free of
+    array reference counting."""
+    cos_th = cos_alpha_n * c_om + sin_alpha_n * s_om
+    sin_th = sin_alpha_n * c_om - cos_alpha_n * s_om
+    force, dv, _, _, _ = _onsite_terms(kind, coef, un, cos_th, sin_th, a, c, b0, b1, user,
+                                       False)
+    if simple_bonds:
+        return force + kappa * (left + right - 2.0 * un), dv
+    r_right = right - un
+    f_right, _, ks_right, _ = _bond_terms(r_right, kappa, eps, alpha3, beta4, cos_beta_r,
+                                          sin_beta_r, c_om, s_om)
+    f_own_left, _, _, _ = _bond_terms(un - left, kappa, eps, alpha3, beta4, cos_beta_l,
+                                      sin_beta_l, c_om, s_om)
+    return force + f_right - f_own_left, dv + ks_right * 0.5 * r_right * r_right
+
+
 def _evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt, n_steps, kick, drift,
                     stage_time, fsal, model, steps_per_sample, u_out, p_out, e_out,
                     first_step):
@@ -231,20 +258,27 @@ def _evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt, n_st
     streamed, checkpointed, resumed) takes exactly the steps of an uncut one.  With
     ``fsal`` the last kick of a step is merged with the first kick of the next one.
 
-    A kick (``p += w F(u, t)``, ``E -= w dV/dt``) leaves u unchanged, so the state and the
-    tangent update share one pass over the sites.  Harmonic unmodulated bonds (the
-    paper's chain) are the discrete Laplacian with the ends' ghost values
-    (:func:`_neighbours`); general bonds roll from the left bond of a site to its right
-    bond, so each is evaluated once.  The tangent update of every kick uses the state
-    before that kick, and that of every drift the momenta after the preceding kick, so
-    the tangent is the exact derivative of the numerical map.  ``d2V/(du_n dt)`` and
-    ``d2V/dt2`` enter only the extended system's t and E rows.  (The kicks are written
-    out here rather than called: passing the arrays to a helper per kick costs more
-    than the kick itself on small lattices.)
+    The state alone goes in blocks of :data:`STATE_BLOCK_SITES` contiguous sites (one
+    block below twice that): a stage kicks a block's sites (:func:`_site_force`) and then
+    drifts them, in one pass; the neighbours of the block's two end sites are read,
+    before the stage, into ghost values (with the lattice ends' ghosts of
+    :func:`_neighbours`), since the next block may drift first.  The blocks' ``dV/dt``
+    sums are added in block order, so the result depends on N only, not on the threads.
 
-    Compiled twice (:func:`evolve_tangent` and :func:`evolve_tangent_threaded`): the state
-    alone's site and drift loops are ``prange`` loops, run on all numba threads by the
-    threaded twin and as plain loops by the serial one.
+    With tangent columns, a kick (``p += w F(u, t)``, ``E -= w dV/dt``) leaves u
+    unchanged, so the state and the tangent update share one pass over the sites;
+    general bonds roll from the left bond of a site to its right bond, so each is
+    evaluated once.  The tangent update of every kick uses the state before that kick,
+    and that of every drift the momenta after the preceding kick, so the tangent is the
+    exact derivative of the numerical map.  ``d2V/(du_n dt)`` and ``d2V/dt2`` enter only
+    the extended system's t and E rows.  (The loops are written out here rather than
+    called: passing the arrays to a helper costs reference counting per call, more than
+    a small lattice's whole kick.)
+
+    Compiled twice (:func:`evolve_tangent` and :func:`evolve_tangent_threaded`): the
+    state alone's blocks are a ``prange`` loop, run on all numba threads by the threaded
+    twin (one fork and join per stage) and as a plain loop by the serial one; the two
+    give identical numbers.
     """
     (kind, coef, a, c, b0, b1, omega, cos_alpha, sin_alpha, kappa, eps, alpha3, beta4,
      boundary, cos_beta, sin_beta, user_value, user_slope, user_curvature) = model
@@ -253,6 +287,16 @@ def _evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt, n_st
     m = du.shape[1]
     n_stages = kick.shape[0]
     simple_bonds = eps == 0.0 and alpha3 == 0.0 and beta4 == 0.0
+    # the state alone: contiguous blocks of sites, fixed by N only (so the threaded and
+    # serial kernels add dV/dt in the same order)
+    n_blocks = max(1, n_sites // STATE_BLOCK_SITES) if m == 0 else 1
+    block_start = np.empty(n_blocks + 1, np.uint64)
+    for b in range(n_blocks + 1):
+        block_start[b] = (b * n_sites) // n_blocks
+    one = np.uint64(1)
+    ghost_left = np.empty(n_blocks)
+    ghost_right = np.empty(n_blocks)
+    block_dvdt = np.empty(n_blocks)
     written = 0
     for k in range(n_steps):
         # FSAL merges the last kick of step k with the first of step k + 1, except where a
@@ -267,61 +311,97 @@ def _evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt, n_st
                 w = 0.0  # already applied, merged into the last kick of the previous step
             if i == n_stages - 1 and merge_after:
                 w += kick[0]
+            c_om = 1.0
+            s_om = 0.0
             if w != 0.0:
                 t = t0 + (first_step + k + stage_time[i]) * dt
                 c_om = math.cos(omega * t)
                 s_om = math.sin(omega * t)
-                wk = w * dt
+            wk = w * dt
+            wd = drift[i] * dt
+            if m == 0 and (w != 0.0 or wd != 0.0):  # the state alone, block by block
                 dvdt = 0.0
-                d2v_dt2 = 0.0
-                if not simple_bonds and boundary == FIXED:
+                if w != 0.0 and not simple_bonds and boundary == FIXED:
                     # the wall bond left of site 0 is not the right bond of any site
                     r_wall = u[0]
-                    _, _, ks_wall, kc_wall = _bond_terms(
+                    _, _, ks_wall, _ = _bond_terms(
                         r_wall, kappa, eps, alpha3, beta4, cos_beta[0], sin_beta[0], c_om, s_om)
                     dvdt += ks_wall * 0.5 * r_wall * r_wall
-                    d2v_dt2 -= kc_wall * 0.5 * r_wall * r_wall
-                if m == 0 and simple_bonds:  # the state alone, harmonic unmodulated bonds
-                    # interior sites first (no end logic), the two ends after; sites are
-                    # independent, so the loop is prange-safe
-                    for n in prange(1, n_sites - 1):
-                        un = u[n]
-                        cos_th = cos_alpha[n] * c_om + sin_alpha[n] * s_om
-                        sin_th = sin_alpha[n] * c_om - cos_alpha[n] * s_om
-                        force, dv, _, _, _ = _onsite_terms(kind, coef, un, cos_th, sin_th, a, c,
-                                                           b0, b1, user, False)
-                        p[n] += wk * (force + kappa * (u[n - 1] + u[n + 1] - 2.0 * un))
-                        dvdt += dv
-                    for n in (0, n_sites - 1):
-                        un = u[n]
-                        left, right = _neighbours(u, n, n_sites, boundary)
-                        cos_th = cos_alpha[n] * c_om + sin_alpha[n] * s_om
-                        sin_th = sin_alpha[n] * c_om - cos_alpha[n] * s_om
-                        force, dv, _, _, _ = _onsite_terms(kind, coef, un, cos_th, sin_th, a, c,
-                                                           b0, b1, user, False)
-                        p[n] += wk * (force + kappa * (left + right - 2.0 * un))
-                        dvdt += dv
-                elif m == 0:  # the state alone, general bonds (prange-safe)
-                    for n in prange(n_sites):
-                        un = u[n]
-                        left, right = _neighbours(u, n, n_sites, boundary)
-                        cos_th = cos_alpha[n] * c_om + sin_alpha[n] * s_om
-                        sin_th = sin_alpha[n] * c_om - cos_alpha[n] * s_om
-                        force, dv, _, _, _ = _onsite_terms(kind, coef, un, cos_th, sin_th, a, c,
-                                                           b0, b1, user, False)
-                        # both bonds of the site; the right one's dV/dt is this site's
-                        r_right = right - un
-                        f_right, _, ks_right, _ = _bond_terms(
-                            r_right, kappa, eps, alpha3, beta4, cos_beta[n + 1], sin_beta[n + 1],
-                            c_om, s_om)
-                        f_own_left, _, _, _ = _bond_terms(
-                            un - left, kappa, eps, alpha3, beta4, cos_beta[n], sin_beta[n],
-                            c_om, s_om)
-                        force += f_right - f_own_left
-                        dv += ks_right * 0.5 * r_right * r_right
-                        p[n] += wk * force
-                        dvdt += dv
-                else:  # the state and its tangent columns
+                # the neighbours of each block's end sites before this stage: other blocks
+                # drift while this one is kicked
+                for b in range(1, n_blocks):
+                    ghost_left[b] = u[block_start[b] - one]
+                    ghost_right[b - 1] = u[block_start[b]]
+                # the lattice ends: the ring's other end, a clamped 0, or the site itself
+                # at a free end (a bond of zero stretch), as in _neighbours
+                ghost_left[0] = (u[n_sites - 1] if boundary == PERIODIC
+                                 else 0.0 if boundary == FIXED else u[0])
+                ghost_right[n_blocks - 1] = (u[0] if boundary == PERIODIC
+                                             else 0.0 if boundary == FIXED else u[n_sites - 1])
+                for b in prange(n_blocks):
+                    # the kicks of the block's sites, then their drifts.  Written out here:
+                    # a helper taking the arrays costs reference counting per call, more
+                    # than a small lattice's whole stage.  Unsigned indices spare every
+                    # array access its negative-index check (15 % of the loop).
+                    lo = block_start[b]
+                    hi = block_start[b + 1]
+                    last = hi - one
+                    block_sum = 0.0
+                    if wk != 0.0:
+                        # the first site, the inner sites (no end logic), the last site
+                        right = u[lo + one] if last > lo else ghost_right[b]
+                        force, dv = _site_force(
+                            u[lo], ghost_left[b], right, cos_alpha[lo], sin_alpha[lo],
+                            cos_beta[lo], sin_beta[lo], cos_beta[lo + one], sin_beta[lo + one],
+                            c_om, s_om, simple_bonds, kind, coef, a, c, b0, b1, user, kappa, eps,
+                            alpha3, beta4)
+                        p[lo] += wk * force
+                        block_sum += dv
+                        if simple_bonds:  # its own loop: no bond phases to load
+                            for n in range(lo + one, last):
+                                force, dv = _site_force(
+                                    u[n], u[n - one], u[n + one], cos_alpha[n], sin_alpha[n], 1.0,
+                                    0.0, 1.0, 0.0, c_om, s_om, True, kind, coef, a, c, b0, b1,
+                                    user, kappa, eps, alpha3, beta4)
+                                p[n] += wk * force
+                                block_sum += dv
+                        else:
+                            for n in range(lo + one, last):
+                                force, dv = _site_force(
+                                    u[n], u[n - one], u[n + one], cos_alpha[n], sin_alpha[n],
+                                    cos_beta[n], sin_beta[n], cos_beta[n + one],
+                                    sin_beta[n + one], c_om, s_om, False, kind, coef, a, c, b0,
+                                    b1, user, kappa, eps, alpha3, beta4)
+                                p[n] += wk * force
+                                block_sum += dv
+                        if last > lo:
+                            force, dv = _site_force(
+                                u[last], u[last - one], ghost_right[b], cos_alpha[last],
+                                sin_alpha[last], cos_beta[last], sin_beta[last], cos_beta[hi],
+                                sin_beta[hi], c_om, s_om, simple_bonds, kind, coef, a, c, b0, b1,
+                                user, kappa, eps, alpha3, beta4)
+                            p[last] += wk * force
+                            block_sum += dv
+                    if wd != 0.0:
+                        for n in range(lo, hi):
+                            u[n] += wd * p[n]
+                    block_dvdt[b] = block_sum
+                if w != 0.0:
+                    for b in range(n_blocks):
+                        dvdt += block_dvdt[b]
+                    energy[0] -= wk * omega * dvdt
+            elif m > 0:  # the state and its tangent columns
+                if w != 0.0:
+                    dvdt = 0.0
+                    d2v_dt2 = 0.0
+                    if not simple_bonds and boundary == FIXED:
+                        # the wall bond left of site 0 is not the right bond of any site
+                        r_wall = u[0]
+                        _, _, ks_wall, kc_wall = _bond_terms(
+                            r_wall, kappa, eps, alpha3, beta4, cos_beta[0], sin_beta[0], c_om,
+                            s_om)
+                        dvdt += ks_wall * 0.5 * r_wall * r_wall
+                        d2v_dt2 -= kc_wall * 0.5 * r_wall * r_wall
                     # the bond left of site 0 (zero stretch at a free end), rolled along
                     left0, _ = _neighbours(u, 0, n_sites, boundary)
                     r_left = u[0] - left0
@@ -372,13 +452,10 @@ def _evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt, n_st
                     if extended:
                         for j in range(m):
                             de_row[j] -= wk * omega * omega * d2v_dt2 * dt_row[j]
-                energy[0] -= wk * omega * dvdt
-            if drift[i] != 0.0:
-                wd = drift[i] * dt
-                for n in prange(n_sites):
-                    u[n] += wd * p[n]
-                if m > 0:
+                    energy[0] -= wk * omega * dvdt
+                if wd != 0.0:
                     for n in range(n_sites):
+                        u[n] += wd * p[n]
                         for j in range(m):
                             du[n, j] += wd * dp[n, j]
         if steps_per_sample > 0 and (k + 1) % steps_per_sample == 0:
@@ -454,6 +531,69 @@ def evolve_tangent_blocks(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt
     u[:] = states_u[0]
     p[:] = states_p[0]
     energy[0] = energies[0]
+
+
+@njit(cache=True, inline="always")
+def _bond_energy(r, kappa, eps, alpha3, beta4, cos_beta_b, sin_beta_b, c_om, s_om):
+    """``W_b = kappa_b r^2/2 + alpha3 r^3/3 + beta4 r^4/4`` of one bond."""
+    k = kappa
+    if eps != 0.0:
+        k = kappa * (1.0 + eps * (cos_beta_b * c_om + sin_beta_b * s_om))
+    return r * r * (0.5 * k + r * (alpha3 / 3.0 + beta4 * r / 4.0))
+
+
+def _sample_energies(u, p, times, model, local, want_local):
+    """H at every sample (returned, shape ``(S,)``) and, with ``want_local``, the local
+    energies into ``local`` (S x N):
+
+    ``e_n = p_n^2/2 + V_n(u_n, t) + W_{n-1}/2 + W_n/2``, the energy of a bond split
+    half and half between its sites, a bond to a clamped end wholly its one site's
+    (:mod:`floquet_breathers.model.energy`, which this compiles for long runs).  A free
+    end's ghost bond has zero stretch, so it adds nothing.  The samples run on the
+    threads by the threaded twin (:func:`sample_energies_threaded`); the sum over the sites
+    of one sample is compensated (Neumaier), so H does not depend on the thread count and
+    is accurate for any N.
+    """
+    (kind, coef, a, c, b0, b1, omega, cos_alpha, sin_alpha, kappa, eps, alpha3, beta4,
+     boundary, cos_beta, sin_beta, user_value, user_slope, user_curvature) = model
+    n_samples = u.shape[0]
+    n_sites = u.shape[1]
+    total = np.empty(n_samples)
+    for s in prange(n_samples):
+        c_om = math.cos(omega * times[s])
+        s_om = math.sin(omega * times[s])
+        row = u[s]
+        acc = 0.0
+        lost = 0.0
+        for n in range(n_sites):
+            un = row[n]
+            left, right = _neighbours(row, n, n_sites, boundary)
+            cos_th = cos_alpha[n] * c_om + sin_alpha[n] * s_om
+            _, big_g, _ = _shape_terms(kind, coef, un, user_value, user_slope, user_curvature,
+                                       True, False)
+            share_left = 1.0 if (n == 0 and boundary == FIXED) else 0.5
+            share_right = 1.0 if (n + 1 == n_sites and boundary == FIXED) else 0.5
+            e = (0.5 * p[s, n] * p[s, n] + 0.5 * (a + c * cos_th) * un * un
+                 + (b0 + b1 * cos_th) * big_g
+                 + share_left * _bond_energy(un - left, kappa, eps, alpha3, beta4, cos_beta[n],
+                                             sin_beta[n], c_om, s_om)
+                 + share_right * _bond_energy(right - un, kappa, eps, alpha3, beta4,
+                                              cos_beta[n + 1], sin_beta[n + 1], c_om, s_om))
+            if want_local:
+                local[s, n] = e
+            summed = acc + e
+            if abs(acc) >= abs(e):
+                lost += (acc - summed) + e
+            else:
+                lost += (e - summed) + acc
+            acc = summed
+        total[s] = acc + lost
+    return total
+
+
+sample_energies = njit(cache=True)(_sample_energies)
+sample_energies_threaded = njit(cache=True, parallel=True)(
+    _twin(_sample_energies, "_sample_energies_threaded"))
 
 
 @njit(cache=True, inline="always")
@@ -580,8 +720,10 @@ def warm_up(threaded: bool = False) -> None:
                    out, out.copy(), np.zeros(1), 0)
     evolve_tangent(u, p, e, np.eye(3), np.zeros((3, 3)), np.zeros(3), np.zeros(3), True, 0.0,
                    0.1, 1, k, d, c, True, model, 0, NO_SAMPLES, NO_SAMPLES, NO_ENERGIES, 0)
+    sample_energies(out, out, np.zeros(1), model, out.copy(), True)
     if threaded:
         evolve_tangent_threaded(u, p, e, none, none, row, row, False, 0.0, 0.1, 1, k, d, c, True,
                                 model, 0, NO_SAMPLES, NO_SAMPLES, NO_ENERGIES, 0)
+        sample_energies_threaded(out, out, np.zeros(1), model, out.copy(), True)
         evolve_tangent_blocks(u, p, e, np.eye(3), np.zeros((3, 3)), np.zeros(3), np.zeros(3),
                               True, 0.0, 0.1, 1, k, d, c, True, model, 2)

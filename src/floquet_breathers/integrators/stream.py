@@ -30,10 +30,10 @@ from typing import Any
 import numpy as np
 
 from floquet_breathers.integrators.api import RunState, SampleBlock, StreamSummary
+from floquet_breathers.integrators.lattice_model import sampled_local_energies
 from floquet_breathers.integrators.trajectory import KIND
 from floquet_breathers.io.hdf5 import ResultFileError
 from floquet_breathers.io.stream import Checkpoint, Series, StreamWriter
-from floquet_breathers.model.energy import local_energies
 from floquet_breathers.model.params import LatticeParams
 
 #: What ``save`` may hold.
@@ -183,7 +183,7 @@ class TrajectoryWriter:
             rows["p"] = block.p[:, a:b]
         energies = None
         if "e" in self.save or self.observables:
-            energies = np.asarray(local_energies(self.params, block.u, block.p, block.times))
+            energies, _ = sampled_local_energies(self.params, block.times, block.u, block.p)
         if "e" in self.save:
             assert energies is not None
             rows["local_energies"] = energies[:, a:b]

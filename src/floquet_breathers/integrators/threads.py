@@ -9,9 +9,10 @@
 * Workers of the process pool and of Dask sweeps are set to one thread each
   (:func:`single_thread_worker`), so a sweep never runs more threads than cores.
 
-Threaded and serial runs give the same state to round-off: the state's site loop does the
-same arithmetic per site, only the sum behind ``E`` (``dV/dt``) is split over threads; the
-tangent columns are computed block by block with identical arithmetic.
+Threaded and serial runs give identical numbers: the state alone is advanced in blocks of
+sites fixed by N (:data:`.kernels.STATE_BLOCK_SITES`) whose ``dV/dt`` sums are added in
+block order; the tangent columns are computed block by block with identical arithmetic;
+the energies of the samples are summed one sample per thread.
 """
 
 from __future__ import annotations
@@ -78,6 +79,17 @@ def apply(threads: int) -> None:
     set_num_threads(threads)
 
 
+def fork_is_safe() -> bool:
+    """Whether this process may fork workers: not once numba's parallel threads have run
+    in it (a forked child of a process using GNU OpenMP is killed when it uses OpenMP
+    itself), nor when that cannot be told."""
+    try:
+        from numba.np.ufunc import parallel
+    except ImportError:  # pragma: no cover - numba is a dependency
+        return False
+    return getattr(parallel, "_is_initialized", True) is False
+
+
 def single_thread_worker() -> None:
     """Initializer of sweep workers: one thread per worker (no oversubscription)."""
     os.environ[ENV_VARIABLE] = "1"
@@ -85,5 +97,5 @@ def single_thread_worker() -> None:
 
 
 __all__ = ["ENV_VARIABLE", "MIN_SITES_PER_THREAD", "MIN_WORK_PER_THREAD", "apply",
-           "available_threads", "get_threads", "set_threads", "single_thread_worker",
-           "threads_for"]
+           "available_threads", "fork_is_safe", "get_threads", "set_threads",
+           "single_thread_worker", "threads_for"]

@@ -9,8 +9,11 @@ from pathlib import Path
 import numpy as np
 
 from floquet_breathers._repr import html_table, number, short_repr
+from floquet_breathers.integrators.lattice_model import (
+    sampled_hamiltonian,
+    sampled_local_energies,
+)
 from floquet_breathers.io import read_result, write_result
-from floquet_breathers.model.energy import hamiltonian, local_energies
 from floquet_breathers.model.params import LatticeParams
 
 KIND = "Trajectory"
@@ -50,8 +53,7 @@ class Trajectory:
 
     @classmethod
     def from_samples(cls, params: LatticeParams, times, u, p, energy_momentum, **run) -> Trajectory:
-        with np.errstate(over="ignore", invalid="ignore"):  # overflow is checked by the caller
-            h = hamiltonian(params, u, p, times)
+        h = sampled_hamiltonian(params, times, u, p)  # non-finite values: the caller checks
         return cls(params, np.asarray(times), np.asarray(u), np.asarray(p),
                    np.asarray(energy_momentum), np.asarray(h), **run)
 
@@ -69,7 +71,7 @@ class Trajectory:
 
     def local_energies(self) -> np.ndarray:
         """e_n(t) at the samples, shape (S, N)."""
-        return local_energies(self.params, self.u, self.p, self.times)
+        return sampled_local_energies(self.params, self.times, self.u, self.p)[0]
 
     def summary(self) -> dict:
         return {

@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import ctypes
 import datetime as _dt
+import multiprocessing
 import os
 import signal
 import sys
@@ -43,7 +44,7 @@ from typing import Any
 
 from tqdm import tqdm
 
-from floquet_breathers.integrators.threads import single_thread_worker
+from floquet_breathers.integrators.threads import fork_is_safe, single_thread_worker
 from floquet_breathers.io import write_json_atomic
 from floquet_breathers.sweeps.jobs import (
     Job,
@@ -212,8 +213,11 @@ def _kill_workers(executor: ProcessPoolExecutor) -> None:
 
 
 def _process_pool(jobs: list[Job], workers: int) -> Answers:
+    # workers are forked (fast, the imports inherited) unless this process has run
+    # threaded kernels: then they are spawned, as a forked child would be killed
+    context = None if fork_is_safe() else multiprocessing.get_context("spawn")
     executor = ProcessPoolExecutor(max_workers=workers, initializer=_worker_init,
-                                   initargs=(os.getpid(),))
+                                   initargs=(os.getpid(),), mp_context=context)
     try:
         futures = {executor.submit(execute_job, job.function, dict(job.kwargs)): job
                    for job in jobs}

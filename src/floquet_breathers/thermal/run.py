@@ -25,8 +25,8 @@ from floquet_breathers.integrators import (
     get_scheme,
     integrate_stream,
 )
+from floquet_breathers.integrators.lattice_model import sampled_local_energies
 from floquet_breathers.io import read_result, write_result
-from floquet_breathers.model.energy import local_energies
 from floquet_breathers.model.params import LatticeParams
 from floquet_breathers.spectral.xtdft import DispersionMap, site_summed_spectrum, xtdft
 from floquet_breathers.thermal.initial import (
@@ -164,7 +164,7 @@ class ThermalRun:
 
     def local_energies(self) -> np.ndarray:
         """e_n(t) over the record, shape (S, N)."""
-        return local_energies(self.params, self.u, self.p, self.times)
+        return sampled_local_energies(self.params, self.times, self.u, self.p)[0]
 
     def _select(self, outside_core: bool) -> np.ndarray:
         return self.outside if outside_core else np.ones(self.params.N, dtype=bool)
@@ -387,7 +387,8 @@ class ParticipationPath:
 
     def write(self, block: Any, state: Any) -> None:
         count = max(0, min(block.times.size, self.samples - block.first))
-        e = local_energies(self.params, block.u[:count], block.p[:count], block.times[:count])
+        e, _ = sampled_local_energies(self.params, block.times[:count], block.u[:count],
+                                      block.p[:count])
         rows = {"therm_times": block.times[:count],
                 "therm_participation": participation(e) if count else np.zeros(0),
                 "therm_participation_outside": (participation(e[:, self.outside]) if count
