@@ -26,6 +26,7 @@ from floquet_breathers.cli.dispersion_cmd import (
     stream_thermal_run,
 )
 from floquet_breathers.cli.streaming import add_stream_arguments, check_stream_arguments
+from floquet_breathers.cli.thermal_resume import resumed_thermal_run
 from floquet_breathers.thermal import (
     ThermalRun,
     load_breather_state,
@@ -124,10 +125,13 @@ def embedding_lattice(state, embed_n: int):
 
 
 def run_thermalize(args: argparse.Namespace) -> int:
+    resumed = resumed_thermal_run(args, args.out) if args.resume else None
     setup = setup_from_args(args, therm_sample_dt=args.therm_sample_dt)
     progress = show_progress(args)
     core = None
-    if args.breather is not None:
+    if resumed is not None:
+        params = resumed.params
+    elif args.breather is not None:
         state = _breather_state(args)
         params = params_from_args(args, base=embedding_lattice(state, args.embed_N),
                                   source=f"--breather {args.breather}", N=args.embed_N)
@@ -141,7 +145,9 @@ def run_thermalize(args: argparse.Namespace) -> int:
         raise CommandError(f"--save {','.join(args.save) or 'none'}: thermalize analyses the "
                            "record's u and p; keep u,p (and add e, H, K as wanted)")
     check_thermal_run(args, params, setup)
-    if args.breather is not None:
+    if resumed is not None:
+        u0, p0, core, record = resumed.u0, resumed.p0, resumed.core, resumed.record
+    elif args.breather is not None:
         kinetic_energy = args.kinetic_energy
         if kinetic_energy is None and args.amplitude is None:
             kinetic_energy = DEFAULT_NOISE_KINETIC_ENERGY
@@ -159,7 +165,8 @@ def run_thermalize(args: argparse.Namespace) -> int:
     else:
         stream_thermal_run(args, args.out, params, setup, u0, p0, record, core, None)
         run = ThermalRun.load(args.out)
-    require_finite("the thermal run", {"u": run.u, "p": run.p}, "use a smaller --dt")
+    if not run.record_on_disk:  # (a streamed file holds finite rows only)
+        require_finite("the thermal run", {"u": run.u, "p": run.p}, "use a smaller --dt")
     outside = run.has_core
     test = run.exponential_test(outside_core=outside, method=args.test, bins=args.bins)
     summary = {**run.summary(), "test": test.summary()}
@@ -196,15 +203,16 @@ def _plot(run, args: argparse.Namespace, test, outside: bool) -> None:
 
     t, P = run.participation_path(outside_core=outside)
     hist = run.energy_histogram(outside_core=outside, bins=args.bins)
-    e = run.local_energies()
+    times, e, sites_per_column = run.energy_rows()
     log_time = (args.time_axis or ("linear" if outside else "log")) == "log"
     p = run.params
     title = (f"N={p.N}, kappa={p.kappa:g}, delta={p.modulation_depth:.4g}, Omega={p.Omega:.4g}, "
              f"h={p.h:.4g} ({p.potential}), {run.initial.kind}, seed {run.initial.seed}"
              + (f", outside a core of {int(run.core.sum())}" if outside else ""))
     fig = plot_thermal_summary(t, P, run.equilibrium_participation(outside), hist.to_dict(),
-                               run.times, e, log_time=log_time, title=title,
-                               note=f"{test.method.upper()} p = {test.p_value:.2g}")
+                               times, e, log_time=log_time, title=title,
+                               note=f"{test.method.upper()} p = {test.p_value:.2g}",
+                               sites_per_column=sites_per_column)
     args.plot.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(args.plot, dpi=120)
     import matplotlib.pyplot as plt

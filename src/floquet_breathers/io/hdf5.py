@@ -14,10 +14,11 @@ leaves a half-written result.
 
 from __future__ import annotations
 
+import contextlib
 import datetime as _dt
 import json
 import os
-from collections.abc import Mapping
+from collections.abc import Collection, Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -119,12 +120,77 @@ def open_dataset(path: str | os.PathLike[str], **kwargs: Any) -> Any:
     return xarray.open_dataset(path, **kwargs)
 
 
-def read_result(path: str | os.PathLike[str], kind: str | None = None
-                ) -> tuple[dict[str, np.ndarray], dict[str, Any], dict[str, Any]]:
+class StoredRows:
+    """A dataset left in its file, read by rows when sliced: ``rows[a:b]`` (or any
+    index of the first axis) reads those rows, ``np.asarray(rows)`` all of it.
+
+    For records larger than the memory (:func:`read_result` with ``lazy``); the file is
+    opened for every read, so the object outlives no handle.
+    """
+
+    def __init__(self, path: str | os.PathLike[str], name: str, shape: tuple[int, ...],
+                 dtype: np.dtype):
+        self.path, self.name, self.shape, self.dtype = Path(path), name, tuple(shape), dtype
+
+    @property
+    def ndim(self) -> int:
+        return len(self.shape)
+
+    @property
+    def nbytes(self) -> int:
+        return int(np.prod(self.shape)) * self.dtype.itemsize
+
+    def __len__(self) -> int:
+        return self.shape[0]
+
+    def __getitem__(self, index: Any) -> np.ndarray:
+        with h5py.File(self.path, "r") as handle:
+            return np.asarray(handle[self.name][index])
+
+    def __array__(self, dtype: Any = None, copy: Any = None) -> np.ndarray:
+        values = self[()]
+        return values if dtype is None else values.astype(dtype)
+
+    def __repr__(self) -> str:
+        return f"StoredRows({str(self.path)!r}, {self.name!r}, shape={self.shape})"
+
+
+def iterate_rows(datasets: Sequence[Any], step: int, stop: int | None = None
+                 ) -> Iterator[tuple[int, list[np.ndarray]]]:
+    """``(first row, [rows a:b of every dataset])`` in chunks of ``step`` rows up to
+    ``stop``; the datasets are arrays or :class:`StoredRows` of one file (opened once for
+    the whole pass)."""
+    stop = len(datasets[0]) if stop is None else min(stop, len(datasets[0]))
+    stored = [d for d in datasets if isinstance(d, StoredRows)]
+    with contextlib.ExitStack() as stack:
+        handle = stack.enter_context(h5py.File(stored[0].path, "r")) if stored else None
+        sources = [handle[d.name] if isinstance(d, StoredRows) and handle is not None else d
+                   for d in datasets]
+        for a in range(0, stop, step):
+            b = min(stop, a + step)
+            yield a, [np.asarray(source[a:b]) for source in sources]
+
+
+def read_datasets(path: str | os.PathLike[str], names: Sequence[str]) -> dict[str, np.ndarray]:
+    """The datasets ``names`` of a result file (and nothing else of it)."""
+    try:
+        with h5py.File(path, "r") as handle:
+            missing = [name for name in names if name not in handle]
+            if missing:
+                raise ResultFileError(f"{path}: holds no {', '.join(missing)}")
+            return {name: handle[name][()] for name in names}
+    except OSError as exc:
+        raise ResultFileError(f"{path}: not an HDF5 result file ({exc})") from exc
+
+
+def read_result(path: str | os.PathLike[str], kind: str | None = None,
+                lazy: Collection[str] = ()
+                ) -> tuple[dict[str, Any], dict[str, Any], dict[str, Any]]:
     """Read a file written by :func:`write_result`.
 
     Returns ``(arrays, parameters, attrs)``; groups appear in ``arrays`` as
-    ``"group/name"`` keys.  Raises :class:`ResultFileError` naming the problem when
+    ``"group/name"`` keys; the datasets named in ``lazy`` stay in the file, as
+    :class:`StoredRows`.  Raises :class:`ResultFileError` naming the problem when
     the file is missing, not HDF5, or of another kind.
     """
     path = Path(path)
@@ -140,12 +206,13 @@ def read_result(path: str | os.PathLike[str], kind: str | None = None
             raise ResultFileError(
                 f"{path}: holds a {found!r}, expected a {kind!r}; pass a file written by the "
                 f"matching command")
-        arrays: dict[str, np.ndarray] = {}
+        arrays: dict[str, Any] = {}
         skip = added_variables(handle)
 
         def visit(name: str, obj: Any) -> None:
             if isinstance(obj, h5py.Dataset) and name not in skip:
-                arrays[name] = obj[()]
+                arrays[name] = (StoredRows(path, name, obj.shape, obj.dtype) if name in lazy
+                                else obj[()])
 
         handle.visititems(visit)
         parameters = json.loads(handle.attrs.get("parameters_json", "{}"))

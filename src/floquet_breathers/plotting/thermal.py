@@ -66,8 +66,9 @@ def plot_energy_histogram(ax: Axes, edges: np.ndarray, density: np.ndarray,
 
 
 def plot_energy_density(ax: Axes, times: np.ndarray, e: np.ndarray, *, max_rows: int = 1500,
-                        vmax_quantile: float = 0.995) -> None:
-    """Energy density e_n(t) over site (x) and time (y).
+                        vmax_quantile: float = 0.995, sites_per_column: int = 1) -> None:
+    """Energy density e_n(t) over site (x) and time (y); a column of ``e`` may be the
+    mean of ``sites_per_column`` neighbouring sites (large lattices).
 
     The colour scale ends at the ``vmax_quantile`` of the energies of the ordinary
     sites: sites whose mean energy exceeds ten times the median site mean (a breather
@@ -83,7 +84,8 @@ def plot_energy_density(ax: Axes, times: np.ndarray, e: np.ndarray, *, max_rows:
         ordinary = site_means <= 10 * max(float(np.median(site_means)), np.finfo(float).tiny)
         vmax = float(np.quantile(e[:, ordinary] if ordinary.any() else e, vmax_quantile))
     mesh = ax.imshow(e, aspect="auto", origin="lower", cmap="inferno", vmin=0, vmax=vmax,
-                     extent=(-0.5, e.shape[1] - 0.5, t[0], t[-1]), interpolation="nearest")
+                     extent=(-0.5, e.shape[1] * sites_per_column - 0.5, t[0], t[-1]),
+                     interpolation="nearest")
     ax.figure.colorbar(mesh, ax=ax, label="local energy $e_n$", pad=0.01, fraction=0.05)
     mesh.set_rasterized(True)
     ax.set_xlabel("site $n$")
@@ -93,7 +95,7 @@ def plot_energy_density(ax: Axes, times: np.ndarray, e: np.ndarray, *, max_rows:
 @styled
 def plot_thermal_summary(t: np.ndarray, P: np.ndarray, target: float, hist: dict,
                          times: np.ndarray, e: np.ndarray, *, log_time: bool = True,
-                         title: str = "", note: str = "") -> Figure:
+                         title: str = "", note: str = "", sites_per_column: int = 1) -> Figure:
     """Three panels: P(t) with N/2, histogram vs exponential, energy density e_n(t).
 
     ``hist`` holds ``edges, density, theory, mu, discarded`` (an ``EnergyHistogram``'s
@@ -107,7 +109,7 @@ def plot_thermal_summary(t: np.ndarray, P: np.ndarray, target: float, hist: dict
     plot_participation(ax_p, t, P, target, log_time=log_time)
     plot_energy_histogram(ax_h, hist["edges"], hist["density"], hist["theory"],
                           float(hist["mu"]), discarded=int(hist["discarded"]), note=note)
-    plot_energy_density(ax_e, times, e)
+    plot_energy_density(ax_e, times, e, sites_per_column=sites_per_column)
     if title:
         fig.suptitle(title)
     return fig

@@ -17,6 +17,7 @@ tested as ``e - e_c ~ Exp(mu)``.
 
 from __future__ import annotations
 
+import inspect
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -146,20 +147,28 @@ def exponential_bin_density(edges: np.ndarray, mu: float) -> np.ndarray:
 
 def energy_histogram(e: Any, mu: float, *, bins: int = 40, e_max: float | None = None,
                      discard_first: int = 1) -> EnergyHistogram:
-    """Histogram of all values of ``e`` on ``bins`` equal bins over ``[0, e_max]``.
+    """Histogram of all values of ``e`` on ``bins`` equal bins over ``[0, e_max]``
+    (``e`` an array, or a list or generator of arrays counted one after another, so a
+    record larger than the memory can be histogrammed chunk by chunk).
 
     ``e_max`` defaults to ``6 mu`` (probability ``e^-6 = 0.25 %`` above it); values
     above it count in the normalization but not in any bin.
     """
-    e = _energies(e).ravel()
     if not (math.isfinite(mu) and mu > 0):
         raise ThermalDataError(f"mu must be > 0, got {mu!r}")
     e_max = 6 * mu if e_max is None else float(e_max)
     edges = np.linspace(0.0, e_max, int(bins) + 1)
-    counts, _ = np.histogram(e, bins=edges)
-    density = counts / (e.size * np.diff(edges))
+    counts = np.zeros(int(bins), dtype=np.int64)
+    total = 0
+    for chunk in (e if isinstance(e, (list, tuple)) or inspect.isgenerator(e) else [e]):
+        values = _energies(chunk).ravel()
+        counts += np.histogram(values, bins=edges)[0]
+        total += values.size
+    if total == 0:
+        raise ThermalDataError("no local energies given")
+    density = counts / (total * np.diff(edges))
     return EnergyHistogram(edges, density, exponential_bin_density(edges, mu), float(mu),
-                           int(discard_first), int(e.size))
+                           int(discard_first), int(total))
 
 
 @dataclass(frozen=True)
@@ -229,7 +238,21 @@ def exponential_test(e: Any, mu: float, *, e_cut: float = 0.0, thin_time: int | 
     thin_sites = decorrelation_lag(e, axis=1) if thin_sites is None else int(thin_sites)
     if thin_time < 1 or thin_sites < 1:
         raise ThermalDataError("thinning strides must be >= 1")
-    x = e[::thin_time, ::thin_sites].ravel()
+    return exponential_test_of_samples(e[::thin_time, ::thin_sites].ravel(), mu, e_cut=e_cut,
+                                       thin_time=thin_time, thin_sites=thin_sites,
+                                       method=method, min_expected=min_expected)
+
+
+def exponential_test_of_samples(x: Any, mu: float, *, e_cut: float, thin_time: int,
+                                thin_sites: int, method: str = "ks",
+                                min_expected: float = 5.0) -> ExponentialTest:
+    """The test of :func:`exponential_test` on samples ``x`` already thinned (with the
+    strides ``thin_time``, ``thin_sites``, recorded in the result)."""
+    if method not in TEST_METHODS:
+        raise ThermalDataError(f"method must be one of {TEST_METHODS}, got {method!r}")
+    if not (math.isfinite(mu) and mu > 0):
+        raise ThermalDataError(f"mu must be > 0, got {mu!r}")
+    x = np.asarray(x, dtype=float).ravel()
     x = x[x > e_cut] - e_cut
     if x.size < 20:
         raise ThermalDataError(

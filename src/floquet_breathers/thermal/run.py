@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 import os
 import time as _time
+from collections.abc import Iterator
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
@@ -27,8 +28,14 @@ from floquet_breathers.integrators import (
 )
 from floquet_breathers.integrators.lattice_model import sampled_local_energies
 from floquet_breathers.io import read_result, write_result
+from floquet_breathers.io.hdf5 import StoredRows, iterate_rows
 from floquet_breathers.model.params import LatticeParams
-from floquet_breathers.spectral.xtdft import DispersionMap, site_summed_spectrum, xtdft
+from floquet_breathers.spectral.xtdft import (
+    DispersionMap,
+    XtdftAccumulator,
+    site_summed_spectrum,
+    xtdft,
+)
 from floquet_breathers.thermal.initial import (
     InitialRecord,
     noisy_breather_state,
@@ -37,13 +44,23 @@ from floquet_breathers.thermal.initial import (
 from floquet_breathers.thermal.observables import (
     EnergyHistogram,
     ExponentialTest,
+    decorrelation_lag,
     energy_histogram,
     exponential_test,
+    exponential_test_of_samples,
     participation,
     temperature,
 )
 
 KIND = "ThermalRun"
+#: Records larger than this stay in their file when loaded (analysed by chunks).
+RECORD_IN_MEMORY_BYTES = 512 * 2**20
+#: Rows per chunk of the analysis: about this many bytes of u and p.
+CHUNK_BYTES = 32 * 2**20
+#: Local energies from which the decorrelation lags of a large record are measured.
+LAG_WINDOW_BYTES = 16 * 2**20
+#: Most samples of the exponential test of a large record.
+MAX_TEST_SAMPLES = 2**22
 
 
 class ThermalSetupError(ValueError):
@@ -127,7 +144,8 @@ class ThermalRun:
     times : (S,) array
         Record sample times, from ``t_therm``.
     u, p : (S, N) arrays
-        Record samples.
+        Record samples (or, for a large record loaded from its file,
+        :class:`~floquet_breathers.io.hdf5.StoredRows` that read rows when sliced).
     max_relative_k_error : float
         Largest relative error of the conserved K = H + E over both phases.
     wall_time : float
@@ -145,8 +163,8 @@ class ThermalRun:
     therm_participation: np.ndarray
     therm_participation_outside: np.ndarray
     times: np.ndarray
-    u: np.ndarray
-    p: np.ndarray
+    u: np.ndarray | StoredRows
+    p: np.ndarray | StoredRows
     max_relative_k_error: float
     wall_time: float = 0.0
     status: str = "ok"
@@ -162,16 +180,61 @@ class ThermalRun:
         """Mask of the sites outside the core (all sites without a breather)."""
         return ~self.core
 
+    # the record is read in chunks of rows, so a run recorded on disk (ThermalRun.load of
+    # a record larger than RECORD_IN_MEMORY_BYTES) is analysed in bounded memory
+    def _rows_per_chunk(self) -> int:
+        return max(1, CHUNK_BYTES // (16 * self.params.N))
+
+    def _chunks(self, stop: int | None = None
+                ) -> Iterator[tuple[int, np.ndarray, np.ndarray, np.ndarray]]:
+        """``(first row, times, u, p)`` of the record (up to row ``stop``) by chunks."""
+        for a, (times, u, p) in iterate_rows([self.times, self.u, self.p],
+                                             self._rows_per_chunk(), stop):
+            yield a, times, u, p
+
+    def _energy_chunks(self, outside_core: bool, stop: int | None = None
+                       ) -> Iterator[tuple[int, np.ndarray]]:
+        select = self._select(outside_core)
+        for a, times, u, p in self._chunks(stop):
+            yield a, sampled_local_energies(self.params, times, u, p)[0][:, select]
+
+    @property
+    def record_on_disk(self) -> bool:
+        """Whether u and p stay in the run's file (read by chunks when needed)."""
+        return isinstance(self.u, StoredRows)
+
     def local_energies(self) -> np.ndarray:
-        """e_n(t) over the record, shape (S, N)."""
-        return sampled_local_energies(self.params, self.times, self.u, self.p)[0]
+        """e_n(t) over the record, shape (S, N) (all of it in memory)."""
+        parts = [e for _, e in self._energy_chunks(False)]
+        return np.concatenate(parts) if parts else np.zeros((0, self.params.N))
+
+    def energy_rows(self, max_rows: int = 1500, max_sites: int = 2000
+                    ) -> tuple[np.ndarray, np.ndarray, int]:
+        """``(times, e, sites_per_column)``: e_n(t) at about ``max_rows`` evenly strided
+        samples, averaged over groups of ``sites_per_column`` neighbouring sites when N
+        exceeds ``max_sites`` (for pictures of records of any size)."""
+        stride = max(1, self.times.size // max_rows)
+        group = max(1, -(-self.params.N // max_sites))
+        columns = self.params.N // group
+        times, rows = [], []
+        for a, t, u, p in self._chunks():
+            keep = np.arange((-a) % stride, t.size, stride)
+            if keep.size:
+                e = sampled_local_energies(self.params, t[keep], u[keep], p[keep])[0]
+                times.append(t[keep])
+                rows.append(e[:, :columns * group].reshape(keep.size, columns, group)
+                            .mean(axis=2))
+        if not rows:
+            return np.zeros(0), np.zeros((0, columns)), group
+        return np.concatenate(times), np.concatenate(rows), group
 
     def _select(self, outside_core: bool) -> np.ndarray:
         return self.outside if outside_core else np.ones(self.params.N, dtype=bool)
 
     def participation(self, outside_core: bool = False) -> np.ndarray:
         """P(t) over the record (on the sites outside the core when asked)."""
-        return participation(self.local_energies()[:, self._select(outside_core)])
+        parts = [participation(e) for _, e in self._energy_chunks(outside_core)]
+        return np.concatenate(parts) if parts else np.zeros(0)
 
     def participation_path(self, outside_core: bool = False) -> tuple[np.ndarray, np.ndarray]:
         """(t, P(t)) from t = 0 through thermalization and record."""
@@ -185,24 +248,54 @@ class ThermalRun:
 
     def mu(self, outside_core: bool = False) -> float:
         """mu = <p_n^2> over the record (twice the mean kinetic energy)."""
-        return temperature(self.p[:, self._select(outside_core)])
+        select = self._select(outside_core)
+        if self.times.size <= self._rows_per_chunk():  # one chunk: numpy's mean
+            return temperature(np.asarray(self.p)[:, select])
+        total, count = 0.0, 0
+        for _, _, _, p in self._chunks():
+            total += float(np.sum(p[:, select] ** 2))
+            count += p.shape[0] * int(select.sum())
+        return total / count
 
     def energy_histogram(self, outside_core: bool = False, bins: int = 40,
                          e_max: float | None = None) -> EnergyHistogram:
         """Histogram of e_n over the record against exp(-e/mu)/mu, first bin discarded."""
-        e = self.local_energies()[:, self._select(outside_core)]
-        return energy_histogram(e, self.mu(outside_core), bins=bins, e_max=e_max)
+        return energy_histogram((e for _, e in self._energy_chunks(outside_core)),
+                                self.mu(outside_core), bins=bins, e_max=e_max)
 
     def exponential_test(self, outside_core: bool = False, method: str = "ks",
                          mu: float | None = None, bins: int = 40,
                          thin_time: int | None = None,
                          thin_sites: int | None = None) -> ExponentialTest:
-        """Goodness of fit above the first histogram bin (see :func:`exponential_test`)."""
-        e = self.local_energies()[:, self._select(outside_core)]
+        """Goodness of fit above the first histogram bin (see :func:`exponential_test`).
+
+        The default thinning strides are the decorrelation lags of the record's first
+        :data:`LAG_WINDOW_BYTES` of local energies (the whole record unless it is larger);
+        a record larger than that is tested on at most :data:`MAX_TEST_SAMPLES` samples
+        (the time stride lengthened where needed), read by chunks.
+        """
         mu_run = self.mu(outside_core)
         hist_cut = 6 * mu_run / bins
-        return exponential_test(e, mu_run if mu is None else mu, e_cut=hist_cut,
-                                thin_time=thin_time, thin_sites=thin_sites, method=method)
+        mu = mu_run if mu is None else mu
+        window = max(2, LAG_WINDOW_BYTES // (8 * self.params.N))
+        if self.times.size <= window:  # the whole record at once
+            e = np.concatenate([e for _, e in self._energy_chunks(outside_core)])
+            return exponential_test(e, mu, e_cut=hist_cut, thin_time=thin_time,
+                                    thin_sites=thin_sites, method=method)
+        if thin_time is None or thin_sites is None:
+            first = np.concatenate([e for _, e in self._energy_chunks(outside_core, window)])
+            thin_time = decorrelation_lag(first, axis=0) if thin_time is None else thin_time
+            thin_sites = decorrelation_lag(first, axis=1) if thin_sites is None else thin_sites
+        if thin_time < 1 or thin_sites < 1:
+            raise ValueError("thinning strides must be >= 1")
+        # at most MAX_TEST_SAMPLES samples (a longer time stride where needed)
+        columns = -(-int(self._select(outside_core).sum()) // thin_sites)
+        thin_time = max(int(thin_time), -(-columns * self.times.size // MAX_TEST_SAMPLES))
+        samples = [e[(-a) % thin_time::thin_time, ::thin_sites].ravel()
+                   for a, e in self._energy_chunks(outside_core)]
+        return exponential_test_of_samples(np.concatenate(samples), mu, e_cut=hist_cut,
+                                           thin_time=int(thin_time),
+                                           thin_sites=int(thin_sites), method=method)
 
     def record_samples(self) -> int:
         """Samples entering the transforms: ``round(t_record / sample_dt)``."""
@@ -211,15 +304,21 @@ class ThermalRun:
     def dispersion(self, window: str | None = None) -> DispersionMap:
         """XTDFT of the record (paper eq. ``XTDFTdef``)."""
         n = self.record_samples()
-        return xtdft(self.u[:n], self.setup.sample_dt, params=self.params, window=window,
-                     metadata={"seed": self.initial.seed, "init": self.initial.kind,
-                               "t_therm": self.setup.t_therm})
+        metadata = {"seed": self.initial.seed, "init": self.initial.kind,
+                    "t_therm": self.setup.t_therm}
+        if not self.record_on_disk:
+            return xtdft(self.u[:n], self.setup.sample_dt, params=self.params, window=window,
+                         metadata=metadata)
+        accumulator = XtdftAccumulator(self.params.N, n, self.setup.sample_dt, window=window)
+        for a, _, u, _ in self._chunks(n):
+            accumulator.add(a, u)
+        return accumulator.result(params=self.params, metadata=metadata)
 
     def site_summed_spectrum(self, window: str | None = None) -> tuple[np.ndarray, np.ndarray]:
         """(w, S(w)): time spectra added over sites (:func:`site_summed_spectrum`)."""
         n = self.record_samples()
-        return site_summed_spectrum(self.u[:n], self.setup.sample_dt, params=self.params,
-                                    window=window)
+        return site_summed_spectrum(np.asarray(self.u[:n]), self.setup.sample_dt,
+                                    params=self.params, window=window)
 
     def diagnose(self, outside_core: bool | None = None) -> ThermalDiagnosis:
         """Is the record (outside the core) near thermal equilibrium?"""
@@ -262,8 +361,15 @@ class ThermalRun:
                          **{f"meta_{k}": v for k, v in self.metadata.items()}})
 
     @classmethod
-    def load(cls, path: str | os.PathLike[str]) -> ThermalRun:
-        arrays, parameters, attrs = read_result(path, KIND)
+    def load(cls, path: str | os.PathLike[str], in_memory: bool | None = None) -> ThermalRun:
+        """The run of a file.  The record's u and p are read into memory when
+        ``in_memory`` (default: when they take at most :data:`RECORD_IN_MEMORY_BYTES`);
+        otherwise they stay in the file (:class:`~floquet_breathers.io.hdf5.StoredRows`)
+        and every analysis reads them by chunks, in bounded memory."""
+        arrays, parameters, attrs = read_result(path, KIND, lazy=("u", "p"))
+        stored = arrays["u"].nbytes + arrays["p"].nbytes
+        if in_memory or (in_memory is None and stored <= RECORD_IN_MEMORY_BYTES):
+            arrays["u"], arrays["p"] = np.asarray(arrays["u"]), np.asarray(arrays["p"])
 
         def group(prefix: str) -> dict[str, Any]:
             out = {k[len(prefix):]: v for k, v in attrs.items() if k.startswith(prefix)}
