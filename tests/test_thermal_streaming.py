@@ -111,8 +111,17 @@ def test_thermalize_kill_9_then_resume_ends_bit_identical(tmp_path):
     with h5py.File(cut) as f:
         assert f.attrs["run_status"].startswith("running")
         assert f["therm_times"].shape[0] + f["times"].shape[0] < 12000 + 401  # cut short
-    resumed = subprocess.run([_exe(), *ARGS, "--out", str(cut), "--resume"],
-                             capture_output=True, text=True, timeout=600)
+    # a flag contradicting the file is refused before anything runs
+    before = cut.read_bytes()
+    other = subprocess.run([_exe(), "thermalize", "--out", str(cut), "--resume",
+                            "--t-record", "500"], capture_output=True, text=True, timeout=600)
+    assert other.returncode == 2 and "--t-record" in other.stderr
+    last = other.stderr.strip().splitlines()[-1]
+    assert last.startswith("error: --resume") and "Traceback" not in other.stderr
+    assert cut.read_bytes() == before
+    # the file supplies the lattice, the run times and the initial state
+    resumed = subprocess.run([_exe(), "thermalize", "--out", str(cut), "--resume", "--json",
+                              "--no-progress"], capture_output=True, text=True, timeout=600)
     assert resumed.returncode == 0, resumed.stderr
     assert "continuing" in resumed.stderr
     a_summary, b_summary = json.loads(full.stdout), json.loads(resumed.stdout)
@@ -141,3 +150,108 @@ def test_dispersion_without_storing_u_or_p(tmp_path, capsys, monkeypatch):
     run = ThermalRun.load("run.h5")
     with h5py.File("a.h5") as a:
         assert np.max(np.abs(a["intensity"][()] - run.dispersion().intensity)) < 1e-12
+
+
+def test_a_record_left_on_disk_is_analysed_like_the_record_in_memory(tmp_path, monkeypatch):
+    """A record loaded as StoredRows (too large for memory) is read in chunks of a few
+    rows; every analysis gives what the arrays in memory give, and the analysis holds far
+    less than the record."""
+    import floquet_breathers.thermal.run as thermal_run
+
+    u0, p0, record = _state(3)
+    core = np.zeros(PARAMS.N, dtype=bool)
+    core[10:13] = True
+    setup = ThermalSetup(t_therm=50.0, t_record=2000.0, sample_dt=0.5, dt=0.1)
+    StreamedThermalRun(PARAMS, setup, u0, p0, tmp_path / "th.h5", initial=record,
+                       core=core, save=("u", "p")).run(u0, p0)
+    memory = ThermalRun.load(tmp_path / "th.h5", in_memory=True)
+    monkeypatch.setattr(thermal_run, "CHUNK_BYTES", 16 * PARAMS.N * 97)  # 97 rows a chunk
+    disk = ThermalRun.load(tmp_path / "th.h5", in_memory=False)
+    assert disk.record_on_disk and not memory.record_on_disk
+    assert disk.u[5:9].shape == (4, PARAMS.N) and np.array_equal(disk.u[5:9], memory.u[5:9])
+    assert np.array_equal(disk.local_energies(), memory.local_energies())
+    for outside in (False, True):
+        assert np.array_equal(disk.participation(outside), memory.participation(outside))
+        assert disk.mu(outside) == pytest.approx(memory.mu(outside), rel=1e-13)
+        a, b = disk.energy_histogram(outside, bins=30), memory.energy_histogram(outside, bins=30)
+        assert a.n_samples == b.n_samples
+        assert np.max(np.abs(a.density - b.density) * a.n_samples * np.diff(a.edges)) <= 1
+        tests = [run.exponential_test(outside, thin_time=3, thin_sites=2) for run in (disk, memory)]
+        assert tests[0].n_samples == tests[1].n_samples
+        assert tests[0].statistic == pytest.approx(tests[1].statistic, rel=1e-9)
+    assert np.max(np.abs(disk.dispersion().intensity - memory.dispersion().intensity)) < 1e-12
+    times, e, group = disk.energy_rows(max_rows=100, max_sites=8)
+    assert group == 4 and e.shape == (times.size, PARAMS.N // 4)
+    assert np.allclose(e[1], memory.local_energies()[np.searchsorted(memory.times, times[1])]
+                       .reshape(-1, 4).mean(axis=1), rtol=1e-14, atol=0)
+    # the default strides come from the first LAG_WINDOW_BYTES of the record, and at most
+    # MAX_TEST_SAMPLES samples are tested
+    monkeypatch.setattr(thermal_run, "LAG_WINDOW_BYTES", 8 * PARAMS.N * 100)
+    monkeypatch.setattr(thermal_run, "MAX_TEST_SAMPLES", 5000)
+    lagged = disk.exponential_test(True)
+    assert 2500 < lagged.n_samples <= 5000
+    tracemalloc.start()
+    disk.summary()
+    disk.energy_histogram(True)
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    record_bytes = disk.u.nbytes + disk.p.nbytes
+    assert peak < record_bytes / 4, (peak, record_bytes)
+
+
+def test_thermalize_analyses_a_large_record_from_its_file(tmp_path, capsys, monkeypatch):
+    """The command's analysis of a record left on disk (the limit set to 0 here) prints
+    the numbers of the same record read into memory, and draws its figure."""
+    import floquet_breathers.thermal.run as thermal_run
+
+    args = ["thermalize", "--N", "40", "--t-therm", "50", "--t-record", "300", "--seed", "4",
+            "--no-progress", "--json"]
+    assert main([*args, "--out", str(tmp_path / "a.h5")]) == 0
+    memory = json.loads(capsys.readouterr().out)
+    monkeypatch.setattr(thermal_run, "RECORD_IN_MEMORY_BYTES", 0)
+    monkeypatch.setattr(thermal_run, "CHUNK_BYTES", 16 * 40 * 57)
+    assert main([*args, "--out", str(tmp_path / "b.h5"), "--plot", str(tmp_path / "b.png")]) == 0
+    disk = json.loads(capsys.readouterr().out)
+    for key in ("mu", "mean_participation", "test", "message"):
+        got, want = disk[key], memory[key]
+        if isinstance(want, dict):
+            got = {k: v for k, v in got.items() if k != "caveat"}
+            want = {k: v for k, v in want.items() if k != "caveat"}
+            assert got.keys() == want.keys()
+            for k in want:
+                assert got[k] == (pytest.approx(want[k], rel=1e-9)
+                                  if isinstance(want[k], float) else want[k]), k
+        else:
+            assert got == (pytest.approx(want, rel=1e-12) if isinstance(want, float) else want)
+    assert (tmp_path / "b.png").stat().st_size > 10_000
+
+
+def test_dispersion_interrupted_then_resumed_from_its_file_alone(tmp_path, capsys, monkeypatch):
+    """Ctrl-C in the record, then ``dispersion --resume --save-run F`` with no other run
+    flag: the file gives the lattice, the times and the initial state, and the map equals
+    that of an uninterrupted run."""
+    monkeypatch.chdir(tmp_path)
+    argv = ["dispersion", "--N", "24", "--t-therm", "20", "--t-record", "400", "--kappa",
+            "0.12", "--seed", "7", "--json", "--no-progress"]
+    assert main([*argv, "--out", "full.h5", "--save-run", "full-run.h5"]) == 0
+    capsys.readouterr()
+    calls = {"n": 0}
+    add = XtdftAccumulator.add
+
+    def interrupted_add(self, first, u):
+        calls["n"] += 1
+        if calls["n"] == 1:
+            raise KeyboardInterrupt
+        return add(self, first, u)
+
+    with monkeypatch.context() as patch:
+        patch.setattr(XtdftAccumulator, "add", interrupted_add)
+        code = main([*argv, "--out", "cut.h5", "--save-run", "run.h5"])
+    assert code == 130 and not (tmp_path / "cut.h5").exists()
+    with h5py.File("run.h5") as f:
+        assert f.attrs["run_status"].startswith("interrupted")
+    capsys.readouterr()
+    assert main(["dispersion", "--resume", "--save-run", "run.h5", "--out", "cut.h5",
+                 "--json", "--no-progress"]) == 0
+    with h5py.File("full.h5") as a, h5py.File("cut.h5") as b:
+        assert np.array_equal(a["intensity"][()], b["intensity"][()])

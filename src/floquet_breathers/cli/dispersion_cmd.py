@@ -32,6 +32,7 @@ from floquet_breathers.cli.streaming import (
     check_stream_arguments,
     observable_functions,
 )
+from floquet_breathers.cli.thermal_resume import resumed_thermal_run
 from floquet_breathers.integrators import DEFAULT_SCHEME, SCHEMES
 from floquet_breathers.io import ResultFileError
 from floquet_breathers.spectral.xtdft import (
@@ -166,7 +167,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run_dispersion(args: argparse.Namespace) -> int:
-    params = params_from_args(args)
+    resumed = (resumed_thermal_run(args, args.save_run, flag="--save-run") if args.resume
+               else None)
+    params = resumed.params if resumed is not None else params_from_args(args)
     setup = setup_from_args(args)
     check_stream_arguments(args, params, target="save_run", plot_energies=False)
     check_thermal_run(args, params, setup, record_held=False)
@@ -183,9 +186,12 @@ def run_dispersion(args: argparse.Namespace) -> int:
         check_sampling(setup.sample_dt, setup.n_record, params=params)
     except SpectralInputError as exc:
         raise CommandError(f"--sample-dt / --t-record: {exc}") from None
-    u0, p0, record = random_state(params.N, args.init,
-                                  amplitude=0.5 if args.amplitude is None else args.amplitude,
-                                  kinetic_energy=args.kinetic_energy, seed=args.seed)
+    if resumed is not None:
+        u0, p0, record = resumed.u0, resumed.p0, resumed.record
+    else:
+        u0, p0, record = random_state(params.N, args.init, amplitude=0.5 if args.amplitude
+                                      is None else args.amplitude,
+                                      kinetic_energy=args.kinetic_energy, seed=args.seed)
     accumulator = XtdftAccumulator(params.N, setup.n_record, setup.sample_dt,
                                    window=None if args.window == "none" else args.window)
     k_error, wall = stream_thermal_run(args, args.save_run, params, setup, u0, p0, record,
