@@ -212,7 +212,8 @@ class ThermalRun:
                     ) -> tuple[np.ndarray, np.ndarray, int]:
         """``(times, e, sites_per_column)``: e_n(t) at about ``max_rows`` evenly strided
         samples, averaged over groups of ``sites_per_column`` neighbouring sites when N
-        exceeds ``max_sites`` (for pictures of records of any size)."""
+        exceeds ``max_sites`` (the last ``N mod sites_per_column`` sites left out): for
+        pictures of records of any size."""
         stride = max(1, self.times.size // max_rows)
         group = max(1, -(-self.params.N // max_sites))
         columns = self.params.N // group
