@@ -17,6 +17,7 @@ tested as ``e - e_c ~ Exp(mu)``.
 
 from __future__ import annotations
 
+import functools
 import inspect
 import math
 from dataclasses import dataclass
@@ -75,9 +76,18 @@ def energy_centre(e: Any, periodic: bool = True) -> np.ndarray:
         if np.any(total == 0):
             raise ThermalDataError("the energy centre of a state with no energy is undefined")
         return np.sum(e * sites, axis=-1) / total
-    phase = np.exp(2j * np.pi * sites / n_sites)
-    angle = np.angle(np.sum(e * phase, axis=-1))
+    cos_q, sin_q = _ring_phases(n_sites)
+    # arg of sum_n e_n exp(2 pi i n/N); plain sums, not BLAS (whose threads would fight
+    # the kernels' threads in a threaded run)
+    angle = np.arctan2(np.sum(e * sin_q, axis=-1), np.sum(e * cos_q, axis=-1))
     return np.mod(angle * n_sites / (2 * np.pi), n_sites)
+
+
+@functools.lru_cache(maxsize=8)
+def _ring_phases(n_sites: int) -> tuple[np.ndarray, np.ndarray]:
+    """``cos(2 pi n/N)``, ``sin(2 pi n/N)`` (cached: a running observable of long runs)."""
+    angle = 2 * np.pi * np.arange(n_sites) / n_sites
+    return np.cos(angle), np.sin(angle)
 
 
 def temperature(p: Any) -> float:
