@@ -98,8 +98,8 @@ def resumed_thermal_run(args: argparse.Namespace, path: Any, flag: str = "--out"
         start, stop = (int(x) for x in str(attrs["stream_sites"]).split(":"))
         args.sites = None if (start, stop) == (0, params.N) else (start, stop)
     stored = read_datasets(path, ("u0", "p0", "core"))
-    notify(args, f"--resume: continuing {path} ({record.kind}, seed {record.seed}) with its "
-                 "lattice and run times")
+    notify(args, f"--resume: took the run times, what is kept and the initial state "
+                 f"({record.kind}, seed {record.seed}) from {path}")
     return ResumedThermal(params, ThermalSetup(**setup_fields), stored["u0"], stored["p0"],
                           stored["core"].astype(bool), record)
 
