@@ -180,6 +180,8 @@ def test_a_record_left_on_disk_is_analysed_like_the_record_in_memory(tmp_path, m
         assert tests[0].n_samples == tests[1].n_samples
         assert tests[0].statistic == pytest.approx(tests[1].statistic, rel=1e-9)
     assert np.max(np.abs(disk.dispersion().intensity - memory.dispersion().intensity)) < 1e-12
+    (w_disk, s_disk), (w_mem, s_mem) = disk.site_summed_spectrum(), memory.site_summed_spectrum()
+    assert np.array_equal(w_disk, w_mem) and np.allclose(s_disk, s_mem, rtol=1e-12, atol=0)
     times, e, group = disk.energy_rows(max_rows=100, max_sites=8)
     assert group == 4 and e.shape == (times.size, PARAMS.N // 4)
     assert np.allclose(e[1], memory.local_energies()[np.searchsorted(memory.times, times[1])]

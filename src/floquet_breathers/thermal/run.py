@@ -316,10 +316,20 @@ class ThermalRun:
         return accumulator.result(params=self.params, metadata=metadata)
 
     def site_summed_spectrum(self, window: str | None = None) -> tuple[np.ndarray, np.ndarray]:
-        """(w, S(w)): time spectra added over sites (:func:`site_summed_spectrum`)."""
+        """(w, S(w)): time spectra added over sites (:func:`site_summed_spectrum`); a
+        record on disk is read in blocks of sites (S is a sum over sites)."""
         n = self.record_samples()
-        return site_summed_spectrum(np.asarray(self.u[:n]), self.setup.sample_dt,
-                                    params=self.params, window=window)
+        blocks = 1
+        if self.record_on_disk:  # blocks of >= 2 sites (the transform's smallest input)
+            blocks = min(self.params.N // 2, -(-self.params.N * 8 * n // CHUNK_BYTES))
+        edges = np.linspace(0, self.params.N, max(1, blocks) + 1).astype(int)
+        w, total = np.zeros(0), None
+        for a, b in zip(edges[:-1], edges[1:], strict=True):
+            w, power = site_summed_spectrum(np.asarray(self.u[:n, a:b]), self.setup.sample_dt,
+                                            params=self.params, window=window)
+            total = power if total is None else total + power
+        assert total is not None
+        return w, total
 
     def diagnose(self, outside_core: bool | None = None) -> ThermalDiagnosis:
         """Is the record (outside the core) near thermal equilibrium?"""
