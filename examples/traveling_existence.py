@@ -12,6 +12,10 @@ What it computes (N = 32 unless said, s = 1, d2 = 0):
   continuation engine, steps 0.005 in the weighted norm): the smallest kappa it reaches,
   its folds, where and why it ends, the wing and the first non-null singular value of
   S_s M - I at the lowest kappa (-> 0 at a fold); one case also at N = 48 (finite size).
+  Near a resonance of the wing with a ring phonon the solutions come in close sheets and
+  the path can depend on the step: at omega_i = 0.965 steps of 0.005 cross at the fold
+  onto a neighbouring isola and cycle on it to the point limit (steps of 0.002 fold at
+  kappa = 0.0736 and delocalize at 0.0842); compare two steps before trusting a number.
 
 It prints one line per case and keeps every row in a JSON file (default
 ``traveling_existence.json``) rewritten atomically after each; a rerun skips the cases
