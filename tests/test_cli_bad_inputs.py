@@ -131,6 +131,7 @@ def _cases(f: Path) -> list[tuple[list[str], str]]:
         (["breather", "--wb", "nan"], "argument --wb"),
         (["breather", "--dt-max", "0"], "argument --dt-max"),
         (["breather", "--n-harmonics", "0"], "argument --n-harmonics"),
+        (["breather", "--n-harmonics", "many"], "or auto"),
         (["breather", "--method", "fourier", "--n-harmonics", "100000000"], "memory"),
         (["breather", "--code", "1,5"], "outside"),
         (["breather", "--phase", "in"], "--family in|quad"),

@@ -98,6 +98,40 @@ def test_analytic_jacobian_matches_central_differences(family):
     assert np.array_equal(sparse, jac)
 
 
+@pytest.mark.parametrize("boundary", ["periodic", "free", "fixed"])
+@pytest.mark.parametrize("bonds", [{"coupling_alpha": 0.3, "coupling_beta": 0.8},
+                                   {"coupling_epsilon": 0.4}])
+def test_jacobian_of_fpu_and_modulated_bonds_matches_central_differences(bonds, boundary):
+    """FPU and stiffness-modulated bonds (time-dependent coupling blocks; h = phi = 0
+    keeps the lattice reversible): the analytic Jacobian against central differences of
+    the residual, J x against the assembled matrix, and a linear solve."""
+    params = LatticeParams(N=5, kappa=0.08, Omega=0.45, d2=0.5, h=0.0, boundary=boundary,
+                           **bonds)
+    basis = FourierBasis.build("in", 8, 2 * 2 * math.pi / params.Omega)
+    rng = np.random.default_rng(3)
+    coeffs = rng.normal(scale=0.3, size=(basis.size, params.N)) / (1 + basis.harmonics[:, None])
+    coeffs[:, 2] *= 4
+    jac = fsys.jacobian(params, basis, coeffs, sparse=False)
+    x = fsys.as_vector(coeffs)
+    fd = np.empty_like(jac)
+    eps = 1e-6
+    for j in range(x.size):
+        dx = np.zeros_like(x)
+        dx[j] = eps
+        plus = fsys.residual(params, basis, fsys.as_coefficients(x + dx, basis, params.N))
+        minus = fsys.residual(params, basis, fsys.as_coefficients(x - dx, basis, params.N))
+        fd[:, j] = fsys.as_vector(plus - minus) / (2 * eps)
+    assert np.max(np.abs(jac - fd)) / np.max(np.abs(jac)) < 1e-6
+    coupling = fsys.coupling_blocks(params, basis, coeffs)
+    blocks = fsys.onsite_blocks(params, basis, coeffs, coupling)
+    v = rng.normal(size=x.size)
+    assert np.allclose(fsys.apply_jacobian(params, blocks, v, coupling), jac @ v,
+                       rtol=1e-12, atol=1e-12)
+    for method in ("dense", "block", "sparse"):
+        solve = fsys.solve_linear(params, blocks, jac @ v, method, coupling)
+        assert np.max(np.abs(solve.x - v)) < 1e-8, method
+
+
 def test_linear_solvers_agree():
     """Ring block elimination, dense LU and SuperLU give the same Newton step."""
     params = LatticeParams(N=7, kappa=0.02, Omega=0.3)

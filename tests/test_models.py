@@ -269,6 +269,22 @@ def test_breathers_by_shooting_and_fourier_agree(model, wb):
     assert np.max(np.abs(shot.u0 - fourier.u0)) < 1e-9
 
 
+@pytest.mark.parametrize("bonds", [{"coupling_beta": 0.5}, {"coupling_alpha": 0.1,
+                                                            "coupling_beta": 0.3},
+                                   {"coupling_epsilon": 0.3, "h": 0.0}])
+def test_breathers_of_fpu_and_modulated_bonds_by_shooting_and_fourier_agree(bonds):
+    """The Fourier solver with time-dependent coupling blocks (FPU bonds; bonds modulated
+    in time, h = 0, with the on-site modulation) finds a time-periodic orbit: the
+    integrator run from its initial state over one period returns to it."""
+    problem = BreatherProblem.create(0.97, "2", N=12, kappa=0.05, **bonds)
+    fourier = find_breather(problem, method="fourier", n_harmonics="auto")
+    assert fourier.converged, fourier.status
+    period = problem.period
+    u, p, _ = evolve(problem.params, fourier.u0, fourier.p0, 0.0, period, 4000)
+    assert np.max(np.abs(np.concatenate([u - fourier.u0, p - fourier.p0]))) < 1e-9
+    assert np.max(np.abs(fourier.u0)) > 0.3  # a breather, not the rest state
+
+
 def test_hard_breathers_lie_above_the_band_with_staggered_tails():
     problem = BreatherProblem.create(1.2, "1", N=14, kappa=0.02, potential="phi4(beta=0.3)",
                                      delta=0.0)

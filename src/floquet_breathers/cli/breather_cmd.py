@@ -61,8 +61,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     s.add_argument("--steps-per-period", type=COUNT, default=None,
                    help="exact (even) number of steps per common period")
     s.add_argument("--scheme", choices=sorted(SCHEMES), default=DEFAULT_SCHEME)
-    s.add_argument("--n-harmonics", type=COUNT, default=None,
-                   help="Fourier method: harmonics of 2 pi / T")
+    s.add_argument("--n-harmonics", type=harmonics_count, default=None,
+                   help="Fourier method: harmonics of 2 pi / T, or auto (raised until the "
+                        "last ones fall below 1e-13)")
     s.add_argument("--from", dest="seed_file", type=Path, default=None,
                    help="breather file (from --out) used as the seed; its lattice, wb, ratio, "
                         "family, coding and modulation phase are used unless given")
@@ -142,8 +143,19 @@ def problem_from_args(args: argparse.Namespace, seed: Breather | None = None,
     return BreatherProblem(params, wb, ratio, family, coding, turning=turning)
 
 
+def harmonics_count(text: str) -> int | str:
+    """``--n-harmonics``: a whole number >= 1, or ``auto``."""
+    if str(text).strip().lower() == "auto":
+        return "auto"
+    try:
+        return COUNT(text)
+    except argparse.ArgumentTypeError as exc:
+        raise argparse.ArgumentTypeError(f"{exc}, or auto") from None
+
+
 def check_breather_budget(args: argparse.Namespace, wb: float, ratio: str, N: int,
-                          method: str = "shooting", n_harmonics: int | None = None) -> None:
+                          method: str = "shooting", n_harmonics: int | str | None = None
+                          ) -> None:
     """Refuse a breather whose common period needs too many steps, or whose Fourier
     system too much memory (before any allocation)."""
     r = FrequencyRatio.parse(ratio)
@@ -159,7 +171,8 @@ def check_breather_budget(args: argparse.Namespace, wb: float, ratio: str, N: in
     check_budget(f"--ratio {ratio} at wb = {wb:g} (common period T = {period:.4g})",
                  steps=steps, fix="use a ratio with a smaller m_b or m_m, or a larger --dt-max")
     if method == "fourier":
-        k = n_harmonics or default_harmonics(r.m_b, r.m_m)
+        # (auto starts at the default and is bounded in memory by the solver itself)
+        k = n_harmonics if isinstance(n_harmonics, int) else default_harmonics(r.m_b, r.m_m)
         check_budget(f"--method fourier with {k} harmonics and N = {N}",
                      memory=FOURIER_BYTES * k * N * N,
                      fix="use fewer --n-harmonics, a smaller --N or --method shooting")

@@ -141,6 +141,23 @@ def _bond_forces(params: LatticeParams, u: ArrayLike, t: ArrayLike) -> Array:
     return r * (k + r * (params.coupling_alpha + params.coupling_beta * r))
 
 
+def bond_curvatures(params: LatticeParams, u: ArrayLike, t: ArrayLike = 0.0) -> Array:
+    """``W_b''(r_b) = kappa_b + 2 alpha r_b + 3 beta r_b^2`` for every bond: the coupling of
+    the two sites of bond ``b`` in the linearized equations (``dF_n/du_{n+1}`` for the
+    bond right of ``n``)."""
+    r = bond_stretches(params, u)
+    k = _bond_stiffness(params, t, r.shape)
+    return k + r * (2.0 * params.coupling_alpha + 3.0 * params.coupling_beta * r)
+
+
+def bond_sites(params: LatticeParams) -> tuple[Array, Array]:
+    """``(left, right)`` site of every bond of :func:`bond_indices` (``-1`` and ``N`` for
+    the walls of clamped ends)."""
+    b = bond_indices(params)
+    return b, np.where(b + 1 < params.N, b + 1, (b + 1) % params.N if params.is_periodic
+                       else params.N)
+
+
 def _to_sites(params: LatticeParams, bonds: Array, left_sign: float, right_sign: float
               ) -> Array:
     """``right_sign * X_{right bond of n} + left_sign * X_{left bond of n}`` per site."""

@@ -428,7 +428,8 @@ def _fourier(problem: BreatherProblem, seed_state, options: ShootingOptions, n_s
         reason += (f"; but the orbit it gives is not T-periodic in time (max |x(T) - x(0)| = "
                    f"{period_err:.2e} > {FOURIER_TIME_TOL:.0e}): the series is truncated "
                    "too early")
-        advice = ("use n_harmonics='auto' (more harmonics) or method='shooting'",)
+        advice = ("use more harmonics (n_harmonics='auto'; --n-harmonics auto on the command "
+                  "line) or the shooting method",)
     elif converged:
         advice = tuple(problem_warnings(problem))
     status = SolverStatus(converged, f"harmonic balance: {reason}", advice)

@@ -20,11 +20,13 @@ alternating frequency-time (AFT):
 
 with ``J_n = dF_n/du_n`` (on-site part, :func:`force_jacobian_diagonal`) and the chain's
 Laplacian ``Delta`` (minus the number of bonds of a site on the diagonal - 2 on a ring
-and with clamped ends, 1 at a free end - and 1 for neighbours).  Harmonic, unmodulated
-bonds only (:func:`check_coupling`).  The on-site blocks are dense
-``size x size`` per site (Toeplitz +/- Hankel in the cosine moments of ``J_n``), the
-coupling blocks are ``kappa`` times the identity, so the matrix has ``N size^2 + 2 N size``
-non-zeros.  Unknowns are ordered site by site: ``x[n * size + k] = c[k, n]``.
+and with clamped ends, 1 at a free end - and 1 for neighbours) for harmonic, unmodulated
+bonds.  The on-site blocks are dense ``size x size`` per site (Toeplitz +/- Hankel in the
+cosine moments of ``J_n``), the coupling blocks are ``kappa`` times the identity, so the
+matrix has ``N size^2 + 2 N size`` non-zeros.  FPU or modulated bonds replace
+``kappa I`` by the dense blocks ``B_b = P_k[W_b''(r_b(t), t) phi_j]`` of every bond
+(:func:`coupling_blocks`): ``-B_b`` between the bond's sites and ``+B_b`` on both their
+diagonal blocks.  Unknowns are ordered site by site: ``x[n * size + k] = c[k, n]``.
 """
 
 from __future__ import annotations
@@ -38,7 +40,12 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
 
-from floquet_breathers.model.energy import force, force_jacobian_diagonal
+from floquet_breathers.model.energy import (
+    bond_curvatures,
+    bond_sites,
+    force,
+    force_jacobian_diagonal,
+)
 from floquet_breathers.model.params import LatticeParams
 from floquet_breathers.orbits.fourier_basis import FourierBasis
 
@@ -76,15 +83,22 @@ def residual(params: LatticeParams, basis: FourierBasis, coeffs: Array) -> Array
     return -(k_w**2) * c - basis.project(f)
 
 
-def check_coupling(params: LatticeParams) -> None:
-    """Raise ``ValueError`` unless the bonds are harmonic and unmodulated (the Jacobian's
-    coupling blocks are then ``kappa`` times the identity)."""
-    if params.coupling_alpha or params.coupling_beta or params.coupling_epsilon:
-        raise ValueError(
-            "the Fourier (harmonic-balance) solver takes harmonic, unmodulated bonds; this "
-            f"lattice has coupling_alpha = {params.coupling_alpha:g}, coupling_beta = "
-            f"{params.coupling_beta:g}, coupling_epsilon = {params.coupling_epsilon:g}: use "
-            "method='shooting'")
+def simple_bonds(params: LatticeParams) -> bool:
+    """Harmonic, unmodulated bonds: the coupling blocks are ``kappa`` times the identity
+    (and the ring's block elimination applies)."""
+    return not (params.coupling_alpha or params.coupling_beta or params.coupling_epsilon)
+
+
+def coupling_blocks(params: LatticeParams, basis: FourierBasis, coeffs: Array
+                    ) -> Array | None:
+    """``P_k[W_b''(r_b(t), t) phi_j]`` for every bond (shape (bonds, size, size), the
+    order of :func:`~floquet_breathers.model.energy.bond_sites`), or None for simple
+    bonds (``kappa I``).  With FPU or modulated bonds, bond ``b`` couples its sites by
+    ``-B_b`` and adds ``B_b`` to the diagonal block of each of them."""
+    if simple_bonds(params):
+        return None
+    u = basis.synthesize(np.asarray(coeffs, dtype=float))
+    return basis.product_blocks(bond_curvatures(params, u, basis.times))
 
 
 def bond_counts(params: LatticeParams) -> Array:
@@ -95,20 +109,40 @@ def bond_counts(params: LatticeParams) -> Array:
     return counts
 
 
-def onsite_blocks(params: LatticeParams, basis: FourierBasis, coeffs: Array) -> Array:
-    """Diagonal blocks dR_n/dc_n, shape (N, size, size), the bonds' ``kappa`` included."""
+def onsite_blocks(params: LatticeParams, basis: FourierBasis, coeffs: Array,
+                  coupling: Array | None = None) -> Array:
+    """Diagonal blocks dR_n/dc_n, shape (N, size, size), the bonds included: ``kappa``
+    times the number of bonds of the site, or the site's bonds' ``coupling`` blocks
+    (:func:`coupling_blocks`)."""
     u = basis.synthesize(np.asarray(coeffs, dtype=float))
     stiffness = force_jacobian_diagonal(params, u, basis.times)  # (M, N), even in t
     blocks = -basis.product_blocks(stiffness)
     k_w2 = (basis.harmonics * basis.omega) ** 2
     idx = np.arange(basis.size)
-    blocks[:, idx, idx] -= k_w2[None, :] - params.kappa * bond_counts(params)[:, None]
+    if coupling is None:
+        blocks[:, idx, idx] -= k_w2[None, :] - params.kappa * bond_counts(params)[:, None]
+        return blocks
+    blocks[:, idx, idx] -= k_w2[None, :]
+    left, right = bond_sites(params)
+    for sites in (left, right):
+        inside = (sites >= 0) & (sites < params.N)
+        np.add.at(blocks, sites[inside], coupling[inside])
     return blocks
 
 
-def assemble_dense(params: LatticeParams, blocks: Array) -> Array:
+def _bond_pairs(params: LatticeParams) -> tuple[Array, Array, Array]:
+    """(bond, left site, right site) of the bonds between two sites (no walls)."""
+    left, right = bond_sites(params)
+    inside = (left >= 0) & (right < params.N)
+    return np.flatnonzero(inside), left[inside], right[inside]
+
+
+def assemble_dense(params: LatticeParams, blocks: Array, coupling: Array | None = None
+                   ) -> Array:
     """The full Jacobian as a dense array from the on-site blocks and the coupling."""
     n_sites, size, _ = blocks.shape
+    if coupling is not None:
+        return assemble_sparse(params, blocks, coupling).toarray()
     jac = np.zeros((n_sites * size, n_sites * size))
     for n in range(n_sites):
         jac[n * size:(n + 1) * size, n * size:(n + 1) * size] = blocks[n]
@@ -120,10 +154,18 @@ def assemble_dense(params: LatticeParams, blocks: Array) -> Array:
     return jac
 
 
-def assemble_sparse(params: LatticeParams, blocks: Array) -> sp.csc_matrix:
+def assemble_sparse(params: LatticeParams, blocks: Array, coupling: Array | None = None
+                    ) -> sp.csc_matrix:
     """The full Jacobian as a CSC sparse matrix."""
     n_sites, size, _ = blocks.shape
     jac = sp.block_diag(list(blocks), format="csc")
+    if coupling is not None:
+        bonds, left, right = _bond_pairs(params)
+        off = sp.lil_matrix((n_sites * size, n_sites * size))
+        for b, n, m in zip(bonds, left, right, strict=True):
+            off[n * size:(n + 1) * size, m * size:(m + 1) * size] = -coupling[b]
+            off[m * size:(m + 1) * size, n * size:(n + 1) * size] = -coupling[b]
+        return (jac + off.tocsc()).tocsc()
     if params.kappa != 0:
         coupling = sp.kron(sp.csr_matrix(adjacency(params)), sp.identity(size))
         jac = (jac - params.kappa * coupling).tocsc()
@@ -145,10 +187,12 @@ def adjacency(params: LatticeParams) -> Array:
 def jacobian(params: LatticeParams, basis: FourierBasis, coeffs: Array,
              sparse: bool | None = None) -> Array | sp.csc_matrix:
     """dR/dc in the site-by-site ordering; dense or sparse (``None``: by size)."""
-    blocks = onsite_blocks(params, basis, coeffs)
+    coupling = coupling_blocks(params, basis, coeffs)
+    blocks = onsite_blocks(params, basis, coeffs, coupling)
     if sparse is None:
         sparse = blocks.shape[0] * blocks.shape[1] > DENSE_LIMIT
-    return assemble_sparse(params, blocks) if sparse else assemble_dense(params, blocks)
+    return (assemble_sparse(params, blocks, coupling) if sparse
+            else assemble_dense(params, blocks, coupling))
 
 
 LINEAR_SOLVERS = ("dense", "block", "sparse")
@@ -183,11 +227,18 @@ def _check_pivots(ratio: float, method: str) -> None:
         raise SingularJacobianError(f"{method} LU pivot ratio min|U_ii|/max|U_ii| = {ratio:.3g}")
 
 
-def apply_jacobian(params: LatticeParams, blocks: Array, x: Array) -> Array:
-    """J x for the block structure (on-site blocks, -kappa I to the chain neighbours)."""
+def apply_jacobian(params: LatticeParams, blocks: Array, x: Array,
+                   coupling: Array | None = None) -> Array:
+    """J x for the block structure (on-site blocks, -kappa I or the bonds' ``-coupling``
+    blocks to the chain neighbours)."""
     n_sites, size, _ = blocks.shape
     xs = x.reshape(n_sites, size)
     out = np.einsum("nkj,nj->nk", blocks, xs)
+    if coupling is not None:
+        bonds, left, right = _bond_pairs(params)
+        np.add.at(out, left, -np.einsum("bkj,bj->bk", coupling[bonds], xs[right]))
+        np.add.at(out, right, -np.einsum("bkj,bj->bk", coupling[bonds], xs[left]))
+        return out.ravel()
     if params.kappa != 0:
         neighbours = np.zeros_like(xs)
         neighbours[1:] += xs[:-1]
@@ -257,38 +308,41 @@ def memory_estimate(n_sites: int, size: int, method: str | None = None) -> int:
 
 
 def solve_linear(params: LatticeParams, blocks: Array, rhs: Array,
-                 method: str | None = None) -> LinearSolve:
+                 method: str | None = None, coupling: Array | None = None) -> LinearSolve:
     """Solve J x = rhs for the Jacobian given by its on-site blocks (module docstring).
 
     ``method``: ``"dense"`` (LAPACK LU of the assembled matrix), ``"block"`` (the ring
     block elimination :func:`_block_cyclic_solve`, verified by its residual and replaced
     by the sparse LU when inaccurate; rings only) or ``"sparse"`` (SuperLU); ``None``
     picks dense up to :data:`DENSE_LIMIT` unknowns, else block on a ring and sparse for
-    free or fixed ends.  Raises :class:`SingularJacobianError`.
+    free or fixed ends.  ``coupling``: the bond blocks of FPU or modulated bonds
+    (:func:`coupling_blocks`; the block elimination, written for ``kappa I``, then gives
+    way to the sparse LU).  Raises :class:`SingularJacobianError`.
     """
     n_sites, size, _ = blocks.shape
     if method is None:
         method = "dense" if n_sites * size <= DENSE_LIMIT else "block"
-    if method == "block" and not params.is_periodic:
+    if method == "block" and (not params.is_periodic or coupling is not None):
         method = "sparse"
     if method not in LINEAR_SOLVERS:
         raise ValueError(f"linear solver must be one of {LINEAR_SOLVERS}, got {method!r}")
     rhs = np.asarray(rhs, dtype=float)
     kappa = params.kappa
-    scale = float(np.max(np.abs(blocks).sum(axis=2))) + 2 * kappa
+    scale = float(np.max(np.abs(blocks).sum(axis=2))) + 2 * (
+        kappa if coupling is None else float(np.max(np.abs(coupling).sum(axis=2))))
 
     def rel_res(x: Array) -> float:
-        err = np.max(np.abs(apply_jacobian(params, blocks, x) - rhs))
+        err = np.max(np.abs(apply_jacobian(params, blocks, x, coupling) - rhs))
         return float(err / (scale * np.max(np.abs(x)) + np.max(np.abs(rhs)) + 1e-300))
 
     with warnings.catch_warnings():
         # singular or ill-conditioned factors are detected by the pivot ratio below
         warnings.simplefilter("ignore", sla.LinAlgWarning)
-        return _solve_linear(params, blocks, rhs, method, kappa, rel_res)
+        return _solve_linear(params, blocks, rhs, method, kappa, rel_res, coupling)
 
 
 def _solve_linear(params: LatticeParams, blocks: Array, rhs: Array, method: str, kappa: float,
-                  rel_res) -> LinearSolve:
+                  rel_res, coupling: Array | None) -> LinearSolve:
     if method == "block":
         try:
             x, ratio = _block_cyclic_solve(kappa, blocks, rhs)
@@ -300,13 +354,13 @@ def _solve_linear(params: LatticeParams, blocks: Array, rhs: Array, method: str,
                 return LinearSolve(x, "block", ratio, check)
         method = "sparse"  # fall back: pivoting across sites
     if method == "dense":
-        lu, piv = sla.lu_factor(assemble_dense(params, blocks), check_finite=False)
+        lu, piv = sla.lu_factor(assemble_dense(params, blocks, coupling), check_finite=False)
         ratio = _pivot_ratio(np.diag(lu))
         _check_pivots(ratio, "dense")
         x = sla.lu_solve((lu, piv), rhs, check_finite=False)
     else:
         try:
-            lu = spla.splu(assemble_sparse(params, blocks), permc_spec="MMD_AT_PLUS_A")
+            lu = spla.splu(assemble_sparse(params, blocks, coupling), permc_spec="MMD_AT_PLUS_A")
         except RuntimeError as exc:  # SuperLU: "Factor is exactly singular"
             raise SingularJacobianError(f"sparse LU failed ({exc})") from exc
         ratio = _pivot_ratio(lu.U.diagonal())

@@ -466,8 +466,9 @@ def _newton(params: LatticeParams, basis: FourierBasis, c: Array, tol: float, ma
                 "max-iterations", f"max |R| = {res:.3e} > tol = {tol:.1e} after {iterations} "
                 "Newton steps"), iterations, record
         try:
-            lin = fsys.solve_linear(params, fsys.onsite_blocks(params, basis, c),
-                                    -fsys.as_vector(r), linear_solver)
+            coupling = fsys.coupling_blocks(params, basis, c)
+            lin = fsys.solve_linear(params, fsys.onsite_blocks(params, basis, c, coupling),
+                                    -fsys.as_vector(r), linear_solver, coupling)
         except fsys.SingularJacobianError as exc:
             return c, history, HarmonicBalanceStatus.make(
                 "singular-jacobian", f"the Jacobian is singular at step {iterations} ({exc})",
@@ -595,10 +596,6 @@ def solve_harmonic_balance_raw(params: LatticeParams, period: float, family: str
     start = _time.perf_counter()
     family = normalize_family(family)
     check_reversible(params)
-    try:
-        fsys.check_coupling(params)
-    except ValueError as exc:
-        raise HarmonicBalanceError(str(exc)) from None
     m_m = modulation_periods(params, period)
     period = float(period)
     if not (tol > 0 and isinstance(max_iter, int) and max_iter >= 0):
