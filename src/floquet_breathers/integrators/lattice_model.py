@@ -21,12 +21,12 @@ from floquet_breathers.model.params import LatticeParams
 from floquet_breathers.model.potentials import UserPotential
 
 
-@lru_cache(maxsize=8)
+@lru_cache(maxsize=4)
 def kernel_model(params: LatticeParams) -> tuple:
     """The ``model`` tuple of :mod:`.kernels` (its ``MODEL_FIELDS``) for ``params``.
 
-    Cached per lattice (the site and bond phases cost 4 ms at N = 10^5); the kernels only
-    read its arrays.
+    Cached for the last four lattices (the site and bond phases cost 4 ms at N = 10^5,
+    and hold 32 N bytes); the kernels only read its arrays.
     """
     a, c, b0, b1 = params.onsite_coefficients
     shape = params.onsite
