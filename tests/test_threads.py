@@ -208,3 +208,34 @@ print(report.ok, [load_dict_result({str(tmp_path)!r} + f"/j{{i}}.h5")["i"] for i
                             cwd=root, timeout=300)
     assert result.returncode == 0, result.stderr
     assert result.stdout.split() == ["True", "[0,", "1]"], result.stdout + result.stderr
+
+
+def test_a_specialized_user_potential_runs_on_kernels_kept_out_of_the_disk_cache():
+    """Kernels compiled for a user potential's njit functions serve one process only;
+    kept in numba's disk cache they would pile up, and another process's entry could be
+    taken for a match and fail to load.  Built-in shapes and cfunc pointers stay cached."""
+    from numba import njit
+
+    from floquet_breathers.integrators import kernels
+    from floquet_breathers.integrators.lattice_model import kernel_model
+    from floquet_breathers.model.potentials import UserPotential
+
+    value = njit(lambda u: 0.5 * u * u + 0.25 * u**4)
+    slope = njit(lambda u: u + u**3)
+    curvature = njit(lambda u: 1.0 + 3 * u * u)
+    lattice = LatticeParams(N=6, kappa=0.1, Omega=0.3, h=0.5, potential="phi4(beta=1)",
+                            delta=0.05)
+    user = lattice.with_(potential=UserPotential(value, slope, curvature, label="quartic"))
+    pointers = lattice.with_(potential=UserPotential(value, slope, curvature,
+                                                     label="quartic", specialize=False))
+    assert kernels.for_model(kernel_model(user)) is kernels.UNCACHED
+    assert kernels.for_model(kernel_model(lattice)) is kernels
+    assert kernels.for_model(kernel_model(pointers)) is kernels
+    for name in ("evolve_tangent", "evolve_tangent_threaded", "evolve_tangent_blocks",
+                 "record_curvatures", "sample_energies", "sample_energies_threaded"):
+        assert type(getattr(kernels.UNCACHED, name)._cache).__name__ == "NullCache", name
+        assert type(getattr(kernels, name)._cache).__name__ != "NullCache", name
+    u0 = np.linspace(-0.5, 0.5, 6)
+    a = integrate(user, u0, np.zeros(6), 10.0, 0.05)
+    b = integrate(pointers, u0, np.zeros(6), 10.0, 0.05)
+    assert np.max(np.abs(a.u - b.u)) < 1e-13 and a.max_relative_k_error < 1e-10

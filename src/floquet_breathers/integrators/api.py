@@ -189,10 +189,11 @@ def _run_state(u: np.ndarray, p: np.ndarray, energy: np.ndarray, t0: float, dt: 
     already taken)."""
     none = np.empty((u.shape[0], 0))
     row = np.empty(0)
-    kernel = kernels.evolve_tangent
+    compiled = kernels.for_model(c.model)
+    kernel = compiled.evolve_tangent
     if used > 1:
         apply_threads(used)
-        kernel = kernels.evolve_tangent_threaded
+        kernel = compiled.evolve_tangent_threaded
     return int(kernel(u, p, energy, none, none, row, row, False, t0, dt, n_steps, c.kick,
                       c.drift, c.stage_time, c.fsal, c.model, steps_per_sample, u_out, p_out,
                       e_out, int(first_step)))
@@ -232,16 +233,17 @@ def propagate_tangent(params: LatticeParams, u0, p0, t0: float, duration: float,
     c = _Compiled.build(params, get_scheme(scheme))
     energy = np.zeros(1)
     used = threads_for(n, m, threads)
+    compiled = kernels.for_model(c.model)
     if used == 1:
-        kernels.evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, float(t0),
-                               duration / n_steps, int(n_steps), c.kick, c.drift, c.stage_time,
-                               c.fsal, c.model, 0, kernels.NO_SAMPLES, kernels.NO_SAMPLES,
-                               kernels.NO_ENERGIES, 0)
+        compiled.evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, float(t0),
+                                duration / n_steps, int(n_steps), c.kick, c.drift,
+                                c.stage_time, c.fsal, c.model, 0, kernels.NO_SAMPLES,
+                                kernels.NO_SAMPLES, kernels.NO_ENERGIES, 0)
     else:
         apply_threads(used)
-        kernels.evolve_tangent_blocks(u, p, energy, du, dp, dt_row, de_row, extended, float(t0),
-                                      duration / n_steps, int(n_steps), c.kick, c.drift,
-                                      c.stage_time, c.fsal, c.model, used)
+        compiled.evolve_tangent_blocks(u, p, energy, du, dp, dt_row, de_row, extended,
+                                       float(t0), duration / n_steps, int(n_steps), c.kick,
+                                       c.drift, c.stage_time, c.fsal, c.model, used)
     if extended:
         out = np.vstack([du, dt_row[None, :], dp, de_row[None, :]])
     else:
@@ -304,9 +306,9 @@ def record_orbit(params: LatticeParams, u0, p0, t0: float, duration: float, n_st
     u, p = _state(params, u0, p0)
     energy = np.zeros(1)
     curvatures = np.empty((rows, params.N))
-    used = kernels.record_curvatures(u, p, energy, float(t0), duration / n_steps, int(n_steps),
-                                     c.kick, c.drift, c.stage_time, c.fsal, c.model,
-                                     curvatures)
+    used = kernels.for_model(c.model).record_curvatures(
+        u, p, energy, float(t0), duration / n_steps, int(n_steps), c.kick, c.drift,
+        c.stage_time, c.fsal, c.model, curvatures)
     return RecordedOrbit(params, chosen, float(duration), int(n_steps), curvatures[:used], u, p,
                          float(energy[0]))
 

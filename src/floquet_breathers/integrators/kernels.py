@@ -33,12 +33,14 @@ and the state with its tangent; the physics of a site is in the inline helpers
 from __future__ import annotations
 
 import math
+import sys
 import types
 import warnings
 from typing import Any
 
 import numpy as np
 from numba import cfunc, njit, prange
+from numba.core.dispatcher import Dispatcher
 from numba.core.errors import NumbaExperimentalFeatureWarning
 
 from floquet_breathers.model.potentials import (
@@ -472,11 +474,13 @@ def _evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt, n_st
     return written
 
 
-def _twin(function: Any, name: str) -> Any:
-    """``function`` under another name.  Numba's on-disk cache is keyed by the function's
-    qualified name and line, not by the ``parallel`` option: two dispatchers of one
-    function would load each other's machine code (the threaded twin the serial one)."""
-    twin = types.FunctionType(function.__code__.replace(co_name=name), function.__globals__,
+def _twin(function: Any, name: str, names: dict[str, Any] | None = None) -> Any:
+    """``function`` under another name (and, with ``names``, with those globals replaced).
+    Numba's on-disk cache is keyed by the function's qualified name and line, not by the
+    ``parallel`` option: two dispatchers of one function would load each other's machine
+    code (the threaded twin the serial one)."""
+    scope = function.__globals__ if names is None else {**function.__globals__, **names}
+    twin = types.FunctionType(function.__code__.replace(co_name=name), scope,
                               name, function.__defaults__, function.__closure__)
     twin.__qualname__ = name
     twin.__doc__ = function.__doc__
@@ -727,3 +731,40 @@ def warm_up(threaded: bool = False) -> None:
         sample_energies_threaded(out, out, np.zeros(1), model, out.copy(), True)
         evolve_tangent_blocks(u, p, e, np.eye(3), np.zeros((3, 3)), np.zeros(3), np.zeros(3),
                               True, 0.0, 0.1, 1, k, d, c, True, model, 2)
+
+
+def _uncached_kernels() -> types.SimpleNamespace:
+    """The kernels again, compiled without numba's on-disk cache.
+
+    A specialized user potential puts njit dispatchers in the model tuple: a kernel is
+    then compiled for these very functions, once per process, and the cache could not
+    serve another process anyway.  Written to the cache, such entries pile up, and an
+    entry of another process whose functions sat at the same address is taken for a
+    match and fails to load ("underlying object has vanished").
+    """
+    serial = njit(cache=False)(_twin(_evolve_tangent, "_evolve_tangent_user"))
+    return types.SimpleNamespace(
+        evolve_tangent=serial,
+        evolve_tangent_threaded=njit(cache=False, parallel=True)(
+            _twin(_evolve_tangent, "_evolve_tangent_user_threaded")),
+        evolve_tangent_blocks=njit(cache=False, parallel=True)(
+            _twin(evolve_tangent_blocks.py_func, "evolve_tangent_blocks_user",
+                  {"evolve_tangent": serial})),
+        record_curvatures=njit(cache=False)(
+            _twin(record_curvatures.py_func, "record_curvatures_user")),
+        replay_tangent=replay_tangent,
+        sample_energies=njit(cache=False)(_twin(_sample_energies, "_sample_energies_user")),
+        sample_energies_threaded=njit(cache=False, parallel=True)(
+            _twin(_sample_energies, "_sample_energies_user_threaded")))
+
+
+#: The kernels for models holding a specialized user potential (:func:`for_model`).
+UNCACHED = _uncached_kernels()
+
+
+def for_model(model: tuple) -> Any:
+    """The kernels to run ``model`` with: this module's (cached on disk), or
+    :data:`UNCACHED` when the model holds njit dispatchers (a specialized user
+    potential, compiled once per process)."""
+    return UNCACHED if isinstance(model[MODEL_FIELDS.index("user_value")], Dispatcher) \
+        else sys.modules[__name__]

@@ -58,11 +58,13 @@ def _evaluate(params: LatticeParams, times, u, p, local: bool, threads: int | No
                                              (u2.shape[0],)))
     out = np.empty(u2.shape) if local else np.empty((0, 0))
     used = min(threads_for(params.N * u2.shape[0], threads=threads), u2.shape[0])
-    kernel = kernels.sample_energies
+    model = kernel_model(params)
+    compiled = kernels.for_model(model)
+    kernel = compiled.sample_energies
     if used > 1:
         apply_threads(used)
-        kernel = kernels.sample_energies_threaded
-    total = kernel(u2, p2, t, kernel_model(params), out, local)
+        kernel = compiled.sample_energies_threaded
+    total = kernel(u2, p2, t, model, out, local)
     if u.ndim == 1:
         return out.reshape(-1), total.reshape(())
     return out, total

@@ -380,10 +380,10 @@ class UserPotential(Potential):
         ``V'`` against central differences of ``V`` and ``V''`` against those of ``V'``.
     specialize : bool
         ``True`` (default): the kernels are compiled for these functions (inlined; as fast
-        as a built-in potential), once per process at first use (several seconds, and
-        numba's cache keeps one more entry per process).  ``False``: the kernels call the
-        functions through pointers (no compile time, about half the speed of a built-in
-        shape of the same cost).
+        as a built-in potential), once per process at first use (several seconds; kept out
+        of numba's disk cache, which could not serve another process).  ``False``: the
+        kernels call the functions through pointers (no compile time, about half the speed
+        of a built-in shape of the same cost).
 
     Raises
     ------
