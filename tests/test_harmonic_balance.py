@@ -74,6 +74,18 @@ def test_basis_projection_inverts_synthesis_and_products_match_matrices(family, 
 
 
 # -- Jacobian against finite differences ----------------------------------------------------
+def _central_differences(params, basis, x, eps=1e-6):
+    """dR/dc by central differences of the residual, column by column."""
+    columns = []
+    for j in range(x.size):
+        dx = np.zeros_like(x)
+        dx[j] = eps
+        plus = fsys.residual(params, basis, fsys.as_coefficients(x + dx, basis, params.N))
+        minus = fsys.residual(params, basis, fsys.as_coefficients(x - dx, basis, params.N))
+        columns.append(fsys.as_vector(plus - minus) / (2 * eps))
+    return np.array(columns).T
+
+
 @pytest.mark.parametrize("family", ["in", "quad"])
 def test_analytic_jacobian_matches_central_differences(family):
     params = LatticeParams(N=4, kappa=0.05, Omega=0.45, d2=0.7)
@@ -84,14 +96,7 @@ def test_analytic_jacobian_matches_central_differences(family):
     coeffs[:, 1] *= 4  # a large-amplitude site: strongly nonlinear stiffness
     jac = fsys.jacobian(params, basis, coeffs, sparse=False)
     x = fsys.as_vector(coeffs)
-    fd = np.empty_like(jac)
-    eps = 1e-6
-    for j in range(x.size):
-        dx = np.zeros_like(x)
-        dx[j] = eps
-        plus = fsys.residual(params, basis, fsys.as_coefficients(x + dx, basis, params.N))
-        minus = fsys.residual(params, basis, fsys.as_coefficients(x - dx, basis, params.N))
-        fd[:, j] = fsys.as_vector(plus - minus) / (2 * eps)
+    fd = _central_differences(params, basis, x)
     rel = np.max(np.abs(jac - fd)) / np.max(np.abs(jac))
     assert rel < 1e-6, rel
     sparse = fsys.jacobian(params, basis, coeffs, sparse=True).toarray()
@@ -113,14 +118,7 @@ def test_jacobian_of_fpu_and_modulated_bonds_matches_central_differences(bonds, 
     coeffs[:, 2] *= 4
     jac = fsys.jacobian(params, basis, coeffs, sparse=False)
     x = fsys.as_vector(coeffs)
-    fd = np.empty_like(jac)
-    eps = 1e-6
-    for j in range(x.size):
-        dx = np.zeros_like(x)
-        dx[j] = eps
-        plus = fsys.residual(params, basis, fsys.as_coefficients(x + dx, basis, params.N))
-        minus = fsys.residual(params, basis, fsys.as_coefficients(x - dx, basis, params.N))
-        fd[:, j] = fsys.as_vector(plus - minus) / (2 * eps)
+    fd = _central_differences(params, basis, x)
     assert np.max(np.abs(jac - fd)) / np.max(np.abs(jac)) < 1e-6
     coupling = fsys.coupling_blocks(params, basis, coeffs)
     blocks = fsys.onsite_blocks(params, basis, coeffs, coupling)
