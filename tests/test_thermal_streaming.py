@@ -14,6 +14,7 @@ import pytest
 from test_streaming import _exe, run_whole_and_killed
 
 from floquet_breathers.cli.main import main
+from floquet_breathers.io.hdf5 import iterate_rows
 from floquet_breathers.model import LatticeParams
 from floquet_breathers.spectral.xtdft import XtdftAccumulator, xtdft
 from floquet_breathers.thermal import ThermalRun, ThermalSetup, random_state, run_from_state
@@ -180,6 +181,15 @@ def test_a_record_left_on_disk_is_analysed_like_the_record_in_memory(tmp_path, m
         assert tests[0].n_samples == tests[1].n_samples
         assert tests[0].statistic == pytest.approx(tests[1].statistic, rel=1e-9)
     assert np.max(np.abs(disk.dispersion().intensity - memory.dispersion().intensity)) < 1e-12
+    # mu and P(t) are read once and kept; what a caller does to the returned P stays there
+    reads = []
+    monkeypatch.setattr(thermal_run, "iterate_rows",
+                        lambda *a, **k: reads.append(1) or iterate_rows(*a, **k))
+    fresh = ThermalRun.load(tmp_path / "th.h5", in_memory=False)
+    first = fresh.participation(True)
+    first[:] = 0.0
+    assert np.array_equal(fresh.participation(True), memory.participation(True))
+    assert fresh.mu(True) == fresh.mu(True) == disk.mu(True) and len(reads) == 2
     (w_disk, s_disk), (w_mem, s_mem) = disk.site_summed_spectrum(), memory.site_summed_spectrum()
     assert np.array_equal(w_disk, w_mem) and np.allclose(s_disk, s_mem, rtol=1e-12, atol=0)
     times, e, group = disk.energy_rows(max_rows=100, max_sites=8)

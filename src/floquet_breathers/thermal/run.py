@@ -169,6 +169,9 @@ class ThermalRun:
     wall_time: float = 0.0
     status: str = "ok"
     metadata: dict = field(default_factory=dict)
+    # mu and P(t) of the record, kept once computed: each is a pass over the record, read
+    # from the file when the record stays on disk, and the analyses ask for them repeatedly
+    _memo: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     # -- derived quantities ------------------------------------------------------------------
     @property
@@ -234,8 +237,11 @@ class ThermalRun:
 
     def participation(self, outside_core: bool = False) -> np.ndarray:
         """P(t) over the record (on the sites outside the core when asked)."""
-        parts = [participation(e) for _, e in self._energy_chunks(outside_core)]
-        return np.concatenate(parts) if parts else np.zeros(0)
+        key = ("participation", bool(outside_core))
+        if key not in self._memo:
+            parts = [participation(e) for _, e in self._energy_chunks(outside_core)]
+            self._memo[key] = np.concatenate(parts) if parts else np.zeros(0)
+        return self._memo[key].copy()
 
     def participation_path(self, outside_core: bool = False) -> tuple[np.ndarray, np.ndarray]:
         """(t, P(t)) from t = 0 through thermalization and record."""
@@ -249,6 +255,12 @@ class ThermalRun:
 
     def mu(self, outside_core: bool = False) -> float:
         """mu = <p_n^2> over the record (twice the mean kinetic energy)."""
+        key = ("mu", bool(outside_core))
+        if key not in self._memo:
+            self._memo[key] = self._mean_square_momentum(outside_core)
+        return self._memo[key]
+
+    def _mean_square_momentum(self, outside_core: bool) -> float:
         select = self._select(outside_core)
         if self.times.size <= self._rows_per_chunk():  # one chunk: numpy's mean
             return temperature(np.asarray(self.p)[:, select])
