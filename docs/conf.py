@@ -36,8 +36,8 @@ suppress_warnings = ["ref.python"]
 
 def write_gallery() -> None:
     """gallery.rst: every registered figure with the report's caption."""
-    from floquet_breathers.figures.registry import figure_specs
-    from floquet_breathers.figures.report import NOTE_BY_LABEL
+    from floquet_breathers.paper.registry import figure_specs
+    from floquet_breathers.paper.report import NOTE_BY_LABEL
 
     lines = ["Gallery", "=======", "",
              "The figures ``floquet-breathers reproduce --quick`` makes, with the paper's "

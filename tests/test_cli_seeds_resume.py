@@ -15,10 +15,11 @@ from matplotlib.figure import Figure
 
 from floquet_breathers.cli.main import main
 from floquet_breathers.continuation import Branch
-from floquet_breathers.figures import reproduce as rep
-from floquet_breathers.figures.registry import FigureSpec
 from floquet_breathers.integrators import Trajectory
 from floquet_breathers.orbits import Breather
+from floquet_breathers.paper import datafile
+from floquet_breathers.paper import reproduce as rep
+from floquet_breathers.paper.registry import FigureSpec
 
 EXE = str(Path(sys.executable).with_name("floquet-breathers"))
 
@@ -108,14 +109,14 @@ def test_reproduce_recomputes_data_of_another_mode_or_code(tmp_path, monkeypatch
         fig.add_subplot().plot(data["x"])
         return fig
 
-    monkeypatch.setattr(rep, "figure_specs",
+    monkeypatch.setattr(rep, "registered_specs",
                         lambda: {"fig_a": FigureSpec("fig_a", "a", compute, plot)})
     assert rep.reproduce(tmp_path, quick=True)[0].status == "made"
     assert rep.reproduce(tmp_path, quick=True)[0].status == "reused"
     full = rep.reproduce(tmp_path, quick=False)[0]
     assert full.status == "made" and "made in quick mode, this run is full" in full.note
-    assert rep.load_figure_data(full.data_path)["x"][-1] == 2.0
-    monkeypatch.setattr(rep, "code_version", lambda: "9.9 git feedbeef")
+    assert datafile.load_figure_data(full.data_path)["x"][-1] == 2.0
+    monkeypatch.setattr(datafile, "current_code_version", lambda: "9.9 git feedbeef")
     again = rep.reproduce(tmp_path, quick=False)[0]
     assert again.status == "made" and "this is 9.9 git feedbeef" in again.note
     assert calls == [True, False, False]
@@ -124,7 +125,7 @@ def test_reproduce_recomputes_data_of_another_mode_or_code(tmp_path, monkeypatch
 def test_reproduce_refuses_non_finite_figure_data(tmp_path, monkeypatch):
     spec = FigureSpec("fig_bad", "bad", lambda quick: {"x": np.array([1.0, math.inf])},
                       lambda data: Figure())
-    monkeypatch.setattr(rep, "figure_specs", lambda: {"fig_bad": spec})
+    monkeypatch.setattr(rep, "registered_specs", lambda: {"fig_bad": spec})
     outcome = rep.reproduce(tmp_path)[0]
     assert outcome.status.startswith("failed") and "non-finite" in outcome.status
     assert not outcome.data_path.exists()

@@ -9,11 +9,11 @@ import pytest
 from matplotlib.collections import PathCollection
 from matplotlib.figure import Figure
 
-import floquet_breathers.figures.fig_phonon_band_breathers as fig_panorama
+import floquet_breathers.paper.figures.fig_phonon_band_breathers as fig_panorama
 from floquet_breathers.continuation import ContinuationOptions, continue_in_frequency
-from floquet_breathers.figures.registry import figure_specs
-from floquet_breathers.figures.reproduce import make_figure
 from floquet_breathers.orbits import BreatherProblem
+from floquet_breathers.paper.registry import figure_specs
+from floquet_breathers.paper.reproduce import make_figure
 from floquet_breathers.plotting.continuation import (
     band_strips,
     draw_band_replicas,

@@ -14,10 +14,10 @@ import numpy as np
 import pytest
 from matplotlib.figure import Figure
 
-from floquet_breathers.figures import _breather_data as bd
-from floquet_breathers.figures.registry import FIGURE_MODULES
-from floquet_breathers.figures.reproduce import load_figure_data, save_figure_data
 from floquet_breathers.model.params import LatticeParams
+from floquet_breathers.paper.datafile import load_figure_data, save_figure_data
+from floquet_breathers.paper.figures import _breather_data as bd
+from floquet_breathers.paper.registry import FIGURE_MODULES
 from floquet_breathers.stability import floquet_spectrum
 
 #: Module -> number of top-level axes of its figure (insets are child axes).
@@ -36,7 +36,7 @@ def figures(tmp_path_factory):
     out = tmp_path_factory.mktemp("breather_figures")
     result = {}
     for name in AXES:
-        module = importlib.import_module(f"floquet_breathers.figures.{name}")
+        module = importlib.import_module(f"floquet_breathers.paper.figures.{name}")
         data = module.compute(True)
         path = save_figure_data(out / f"{name}.h5", module.SPEC.label, data)
         result[name] = (data, load_figure_data(path))
@@ -56,7 +56,7 @@ def multipliers(data, prefix=""):
 def test_modules_are_registered_under_their_labels():
     for name in AXES:
         assert name in FIGURE_MODULES
-        module = importlib.import_module(f"floquet_breathers.figures.{name}")
+        module = importlib.import_module(f"floquet_breathers.paper.figures.{name}")
         assert module.SPEC.label == name and module.SPEC.title
 
 
@@ -77,7 +77,7 @@ def test_data_is_flat_and_survives_the_file(figures, name):
 
 @pytest.mark.parametrize("name", list(AXES))
 def test_plot_draws_from_the_loaded_data(figures, name):
-    module = importlib.import_module(f"floquet_breathers.figures.{name}")
+    module = importlib.import_module(f"floquet_breathers.paper.figures.{name}")
     data = loaded(figures, name)
     fig = module.SPEC.plot(data)
     assert isinstance(fig, Figure)

@@ -1,7 +1,8 @@
 """The report page in a real browser: headless Chromium through chromedriver (selenium).
 
 Checks that every image loads (naturalWidth > 0), that every local link and anchor
-resolves, that the console shows no errors, and saves a screenshot next to the page.
+resolves, that the console shows no errors, and saves a screenshot (the page of the
+synthetic results folder of ``synthetic_results``).
 Skipped, with the way to install it, when Chromium or chromedriver is missing
 (``bash scripts/setup-browser.sh`` as root, or ``apt-get install chromium
 chromium-driver``); CI installs it.
@@ -47,14 +48,15 @@ def browser():
         shutil.rmtree(profile, ignore_errors=True)
 
 
-def test_report_page_loads_every_image_and_link(browser, quick_report):
-    page = quick_report / "index.html"
+def test_report_page_loads_every_image_and_link(browser, synthetic_results, tmp_path):
+    page = synthetic_results / "index.html"
     browser.get(page.as_uri())
     assert "Floquet breathers" in browser.title
     images = browser.execute_script(
         "return Array.from(document.images).map(i => [i.getAttribute('src'), i.complete, "
         "i.naturalWidth]);")
-    assert len(images) >= 17  # the 16 figures and the claims summary
+    # every figure with a data file and the claims summary
+    assert len(images) == len(list(synthetic_results.glob("*.png")))
     broken = [src for src, complete, width in images if not (complete and width > 0)]
     assert not broken, f"images that did not load: {broken}"
     links = browser.execute_script(
@@ -73,6 +75,6 @@ def test_report_page_loads_every_image_and_link(browser, quick_report):
     assert not missing, f"broken local links: {missing}"
     errors = [entry for entry in browser.get_log("browser") if entry["level"] == "SEVERE"]
     assert not errors, f"console errors: {errors}"
-    shot = quick_report / "index.png"
+    shot = tmp_path / "index.png"
     browser.save_screenshot(str(shot))
     assert shot.stat().st_size > 10_000

@@ -2,12 +2,17 @@
 
 from __future__ import annotations
 
+import ast
+from pathlib import Path
+
 import numpy as np
 import pytest
 from matplotlib.figure import Figure
 
-from floquet_breathers.figures import reproduce as rep
-from floquet_breathers.figures.registry import FigureSpec, figure_specs
+import floquet_breathers
+from floquet_breathers.paper import reproduce as rep
+from floquet_breathers.paper.datafile import load_figure_data
+from floquet_breathers.paper.registry import FigureSpec, figure_specs
 
 
 def _specs(calls: list[str]) -> dict[str, FigureSpec]:
@@ -31,11 +36,11 @@ def _specs(calls: list[str]) -> dict[str, FigureSpec]:
 
 def test_reproduce_saves_reuses_and_isolates_failures(tmp_path, monkeypatch):
     calls: list[str] = []
-    monkeypatch.setattr(rep, "figure_specs", lambda: _specs(calls))
+    monkeypatch.setattr(rep, "registered_specs", lambda: _specs(calls))
     first = {o.label: o for o in rep.reproduce(tmp_path, quick=True)}
     assert first["fig_ok"].status == "made" and first["fig_ok"].image_path.stat().st_size > 0
     assert first["fig_bad"].status.startswith("failed: RuntimeError: no convergence")
-    data = rep.load_figure_data(first["fig_ok"].data_path)
+    data = load_figure_data(first["fig_ok"].data_path)
     assert data["quick"] is True or data["quick"] == 1
     assert np.array_equal(data["x"], np.linspace(0, 1, 5))
     again = {o.label: o for o in rep.reproduce(tmp_path, quick=True, only=["fig_ok"])}
@@ -74,7 +79,7 @@ def test_paper_convention_draws_the_mirrored_figure(tmp_path, monkeypatch):
                                  plot("ours"), paper_plot=plot("paper")),
              "fig_plain": FigureSpec("fig_plain", "plain", lambda quick: {"x": np.arange(3.0)},
                                      plot("plain"))}
-    monkeypatch.setattr(rep, "figure_specs", lambda: specs)
+    monkeypatch.setattr(rep, "registered_specs", lambda: specs)
     rep.reproduce(tmp_path, quick=True)
     rep.reproduce(tmp_path, quick=True, paper_convention=True)
     assert drawn == ["ours", "plain", "paper", "plain"]
@@ -82,7 +87,7 @@ def test_paper_convention_draws_the_mirrored_figure(tmp_path, monkeypatch):
 
 def test_fig_mod_spt_paper_convention_mirrors_q():
     """The paper-convention panel draws every band at 2 pi - q of ours."""
-    from floquet_breathers.figures import fig_mod_spt
+    from floquet_breathers.paper.figures import fig_mod_spt
 
     q = np.linspace(0, 2 * np.pi, 64, endpoint=False)
     w = np.linspace(0.5, 1.6, 40)
@@ -106,3 +111,54 @@ def test_fig_mod_spt_paper_convention_mirrors_q():
     # and the bands are not mirror-symmetric, so the check could fail
     self_gap = np.min(np.abs(ours_xy[:, None, :] - mirrored[None, :, :]).max(axis=2), axis=1)
     assert np.max(self_gap) > 1e-3
+
+
+def test_claims_are_registered_like_a_figure():
+    """``reproduce`` makes the claims data after the figures, from the same registry."""
+    from floquet_breathers.paper.registry import registered_specs
+
+    specs = registered_specs()
+    assert list(specs) == [*figure_specs(), "claims"]
+    claims = specs["claims"]
+    assert callable(claims.compute) and callable(claims.plot)
+    assert list(rep.select_specs(["claims"])) == ["claims"]
+
+
+def _imports(path) -> set[str]:
+    """The floquet_breathers modules (and module.name) a source file imports, lazily or not."""
+    names: set[str] = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.ImportFrom) and node.module:
+            names |= {node.module, *(f"{node.module}.{a.name}" for a in node.names)}
+        elif isinstance(node, ast.Import):
+            names |= {a.name for a in node.names}
+    return {n for n in names if n.startswith("floquet_breathers.")}
+
+
+def test_the_library_does_not_import_the_paper_application():
+    """Only the command line (and the package root's lazy ``reproduce``) import
+    ``floquet_breathers.paper``; inside it, the modules import each other without a
+    circle (datafile and families are leaves, the report never imports reproduce)."""
+    root = Path(floquet_breathers.__file__).parent
+    upward = [str(p.relative_to(root)) for p in root.rglob("*.py")
+              if p.relative_to(root).parts[0] not in ("paper", "cli", "__init__.py")
+              and any(n.startswith("floquet_breathers.paper") for n in _imports(p))]
+    assert not upward
+    modules = {".".join(("floquet_breathers", *p.relative_to(root).with_suffix("").parts)): p
+               for p in (root / "paper").rglob("*.py") if p.name != "__init__.py"}
+    graph = {m: {n for n in _imports(p) if n in modules and n != m} for m, p in modules.items()}
+    assert not graph["floquet_breathers.paper.datafile"]
+    assert not graph["floquet_breathers.paper.families"]
+    assert "floquet_breathers.paper.reproduce" not in graph["floquet_breathers.paper.report"]
+    done: set[str] = set()
+
+    def visit(module: str, path: tuple[str, ...]) -> None:
+        assert module not in path, f"import circle {' -> '.join((*path, module))}"
+        if module in done:
+            return
+        for dep in graph[module]:
+            visit(dep, (*path, module))
+        done.add(module)
+
+    for module in graph:
+        visit(module, ())

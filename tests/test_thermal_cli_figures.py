@@ -82,7 +82,7 @@ def test_thermalize_command_errors(tmp_path, capsys):
 
 def test_fig_mod_spt_quick_data():
     """Quick fig_mod_spt: most weight on the bands; exact Hill bands at least as good."""
-    from floquet_breathers.figures import fig_mod_spt
+    from floquet_breathers.paper.figures import fig_mod_spt
 
     data = fig_mod_spt.compute(True)
     assert data["intensity"].shape == (data["w"].size, 120)
@@ -96,7 +96,7 @@ def test_fig_mod_spt_quick_data():
 
 def test_fig_thermalbreather_quick_data():
     """Quick noisy system: the breather core keeps most energy, outside P near (N-11)/2."""
-    from floquet_breathers.figures import fig_thermalbreather
+    from floquet_breathers.paper.figures import fig_thermalbreather
 
     data = fig_thermalbreather.compute(True)
     assert data["source"].startswith("exact breather")

@@ -139,7 +139,7 @@ def test_line_band_crossings_solve_the_resonance(free):
 def test_the_wing_sits_where_a_resonant_line_crosses_the_band(free):
     """Paper Sec. 4.A: the far field's strongest phonon is at a line-band crossing (within
     one ring wave number and two frequency bins)."""
-    from floquet_breathers.figures._traveling_data import orbit_fields
+    from floquet_breathers.paper.figures._traveling_data import orbit_fields
 
     data = orbit_fields(free, quick=True)
     peak, nearest = data["wing_peak"], data["wing_nearest_crossing"]

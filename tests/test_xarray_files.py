@@ -98,7 +98,7 @@ def test_xarray_opens_every_kind(kind, written):
 
 
 def test_figure_data_and_sweep_records(tmp_path):
-    from floquet_breathers.figures.reproduce import save_figure_data
+    from floquet_breathers.paper.datafile import save_figure_data
     from floquet_breathers.sweeps.jobs import save_result
 
     path = tmp_path / "fig.h5"

@@ -83,7 +83,7 @@ _EXPORTS: dict[str, str] = {
     "run_sweep": "floquet_breathers.sweeps.runner",
     "PanoramaSpec": "floquet_breathers.sweeps.panorama",
     "run_panorama": "floquet_breathers.sweeps.panorama",
-    "reproduce": "floquet_breathers.figures.reproduce",
+    "reproduce": "floquet_breathers.paper.reproduce",
     "parse_potential": "floquet_breathers.model.potentials",
     "UserPotential": "floquet_breathers.model.potentials",
     "integrate_stream": "floquet_breathers.integrators.api",
@@ -164,7 +164,6 @@ if TYPE_CHECKING:  # for type checkers and IDEs; at run time the names load on f
     from floquet_breathers.continuation.options import ContinuationOptions
     from floquet_breathers.continuation.switching import switch_branch
     from floquet_breathers.continuation.two_parameter import continue_event
-    from floquet_breathers.figures.reproduce import reproduce
     from floquet_breathers.integrators.api import (
         evolve,
         integrate,
@@ -185,6 +184,7 @@ if TYPE_CHECKING:  # for type checkers and IDEs; at run time the names load on f
     from floquet_breathers.orbits.ratio import FrequencyRatio
     from floquet_breathers.orbits.traveling import TravelingBreather, find_traveling_breather
     from floquet_breathers.orbits.traveling_problem import TravelingProblem
+    from floquet_breathers.paper.reproduce import reproduce
     from floquet_breathers.spectral.bands import first_order_bands
     from floquet_breathers.spectral.hill import floquet_bloch_bands
     from floquet_breathers.spectral.hill import floquet_bloch_bands as bands

@@ -14,7 +14,7 @@ from floquet_breathers.cli.common import (
 
 def _labels(text: str) -> list[str]:
     """``--only``: comma-separated registered labels (checked before anything is made)."""
-    from floquet_breathers.figures.reproduce import select_specs
+    from floquet_breathers.paper.reproduce import select_specs
 
     labels = [s.strip() for s in text.split(",") if s.strip()]
     if not labels:
@@ -52,8 +52,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from floquet_breathers.figures.registry import figure_specs
-    from floquet_breathers.figures.reproduce import reproduce
+    from floquet_breathers.paper.registry import figure_specs
+    from floquet_breathers.paper.reproduce import reproduce
 
     if args.list:
         for label, spec in figure_specs().items():

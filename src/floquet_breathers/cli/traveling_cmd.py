@@ -262,7 +262,7 @@ def run_traveling(args: argparse.Namespace) -> int:
 
 
 def _plot(orbit: TravelingBreather, path: Path) -> None:
-    from floquet_breathers.figures._traveling_data import orbit_fields, panel_title
+    from floquet_breathers.paper.figures._traveling_data import orbit_fields, panel_title
     from floquet_breathers.plotting.traveling import plot_traveling_panels
 
     data = orbit_fields(orbit, quick=True)

@@ -4,17 +4,15 @@
   Okabe-Ito palette, Krein and stability-class markers, panel letters, the quick-run
   tag, PDF + 300 dpi PNG saving), used by every figure;
 * :mod:`.floquet` - multipliers on the unit circle and along a parameter, Krein-coloured;
-* :mod:`.paper_breathers` - panels of the breather figures from saved arrays (profile,
-  multipliers, eigenvector, coordinates, H(t), spectra, XTDFT maps);
 * :mod:`.breather` - the one-figure summary of a breather (``breather --plot``);
 * :mod:`.continuation` - multiplier evolution along a branch, stability strips and
   legends, panoramas over the band replicas;
 * :mod:`.dispersion` - XTDFT contour maps with band overlays (broken at gaps), the q
   convention note and its mirror, site spectra;
 * :mod:`.bands` - first-order and exact Floquet-Bloch bands with visibility shading;
-* :mod:`.thermal` - P(t), local-energy histograms, energy density;
-* :mod:`.claims` - the summary figure of the claims data (symmetric families, n_T list,
-  phonon background).
+* :mod:`.thermal` - P(t), local-energy histograms, energy density.
+
+The panels specific to the paper's figures are in :mod:`floquet_breathers.paper.plots`.
 
 Conventions (Krein colours, stability classes, sign of q) are in the documentation's
 conventions page.

@@ -8,13 +8,14 @@ work headless (saved through the Agg canvas).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
-from floquet_breathers.plotting.style import KREIN_STYLE, styled
+from floquet_breathers.plotting.style import KREIN_STYLE, legend_above, styled
 from floquet_breathers.stability.spectrum import FloquetSpectrum
 
 
@@ -116,3 +117,47 @@ def plot_multiplier_evolution(spectra: Sequence[FloquetSpectrum], values: Sequen
     if title:
         ax_mod.set_title(title)
     return fig
+
+
+def draw_multipliers(ax: Axes, re: np.ndarray, im: np.ndarray, krein: np.ndarray, *,
+                     title: str | None = None, legend: bool = True, size: float = 14.0,
+                     limits: tuple[float, float, float, float] | None = None,
+                     labels: bool = True, legend_loc: str = "above",
+                     legend_title: str | None = None) -> None:
+    """Multipliers in the complex plane with the unit circle, Krein-coloured.
+
+    ``limits = (x0, x1, y0, y1)`` zooms in (e.g. on +1); default: the whole circle.  The
+    legend (with ``legend_title``) sits above the axes (``legend_loc="above"``), where it
+    covers nothing, or at a matplotlib ``loc``.
+    """
+    re, im = np.asarray(re, float), np.asarray(im, float)
+    krein = np.asarray(krein, dtype=int)
+    theta = np.linspace(0, 2 * math.pi, 2881)
+    ax.plot(np.cos(theta), np.sin(theta), color="0.6", lw=0.6, zorder=0)
+    ax.axhline(0, color="0.85", lw=0.5, zorder=0)
+    ax.axvline(0, color="0.85", lw=0.5, zorder=0)
+    for sign, style in KREIN_STYLE.items():
+        mask = krein == sign
+        if np.any(mask):
+            ax.scatter(re[mask], im[mask], s=size, marker=style["marker"], facecolors="none",
+                       edgecolors=style["color"], linewidths=0.8,
+                       label=f"{style['label']} ({int(mask.sum())})" if legend else None,
+                       gid=f"krein{sign:+d}")
+    if limits is None:
+        reach = max(1.15, 1.05 * float(np.max(np.hypot(re, im)))) if re.size else 1.15
+        limits = (-reach, reach, -reach, reach)
+    ax.set_xlim(limits[0], limits[1])
+    ax.set_ylim(limits[2], limits[3])
+    ax.set_aspect("equal", adjustable="box")
+    if labels:
+        ax.set_xlabel(r"Re $\lambda$")
+        ax.set_ylabel(r"Im $\lambda$")
+    if legend and legend_loc == "above":
+        entries = len(ax.get_legend_handles_labels()[0])
+        legend_above(ax, ncol=2 if entries > 2 else max(entries, 1), handletextpad=0.1,
+                     columnspacing=0.6, title=legend_title)
+    elif legend:
+        ax.legend(loc=legend_loc, framealpha=0.9, handletextpad=0.2, borderaxespad=0.3,
+                  title=legend_title)
+    if title:
+        ax.set_title(title)

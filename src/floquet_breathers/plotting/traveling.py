@@ -7,7 +7,7 @@
 * :func:`draw_family` - one quantity along a continued family, coloured by stability;
 * :func:`plot_traveling_panels` - the four-panel summary of the ``traveling`` command.
 
-Multipliers use :func:`floquet_breathers.plotting.paper_breathers.draw_multipliers`.
+Multipliers use :func:`floquet_breathers.plotting.floquet.draw_multipliers`.
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ from matplotlib.axes import Axes
 from matplotlib.colors import LogNorm
 from matplotlib.figure import Figure
 
-from floquet_breathers.plotting.paper_breathers import draw_multipliers
+from floquet_breathers.plotting.floquet import draw_multipliers
 from floquet_breathers.plotting.style import (
     BAND_GREY,
     OKABE_ITO,

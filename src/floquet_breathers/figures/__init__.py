@@ -1,1 +1,0 @@
-"""One module per paper figure (compute -> data, plot(data) -> Figure) and ``reproduce``."""
