@@ -24,6 +24,7 @@ from floquet_breathers.paper.registry import FigureSpec
 #: Same orbit if the states agree to this (after a time shift and u -> -u).
 SAME_ORBIT_TOL = 1e-7
 
+
 def _breather_row(ratio: str, family: Any, phi: float = 0.0) -> tuple[Any, Any]:
     from floquet_breathers.orbits import BreatherProblem, find_breather
 
@@ -163,8 +164,8 @@ def band_theory_numbers() -> dict[str, Any]:
 
 
 def compute(quick: bool) -> dict[str, Any]:
-    """Every number of :data:`CLAIMS` that no figure holds (a few seconds quick, about
-    half a minute full)."""
+    """Every number of :data:`floquet_breathers.paper.claims.CLAIMS` that no figure
+    holds (20 to 30 s quick; full adds the breathers n = 11..40 to the far list)."""
     data: dict[str, Any] = {"quick_ranges": bool(quick)}
     data.update(lab_numbers())
     data.update(family_table())
@@ -184,7 +185,7 @@ def plot(data: dict[str, Any]):
 
 
 SPEC = FigureSpec("claims", "numbers behind the paper's checkable statements: "
-                         "symmetric families, n_T list, phonobreather background", compute, plot)
+                  "symmetric families, n_T list, phonobreather background", compute, plot)
 
 
 __all__ = ["SPEC", "compute", "family_table", "plot", "ratio_table"]
