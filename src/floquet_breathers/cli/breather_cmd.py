@@ -25,6 +25,7 @@ from floquet_breathers.cli.common import (
     print_json,
     require_finite,
 )
+from floquet_breathers.continuation.kappa_path import find_breather_in_family
 from floquet_breathers.integrators import DEFAULT_SCHEME, SCHEMES, resolved_steps
 from floquet_breathers.io import ResultFileError
 from floquet_breathers.orbits import (
@@ -33,7 +34,6 @@ from floquet_breathers.orbits import (
     BreatherProblem,
     FrequencyRatio,
     ShootingOptions,
-    find_breather,
 )
 from floquet_breathers.orbits.harmonic_balance import default_harmonics
 
@@ -56,7 +56,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     s.add_argument("--form", choices=["auto", "reduced", "full"], default="auto",
                    help="shooting form (auto: reduced symmetric form when h = 0)")
     s.add_argument("--continuation", choices=["auto", "kappa", "none"], default="auto",
-                   help="continue in kappa from 0 when direct Newton fails (auto)")
+                   help="auto (default): the direct solve when its family is proven, else "
+                        "path-follow in kappa from 0 (or the --from file); kappa: always "
+                        "path-follow; none: direct only, with a warning when its family is "
+                        "not proven")
     s.add_argument("--dt-max", type=POSITIVE, default=0.05, help="largest time step (0.05)")
     s.add_argument("--steps-per-period", type=COUNT, default=None,
                    help="exact (even) number of steps per common period")
@@ -222,7 +225,7 @@ def run_breather(args: argparse.Namespace) -> int:
                           args.n_harmonics)
     options = ShootingOptions(dt_max=args.dt_max, steps_per_period=args.steps_per_period,
                               scheme=args.scheme)
-    breather = find_breather(problem, method=args.method, seed=seed, form=args.form,
+    breather = find_breather_in_family(problem, method=args.method, seed=seed, form=args.form,
                              options=options, continuation=args.continuation,
                              n_harmonics=args.n_harmonics)
     require_finite("the breather's state", {"u0": breather.u0, "p0": breather.p0},
@@ -286,7 +289,8 @@ def summary_dict(breather: Breather, spectrum, extended) -> dict[str, Any]:
         "periodicity_error": nan_to_none(breather.periodicity_error),
         "sigma_min": nan_to_none(breather.sigma_min),
         "n_steps": breather.n_steps, "energy": breather.energy, "flags": breather.flags,
-        "kappa_path": list(breather.kappa_path), "u0": breather.u0, "p0": breather.p0,
+        "kappa_path": list(breather.kappa_path), "path": breather.path,
+        "u0": breather.u0, "p0": breather.p0,
         "params": breather.params.to_dict(), "wall_time": breather.wall_time,
         "multipliers": None, "krein": None, "max_abs_multiplier": None, "stability": None,
         "verdict": None, "resolution": None, "max_abs_resolved": None,

@@ -190,8 +190,13 @@ class BreatherFamily:
             form = "full"
         form = resolve_form(problem, form)
         symmetry = problem.family if form == "reduced" else None
+        # the first point proves its family, path-following in kappa when it must
+        # (imported here: kappa_path runs the engine, which imports this module)
+        from floquet_breathers.continuation.kappa_path import follow_kappa
+
         try:
-            found = find_breather(problem, seed=seed, form=form, options=options.shooting)
+            found = find_breather(problem, seed=seed, form=form, options=options.shooting,
+                                  follow=follow_kappa)
         except SeedError as exc:  # no anticontinuous orbit at this wb: an outcome, not bad input
             return form, symmetry, None, (f"no breather at the start {parameter} = "
                                           f"{origin:.8g}: {exc}")

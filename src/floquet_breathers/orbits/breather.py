@@ -17,6 +17,7 @@ import json
 import math
 import os
 import time as _time
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -29,6 +30,7 @@ from floquet_breathers.io import read_result, write_result
 from floquet_breathers.model.energy import hamiltonian
 from floquet_breathers.model.params import LatticeParams
 from floquet_breathers.orbits.continuation_kappa import continue_in_kappa
+from floquet_breathers.orbits.identity import IdentityCheck, check_identity, seed_error_bound
 from floquet_breathers.orbits.problem import BreatherProblem, ProblemError
 from floquet_breathers.orbits.seeds import anticontinuous_seed
 from floquet_breathers.orbits.shooting import (
@@ -101,6 +103,10 @@ class Breather:
         Integration scheme.
     wall_time : float
         Seconds spent in :func:`find_breather`.
+    path : str
+        How the orbit was reached: ``"direct"`` (Newton from its seed, family proven by
+        :mod:`.identity`), ``"direct (family not proven: ...)"`` or ``"continued from
+        kappa = K0 in K steps"`` (path-followed from a trusted point).
     """
 
     problem: BreatherProblem
@@ -118,6 +124,7 @@ class Breather:
     kappa_path: tuple[float, ...] = ()
     scheme: str = DEFAULT_SCHEME
     wall_time: float = 0.0
+    path: str = "direct"
 
     # -- problem fields -------------------------------------------------------------------
     @property
@@ -220,7 +227,7 @@ class Breather:
                 "n_steps": self.n_steps, "iterations": self.iterations,
                 "residual": self.residual, "sigma_min": self.sigma_min,
                 "periodicity_error": self.periodicity_error, "energy": self.energy,
-                "kappa_path": list(self.kappa_path), "flags": self.flags,
+                "kappa_path": list(self.kappa_path), "path": self.path, "flags": self.flags,
                 "u0": self.u0.tolist(), "p0": self.p0.tolist(), "scheme": self.scheme,
                 "wall_time": self.wall_time}
 
@@ -233,7 +240,7 @@ class Breather:
             "residual": float(self.residual), "sigma_min": float(self.sigma_min),
             "periodicity_error": float(self.periodicity_error), "scheme": self.scheme,
             "wall_time": float(self.wall_time), "energy": self.energy,
-            "converged": bool(self.converged),
+            "converged": bool(self.converged), "path": self.path,
         })
         return write_result(path, KIND,
                             arrays={"u0": self.u0, "p0": self.p0,
@@ -257,7 +264,8 @@ class Breather:
                    float(attrs["residual"]), np.asarray(arrays["residual_history"]),
                    float(attrs["sigma_min"]), float(attrs["periodicity_error"]),
                    tuple(float(k) for k in np.atleast_1d(arrays["kappa_path"])),
-                   str(attrs["scheme"]), float(attrs["wall_time"]))
+                   str(attrs["scheme"]), float(attrs["wall_time"]),
+                   str(attrs.get("path", "not recorded")))
 
     def summary(self) -> str:
         """A few readable lines."""
@@ -270,9 +278,8 @@ class Breather:
             f"residual {self.residual:.2e}, |x(T) - x(0)| = {self.periodicity_error:.2e}, "
             f"sigma_min {self.sigma_min:.2e}, {self.n_steps} steps/T",
             f"  H(0) = {self.energy:.12g}",
+            f"  path: {self.path}",
         ]
-        if self.kappa_path:
-            lines.append(f"  continued in kappa over {len(self.kappa_path)} values")
         if bg.is_phonobreather:
             lines.append(f"  phonon background: amplitude {bg.amplitude:.3g} "
                          f"({bg.relative:.2g} of the core), q = {bg.q:.4g}")
@@ -317,12 +324,36 @@ FOURIER_TIME_TOL = 1e-8
 
 
 # -- entry function -------------------------------------------------------------------------
+#: ``follow(problem, form, options, start_state, start_kappa) -> ShootingResult``: path-follow
+#: the orbit ``start_state`` (exact at ``start_kappa``) in kappa to ``problem.params.kappa``.
+Follow = Callable[[BreatherProblem, str, ShootingOptions, tuple[np.ndarray, np.ndarray], float],
+                  ShootingResult]
+
+
+def natural_follow(problem: BreatherProblem, form: str, options: ShootingOptions,
+                   start: tuple[np.ndarray, np.ndarray], start_kappa: float) -> ShootingResult:
+    """The in-layer :data:`Follow`: natural continuation in kappa
+    (:func:`.continuation_kappa.continue_in_kappa`, family checked at every step).  It
+    cannot go round a fold; the pseudo-arclength follower of the continuation layer
+    (:func:`floquet_breathers.continuation.follow_kappa`) can and says where the family
+    folds."""
+    return continue_in_kappa(problem, form=form, options=options, start=start,
+                             start_kappa=start_kappa)
+
+
 def find_breather(problem: BreatherProblem, method: str = "shooting",
                   seed: Breather | tuple[np.ndarray, np.ndarray] | None = None,
                   form: str = "auto", options: ShootingOptions | None = None,
                   continuation: str = "auto", n_harmonics: int | None = None,
-                  **fourier_options: Any) -> Breather:
-    """Find the breather of ``problem``.
+                  follow: Follow | None = None, **fourier_options: Any) -> Breather:
+    """Find the breather of ``problem``, of the family its seed names.
+
+    A direct solve from the seed is accepted only when :func:`.identity.check_identity`
+    proves that the converged orbit is the one the seed predicts (same coding, core
+    amplitude and distance within the seed's error bound, no jump in participation).
+    Otherwise (``continuation="auto"``) the orbit is path-followed in kappa from a trusted
+    point: kappa = 0 (the anticontinuous seed) or a seed breather of the same problem at
+    another kappa.  :attr:`Breather.path` records which.
 
     Parameters
     ----------
@@ -331,16 +362,22 @@ def find_breather(problem: BreatherProblem, method: str = "shooting",
         Newton shooting (any problem) or harmonic balance (reversible problems only).
     seed : Breather or (u0, p0), optional
         Initial guess; default the anticontinuous seed.  A breather seed must have the
-        same N.
+        same N.  A pair ``(u0, p0)`` has no known accuracy: only its coding and
+        participation are checked, and it is never path-followed.
     form : {"auto", "reduced", "full"}
         Shooting form (auto: reduced when the problem is reversible).
     options : ShootingOptions, optional
         Time step, tolerances, scheme.
     continuation : {"auto", "kappa", "none"}
-        ``auto``: continue in kappa from 0 when direct Newton fails (and no explicit seed
-        was given); ``kappa``: always continue; ``none``: direct Newton only.
+        ``auto``: the direct solve when its family is proven, else path-follow in kappa;
+        ``kappa``: always path-follow; ``none``: the direct solve only (a warning in the
+        status when its family is not proven).
     n_harmonics : int, optional
         Fourier method: harmonics of ``2 pi / T`` (default chosen by the solver).
+    follow : callable, optional
+        The path-follower (:data:`Follow`); default :func:`natural_follow`.  The
+        continuation layer passes its pseudo-arclength follower, which this layer may not
+        import.
     **fourier_options
         Passed to :func:`.harmonic_balance.solve_harmonic_balance`.
     """
@@ -352,27 +389,100 @@ def find_breather(problem: BreatherProblem, method: str = "shooting",
     if continuation not in ("auto", "kappa", "none"):
         raise ProblemError(f"unknown continuation {continuation!r}; use 'auto', 'kappa' or 'none'")
     options = options or ShootingOptions()
+    follow = follow or natural_follow
     n_steps = steps_per_period(problem, options)
     seed_state = _seed_state(problem, seed, options, n_steps)
-    if method == "fourier":
-        result = _fourier(problem, seed_state, options, n_steps, n_harmonics, fourier_options)
-    else:
-        chosen = resolve_form(problem, form)
-        result = None
-        if continuation != "kappa":
+    trusted = _trusted_kappa(problem, seed)
+    chosen = resolve_form(problem, form)
+    path = "direct"
+    result = None
+    if continuation != "kappa":
+        if method == "fourier":
+            result = _fourier(problem, seed_state, options, n_steps, n_harmonics,
+                              fourier_options)
+        else:
             result = newton_shooting(problem, *seed_state, form=chosen, options=options)
-        if (result is None or (continuation == "auto" and seed is None
-                               and not result.status.converged
-                               and problem.params.kappa > 0)):
-            direct = result
-            result = continue_in_kappa(problem, form=chosen, options=options)
-            if direct is not None:
-                note = f"direct Newton failed ({direct.status.reason}); continued in kappa"
-                result = replace(result, status=replace(
-                    result.status, reason=f"{result.status.reason} [{note}]"))
-    assert result is not None  # every path above solved
+    check = _identity(seed_state, trusted, problem, result)
+    if isinstance(seed, Breather) and trusted is not None and trusted != problem.params.kappa:
+        origin, start_state = trusted, seed_state  # the seed file is the trusted point
+    else:
+        origin, start_state = 0.0, None  # the anticontinuous limit
+    can_follow = trusted is not None and origin != problem.params.kappa
+    if continuation == "kappa" or (continuation == "auto" and can_follow and (
+            not result.status.converged or check is None or not check.holds)):
+        direct = result
+        result = _followed(problem, chosen, options, start_state, origin, follow, method,
+                           n_steps, n_harmonics, fourier_options)
+        steps = max(0, len(result.kappa_path) - 1)
+        path = f"continued from kappa = {origin:.6g} in {steps} steps"
+        if direct is not None:
+            why = (f"direct Newton failed ({direct.status.reason})"
+                   if not direct.status.converged else
+                   f"the direct solve is not proven to be of the seed's family ({check.reason})")
+            result = replace(result, status=replace(
+                result.status, reason=f"{result.status.reason} [{why}; path-followed in kappa]"))
+    elif result.status.converged and check is not None and not check.holds:
+        path = f"direct (family not proven: {check.reason})"
+        warning = (f"warning: the family of this orbit is not proven ({check.reason}); it may "
+                   "be an orbit of another family: path-follow it (continuation='auto' or "
+                   "'kappa')")
+        result = replace(result, status=replace(
+            result.status, advice=(warning, *result.status.advice)))
     breather = _from_shooting(problem, result, method, options.scheme)
-    return replace(breather, wall_time=_time.perf_counter() - start)
+    return replace(breather, wall_time=_time.perf_counter() - start, path=path)
+
+
+def _trusted_kappa(problem: BreatherProblem, seed) -> float | None:
+    """The kappa at which the seed is an exact orbit of this problem's family: 0 for the
+    anticontinuous seed, the seed breather's kappa when it is the same problem otherwise
+    (None: a seed of unknown accuracy)."""
+    if seed is None:
+        return 0.0
+    if isinstance(seed, Breather) and seed.converged:
+        same = problem.with_(kappa=seed.params.kappa)
+        if (same.params.to_dict() == seed.params.with_(Omega=same.params.Omega).to_dict()
+                and same.wb == seed.wb and same.ratio == seed.ratio
+                and same.family == seed.family and tuple(same.coding) == tuple(
+                    seed.problem.coding) and same.turning == seed.problem.turning):
+            return float(seed.params.kappa)
+    return None
+
+
+def _identity(seed_state: tuple[np.ndarray, np.ndarray], trusted: float | None,
+              problem: BreatherProblem, result: ShootingResult | None) -> IdentityCheck | None:
+    """The family check of a converged direct solve (None when there is nothing to check)."""
+    if result is None or not result.status.converged:
+        return None
+    state = (np.asarray(result.u0, float), np.asarray(result.p0, float))
+    if trusted is None:  # an explicit guess: coding and participation only
+        return check_identity(problem, seed_state, state, bound=math.inf)
+    bound = seed_error_bound(problem, seed_state, trusted)
+    return check_identity(problem, seed_state, state, bound=bound)
+
+
+def _followed(problem: BreatherProblem, form: str, options: ShootingOptions,
+              start_state: tuple[np.ndarray, np.ndarray] | None, origin: float,
+              follow: Follow, method: str, n_steps: int, n_harmonics: int | None,
+              fourier_options: dict[str, Any]) -> ShootingResult:
+    """Path-follow with shooting from ``origin`` (``start_state``, default the
+    anticontinuous seed); the Fourier method then polishes the followed orbit, which must
+    stay the same orbit (distance within 1e-6 of its core)."""
+    if start_state is None:
+        start_state = anticontinuous_seed(problem.with_(kappa=0.0), dt_max=options.dt_max,
+                                          n_half=n_steps // 2)
+    followed = follow(problem, form, options, start_state, origin)
+    if method != "fourier" or not followed.status.converged:
+        return followed
+    state = (np.asarray(followed.u0, float), np.asarray(followed.p0, float))
+    hb = _fourier(problem, state, options, n_steps, n_harmonics, fourier_options)
+    if hb.status.converged:
+        core = float(np.max(np.hypot(state[0], state[1] / problem.wb)))
+        same = check_identity(problem, state, (hb.u0, hb.p0), bound=1e-6 * core)
+        if not same.holds:
+            hb = replace(hb, status=SolverStatus(
+                False, f"{hb.status.reason}; but harmonic balance left the path-followed orbit "
+                       f"({same.reason})", ("use more harmonics or the shooting method",)))
+    return replace(hb, kappa_path=followed.kappa_path)
 
 
 def _seed_state(problem: BreatherProblem, seed, options: ShootingOptions, n_steps: int

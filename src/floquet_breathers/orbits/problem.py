@@ -117,14 +117,16 @@ def phonon_resonances(params: LatticeParams, wb: float, Omega: float) -> tuple[R
 
     That is, ``wb = |omega_q + m Omega|`` for a phonon ``omega_q`` of the unmodulated band
     ``omega_q^2 = omega0^2 + 2 kappa (1 - cos q)`` (first-order replicas, docs/conventions.rst).
-    ``detuning`` is the distance of ``s wb - m Omega`` to the nearest band edge.
+    ``detuning`` is the distance of ``s wb - m Omega`` to the nearest band edge.  An
+    unmodulated lattice (``params.is_modulated`` false: delta = 0 / d2 = 0 and no bond
+    modulation) has no replicas, whatever ``Omega`` is: only ``m = 0`` is looked at.
     """
     lo, hi = params.band_edges
     found = []
     for sign in (1, -1):
         target = sign * wb
         candidates: Sequence[int]
-        if Omega == 0:
+        if Omega == 0 or not params.is_modulated:
             candidates = [0]
         else:
             candidates = range(math.ceil((target - hi) / Omega), math.floor((target - lo) / Omega)
