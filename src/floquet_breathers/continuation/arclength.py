@@ -67,9 +67,11 @@ def _start_tangent(branch: Branch, anchor: BranchPoint, previous: BranchPoint | 
 def advance_arclength(branch: Branch, stop: float, window: tuple[float, float],
                       save: Callable[[Branch], None] | None,
                       progress: Callable[[Branch], None] | None,
-                      events: Callable[[Branch, BranchPoint, BranchPoint], Branch]) -> Branch:
+                      events: Callable[[Branch, BranchPoint, BranchPoint],
+                                       tuple[Branch, tuple[str, str] | None]]) -> Branch:
     """Extend ``branch`` from its end on the side of ``stop`` by pseudo-arclength steps
-    (module docstring); ``events`` adds the events between two new neighbours."""
+    (module docstring); ``events(branch, a, b)`` adds the new neighbour ``b`` of ``a`` with
+    the events between them, or refuses the step (:func:`.engine._checked`)."""
     options = branch.options
     min_step, max_step = options.step_range
     family = family_of(branch.problem)
@@ -127,8 +129,9 @@ def advance_arclength(branch: Branch, stop: float, window: tuple[float, float],
                             iterations=point.iterations + bordered.iterations,
                             jacobian_evaluations=(point.jacobian_evaluations
                                                   + bordered.jacobian_evaluations))
-            branch = branch.with_points([point])
-            branch = events(branch, anchor, point)
+            extended, refusal = events(branch, anchor, point)
+        if refusal is None:
+            branch = extended
             anchor, t = point, t_new
             system = PathSystem.create(branch.problem, branch.parameter, branch.form,
                                        anchor.value, options,

@@ -32,7 +32,7 @@ from typing import Any
 import numpy as np
 
 from floquet_breathers._repr import html_table, number, short_repr
-from floquet_breathers.continuation.event_record import events_arrays, events_from
+from floquet_breathers.continuation.event_record import CAUSES, events_arrays, events_from
 from floquet_breathers.continuation.family import (
     family_of,
     point_spectrum,
@@ -460,8 +460,9 @@ class Branch:
     def stability_intervals(self) -> list[dict[str, Any]]:
         """The stability runs with located boundaries: ``{"stability", "start", "stop"}``
         where a run's ends are the located events between it and its neighbours (the
-        event whose classes below/above match, else the first one there) and the branch's
-        end points otherwise."""
+        event that causes the change, :data:`CAUSES`, else the event whose classes
+        below/above match, else the first one there) and the branch's end points
+        otherwise."""
         runs = self.stability_runs()
         pts = self.points
         out = [{"stability": r["stability"], "start": r["start"], "stop": r["stop"]}
@@ -476,7 +477,11 @@ class Branch:
                 continue
             classes = {a.stability, b.stability}
             match = [e for e in between if {e.stability_below, e.stability_above} == classes]
-            value = (match or between)[0].value
+            # the event that makes the change: a band entry between the same two points
+            # carries the same classes but is not where the instability starts
+            causal = [e for e in match or between
+                      if any(e.type in CAUSES.get(c, ()) for c in classes)]
+            value = (causal or match or between)[0].value
             out[k]["stop"] = value
             out[k + 1]["start"] = value
         return out

@@ -21,6 +21,8 @@ traveling breathers ``T_F``, ``V_b`` or a lattice field) the orbit
   and change by less than ``max_jump`` of their amplitude (else Newton jumped to another
   orbit); the far-site background stays below ``max_background`` of the core (else the
   orbit has delocalized); the orbit did not shrink to zero;
+* **acceptance** also refuses a step across which the stability class changes with no
+  located event of that change (:func:`.events.unexplained_change`): it jumped orbits;
 * **step control** - a refused step is halved; an accepted one with at most
   ``easy_iterations`` Newton updates lets the step grow by ``grow`` up to ``max_step``.
   A step refused at ``min_step`` ends that side of the branch with the refusal's code
@@ -54,7 +56,11 @@ import numpy as np
 
 from floquet_breathers.continuation.arclength import advance_arclength
 from floquet_breathers.continuation.branch import Branch, BranchEnd, BranchPoint
-from floquet_breathers.continuation.events import locate_between, locate_delocalization
+from floquet_breathers.continuation.events import (
+    locate_between,
+    locate_delocalization,
+    unexplained_change,
+)
 from floquet_breathers.continuation.family import family_of
 from floquet_breathers.continuation.options import ContinuationError, ContinuationOptions
 from floquet_breathers.continuation.parameter import (
@@ -94,6 +100,19 @@ def _with_events(branch: Branch, a: BranchPoint, b: BranchPoint) -> Branch:
     return branch.with_events(locate_between(branch, a, b, branch.options))
 
 
+def _checked(branch: Branch, a: BranchPoint, b: BranchPoint
+             ) -> tuple[Branch, tuple[str, str] | None]:
+    """``branch`` with the new neighbour ``b`` of ``a`` and the events between them, or a
+    refusal when their stability classes differ with no event to explain it (the step
+    jumped to another orbit: :func:`.events.unexplained_change`)."""
+    extended = _with_events(branch.with_points([b]), a, b)
+    if not branch.options.events:
+        return extended, None
+    new = [e for e in extended.events if all(e is not old for old in branch.events)]
+    jump = unexplained_change(a, b, new)
+    return extended, None if jump is None else ("coding", jump)
+
+
 def _window(branch: Branch) -> tuple[float, float]:
     """Parameter range of an arclength run: the start and every requested end value."""
     values = [branch.origin, *branch.targets]
@@ -120,8 +139,7 @@ def _advance(branch: Branch, stop: float, save: Callable[[Branch], None] | None,
     min_step, max_step = options.step_range
     if options.predictor == "arclength":
         targeted = branch.with_target(stop)
-        return advance_arclength(branch, stop, _window(targeted), save, progress,
-                                 _with_events)
+        return advance_arclength(branch, stop, _window(targeted), save, progress, _checked)
     family = family_of(branch.problem)
     branch = branch.with_target(stop)
     side = branch.side_of(stop)
@@ -160,7 +178,9 @@ def _advance(branch: Branch, stop: float, save: Callable[[Branch], None] | None,
                                  branch.symmetry, options, start)
             point = replace(point, arclength=anchor.position(branch.origin)
                             + (value - anchor.value))
-            branch = _with_events(branch.with_points([point]), anchor, point)
+            extended, refusal = _checked(branch, anchor, point)
+        if refusal is None:
+            branch = extended
             previous, anchor = anchor, point
             if corrected.result.iterations <= options.easy_iterations:
                 step = min(max_step, h * options.grow)

@@ -22,6 +22,10 @@ import numpy as np
 #: Event types, in the order they are described in the module docstring.
 EVENT_TYPES = ("fold", "real", "period-doubling", "krein-collision", "restabilization",
                "band-entry", "band-exit", "delocalized")
+#: The event types that start or end each unstable class (a stability interval's boundary
+#: is the event of its own mechanism, not a band entry between the same two points).
+CAUSES = {"real instability": ("real",), "period-doubling instability": ("period-doubling",),
+          "oscillatory instability": ("krein-collision", "restabilization")}
 #: Eigenvectors stored per event (a collision involves two).
 MAX_VECTORS = 2
 
@@ -165,4 +169,4 @@ def events_from(records: list[dict[str, Any]], arrays: dict[str, np.ndarray]
     return tuple(out)
 
 
-__all__ = ["EVENT_TYPES", "MAX_VECTORS", "BranchEvent", "events_arrays", "events_from"]
+__all__ = ["CAUSES", "EVENT_TYPES", "MAX_VECTORS", "BranchEvent", "events_arrays", "events_from"]

@@ -49,7 +49,7 @@ import numpy as np
 import scipy.optimize
 
 from floquet_breathers.continuation.bordered import PathSystem, point_z, solve_on_plane, tangent
-from floquet_breathers.continuation.event_record import BranchEvent
+from floquet_breathers.continuation.event_record import CAUSES, BranchEvent
 from floquet_breathers.continuation.family import family_of
 from floquet_breathers.continuation.options import ContinuationOptions
 from floquet_breathers.orbits import Breather, SolverStatus
@@ -615,6 +615,21 @@ def locate_between(branch: Any, a: Any, b: Any, options: ContinuationOptions
         segment = Segment(branch, a, b, options)
         found += _track_band(segment, ca, cb)
     return found
+
+
+def unexplained_change(a: Any, b: Any, events: list[BranchEvent]) -> str | None:
+    """Why the step from ``a`` to ``b`` must be refused: their stability classes differ but
+    no event of the change's mechanism (:data:`.event_record.CAUSES`) was located between
+    them, so the step jumped to another orbit (None when the change is explained or there
+    is none)."""
+    if not (a.stability and b.stability) or a.stability == b.stability:
+        return None
+    wanted = {t for c in (a.stability, b.stability) for t in CAUSES.get(c, ())}
+    if any(e.type in wanted for e in events):
+        return None
+    return (f"the stability class changed from {a.stability} to {b.stability} with no "
+            f"{' / '.join(sorted(wanted))} event between the points: the step jumped to "
+            "another orbit")
 
 
 def locate_delocalization(branch: Any, a: Any, value: float, u0: np.ndarray, p0: np.ndarray,

@@ -38,7 +38,8 @@ from floquet_breathers.orbits import (
     newton_shooting,
 )
 
-#: First arclength step as a fraction of the kappa span (steps grow up to 4 times that).
+#: First arclength step as a fraction of the kappa span (steps grow up to 4 times that, or
+#: 0.25 in the arclength norm).
 STEP_FRACTION = 0.125
 #: Largest number of points of one path.
 MAX_POINTS = 400
@@ -86,7 +87,8 @@ def follow_kappa(problem: BreatherProblem, form: str, options: ShootingOptions,
     target = float(problem.params.kappa)
     span = abs(target - start_kappa)
     step = STEP_FRACTION * span
-    copts = ContinuationOptions(step=step, min_step=step / 256, max_step=4 * step,
+    # the arclength norm counts the state too: let steps grow where the orbit changes fast
+    copts = ContinuationOptions(step=step, min_step=step / 256, max_step=max(4 * step, 0.25),
                                 predictor="arclength", events=False, spectrum=False,
                                 form=form, max_points=MAX_POINTS, shooting=options)
     direction = 1.0 if target > start_kappa else -1.0
