@@ -414,8 +414,8 @@ class TravelingBreather:
             lines.append(f"  Floquet (S_s M): {self.stability}, max |lambda| = "
                          f"{self.max_abs_multiplier:.12g} (resolution "
                          f"{self.stability_tolerance:.1e})")
-        if self.path:
-            lines.append(f"  reached by continuation: {' -> '.join(self.path)}")
+        lines.append(f"  path: continued, {' -> '.join(self.path)}" if self.path else
+                     "  path: direct (Newton from its seed)")
         return "\n".join(lines)
 
 
