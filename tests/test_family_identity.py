@@ -168,3 +168,14 @@ def test_continue_in_phi_with_a_large_step_keeps_the_orbit():
     assert len(classes) >= 2
     assert all(c == classes[0] for c in classes), classes
     assert branch.points[-1].value == 3.0 or branch.ends[-1].code != "end"
+
+
+def test_fourier_solver_path_follows_to_the_same_orbit_as_shooting():
+    problem = _problem("sine-gordon", 0.85, 1.5, delta=0.0)
+    direct = find_breather(problem, method="fourier", continuation="none")
+    fourier = find_breather_in_family(problem, method="fourier", n_harmonics="auto")
+    shooting = find_breather_in_family(problem)
+    assert fourier.converged and fourier.path.startswith("continued from kappa = 0")
+    assert np.max(np.abs(direct.u0 - shooting.u0)) > 0.1
+    # the same orbit: the two solvers differ by the shooting grid's time-step error only
+    assert np.max(np.abs(fourier.u0 - shooting.u0)) < 1e-6 * np.max(np.abs(shooting.u0))
