@@ -101,6 +101,27 @@ def test_path_is_saved_and_shown(tmp_path):
     assert again.to_dict()["path"] == breather.path
 
 
+def test_a_fold_before_the_requested_kappa_is_reported_not_jumped():
+    """Anti-phase two-site sine-Gordon breathers at wb = 0.85: the coupling stiffens the
+    pair (about 3 kappa on omega^2), so the family needs ever larger amplitudes and folds
+    back in kappa; past the fold there is no orbit of this family."""
+    target = 0.5
+    problem = BreatherProblem.create(0.85, "1", "in", "page-anti", potential="sine-gordon",
+                                     delta=0.0, kappa=target, N=11)
+    folded = find_breather_in_family(problem)
+    assert not folded.converged
+    reason = folded.status.reason
+    assert "the family folds at kappa = " in reason and "before the requested value 0.5" in reason
+    fold = float(reason.split("the family folds at kappa = ")[1].split()[0])
+    assert 0.0 < fold < target
+    # just below the fold the family exists (and is reached), just above it does not:
+    # natural continuation, which cannot turn, fails there too
+    below = find_breather_in_family(problem.with_(kappa=0.97 * fold))
+    assert below.converged and below.path.startswith("continued from kappa = 0")
+    above = find_breather(problem.with_(kappa=1.03 * fold), continuation="kappa")
+    assert not above.converged
+
+
 def test_fold_location_is_the_vertex_of_the_turning_path():
     # kappa(s) = 0.3 - (s - 1)^2: the path turns back at kappa = 0.3
     s = np.array([0.0, 0.5, 0.9, 1.2, 1.6])
