@@ -191,6 +191,7 @@ def test_continue_in_phi_with_a_large_step_keeps_the_orbit():
     assert branch.points[-1].value == 3.0 or branch.ends[-1].code != "end"
 
 
+@pytest.mark.slow
 def test_fourier_solver_path_follows_to_the_same_orbit_as_shooting():
     problem = _problem("sine-gordon", 0.85, 1.5, delta=0.0)
     direct = find_breather(problem, method="fourier", continuation="none")
@@ -200,3 +201,38 @@ def test_fourier_solver_path_follows_to_the_same_orbit_as_shooting():
     assert np.max(np.abs(direct.u0 - shooting.u0)) > 0.1
     # the same orbit: the two solvers differ by the shooting grid's time-step error only
     assert np.max(np.abs(fourier.u0 - shooting.u0)) < 1e-6 * np.max(np.abs(shooting.u0))
+
+
+# -- traveling breathers -------------------------------------------------------------------
+def test_motion_check_refuses_a_core_or_participation_jump():
+    from floquet_breathers.orbits.identity import check_motion
+
+    assert check_motion(2.4, 5.4, 2.38, 5.3).holds
+    assert "core amplitude" in check_motion(2.4, 5.4, 0.6, 5.3).reason
+    assert "participation" in check_motion(2.4, 5.4, 2.3, 16.0).reason
+
+
+@pytest.mark.slow
+def test_kicked_traveling_breather_is_proven_to_be_its_seeds_orbit():
+    from floquet_breathers.orbits import TravelingProblem, find_traveling_breather
+
+    problem = TravelingProblem.create(1, 9, 0, T_F=57.84785, N=32, kappa=0.1, d2=0.0)
+    orbit = find_traveling_breather(problem)
+    assert orbit.converged
+    assert not any("not proven" in a for a in orbit.status.advice)
+    assert "path: direct" in orbit.summary()
+
+
+def test_a_breather_file_at_another_kappa_is_a_trusted_starting_point(tmp_path):
+    problem = _problem("sine-gordon", 0.85, 1.5, delta=0.0)
+    start = find_breather_in_family(problem.with_(kappa=1.0))
+    assert start.converged
+    seed = type(start).load(start.save(tmp_path / "k1.h5"))
+    from_file = find_breather_in_family(problem, seed=seed)
+    from_zero = find_breather_in_family(problem)
+    assert from_file.converged and from_file.path.startswith("continued from kappa = 1 in ")
+    assert from_file.kappa_path[0] == 1.0 and from_file.kappa_path[-1] == 1.5
+    # two paths to one orbit agree to what the Newton residuals allow through the
+    # conditioning of the shooting matrix
+    allowed = 10 * (from_file.residual + from_zero.residual) / from_zero.sigma_min
+    assert np.max(np.abs(from_file.u0 - from_zero.u0)) <= allowed

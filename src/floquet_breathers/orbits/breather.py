@@ -106,7 +106,8 @@ class Breather:
     path : str
         How the orbit was reached: ``"direct"`` (Newton from its seed, family proven by
         :mod:`.identity`), ``"direct (family not proven: ...)"`` or ``"continued from
-        kappa = K0 in K steps"`` (path-followed from a trusted point).
+        kappa = K0 in K steps"`` (path-followed from a trusted point; ``", stopped at
+        kappa = X ..."`` when the path ended before the requested kappa).
     """
 
     problem: BreatherProblem
@@ -415,6 +416,9 @@ def find_breather(problem: BreatherProblem, method: str = "shooting",
                            n_steps, n_harmonics, fourier_options)
         steps = max(0, len(result.kappa_path) - 1)
         path = f"continued from kappa = {origin:.6g} in {steps} steps"
+        if not result.status.converged:  # the state is the last one of the path
+            last = result.kappa_path[-1] if result.kappa_path else origin
+            path += f", stopped at kappa = {last:.6g} (the state held is that orbit's)"
         if direct is not None:
             why = (f"direct Newton failed ({direct.status.reason})"
                    if not direct.status.converged else
@@ -455,7 +459,7 @@ def _identity(seed_state: tuple[np.ndarray, np.ndarray], trusted: float | None,
         return None
     state = (np.asarray(result.u0, float), np.asarray(result.p0, float))
     if trusted is None:  # an explicit guess: coding and participation only
-        return check_identity(problem, seed_state, state, bound=math.inf)
+        return check_identity(problem, seed_state, state, accuracy_known=False)
     bound = seed_error_bound(problem, seed_state, trusted)
     return check_identity(problem, seed_state, state, bound=bound)
 

@@ -144,7 +144,7 @@ def _keeps_coding(problem: BreatherProblem, before: ShootingResult, after: Shoot
     if not np.max(np.abs(a - b)) < 0.5 * scale:
         return False
     return check_identity(problem, (before.u0, before.p0), (after.u0, after.p0),
-                          bound=math.inf).holds
+                          accuracy_known=False).holds
 
 
 __all__ = ["continue_in_kappa"]

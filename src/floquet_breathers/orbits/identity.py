@@ -50,6 +50,8 @@ TRUSTED_FRACTION = 0.5
 FLOOR = 1e-6
 #: Relative growth of the participation always allowed (a continuous change, not a jump).
 PARTICIPATION_JUMP = 0.25
+#: Largest relative change of the core amplitude from a kicked (traveling) seed.
+MOTION_CORE_CHANGE = 0.5
 #: Harmonics of wb checked against the phonon band in the gain of the bound.
 HARMONICS = (1, 2, 3)
 
@@ -162,8 +164,8 @@ def _neighbour_participation(problem: BreatherProblem, a: np.ndarray, level: flo
 
 
 def check_identity(problem: BreatherProblem, seed: tuple[np.ndarray, np.ndarray],
-                   state: tuple[np.ndarray, np.ndarray], bound: float | None = None
-                   ) -> IdentityCheck:
+                   state: tuple[np.ndarray, np.ndarray], bound: float | None = None,
+                   accuracy_known: bool = True) -> IdentityCheck:
     """Is ``state`` the orbit of ``problem`` that ``seed`` predicts (module docstring)?
 
     Parameters
@@ -175,16 +177,21 @@ def check_identity(problem: BreatherProblem, seed: tuple[np.ndarray, np.ndarray]
         The converged orbit.
     bound : float, optional
         The seed error bound; default :func:`seed_error_bound` of an anticontinuous seed
-        (exact at kappa = 0).  ``inf`` checks coding and participation only, with the
-        participation allowed to reach that of the seed with the coded sites'
-        neighbours at the core amplitude.
+        (exact at kappa = 0).  An infinite bound proves nothing: the check fails.
+    accuracy_known : bool
+        False for a seed of unknown accuracy (a user's guess, the previous point of a
+        path): only coding and participation are checked, the participation allowed to
+        reach that of the seed with the coded sites' neighbours at the core amplitude.
     """
     a_seed = amplitudes(problem, *seed)
     a = amplitudes(problem, *state)
     coded = _coded(problem)
     seed_core = float(np.max(a_seed[coded]))
     core = float(np.max(a[coded])) if np.all(np.isfinite(a)) else math.nan
-    eps = seed_error_bound(problem, seed) if bound is None else float(bound)
+    if not accuracy_known:
+        eps = math.inf
+    else:
+        eps = seed_error_bound(problem, seed) if bound is None else float(bound)
     du = np.asarray(state[0], float) - np.asarray(seed[0], float)
     dp = (np.asarray(state[1], float) - np.asarray(seed[1], float)) / problem.wb
     distance = float(np.max(np.hypot(du, dp)))
@@ -210,9 +217,10 @@ def check_identity(problem: BreatherProblem, seed: tuple[np.ndarray, np.ndarray]
     if not p <= p_max * (1.0 + 1e-9):
         return outcome(f"participation {p:.3g} jumped above {p_max:.3g} (seed {p_seed:.3g}): "
                        "a wider orbit of another family")
+    if not accuracy_known:
+        return outcome("")
     if not math.isfinite(eps):
-        return outcome("" if bound is not None else
-                       "the seed error bound is infinite (a harmonic of wb lies in the phonon "
+        return outcome("the seed error bound is infinite (a harmonic of wb lies in the phonon "
                        "band at this kappa): the seed cannot prove the family")
     if eps > TRUSTED_FRACTION * seed_core:
         return outcome(f"the seed error bound {eps:.3g} exceeds {TRUSTED_FRACTION} of the "
@@ -227,5 +235,30 @@ def check_identity(problem: BreatherProblem, seed: tuple[np.ndarray, np.ndarray]
     return outcome("")
 
 
-__all__ = ["FLOOR", "PARTICIPATION_JUMP", "TRUSTED_FRACTION", "IdentityCheck", "amplitudes",
-           "band_gap", "check_identity", "participation", "seed_error_bound"]
+def check_motion(seed_core: float, seed_participation: float, core: float,
+                 participation_number: float) -> IdentityCheck:
+    """The family check of an orbit without an anticontinuous coding (a traveling breather
+    from its kicked seed): the core amplitude over one period changes by at most
+    ``MOTION_CORE_CHANGE`` of the seed's, and the participation number does not jump
+    (at most ``(1 + PARTICIPATION_JUMP)`` times the seed's).  The kicked seed's accuracy is
+    not known in closed form, so the bound is a fixed fraction: a larger change means
+    Newton converged to another orbit (a stationary one, a wider one, a phonon)."""
+    bound = MOTION_CORE_CHANGE * seed_core
+    distance = abs(core - seed_core)
+    p_max = (1.0 + PARTICIPATION_JUMP) * seed_participation
+    reason = ""
+    if not (math.isfinite(core) and math.isfinite(participation_number)):
+        reason = "the orbit is not finite"
+    elif distance > bound:
+        reason = (f"the core amplitude {core:.4g} differs from the seed's {seed_core:.4g} by "
+                  f"more than {MOTION_CORE_CHANGE} of it")
+    elif participation_number > p_max:
+        reason = (f"participation {participation_number:.3g} jumped above {p_max:.3g} (seed "
+                  f"{seed_participation:.3g}): a wider orbit of another family")
+    return IdentityCheck(not reason, reason, bound, distance, core, seed_core,
+                         participation_number, seed_participation, p_max)
+
+
+__all__ = ["FLOOR", "MOTION_CORE_CHANGE", "PARTICIPATION_JUMP", "TRUSTED_FRACTION",
+           "IdentityCheck", "amplitudes", "band_gap", "check_identity", "check_motion",
+           "participation", "seed_error_bound"]

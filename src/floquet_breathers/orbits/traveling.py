@@ -47,6 +47,7 @@ from floquet_breathers.integrators import (
 from floquet_breathers.io import read_result, write_result
 from floquet_breathers.model.energy import force, hamiltonian, local_energies
 from floquet_breathers.model.params import LatticeParams
+from floquet_breathers.orbits.identity import check_motion
 from floquet_breathers.orbits.moving import energy_centre, motion_record, shift_states
 from floquet_breathers.orbits.newton import max_norm, newton_solve
 from floquet_breathers.orbits.problem import ProblemError
@@ -527,6 +528,16 @@ def find_traveling_breather(problem: TravelingProblem, seed: Any = "kick",
     motion = motion_of(problem, u, p, n_steps, options.scheme) if finite else None
     converged = newton.converged
     advice: list[str] = []
+    if converged and motion is not None and constraints is None:
+        # a direct solve from a seed: prove it is the seed's orbit (a continuation step is
+        # checked against its neighbour by the continuation's acceptance instead)
+        start_motion = motion_of(problem, u0, p0, n_steps, options.scheme)
+        check = check_motion(start_motion.core_amplitude, start_motion.participation,
+                             motion.core_amplitude, motion.participation)
+        if not check.holds:
+            advice.append(f"warning: the family of this orbit is not proven ({check.reason}); "
+                          "it may be an orbit of another family: continue it from a "
+                          "trusted orbit (continuation.continue_in_parameter)")
     if converged and motion is not None:
         if motion.wing_relative > DELOCALIZED:
             advice.append(f"warning: delocalized: the wing (|u| at ring distance >= N/3) is "
