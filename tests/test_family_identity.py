@@ -236,3 +236,15 @@ def test_a_breather_file_at_another_kappa_is_a_trusted_starting_point(tmp_path):
     # conditioning of the shooting matrix
     allowed = 10 * (from_file.residual + from_zero.residual) / from_zero.sigma_min
     assert np.max(np.abs(from_file.u0 - from_zero.u0)) <= allowed
+
+
+def test_first_point_of_a_continuation_is_of_the_family_asked_for():
+    from floquet_breathers.continuation import continue_in_parameter
+
+    problem = _problem("sine-gordon", 0.85, 1.5, delta=0.0)
+    branch = continue_in_parameter(problem, "wb", 0.851, ContinuationOptions(
+        step=0.001, spectrum=False, events=False))
+    first = branch.points[0]
+    expected = find_breather_in_family(problem)
+    assert first.value == 0.85 and "path-followed in kappa" in first.status
+    assert np.max(np.abs(first.u0 - expected.u0)) <= 1e-10
