@@ -396,22 +396,22 @@ def find_breather(problem: BreatherProblem, method: str = "shooting",
     trusted = _trusted_kappa(problem, seed)
     chosen = resolve_form(problem, form)
     path = "direct"
-    result = None
+    direct: ShootingResult | None = None
     if continuation != "kappa":
         if method == "fourier":
-            result = _fourier(problem, seed_state, options, n_steps, n_harmonics,
+            direct = _fourier(problem, seed_state, options, n_steps, n_harmonics,
                               fourier_options)
         else:
-            result = newton_shooting(problem, *seed_state, form=chosen, options=options)
-    check = _identity(seed_state, trusted, problem, result)
+            direct = newton_shooting(problem, *seed_state, form=chosen, options=options)
+    # None when there is no converged direct solve to check
+    check = _identity(seed_state, trusted, problem, direct)
     if isinstance(seed, Breather) and trusted is not None and trusted != problem.params.kappa:
         origin, start_state = trusted, seed_state  # the seed file is the trusted point
     else:
         origin, start_state = 0.0, None  # the anticontinuous limit
     can_follow = trusted is not None and origin != problem.params.kappa
-    if continuation == "kappa" or (continuation == "auto" and can_follow and (
-            not result.status.converged or check is None or not check.holds)):
-        direct = result
+    if direct is None or (continuation == "auto" and can_follow and (
+            check is None or not check.holds)):
         result = _followed(problem, chosen, options, start_state, origin, follow, method,
                            n_steps, n_harmonics, fourier_options)
         steps = max(0, len(result.kappa_path) - 1)
@@ -420,18 +420,20 @@ def find_breather(problem: BreatherProblem, method: str = "shooting",
             last = result.kappa_path[-1] if result.kappa_path else origin
             path += f", stopped at kappa = {last:.6g} (the state held is that orbit's)"
         if direct is not None:
-            why = (f"direct Newton failed ({direct.status.reason})"
-                   if not direct.status.converged else
-                   f"the direct solve is not proven to be of the seed's family ({check.reason})")
+            why = (f"the direct solve is not proven to be of the seed's family ({check.reason})"
+                   if check is not None else
+                   f"direct Newton failed ({direct.status.reason})")
             result = replace(result, status=replace(
                 result.status, reason=f"{result.status.reason} [{why}; path-followed in kappa]"))
-    elif result.status.converged and check is not None and not check.holds:
-        path = f"direct (family not proven: {check.reason})"
-        warning = (f"warning: the family of this orbit is not proven ({check.reason}); it may "
-                   "be an orbit of another family: path-follow it (continuation='auto' or "
-                   "'kappa')")
-        result = replace(result, status=replace(
-            result.status, advice=(warning, *result.status.advice)))
+    else:
+        result = direct
+        if check is not None and not check.holds:
+            path = f"direct (family not proven: {check.reason})"
+            warning = (f"warning: the family of this orbit is not proven ({check.reason}); it "
+                       "may be an orbit of another family: path-follow it (continuation='auto' "
+                       "or 'kappa')")
+            result = replace(result, status=replace(
+                result.status, advice=(warning, *result.status.advice)))
     breather = _from_shooting(problem, result, method, options.scheme)
     return replace(breather, wall_time=_time.perf_counter() - start, path=path)
 
