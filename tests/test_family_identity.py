@@ -186,9 +186,11 @@ def test_continue_in_phi_with_a_large_step_keeps_the_orbit():
     problem = BreatherProblem.create(0.98, "1", "in", "st", N=16)
     branch = continue_in_parameter(problem, "phi", 3.0, ContinuationOptions(step=1.0))
     classes = [p.stability for p in branch.points]
-    assert len(classes) >= 2
+    assert branch.points[-1].value == 3.0 and branch.ends[-1].code == "end"
     assert all(c == classes[0] for c in classes), classes
-    assert branch.points[-1].value == 3.0 or branch.ends[-1].code != "end"
+    # a time shift keeps the multipliers
+    max_abs = np.array([p.max_abs for p in branch.points])
+    assert np.ptp(max_abs) < 1e-8 * max_abs[0]
 
 
 @pytest.mark.slow

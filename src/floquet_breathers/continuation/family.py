@@ -48,6 +48,7 @@ from floquet_breathers.orbits import (
     find_traveling_breather,
     newton_shooting,
 )
+from floquet_breathers.orbits.identity import PARTICIPATION_JUMP, participation
 from floquet_breathers.orbits.shooting import (
     resolve_form,
     shooting_residual,
@@ -228,6 +229,11 @@ class BreatherFamily:
         coded = problem.sites[np.asarray(problem.coding) != 0]
         signs_before = np.sign(previous.u0[coded] + previous.p0[coded] / problem.wb)
         signs_after = np.sign(result.u0[coded] + result.p0[coded] / problem.wb)
+        if not problem.is_reversible:
+            # h or phi off the reversible values moves the orbit's phase at t = 0 (with
+            # h = 0 a change of phi is a time shift): compare the pattern of the signs
+            signs_before = signs_before * signs_before[0]
+            signs_after = signs_after * signs_after[0]
         if np.any(signs_before != signs_after):
             return "coding", "a coded site changed sign"
         if int(np.argmax(after)) not in set(coded.tolist()):
@@ -241,6 +247,10 @@ class BreatherFamily:
         if background > options.max_background:
             return "delocalized", (f"far-site amplitude {background:.2g} of the core (limit "
                                    f"{options.max_background}): the orbit is no longer localized")
+        p_before, p_after = participation(before), participation(after)
+        if p_after > (1.0 + PARTICIPATION_JUMP) * p_before:
+            return "coding", (f"the participation number jumped from {p_before:.3g} to "
+                              f"{p_after:.3g} in one step: Newton jumped to a wider orbit")
         return None
 
     def stop_before(self, problem: BreatherProblem, options: ContinuationOptions) -> str | None:
