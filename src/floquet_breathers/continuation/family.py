@@ -48,7 +48,7 @@ from floquet_breathers.orbits import (
     find_traveling_breather,
     newton_shooting,
 )
-from floquet_breathers.orbits.identity import PARTICIPATION_JUMP, participation
+from floquet_breathers.orbits.identity import PARTICIPATION_JUMP, amplitudes, participation
 from floquet_breathers.orbits.shooting import (
     resolve_form,
     shooting_residual,
@@ -167,11 +167,6 @@ def spectrum_method_of(options: ContinuationOptions) -> str:
     return "dense" if options.events else options.spectrum_method
 
 
-def _amplitudes(problem: BreatherProblem, u0: np.ndarray, p0: np.ndarray) -> np.ndarray:
-    """Site amplitudes ``sqrt(u_n^2 + (p_n / wb)^2)`` at ``t = 0``."""
-    return np.hypot(u0, p0 / problem.wb)
-
-
 class BreatherFamily:
     """Stationary breathers: Newton shooting (reduced symmetric or full form)."""
 
@@ -216,8 +211,8 @@ class BreatherFamily:
     def refusal(self, problem: BreatherProblem, previous: Any, correction: Correction,
                 options: ContinuationOptions) -> tuple[str, str] | None:
         result = correction.result
-        before = _amplitudes(problem, previous.u0, previous.p0)
-        after = _amplitudes(problem, result.u0, result.p0)
+        before = amplitudes(problem, previous.u0, previous.p0)
+        after = amplitudes(problem, result.u0, result.p0)
         if not np.all(np.isfinite(after)):
             return "failed", "the orbit blew up (non-finite state)"
         scale = float(np.max(before))
@@ -226,7 +221,7 @@ class BreatherFamily:
                                 f"{float(np.max(after)):.1e}): the breather has shrunk to zero")
         if not result.status.converged:
             return "failed", f"Newton failed: {result.status.reason}"
-        coded = problem.sites[np.asarray(problem.coding) != 0]
+        coded = problem.coded_sites
         signs_before = np.sign(previous.u0[coded] + previous.p0[coded] / problem.wb)
         signs_after = np.sign(result.u0[coded] + result.p0[coded] / problem.wb)
         if not problem.is_reversible:

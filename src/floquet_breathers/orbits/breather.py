@@ -176,7 +176,7 @@ class Breather:
         n = self.params.N
         amp = np.hypot(self.u0, self.p0 / self.wb)
         sites = np.arange(n)
-        coded = self.problem.sites[np.asarray(self.problem.coding) != 0]
+        coded = self.problem.coded_sites
         dist = np.min(np.abs(sites[:, None] - coded[None, :]), axis=1)
         dist = np.minimum(dist, n - dist)
         far = sites[dist >= max(1, n // 4)]

@@ -108,10 +108,6 @@ def participation(a: np.ndarray) -> float:
     return float(np.sum(a2)) ** 2 / den if den > 0 else math.nan
 
 
-def _coded(problem: BreatherProblem) -> np.ndarray:
-    return problem.sites[np.asarray(problem.coding) != 0]
-
-
 def band_gap(problem: BreatherProblem) -> float:
     """``g`` of the module docstring: the distance of ``(k wb)^2``, k = 1, 2, 3, to the
     squared phonon band at the problem's kappa (0 when one is inside)."""
@@ -138,7 +134,7 @@ def seed_error_bound(problem: BreatherProblem, seed: tuple[np.ndarray, np.ndarra
                      seed_kappa: float = 0.0) -> float:
     """``eps`` of the module docstring for a seed exact at ``seed_kappa``."""
     a = amplitudes(problem, *seed)
-    core = float(np.max(a[_coded(problem)])) if a.size else 0.0
+    core = float(np.max(a[problem.coded_sites])) if a.size else 0.0
     gap = band_gap(problem)
     dk = abs(problem.params.kappa - seed_kappa)
     # signed amplitudes, so that anti-phase neighbours count with their sign
@@ -156,7 +152,7 @@ def _neighbour_participation(problem: BreatherProblem, a: np.ndarray, level: flo
     least ``level``."""
     raised = np.array(a, float)
     n = raised.size
-    for site in _coded(problem):
+    for site in problem.coded_sites:
         for other in (site - 1, site + 1):
             if problem.params.is_periodic or 0 <= other < n:
                 raised[other % n] = max(raised[other % n], level)
@@ -185,7 +181,7 @@ def check_identity(problem: BreatherProblem, seed: tuple[np.ndarray, np.ndarray]
     """
     a_seed = amplitudes(problem, *seed)
     a = amplitudes(problem, *state)
-    coded = _coded(problem)
+    coded = problem.coded_sites
     seed_core = float(np.max(a_seed[coded]))
     core = float(np.max(a[coded])) if np.all(np.isfinite(a)) else math.nan
     if not accuracy_known:

@@ -304,6 +304,11 @@ class BreatherProblem:
         return signs
 
     @property
+    def coded_sites(self) -> np.ndarray:
+        """The sites with a nonzero coding entry (the breather's core)."""
+        return self.sites[np.asarray(self.coding) != 0]
+
+    @property
     def center_site(self) -> int:
         """First excited site of the coding (the breather centre for ST)."""
         first_nonzero = next(i for i, c in enumerate(self.coding) if c != 0)
