@@ -250,3 +250,25 @@ def test_first_point_of_a_continuation_is_of_the_family_asked_for():
     expected = find_breather_in_family(problem)
     assert first.value == 0.85 and "path-followed in kappa" in first.status
     assert np.max(np.abs(first.u0 - expected.u0)) <= 1e-10
+
+
+# -- the command line ---------------------------------------------------------------------------
+def test_breather_command_says_how_the_orbit_was_reached(capsys):
+    import json
+
+    from floquet_breathers.cli.main import main
+
+    argv = ["breather", "--potential", "sine-gordon", "--delta", "0", "--kappa", "1.5",
+            "--wb", "0.85", "--ratio", "1", "--N", "21", "--no-spectrum", "--json"]
+    assert main(argv) == 0
+    default = json.loads(capsys.readouterr().out)
+    assert main([*argv, "--continuation", "none"]) == 0
+    direct = json.loads(capsys.readouterr().out)
+    assert default["path"].startswith("continued from kappa = 0 in ")
+    assert direct["path"].startswith("direct (family not proven")
+    assert any("not proven" in a for a in direct["status"]["advice"])
+    # no replicas without modulation
+    assert not any("replica" in a for a in default["status"]["advice"] + direct["status"][
+        "advice"])
+    u_default, u_direct = np.array(default["u0"]), np.array(direct["u0"])
+    assert participation(np.abs(u_default)) < participation(np.abs(u_direct))
