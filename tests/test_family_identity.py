@@ -272,3 +272,11 @@ def test_breather_command_says_how_the_orbit_was_reached(capsys):
         "advice"])
     u_default, u_direct = np.array(default["u0"]), np.array(direct["u0"])
     assert participation(np.abs(u_default)) < participation(np.abs(u_direct))
+
+
+def test_path_following_to_the_anticontinuous_limit_itself_is_the_seed():
+    problem = _problem("sine-gordon", 0.85, 0.0, N=11, delta=0.0)
+    breather = find_breather_in_family(problem, continuation="kappa")
+    seed = anticontinuous_seed(problem)
+    assert breather.converged and breather.path == "continued from kappa = 0 in 0 steps"
+    assert np.max(np.abs(breather.u0 - seed[0])) < 1e-10

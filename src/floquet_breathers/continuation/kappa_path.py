@@ -86,6 +86,9 @@ def follow_kappa(problem: BreatherProblem, form: str, options: ShootingOptions,
     """
     target = float(problem.params.kappa)
     span = abs(target - start_kappa)
+    if span == 0.0:  # the trusted point is the target: nothing to follow
+        found = newton_shooting(problem, *start, form=form, options=options)
+        return replace(found, kappa_path=(target,))
     step = STEP_FRACTION * span
     # the arclength norm counts the state too: let steps grow where the orbit changes fast
     copts = ContinuationOptions(step=step, min_step=step / 256, max_step=max(4 * step, 0.25),
