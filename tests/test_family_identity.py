@@ -253,6 +253,7 @@ def test_first_point_of_a_continuation_is_of_the_family_asked_for():
 
 
 # -- the command line ---------------------------------------------------------------------------
+@pytest.mark.slow
 def test_breather_command_says_how_the_orbit_was_reached(capsys):
     import json
 
