@@ -48,6 +48,7 @@ from floquet_breathers.orbits import (
     find_traveling_breather,
     newton_shooting,
 )
+from floquet_breathers.orbits.identity import PARTICIPATION_JUMP, amplitudes, participation
 from floquet_breathers.orbits.shooting import (
     resolve_form,
     shooting_residual,
@@ -166,11 +167,6 @@ def spectrum_method_of(options: ContinuationOptions) -> str:
     return "dense" if options.events else options.spectrum_method
 
 
-def _amplitudes(problem: BreatherProblem, u0: np.ndarray, p0: np.ndarray) -> np.ndarray:
-    """Site amplitudes ``sqrt(u_n^2 + (p_n / wb)^2)`` at ``t = 0``."""
-    return np.hypot(u0, p0 / problem.wb)
-
-
 class BreatherFamily:
     """Stationary breathers: Newton shooting (reduced symmetric or full form)."""
 
@@ -190,8 +186,13 @@ class BreatherFamily:
             form = "full"
         form = resolve_form(problem, form)
         symmetry = problem.family if form == "reduced" else None
+        # the first point proves its family, path-following in kappa when it must
+        # (imported here: kappa_path runs the engine, which imports this module)
+        from floquet_breathers.continuation.kappa_path import follow_kappa
+
         try:
-            found = find_breather(problem, seed=seed, form=form, options=options.shooting)
+            found = find_breather(problem, seed=seed, form=form, options=options.shooting,
+                                  follow=follow_kappa)
         except SeedError as exc:  # no anticontinuous orbit at this wb: an outcome, not bad input
             return form, symmetry, None, (f"no breather at the start {parameter} = "
                                           f"{origin:.8g}: {exc}")
@@ -210,8 +211,8 @@ class BreatherFamily:
     def refusal(self, problem: BreatherProblem, previous: Any, correction: Correction,
                 options: ContinuationOptions) -> tuple[str, str] | None:
         result = correction.result
-        before = _amplitudes(problem, previous.u0, previous.p0)
-        after = _amplitudes(problem, result.u0, result.p0)
+        before = amplitudes(problem, previous.u0, previous.p0)
+        after = amplitudes(problem, result.u0, result.p0)
         if not np.all(np.isfinite(after)):
             return "failed", "the orbit blew up (non-finite state)"
         scale = float(np.max(before))
@@ -220,9 +221,14 @@ class BreatherFamily:
                                 f"{float(np.max(after)):.1e}): the breather has shrunk to zero")
         if not result.status.converged:
             return "failed", f"Newton failed: {result.status.reason}"
-        coded = problem.sites[np.asarray(problem.coding) != 0]
+        coded = problem.coded_sites
         signs_before = np.sign(previous.u0[coded] + previous.p0[coded] / problem.wb)
         signs_after = np.sign(result.u0[coded] + result.p0[coded] / problem.wb)
+        if not problem.is_reversible:
+            # h or phi off the reversible values moves the orbit's phase at t = 0 (with
+            # h = 0 a change of phi is a time shift): compare the pattern of the signs
+            signs_before = signs_before * signs_before[0]
+            signs_after = signs_after * signs_after[0]
         if np.any(signs_before != signs_after):
             return "coding", "a coded site changed sign"
         if int(np.argmax(after)) not in set(coded.tolist()):
@@ -236,6 +242,10 @@ class BreatherFamily:
         if background > options.max_background:
             return "delocalized", (f"far-site amplitude {background:.2g} of the core (limit "
                                    f"{options.max_background}): the orbit is no longer localized")
+        p_before, p_after = participation(before), participation(after)
+        if p_after > (1.0 + PARTICIPATION_JUMP) * p_before:
+            return "coding", (f"the participation number jumped from {p_before:.3g} to "
+                              f"{p_after:.3g} in one step: Newton jumped to a wider orbit")
         return None
 
     def stop_before(self, problem: BreatherProblem, options: ContinuationOptions) -> str | None:
