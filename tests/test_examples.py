@@ -65,3 +65,26 @@ def test_paper_breathers_families_group(tmp_path):
     stable = {r["ratio"] for r in rows.values()
               if r["family"] == "in@max" and r["stability"] == "stable"}
     assert stable == {"1/2"}
+
+
+@pytest.mark.docs
+def test_first_hour_notebook(tmp_path):
+    """examples/first_hour.ipynb runs top to bottom in a fresh kernel and shows what its
+    text says: a converged breather, its spectrum, the Krein collision of the ratio-1/2
+    branch before wb = 0.972, and the branch file read back unchanged."""
+    if importlib.util.find_spec("nbclient") is None or \
+            importlib.util.find_spec("ipykernel") is None:
+        pytest.skip("nbclient/ipykernel not installed: pip install -e '.[dev]'")
+    import nbclient
+    import nbformat
+
+    notebook = nbformat.read(EXAMPLES / "first_hour.ipynb", as_version=4)
+    assert all(not cell.get("outputs") for cell in notebook.cells if cell.cell_type == "code")
+    nbclient.NotebookClient(notebook, timeout=300, kernel_name="python3",
+                            resources={"metadata": {"path": str(tmp_path)}}).execute()
+    printed = "\n".join(out.get("text", "") for cell in notebook.cells
+                        if cell.cell_type == "code" for out in cell.outputs)
+    assert "converged" in printed
+    assert "stable 0.965-0.969" in printed and "krein-collision 0.969" in printed
+    assert "True" in printed.splitlines()
+    assert (tmp_path / "half.h5").exists()
