@@ -210,9 +210,17 @@ def draw_dispersion_panel(ax: Axes, data: Mapping[str, object], prefix: str = ""
         ax.set_title(title)
 
 
-def q_convention_note(ax: Axes, paper_convention: bool = False) -> None:
-    """State on the panel where a travelling wave ``cos(q0 n - w0 t)`` appears."""
+def q_convention_note(ax: Axes, paper_convention: bool = False, *,
+                      under_label: bool = False) -> None:
+    """State on the panel where a travelling wave ``cos(q0 n - w0 t)`` appears.
+
+    Inside the axes at the lower right, or with ``under_label`` as a second line of the
+    q axis label (for a narrow panel, where the note would cover data or tick labels).
+    """
     where = r"2\pi - q_0" if paper_convention else r"q_0"
-    ax.text(0.99, 0.02, rf"$\cos(q_0 n-\omega_0 t)$ drawn at $q = {where}$",
-            transform=ax.transAxes, ha="right", va="bottom", fontsize=7,
+    note = rf"$\cos(q_0 n-\omega_0 t)$ drawn at $q = {where}$"
+    if under_label:
+        ax.set_xlabel(f"{ax.get_xlabel()}\n{note}")
+        return
+    ax.text(0.99, 0.02, note, transform=ax.transAxes, ha="right", va="bottom", fontsize=7,
             bbox=dict(boxstyle="square,pad=0.15", fc="white", ec="none", alpha=0.85))

@@ -150,12 +150,17 @@ def draw_family(ax: Axes, values: np.ndarray, quantity: np.ndarray, stability: S
         ax.set_yscale("log")
 
 
-def stability_legend(ax: Axes, present: Sequence[str]) -> None:
-    """Proxy legend entries for the stability colours that appear."""
+def stability_handles(present: Sequence[str]) -> list:
+    """Proxy legend entries (filled circles) for the stability colours that appear."""
     from matplotlib.lines import Line2D
 
-    handles = [Line2D([], [], marker="o", ls="none", color=STABILITY_COLORS[name], label=name)
-               for name in STABILITY_COLORS if name and name in set(present)]
+    return [Line2D([], [], marker="o", ls="none", color=STABILITY_COLORS[name], label=name)
+            for name in STABILITY_COLORS if name and name in set(present)]
+
+
+def stability_legend(ax: Axes, present: Sequence[str]) -> None:
+    """A legend of the stability colours that appear, at the lower left of ``ax``."""
+    handles = stability_handles(present)
     if handles:
         ax.add_artist(ax.legend(handles=handles, fontsize=6.5, loc="lower left",
                                 title="stability", title_fontsize=6.5))
@@ -200,4 +205,5 @@ def plot_traveling_panels(data: Mapping[str, object]) -> Figure:
 
 
 __all__ = ["STABILITY_COLORS", "centred_q", "draw_family", "draw_resonant_xtdft",
-           "draw_spacetime", "plot_traveling_panels", "stability_legend"]
+           "draw_spacetime", "plot_traveling_panels", "stability_handles",
+           "stability_legend"]

@@ -157,57 +157,83 @@ def _draw_leg(ax, data: dict[str, Any], prefix: str, quantity: str, label: str, 
 
 
 def plot(data: dict[str, Any]):
+    """Wing, core amplitude and the first non-null singular value along the families in
+    kappa, and the core amplitude along the families in d2 (full runs only).
+
+    The legends (families, stability classes) never sit over the data: in a quick run,
+    which has no legs in d2, they fill the fourth slot instead of an empty panel; in a
+    full run they form a row under the panels.
+    """
     from floquet_breathers.plotting.style import (
         OKABE_ITO,
         new_figure,
         panel_letters,
         paper_style,
     )
-    from floquet_breathers.plotting.traveling import stability_legend
+    from floquet_breathers.plotting.traveling import stability_handles
 
+    with_d2 = any(np.size(data.get(f"d2_{name}_values", [])) for name in D2_LEGS)
     with paper_style():
         fig = new_figure("page", 5.6)
-        axes = fig.subplots(2, 2)
+        grid = fig.subplots(2, 2)
+        wing, core, sigma = grid[0, 0], grid[0, 1], grid[1, 1] if with_d2 else grid[1, 0]
+        d2_axes = grid[1, 0] if with_d2 else None
+        key_axes = None if with_d2 else grid[1, 1]
         colours = dict(zip(LABELS, (OKABE_ITO["black"], OKABE_ITO["blue"],
                                     OKABE_ITO["vermillion"], OKABE_ITO["green"],
                                     OKABE_ITO["orange"]), strict=True))
         present: list[str] = []
         for name in KAPPA_LEGS:
             prefix = f"kappa_{name}"
-            for ax, quantity, logy in ((axes[0, 0], "wing", True), (axes[0, 1], "core", False),
-                                       (axes[1, 1], "sigma_next", True)):
+            for ax, quantity, logy in ((wing, "wing", True), (core, "core", False),
+                                       (sigma, "sigma_next", True)):
                 _draw_leg(ax, data, prefix, quantity, LABELS[name], colours[name], logy,
                           MARKERS[name])
             present += [STABILITY_CLASSES[int(i)] for i in np.atleast_1d(
                 data.get(f"{prefix}_stability", [])) if int(i) >= 0]
-        for name in D2_LEGS:
-            _draw_leg(axes[1, 0], data, f"d2_{name}", "core", LABELS[name], colours[name],
-                      marker=MARKERS[name])
+        if d2_axes is not None:
+            for name in D2_LEGS:
+                _draw_leg(d2_axes, data, f"d2_{name}", "core", LABELS[name], colours[name],
+                          marker=MARKERS[name])
+            d2_axes.axvline(float(data["paper_d2"]), color=OKABE_ITO["purple"], ls="--", lw=1)
+            d2_axes.set_xlabel(r"modulation depth $\delta_2$ at $\kappa = 0.1$ (dashed: the "
+                               "paper's)")
+            d2_axes.set_ylabel(r"core amplitude $\max|u_n|$")
+            d2_axes.set_title(r"families in $\delta_2$")
         kappa_paper = float(data["paper_kappa"])
-        for ax in (axes[0, 0], axes[0, 1], axes[1, 1]):
+        for ax in (wing, core, sigma):
             ax.axvline(kappa_paper, color=OKABE_ITO["purple"], ls="--", lw=1)
             ax.set_xscale("log")
             ax.set_xlim(0.8 * kappa_paper, 0.12)
             ax.set_xlabel(r"coupling $\kappa$ (dashed: the paper's)")
-        axes[1, 0].axvline(float(data["paper_d2"]), color=OKABE_ITO["purple"], ls="--", lw=1)
-        axes[1, 0].set_xlabel(r"modulation depth $\delta_2$ at $\kappa = 0.1$ (dashed: the "
-                              "paper's)")
-        axes[0, 0].set_ylabel("wing / core amplitude")
-        axes[0, 1].set_ylabel(r"core amplitude $\max|u_n|$")
-        axes[1, 0].set_ylabel(r"core amplitude $\max|u_n|$")
-        axes[1, 1].set_ylabel(r"first non-null $\sigma$ of $S_s M - I$")
-        axes[0, 1].set_title(r"families in $\kappa$ (|: folds, X: where each stops)")
-        axes[1, 0].set_title(r"families in $\delta_2$")
-        axes[1, 1].set_title(r"$\to 0$ at a fold")
-        with_d2 = any(np.size(data.get(f"d2_{name}_values", [])) for name in D2_LEGS)
-        if not with_d2:
-            axes[1, 0].text(0.5, 0.5, r"the families in $\delta_2$: full run only",
-                            transform=axes[1, 0].transAxes, ha="center", va="center",
-                            fontsize=8)
-        for ax in (axes[0, 0], axes[1, 0]) if with_d2 else (axes[0, 0],):
-            ax.legend(fontsize=6.5, loc="best")
-        stability_legend(axes[0, 1], present)
-        panel_letters(axes.flat)
+        wing.set_ylabel("wing / core amplitude")
+        core.set_ylabel(r"core amplitude $\max|u_n|$")
+        sigma.set_ylabel(r"first non-null $\sigma$ of $S_s M - I$")
+        core.set_title(r"families in $\kappa$ (|: folds, X: where each stops)")
+        sigma.set_title(r"$\to 0$ at a fold")
+        # one legend of the families (marker and colour) and one of the classes (fill)
+        families = {}
+        for ax in (wing, d2_axes) if d2_axes is not None else (wing,):
+            for handle, label in zip(*ax.get_legend_handles_labels(), strict=True):
+                families.setdefault(label, handle)
+        classes = stability_handles(present)
+        if key_axes is not None:
+            key_axes.axis("off")
+            key_axes.add_artist(key_axes.legend(families.values(), families.keys(),
+                                                loc="upper left", fontsize=7,
+                                                title="families", title_fontsize=7))
+            if classes:
+                key_axes.add_artist(key_axes.legend(handles=classes, loc="center left",
+                                                    fontsize=7, title="stability",
+                                                    title_fontsize=7))
+            key_axes.text(0.0, 0.12, r"the families in $\delta_2$: full run only",
+                          transform=key_axes.transAxes, ha="left", va="center", fontsize=8)
+            panel_letters((wing, core, sigma))
+        else:
+            fig.legend([*families.values(), *classes], [*families.keys(),
+                       *(c.get_label() for c in classes)], loc="outside lower center",
+                       ncols=3, fontsize=6.5)
+            panel_letters((wing, core, d2_axes, sigma))
     return fig
 
 

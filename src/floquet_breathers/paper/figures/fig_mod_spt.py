@@ -52,12 +52,16 @@ def draw(data: dict[str, Any], paper_convention: bool = False):
     """The figure; ``paper_convention`` mirrors q (a wave cos(q0 n - w0 t) drawn at
     2 pi - q0)."""
     from floquet_breathers.plotting.dispersion import draw_dispersion_panel, q_convention_note
+    from floquet_breathers.plotting.style import legend_above
 
-    fig = new_figure("column", 2.9)
+    fig = new_figure("column", 3.2)
     ax = fig.subplots()
     draw_dispersion_panel(ax, data, exact_key="exact_bands", kappa=float(data.get("kappa", 0.1)),
-                          paper_convention=paper_convention)
-    q_convention_note(ax, paper_convention)
+                          paper_convention=paper_convention, legend=False)
+    # One legend entry per row: two in a row are wider than the column-wide panel, which
+    # clipped the legend and pushed the colour bar away from the axes.
+    legend_above(ax, ncol=1)
+    q_convention_note(ax, paper_convention, under_label=True)
     return fig
 
 
