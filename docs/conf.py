@@ -72,7 +72,7 @@ def write_gallery() -> None:
     if source is None:
         lines += ["This build shows only the few figures kept in ``docs/figures``.  For "
                   "all of them run ``bash scripts/build-docs.sh --gallery`` (a quick "
-                  "reproduction into ``results/quick`` first, about 10 minutes on 2 "
+                  "reproduction into ``results/quick`` first, about 15 minutes on 2 "
                   "cores, then this site with its figures).", ""]
     else:
         copies.mkdir(exist_ok=True)

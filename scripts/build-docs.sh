@@ -8,7 +8,7 @@ cd "$(dirname "$0")/.."
 bash scripts/setup-env.sh
 if [ "${1:-}" = "--gallery" ] && [ ! -f results/quick/index.html ]; then
   echo "build-docs: 1/2 quick reproduction into results/quick for the gallery" \
-       "(about 10 minutes on 2 cores)" >&2
+       "(about 15 minutes on 2 cores)" >&2
   .venv/bin/floquet-breathers reproduce --quick --out results/quick
 fi
 echo "build-docs: building the HTML into build/docs (about 1 minute)" >&2
