@@ -64,10 +64,10 @@ def test_fig_mod_spt_legend_colour_bar_and_note_stay_clear():
 
 
 def test_claims_figure_explains_every_marker():
+    from synthetic_results import synthetic_claims_data
+
     from floquet_breathers.paper.plots.claims import plot_claims_summary
     from floquet_breathers.plotting.style import STABILITY_STYLE
-
-    from synthetic_results import synthetic_claims_data
 
     fig = plot_claims_summary(synthetic_claims_data())
     renderer = rendered(fig)
@@ -76,7 +76,8 @@ def test_claims_figure_explains_every_marker():
     assert any(label.startswith("hollow") for label in labels)
     assert any(label.startswith("ring") for label in labels)
     # the classes of the made-up tables (stable and real-unstable breathers) are named
-    assert {STABILITY_STYLE["stable"]["label"], STABILITY_STYLE["real instability"]["label"]} <= set(labels)
+    named = {STABILITY_STYLE[c]["label"] for c in ("stable", "real instability")}
+    assert named <= set(labels)
     extent = fig.legends[0].get_window_extent(renderer)
     for ax in data_axes(fig):
         assert not overlaps(extent, ax.get_window_extent(renderer))
