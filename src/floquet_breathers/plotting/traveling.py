@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 from matplotlib.axes import Axes
@@ -30,6 +31,9 @@ from floquet_breathers.plotting.style import (
     panel_letters,
     styled,
 )
+
+if TYPE_CHECKING:
+    from matplotlib.lines import Line2D
 
 LINE_COLOR = "0.55"
 BREATHER_LINE_COLOR = OKABE_ITO["vermillion"]
@@ -150,7 +154,7 @@ def draw_family(ax: Axes, values: np.ndarray, quantity: np.ndarray, stability: S
         ax.set_yscale("log")
 
 
-def stability_handles(present: Sequence[str]) -> list:
+def stability_handles(present: Sequence[str]) -> list[Line2D]:
     """Proxy legend entries (filled circles) for the stability colours that appear."""
     from matplotlib.lines import Line2D
 
