@@ -47,7 +47,7 @@ def test_streamed_thermal_file_equals_the_in_memory_run(tmp_path):
         e = memory.local_energies()
         assert np.array_equal(f["local_energies"][()], e)
         assert np.array_equal(f["P_outside"][()], memory.participation(outside_core=True))
-    a, b = back.summary(), memory.summary()
+    a, b = back.to_dict(), memory.to_dict()
     a.pop("wall_time_s"), b.pop("wall_time_s")
     assert a == b
 
@@ -203,7 +203,7 @@ def test_a_record_left_on_disk_is_analysed_like_the_record_in_memory(tmp_path, m
     lagged = disk.exponential_test(True)
     assert 2500 < lagged.n_samples <= 5000
     tracemalloc.start()
-    disk.summary()
+    disk.to_dict()
     disk.energy_histogram(True)
     peak = tracemalloc.get_traced_memory()[1]
     tracemalloc.stop()

@@ -12,8 +12,25 @@ xarray = pytest.importorskip("xarray", reason="xarray is not installed (pip inst
 pytest.importorskip("h5netcdf", reason="h5netcdf is not installed (pip install "
                     "'floquet-breathers[xarray]')")
 
+from dataclasses import replace  # noqa: E402
+
+from test_results_repr import (  # noqa: E402
+    RESULTS,
+    branch,
+    curve,
+    panorama,
+    point,
+    stability_map,
+)
+
+import floquet_breathers as fb  # noqa: E402
+from floquet_breathers._repr import MAX_REPR  # noqa: E402
 from floquet_breathers.cli.main import main  # noqa: E402
-from floquet_breathers.io import open_dataset  # noqa: E402
+from floquet_breathers.continuation import Branch  # noqa: E402
+from floquet_breathers.io import ResultFileError, open_dataset  # noqa: E402
+from floquet_breathers.io.registry import file_kind as fb_kind  # noqa: E402
+from floquet_breathers.sweeps.panorama import Panorama  # noqa: E402
+from floquet_breathers.sweeps.stability_map import StabilityMap  # noqa: E402
 
 TRAVELING = ["traveling", "--N", "32", "--kappa", "0.1", "--d2", "0", "--h", "2pi/32",
              "--step", "1", "--mb", "9", "--mm", "0", "--TF", "57.84785"]
@@ -120,3 +137,209 @@ def test_the_site_range_of_a_stream_is_its_coordinate(tmp_path):
     with open_dataset(path) as ds:
         assert list(ds["n"].values) == list(range(10, 20))
         assert ds["u"].sizes["site"] == 10
+
+
+# -- fb.load: every kind back as its type -----------------------------------------------------
+#: CASES kind -> the type fb.load gives
+LOADED_AS = {"Trajectory": "Trajectory", "Breather": "Breather",
+             "FloquetSpectrum": "FloquetSpectrum", "HarmonicBalance": "Breather",
+             "TravelingBreather": "TravelingBreather", "Branch": "Branch",
+             "ThermalRun": "ThermalRun",
+             "DispersionMap": "DispersionMap", "FloquetBlochBands": "FloquetBlochBands"}
+
+
+def _one_line_summary_table(obj) -> None:
+    text = repr(obj)
+    assert "\n" not in text and len(text) <= MAX_REPR and "array(" not in text, text
+    summary = obj.summary()
+    assert isinstance(summary, str) and 2 <= len(summary.splitlines()) <= 40, summary
+    assert obj._repr_html_().startswith("<table>")
+
+
+def _synthetic_files(folder):
+    """One file of every kind no command in CASES writes (built without solving)."""
+    from floquet_breathers.paper.datafile import save_figure_data
+    from floquet_breathers.sweeps.jobs import save_result
+
+    paths = {"Panorama": panorama().save(folder / "pan.h5"),
+             "StabilityMap": stability_map().save(folder / "map.h5"),
+             "EventCurve": curve().save(folder / "curve.h5"),
+             "HarmonicBalanceResult": RESULTS["HarmonicBalanceResult"][0]().save(
+                 folder / "hb.h5"),
+             "SpaceModulationSplitting": RESULTS["SpaceModulationSplitting"][0]().save(
+                 folder / "split.h5"),
+             "FigureData": save_figure_data(folder / "fig.h5", "fig_x",
+                                            {"wb": np.linspace(0.9, 1, 3), "N": 12}),
+             "SweepResult": save_result({"wb": 0.98, "max_abs": 1.0}, folder / "job.h5", "j")}
+    return paths
+
+
+def test_fb_load_returns_the_right_type_for_every_kind(written, tmp_path):
+    seen = set()
+    for case, type_name in LOADED_AS.items():
+        obj = fb.load(written[case])
+        assert type(obj).__name__ == type_name, case
+        _one_line_summary_table(obj)
+        seen.add(fb_kind(written[case]))
+    back = fb.load(written["Branch"])
+    direct = Branch.load(written["Branch"])
+    np.testing.assert_array_equal(back.multipliers, direct.multipliers)
+    for kind, path in _synthetic_files(tmp_path).items():
+        obj = fb.load(path)
+        if kind in ("FigureData", "SweepResult"):
+            assert isinstance(obj, dict) and obj["wb"] is not None
+        else:
+            assert type(obj).__name__ == kind
+            _one_line_summary_table(obj)
+        seen.add(kind)
+    assert seen == set(fb.READERS), set(fb.READERS) ^ seen
+    # a streamed record of a few series holds no states: the error says what to open it with
+    for case in ("Trajectory (observables only)", "ThermalRun (streamed, observables)"):
+        with pytest.raises(ResultFileError, match="open_dataset"):
+            fb.load(written[case])
+
+
+def test_fb_load_names_the_file_and_the_kinds_it_knows(tmp_path):
+    from floquet_breathers.io import write_result
+
+    odd = write_result(tmp_path / "odd.h5", "Mystery", {"x": np.ones(3)}, {})
+    with pytest.raises(ResultFileError, match=r"odd\.h5.*'Mystery'.*Branch.*TravelingBreather"):
+        fb.load(odd)
+    with pytest.raises(ResultFileError, match="no such file"):
+        fb.load(tmp_path / "absent.h5")
+    (tmp_path / "notes.h5").write_text("not hdf5")
+    with pytest.raises(ResultFileError, match="not an HDF5"):
+        fb.load(tmp_path / "notes.h5")
+
+
+# -- the point / event / mode layout of branch, panorama and stability-map files ----------------
+def _plot(path, x: str = "wb", variable: str = "max_abs", **kwargs) -> None:
+    """``open_dataset(path).max_abs.plot(x=...)`` on the Agg backend, as a user would."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    with xarray.open_dataset(path, engine="h5netcdf") as ds:
+        ds[variable].plot(x=x, **kwargs)
+        plt.close("all")
+
+
+def _described(ds, *names) -> None:
+    for name in names:
+        assert ds[name].attrs.get("units") and ds[name].attrs.get("long_name"), name
+
+
+def kappa_branch() -> Branch:
+    points = tuple(replace(point(0.98), value=k) for k in (0.1, 0.11, 0.12))
+    return replace(branch(2), parameter="kappa", points=points, origin=0.1, targets=(0.12,))
+
+
+def test_branch_files_have_points_modes_events_and_the_parameter_as_coordinate(tmp_path):
+    for b in (branch(2), kappa_branch()):
+        path = b.save(tmp_path / f"{b.parameter}.h5")
+        _plot(path)
+        with xarray.open_dataset(path, engine="h5netcdf") as ds:
+            assert ds.max_abs.dims == ("point",) and ds.multipliers.dims == ("point", "mode")
+            assert ds.u0.dims == ("point", "site") and ds.krein.dims == ("point", "mode")
+            assert ds.event_u0.dims == ("event", "site") and ds.sizes["event"] == 2
+            assert {b.parameter, "wb", "Omega", "event_value", "event_type"} <= set(ds.coords)
+            np.testing.assert_array_equal(ds[b.parameter].values, b.values)
+            np.testing.assert_array_equal(ds.event_value.values, [e.value for e in b.events])
+            _described(ds, b.parameter, "wb", "Omega", "max_abs", "multipliers", "event_u0")
+            assert len(ds.sizes) <= 12, dict(ds.sizes)  # named, not one per dataset
+        back = Branch.load(path)
+        np.testing.assert_array_equal(back.values, b.values)
+        np.testing.assert_array_equal(back.multipliers, b.multipliers)
+        assert [e.value for e in back.events] == [e.value for e in b.events]
+
+
+def test_branch_files_of_the_old_layout_still_load(tmp_path, monkeypatch):
+    import floquet_breathers.continuation.branch as branch_module
+
+    b = kappa_branch()
+    new = Branch.load(b.save(tmp_path / "new.h5"))
+    real = branch_module.write_result
+
+    def old_writer(path, kind, arrays, parameters, extra_attrs=None, **_layout):
+        return real(path, kind, arrays=arrays, parameters=parameters, extra_attrs=extra_attrs)
+
+    monkeypatch.setattr(branch_module, "write_result", old_writer)
+    old_path = b.save(tmp_path / "old.h5")
+    with xarray.open_dataset(old_path, engine="h5netcdf") as ds:
+        assert "point" not in ds.dims and "kappa" not in ds  # the layout before points
+    old = Branch.load(old_path)
+    assert old.parameter == new.parameter == "kappa" and len(old) == len(new) == 3
+    for name in ("values", "wb", "max_abs", "multipliers", "u0"):
+        np.testing.assert_array_equal(getattr(old, name), getattr(new, name))
+    assert [repr(e) for e in old.events] == [repr(e) for e in new.events]
+
+
+def test_panorama_and_stability_map_files_plot_against_wb(tmp_path):
+    pan = panorama()
+    path = pan.save(tmp_path / "pan.h5")
+    _plot(path)
+    with xarray.open_dataset(path, engine="h5netcdf") as ds:
+        assert ds.max_abs.dims == ("point",) and set(ds.sizes) == {"point"}
+        assert {"wb", "Omega", "m_m", "family"} <= set(ds.coords)
+        _described(ds, "wb", "Omega", "m_m", "max_abs")
+    np.testing.assert_array_equal(Panorama.load(path).wb, pan.wb)
+    sm = stability_map()
+    path = sm.save(tmp_path / "map.h5")
+    _plot(path, y="kappa")
+    with xarray.open_dataset(path, engine="h5netcdf") as ds:
+        assert ds.max_abs.dims == ("row", "point") and ds.event_value.dims == ("event",)
+        assert ds.wb.dims == ("point",) and ds.kappa.dims == ("row",)
+        np.testing.assert_array_equal(ds.kappa.values, sm.spec.second_values)
+        _described(ds, "wb", "kappa", "max_abs", "codes")
+    back = StabilityMap.load(path)
+    np.testing.assert_array_equal(back.codes, sm.codes)
+    assert back.events == sm.events
+
+
+@pytest.mark.slow
+def test_every_file_continue_panorama_and_stability_map_write_plots_against_wb(tmp_path):
+    runs = {
+        "continue": ["continue", "--N", "12", "--ratio", "10", "--wb-stop", "0.975", "--out",
+                     str(tmp_path / "c.h5")],
+        "continue-kappa": ["continue", "--N", "12", "--ratio", "10", "--vary", "kappa",
+                           "--stop", "0.11", "--out", str(tmp_path / "ck.h5")],
+        "panorama": ["panorama", "--mm", "5,10", "--family", "in", "--wb-min", "0.975",
+                     "--wb-max", "0.985", "--step", "0.005", "--workers", "0", "--out",
+                     str(tmp_path / "pan")],
+        "stability-map": ["stability-map", "--values", "0.965:0.975:3", "--second-values",
+                          "0.5:0.7:2", "--N", "12", "--workers", "0", "--out",
+                          str(tmp_path / "smap")],
+    }
+    for name, argv in runs.items():
+        assert main([*argv, "--quiet"]) == 0, name
+    files = sorted(tmp_path.rglob("*.h5"))
+    kinds = {}
+    for path in files:
+        kind = fb_kind(path)
+        kinds.setdefault(kind, []).append(path.name)
+        assert kind in ("Branch", "Panorama", "StabilityMap"), (path, kind)
+        _plot(path, **({"y": "d2"} if kind == "StabilityMap" else {}))
+        with xarray.open_dataset(path, engine="h5netcdf") as ds:
+            _described(ds, "wb", "max_abs")
+    assert set(kinds) == {"Branch", "Panorama", "StabilityMap"}, kinds
+
+
+def test_figure_data_files_put_each_family_on_its_points(tmp_path):
+    from floquet_breathers.paper.datafile import load_figure_data, save_figure_data
+
+    rng = np.random.default_rng(0)
+    data = {"in_wb": np.linspace(0.95, 0.98, 5), "in_max_abs": 1 + rng.random(5),
+            "in_multipliers_re": rng.random((5, 24)), "quad_wb": np.linspace(0.96, 0.98, 3),
+            "quad_max_abs": 1 + rng.random(3), "band": rng.random((7, 40)), "N": 12}
+    path = save_figure_data(tmp_path / "fig.h5", "fig_test", data, quick=True)
+    _plot(path, x="in_wb", variable="in_max_abs")
+    with xarray.open_dataset(path, engine="h5netcdf") as ds:
+        assert ds.in_max_abs.dims == ("in_point",) and ds.quad_max_abs.dims == ("quad_point",)
+        assert ds.in_multipliers_re.dims[0] == "in_point"
+        assert {"in_wb", "quad_wb"} <= set(ds.coords) and "band" in ds.data_vars
+        _described(ds, "in_wb")
+    back = load_figure_data(path)
+    assert set(back) == set(data)
+    for key, value in data.items():
+        np.testing.assert_array_equal(back[key], value)

@@ -37,12 +37,15 @@ thermal                    :func:`thermalize`, :class:`ThermalSetup`,
 sweeps                     :func:`run_sweep`, :class:`PanoramaSpec`, :func:`run_panorama`,
                            :class:`StabilityMapSpec`, :func:`run_stability_map`
 figures                    :func:`reproduce`
+files                      :func:`load` (any result file, by its ``kind``),
+                           :func:`open_dataset` (the same file in xarray)
 =========================  ====================================================
 """
 
 from __future__ import annotations
 
 import importlib
+import os
 from importlib.metadata import PackageNotFoundError, version
 from typing import TYPE_CHECKING, Any
 
@@ -106,6 +109,7 @@ _ALIASES: dict[str, tuple[str, str]] = {
 
 __all__ = [
     "__version__",
+    "READERS",
     "Branch",
     "Breather",
     "BreatherProblem",
@@ -138,6 +142,7 @@ __all__ = [
     "integrate",
     "integrate_stream",
     "linear_lattice",
+    "load",
     "monodromy",
     "noisy_breather",
     "open_dataset",
@@ -196,6 +201,45 @@ if TYPE_CHECKING:  # for type checkers and IDEs; at run time the names load on f
     from floquet_breathers.sweeps.stability_map import StabilityMapSpec, run_stability_map
     from floquet_breathers.thermal.dispersion import dispersion_experiment
     from floquet_breathers.thermal.run import ThermalSetup, noisy_breather, thermalize
+
+
+#: The reader of every kind of file the toolkit writes (its ``kind`` attribute), as
+#: ``"module:attribute"``: imported only when such a file is read.
+READERS: dict[str, str] = dict([
+    ("Breather", "floquet_breathers.orbits.breather:Breather.load"),
+    ("TravelingBreather", "floquet_breathers.orbits.traveling:TravelingBreather.load"),
+    ("HarmonicBalanceResult",
+     "floquet_breathers.orbits.harmonic_balance:HarmonicBalanceResult.load"),
+    ("FloquetSpectrum", "floquet_breathers.stability.spectrum:FloquetSpectrum.load"),
+    ("Trajectory", "floquet_breathers.integrators.trajectory:Trajectory.load"),
+    ("Branch", "floquet_breathers.continuation.branch:Branch.load"),
+    ("EventCurve", "floquet_breathers.continuation.two_parameter:EventCurve.load"),
+    ("Panorama", "floquet_breathers.sweeps.panorama:Panorama.load"),
+    ("StabilityMap", "floquet_breathers.sweeps.stability_map:StabilityMap.load"),
+    ("SweepResult", "floquet_breathers.sweeps.jobs:load_dict_result"),
+    ("DispersionMap", "floquet_breathers.spectral.xtdft:DispersionMap.load"),
+    ("FloquetBlochBands", "floquet_breathers.spectral.hill:FloquetBlochBands.load"),
+    ("SpaceModulationSplitting",
+     "floquet_breathers.spectral.space_modulation:SpaceModulationSplitting.load"),
+    ("ThermalRun", "floquet_breathers.thermal.run:ThermalRun.load"),
+    ("FigureData", "floquet_breathers.paper.datafile:load_figure_data"),
+])
+_registry: list[Any] = []  # the KindRegistry of READERS, made on the first load
+
+
+def load(path: str | os.PathLike[str]) -> Any:
+    """The result stored in ``path``, as the type its ``kind`` attribute names.
+
+    E.g. a :class:`Branch` for a file of ``continue --out``, a :class:`TravelingBreather`
+    for ``traveling --out``; a figure's data file or a sweep job's record comes back as a
+    dict.  Raises :class:`~floquet_breathers.io.ResultFileError` naming the file and the
+    kinds known (:data:`READERS`) for any other file.
+    """
+    if not _registry:  # imported here: ``import floquet_breathers`` stays light
+        from floquet_breathers.io.registry import KindRegistry
+
+        _registry.append(KindRegistry(READERS.items()))
+    return _registry[0].load(path)
 
 
 def __getattr__(name: str) -> Any:

@@ -46,3 +46,53 @@ def html_table(title: str, rows: Iterable[tuple[str, Any]]) -> str:
                    for k, v in rows)
     return (f"<table><thead><tr><th colspan='2' style='text-align:left'>{html.escape(title)}"
             f"</th></tr></thead><tbody>{body}</tbody></table>")
+
+
+def text_table(title: str, rows: Iterable[tuple[str, Any]]) -> str:
+    """A few readable lines: ``title``, then one indented ``name: value`` line per entry."""
+    return "\n".join([title, *(f"  {k}: {v}" if k else f"  {v}" for k, v in rows)])
+
+
+class Displayed:
+    """One ``__repr__``, ``summary()`` and ``_repr_html_`` for every result type.
+
+    A result class lists what it shows once, in :meth:`_display`: the few defining
+    numbers and its status (the one-line repr, :func:`short_repr`) and further rows that
+    only the multi-line :meth:`summary` (:func:`text_table`) and the notebook table
+    (:func:`html_table`) carry.  A dataclass using it is declared with ``repr=False`` so
+    the generated repr (which prints every array) does not replace this one.
+    """
+
+    def _display(self) -> tuple[list[tuple[str, Any]], list[tuple[str, Any]]]:
+        """``(fields, rows)``: the repr's ``(name, value)`` pairs, one of them the status,
+        and the further rows of the summary and the HTML table."""
+        raise NotImplementedError
+
+    def _title(self) -> str:
+        return type(self).__name__
+
+    def __repr__(self) -> str:
+        fields, _ = self._display()
+        return short_repr(self._title(), fields)
+
+    def summary(self) -> str:
+        """A short multi-line text: the defining numbers, the status and a few more."""
+        fields, rows = self._display()
+        return text_table(self._title(), [*fields, *rows])
+
+    def _repr_html_(self) -> str:
+        fields, rows = self._display()
+        return html_table(self._title(), [*fields, *rows])
+
+
+class Records(tuple):  # type: ignore[type-arg]
+    """A tuple of results that prints one line per item (e.g. the events of a branch)."""
+
+    def __repr__(self) -> str:
+        if not self:
+            return "()"
+        return "\n".join(repr(item) for item in self)
+
+    def _repr_html_(self) -> str:
+        return html_table(f"{len(self)} items", [(str(i), repr(item))
+                                                 for i, item in enumerate(self)])

@@ -245,7 +245,7 @@ def run_simulate(args: argparse.Namespace) -> int:
         with np.errstate(all="ignore"):
             trajectory = cut_at_blow_up(trajectory)
         trajectory.metadata.update(metadata)
-        summary, status = trajectory.summary(), trajectory.status
+        summary, status = trajectory.to_dict(), trajectory.status
     report_tolerance(args, summary, choice)
     ok = status == "ok"
     if args.out is not None:

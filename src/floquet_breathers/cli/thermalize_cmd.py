@@ -169,7 +169,7 @@ def run_thermalize(args: argparse.Namespace) -> int:
         require_finite("the thermal run", {"u": run.u, "p": run.p}, "use a smaller --dt")
     outside = run.has_core
     test = run.exponential_test(outside_core=outside, method=args.test, bins=args.bins)
-    summary = {**run.summary(), "test": test.summary()}
+    summary = {**run.to_dict(), "test": test.summary()}
     require_finite("the thermal diagnostics", summary, "use a longer --t-record or more sites")
     if args.out is not None:
         summary["out"] = str(args.out)

@@ -31,7 +31,7 @@ from typing import Any
 
 import numpy as np
 
-from floquet_breathers._repr import html_table, number, short_repr
+from floquet_breathers._repr import Displayed, Records, html_table, number, short_repr
 from floquet_breathers.continuation.event_record import events_arrays, events_from
 from floquet_breathers.continuation.family import (
     family_of,
@@ -65,8 +65,8 @@ STOP_CODES = {
 }
 
 
-@dataclass(frozen=True, eq=False)
-class BranchPoint:
+@dataclass(frozen=True, eq=False, repr=False)
+class BranchPoint(Displayed):
     """One breather of a branch and its Floquet spectrum.
 
     Attributes
@@ -169,14 +169,27 @@ class BranchPoint:
             return f"stable within resolution {self.resolution:.2g}"
         return self.stability
 
+    def _display(self) -> tuple[list[tuple[str, Any]], list[tuple[str, Any]]]:
+        fields: list[tuple[str, Any]] = [
+            ("value", number(self.value, 10)), ("wb", number(self.wb, 10)),
+            ("stability", repr(self.stability or "no spectrum")),
+            ("max_abs", number(self.max_abs, 10)), ("residual", number(self.residual, 2)),
+            ("status", repr(self.status))]
+        rows = [("Omega, T", f"{number(self.Omega)}, {number(self.period)}"),
+                ("Newton updates", self.iterations), ("steps per T", self.n_steps),
+                ("|x(T) - x(0)|", number(self.periodicity_error, 2)),
+                ("multipliers", int(np.size(self.multipliers))),
+                ("resolution", number(self.resolution, 2))]
+        return fields, rows
+
     def position(self, origin: float) -> float:
         """Place along the branch: :attr:`arclength`, or ``value - origin`` for points of
         files that predate it."""
         return self.arclength if math.isfinite(self.arclength) else self.value - origin
 
 
-@dataclass(frozen=True)
-class BranchEnd:
+@dataclass(frozen=True, repr=False)
+class BranchEnd(Displayed):
     """How one end of a branch stopped: ``side`` ("up" / "down" in the parameter),
     ``code`` (a key of :data:`STOP_CODES`), ``reason`` in words, and the parameter
     ``value`` of the last point there."""
@@ -189,6 +202,10 @@ class BranchEnd:
     def to_dict(self) -> dict[str, Any]:
         return {"side": self.side, "code": self.code, "reason": self.reason,
                 "value": self.value}
+
+    def _display(self) -> tuple[list[tuple[str, Any]], list[tuple[str, Any]]]:
+        return ([("side", self.side), ("value", number(self.value, 10)),
+                 ("status", self.code)], [("reason", self.reason)])
 
 
 def _traveling_fields(arrays: dict[str, np.ndarray], i: int) -> dict[str, Any]:
@@ -289,6 +306,11 @@ class Branch:
     targets: tuple[float, ...] = ()
     ends: tuple[BranchEnd, ...] = ()
     events: tuple[Any, ...] = ()
+
+    def __post_init__(self) -> None:
+        # the events (and ends) print one line each, not as one 500-line tuple
+        object.__setattr__(self, "events", Records(self.events))
+        object.__setattr__(self, "ends", Records(self.ends))
 
     # -- containers -------------------------------------------------------------------------
     def __len__(self) -> int:
@@ -624,7 +646,27 @@ class Branch:
             "events_json": json.dumps([e.to_dict() for e in self.events]),
         })
         return write_result(path, KIND, arrays=arrays, parameters=self.problem.params.to_dict(),
-                            extra_attrs=attrs)
+                            extra_attrs=attrs, **self._file_axes(arrays))
+
+    def _file_axes(self, arrays: dict[str, np.ndarray]) -> dict[str, Any]:
+        """The netCDF layout of a branch file: every record along ``point`` (multipliers
+        along ``mode``, states along ``site``), events along ``event``, the parameter,
+        ``wb`` and ``Omega`` as coordinates (``ds.max_abs.plot(x="wb")``)."""
+        dims: dict[str, tuple[str, ...] | str] = {
+            name: "event" if name.startswith("event_") else "point" for name in arrays}
+        for name in (*RAGGED, "singular_values"):
+            if name in arrays:
+                dims[name] = ("point", f"{name}_entry")
+        coordinates: dict[str, Any] = {"wb": None, "Omega": None}
+        if self.parameter not in arrays:
+            coordinates[self.parameter] = self.values
+            dims[self.parameter] = "point"
+        else:
+            coordinates[self.parameter] = None
+        if self.events:
+            coordinates.update(event_value=np.array([e.value for e in self.events], float),
+                               event_type=_strings([e.type for e in self.events]))
+        return {"dims": dims, "coordinates": coordinates}
 
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> Branch:

@@ -19,6 +19,8 @@ from typing import Any
 
 import numpy as np
 
+from floquet_breathers._repr import Displayed, number
+
 #: Event types, in the order they are described in the module docstring.
 EVENT_TYPES = ("fold", "real", "period-doubling", "krein-collision", "restabilization",
                "band-entry", "band-exit", "delocalized")
@@ -26,8 +28,8 @@ EVENT_TYPES = ("fold", "real", "period-doubling", "krein-collision", "restabiliz
 MAX_VECTORS = 2
 
 
-@dataclass(frozen=True, eq=False)
-class BranchEvent:
+@dataclass(frozen=True, eq=False, repr=False)
+class BranchEvent(Displayed):
     """One located event.
 
     Attributes
@@ -112,6 +114,21 @@ class BranchEvent:
             out["eigenvectors"] = [[[float(z.real), float(z.imag)] for z in col]
                                    for col in vec.T]
         return out
+
+    def _display(self) -> tuple[list[tuple[str, Any]], list[tuple[str, Any]]]:
+        located = "located" if math.isfinite(self.residual) else "bracketed only"
+        fields: list[tuple[str, Any]] = [
+            ("", self.type), (self.parameter, number(self.value, 10)),
+            ("amplitude", number(self.amplitude, 4))]
+        if len(self.multipliers):
+            lam = np.asarray(self.multipliers, complex)[0]
+            fields.append(("lambda", f"{number(abs(lam))}*exp(i{number(np.angle(lam), 4)})"))
+        fields += [("detail", repr(self.detail)), ("status", located)]
+        rows = [("stability below / above", f"{self.stability_below or '-'} / "
+                                            f"{self.stability_above or '-'}"),
+                ("bracket", f"{number(self.bracket[0], 10)} .. {number(self.bracket[1], 10)}"),
+                ("residual", number(self.residual, 2)), ("orbit solves", self.evaluations)]
+        return fields, rows
 
     def describe(self) -> str:
         """One line, e.g. ``krein-collision at wb = 0.967812345 (amplitude 1.8; Krein +1/-1)``."""

@@ -31,6 +31,7 @@ from typing import Any
 
 import numpy as np
 
+from floquet_breathers._repr import Displayed, number
 from floquet_breathers.continuation.bordered import (
     PathSystem,
     initial_tangent,
@@ -66,8 +67,8 @@ WIDENINGS = 5
 SAMPLES = 5
 
 
-@dataclass(frozen=True, eq=False)
-class EventCurve:
+@dataclass(frozen=True, eq=False, repr=False)
+class EventCurve(Displayed):
     """An event followed in a second parameter.
 
     Attributes
@@ -123,7 +124,19 @@ class EventCurve:
             out["p0"] = self.p0.tolist()
         return out
 
+    def _display(self) -> tuple[list[tuple[str, Any]], list[tuple[str, Any]]]:
+        q, s = self.second_values, self.values
+        span = (f"{number(q[0])}..{number(q[-1])}" if len(self) else "empty")
+        fields: list[tuple[str, Any]] = [
+            ("", self.type), ("parameter", self.parameter), (self.second, span),
+            ("points", len(self)), ("status", repr(self.end.get("code", "")))]
+        rows: list[tuple[str, Any]] = [("stopped", self.end.get("reason", ""))]
+        if len(self):
+            rows.insert(0, (self.parameter, f"{number(s[0], 10)} .. {number(s[-1], 10)}"))
+        return fields, rows
+
     def summary(self) -> str:
+        """One line per point of the curve and why it stopped."""
         if not len(self):
             return f"{self.type} curve in ({self.second}, {self.parameter}): empty ({self.end})"
         lines = [f"{self.type} curve in ({self.second}, {self.parameter}): {len(self)} points, "
@@ -132,7 +145,7 @@ class EventCurve:
         for q, s, a in zip(self.second_values, self.values, self.amplitudes, strict=True):
             lines.append(f"  {self.second} = {q:.8g}: {self.parameter} = {s:.10g} "
                          f"(amplitude {a:.4g})")
-        lines.append(f"  stopped: {self.end.get('reason', '')}")
+        lines.append(f"  stopped ({self.end.get('code', '')}): {self.end.get('reason', '')}")
         return "\n".join(lines)
 
     def save(self, path: str | os.PathLike[str]) -> Path:

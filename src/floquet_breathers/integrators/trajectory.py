@@ -5,22 +5,23 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
-from floquet_breathers._repr import html_table, number, short_repr
+from floquet_breathers._repr import Displayed, number
 from floquet_breathers.integrators.lattice_model import (
     sampled_hamiltonian,
     sampled_local_energies,
 )
-from floquet_breathers.io import read_result, write_result
+from floquet_breathers.io import ResultFileError, read_result, write_result
 from floquet_breathers.model.params import LatticeParams
 
 KIND = "Trajectory"
 
 
-@dataclass(frozen=True)
-class Trajectory:
+@dataclass(frozen=True, repr=False)
+class Trajectory(Displayed):
     """Samples of a run of the modulated lattice.
 
     Attributes
@@ -73,7 +74,8 @@ class Trajectory:
         """e_n(t) at the samples, shape (S, N)."""
         return sampled_local_energies(self.params, self.times, self.u, self.p)[0]
 
-    def summary(self) -> dict:
+    def to_dict(self) -> dict:
+        """The run's numbers as a JSON-able record (what ``simulate --json`` prints)."""
         return {
             "steps": int(self.n_steps),
             "samples": int(self.times.size),
@@ -104,6 +106,11 @@ class Trajectory:
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> Trajectory:
         arrays, parameters, attrs = read_result(path, KIND)
+        missing = [name for name in ("times", "u", "p", "E", "H") if name not in arrays]
+        if missing:  # a streamed record that saved only some series
+            raise ResultFileError(
+                f"{path}: a partial trajectory record without {', '.join(missing)} (saved "
+                "with --save/--observables); open it with floquet_breathers.open_dataset")
         params = LatticeParams.from_dict(parameters)
         meta = {k[5:]: v for k, v in attrs.items() if k.startswith("meta_")}
         return cls(params, arrays["times"], arrays["u"], arrays["p"], arrays["E"], arrays["H"],
@@ -112,19 +119,14 @@ class Trajectory:
                    status=str(attrs["run_status"]), metadata=meta)
 
     # -- display ----------------------------------------------------------------------------
-    def __repr__(self) -> str:
+    def _display(self) -> tuple[list[tuple[str, Any]], list[tuple[str, Any]]]:
         t_end = float(self.times[-1]) if self.times.size else 0.0
-        return short_repr("Trajectory", [
+        fields: list[tuple[str, Any]] = [
             ("N", self.params.N), ("samples", int(self.times.size)), ("t_final", number(t_end)),
             ("dt", number(self.dt)), ("scheme", repr(self.scheme)),
-            ("K_error", number(self.max_relative_k_error, 2)), ("status", repr(self.status))])
-
-    def _repr_html_(self) -> str:
-        t_end = float(self.times[-1]) if self.times.size else 0.0
-        return html_table("Trajectory", [
-            ("N", self.params.N), ("samples", int(self.times.size)),
-            ("t", f"{number(float(self.times[0]) if self.times.size else 0.0)} .. "
-                  f"{number(t_end)}"),
-            ("dt, steps", f"{number(self.dt)}, {self.n_steps}"), ("scheme", self.scheme),
-            ("max |K - K(0)| / |K(0)|", number(self.max_relative_k_error, 3)),
-            ("status", self.status)])
+            ("K_error", number(self.max_relative_k_error, 2)), ("status", repr(self.status))]
+        rows = [("t", f"{number(float(self.times[0]) if self.times.size else 0.0)} .. "
+                      f"{number(t_end)}"),
+                ("steps", self.n_steps),
+                ("max |K - K(0)| / |K(0)|", number(self.max_relative_k_error, 3))]
+        return fields, rows

@@ -71,7 +71,8 @@ def n_sites_of(parameters: Mapping[str, Any]) -> int | None:
 def write_result(path: str | os.PathLike[str], kind: str, arrays: Mapping[str, Any],
                  parameters: Mapping[str, Any], extra_attrs: Mapping[str, Any] | None = None,
                  groups: Mapping[str, Mapping[str, Any]] | None = None,
-                 dims: Mapping[str, tuple[str, ...] | str] | None = None) -> Path:
+                 dims: Mapping[str, tuple[str, ...] | str] | None = None,
+                 coordinates: Mapping[str, Any] | None = None) -> Path:
     """Write arrays and attributes to ``path`` atomically.
 
     Parameters
@@ -91,6 +92,9 @@ def write_result(path: str | os.PathLike[str], kind: str, arrays: Mapping[str, A
     dims : mapping, optional
         Dataset name -> its dimension names (or the name of its leading dimension) where
         the conventions of :mod:`floquet_breathers.io.netcdf` do not name them.
+    coordinates : mapping, optional
+        Further coordinates for xarray: name -> ``None`` (an array of ``arrays``) or the
+        values of a new one (its dimension in ``dims``); readers skip the new ones.
     """
     path = Path(path)
     with atomic_path(path) as tmp_name:
@@ -102,7 +106,7 @@ def write_result(path: str | os.PathLike[str], kind: str, arrays: Mapping[str, A
                 group = handle.create_group(group_name)
                 for name, array in members.items():
                     group.create_dataset(name, data=np.asarray(array))
-            annotate(handle, n_sites_of(parameters), dims)
+            annotate(handle, n_sites_of(parameters), dims, coordinates=coordinates)
     return path
 
 

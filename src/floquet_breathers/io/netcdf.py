@@ -6,7 +6,9 @@ A netCDF-4 file is an HDF5 file whose datasets carry *dimension scales*; readers
 for every kind of result, from three rules applied in this order:
 
 1. ``dims`` given by the writer for a dataset (a tuple of names, or one name for the
-   leading axis, e.g. ``"point"`` for the points of a branch);
+   leading axis, e.g. ``"point"`` for the points of a branch, ``"event"`` for its events:
+   the other axes then follow rules 2 and 3, so ``multipliers`` of a branch are
+   ``(point, mode)`` and ``u0`` ``(point, site)``);
 2. the table :data:`VARIABLES` of the names the toolkit uses (``times`` -> ``time``,
    ``u`` -> ``(time, site)``, ``multipliers`` -> ``mode``, ``q``, ``w`` ...);
 3. by size: an axis of length ``N`` is ``site``, of length ``2N`` ``phase``; any other
@@ -17,7 +19,9 @@ dimension is an HDF5 dimension scale: the 1-D dataset of the same name when ther
 (``q``, ``w``: coordinate variables), else a data-less scale marked as netCDF does.  The
 coordinates ``t`` (of ``time``, the values of ``times``) and ``n`` (of ``site``, the site
 indices) are added as variables and named in each variable's ``coordinates`` attribute,
-so xarray shows them as coordinates.  Units and long names come from :data:`VARIABLES`
+so xarray shows them as coordinates; a writer names further coordinates (``coordinates``:
+the parameters along a branch, ``wb``, ``kappa``, ...), existing 1-D datasets or new
+ones, so ``ds.max_abs.plot(x="wb")`` works.  Units and long names come from :data:`VARIABLES`
 (all quantities are in the scaled units of the model: time in ``1/omega_phys``, lengths
 in ``sigma``; ``units = "1"`` marks them dimensionless).
 """
@@ -78,6 +82,37 @@ VARIABLES: dict[str, tuple[tuple[str, ...] | None, str, str]] = {
     "residual_history": (("iteration",), "1", "Newton residual per iteration"),
     "kappa_path": (("kappa_step",), "1", "coupling of each continuation step from kappa = 0"),
     "singular_values": (None, "1", "smallest singular values of the Newton matrix"),
+    # the parameters a branch, panorama or stability map runs over (coordinates of `point`)
+    "values": (None, "1", "value of the continuation parameter"),
+    "second_values": (None, "1", "value of the second parameter (one row per value)"),
+    "wb": (None, "1", "breather frequency wb (scaled, omega_phys)"),
+    "Omega": (None, "1", "modulation frequency Omega (scaled, omega_phys)"),
+    "period": (None, "1", "common period T (scaled, 1/omega_phys)"),
+    "kappa": (None, "1", "coupling kappa"),
+    "d0": (None, "1", "static on-site stiffness modulation d0"),
+    "d2": (None, "1", "time-modulation amplitude d2"),
+    "omega0": (None, "1", "on-site linear frequency omega0 (scaled)"),
+    "h": (None, "rad/site", "wave number h of the travelling modulation"),
+    "phi": (None, "rad", "phase phi of the modulation"),
+    "delta": (None, "1", "stiffness modulation depth delta"),
+    "T_F": (None, "1", "period T_F of a traveling breather (scaled, 1/omega_phys)"),
+    "V_b": (None, "site/time", "velocity V_b of a traveling breather (sites per scaled time)"),
+    "m_m": (None, "1", "modulation order m_m (wb/Omega = m_b/m_m)"),
+    "family": (None, "1", "breather family"),
+    "max_abs": (None, "1", "largest Floquet multiplier modulus max |lambda|"),
+    "stability": (None, "1", "stability class"),
+    "codes": (None, "1", "stability class (index into the map's classes; -1 not computed)"),
+    "resolution": (None, "1", "resolution of the stability verdict (0: fully resolved)"),
+    "residual": (None, "1", "max |R| of the orbit's Newton residual"),
+    "arclength": (None, "1", "position along the branch (parameter units)"),
+    "event_value": (("event",), "1", "value of the continuation parameter at the event"),
+    "event_type": (("event",), "1", "type of the event"),
+    "event_row": (("event",), "1", "row of the stability map (second parameter index)"),
+    "event_amplitude": (("event",), "1", "centre amplitude of the orbit at the event"),
+    "event_u0": (("event", "site"), "1", "displacement u_n at t0 of the orbit at the event"),
+    "event_p0": (("event", "site"), "1", "momentum p_n at t0 of the orbit at the event"),
+    "event_vectors": (("event", "vector", "phase"), "1",
+                      "eigenvectors of the multipliers involved in the event"),
 }
 
 
@@ -85,17 +120,33 @@ def _known(name: str) -> tuple[tuple[str, ...] | None, str, str] | None:
     return VARIABLES.get(name.rsplit("/", 1)[-1])
 
 
+def _described(name: str) -> tuple[tuple[str, ...] | None, str, str] | None:
+    """The table entry for units and long name: of the name, else of its longest known
+    ``_``-suffix (``in_wb`` -> ``wb``: figure data prefix a family to each array)."""
+    known = _known(name)
+    parts = name.rsplit("/", 1)[-1].split("_")
+    for k in range(1, len(parts)):
+        if known is not None:
+            break
+        known = VARIABLES.get("_".join(parts[k:]))
+    return known
+
+
 def dimensions_of(name: str, shape: tuple[int, ...], n_sites: int | None,
                   given: tuple[str, ...] | str | None = None) -> tuple[str, ...]:
     """Dimension names of dataset ``name`` of ``shape`` (rules 1-3 of the module)."""
     base = name.rsplit("/", 1)[-1]
     rank = len(shape)
+    known = _known(name)
     if isinstance(given, str):
-        lead: tuple[str, ...] = (given,)
+        # a leading record axis; the rest as the table names one record
+        rest = known[0] if known is not None and known[0] is not None else ()
+        if rest[:1] == (given,):  # the table names the record axis too (event_u0)
+            rest = rest[1:]
+        lead: tuple[str, ...] = (given, *rest) if len(rest) < rank else (given,)
     elif given is not None:
         lead = tuple(given)
     else:
-        known = _known(name)
         lead = known[0] if known is not None and known[0] is not None else ()
     if len(lead) > rank:
         lead = ()
@@ -136,15 +187,22 @@ def _unique_dims(table: Mapping[str, tuple[tuple[str, ...], tuple[int, ...]]]
 
 def annotate(handle: h5py.File, n_sites: int | None = None,
              dims: Mapping[str, tuple[str, ...] | str] | None = None,
-             growing: tuple[str, ...] = (), sites: np.ndarray | None = None) -> None:
+             growing: tuple[str, ...] = (), sites: np.ndarray | None = None,
+             coordinates: Mapping[str, Any] | None = None) -> None:
     """Give every dataset of the root group of ``handle`` dimension scales, units, long
     names and the coordinates ``t`` and ``n`` (module docstring).
 
     ``growing`` names the dimensions that grow while a file is streamed (their scales
     are resizable); ``sites`` are the site indices of the ``site`` axis (default
-    ``0 .. N-1``).
+    ``0 .. N-1``); ``coordinates`` names further coordinates: an existing 1-D dataset
+    (value ``None``) or a new one (its values; its dimension from ``dims``, e.g. the
+    parameter ``kappa`` of a branch continued in kappa, over ``point``).
     """
     given = dict(dims or {})
+    extra = dict(coordinates or {})
+    new_coordinates = [c for c, v in extra.items() if v is not None and c not in handle]
+    for name in new_coordinates:
+        handle.create_dataset(name, data=np.asarray(extra[name]))
     datasets = {k: v for k, v in handle.items() if isinstance(v, h5py.Dataset)}
     table = {}
     for name, ds in datasets.items():
@@ -154,18 +212,19 @@ def annotate(handle: h5py.File, n_sites: int | None = None,
     named = _unique_dims(table)
     sizes = {d: s for name, (_, shape) in table.items()
              for d, s in zip(named[name], shape, strict=True)}
-    coordinates = []
+    coordinates = [c for c in extra if c in named and len(named[c]) == 1]
     if "time" in sizes and "times" in datasets and "t" not in datasets:
         _new(handle, "t", handle["times"][()], "time" in growing)
-        named["t"], coordinates = ("time",), ["t"]
+        named["t"] = ("time",)
+        coordinates.append("t")
     elif "t" in datasets and named.get("t") == ("time",):
-        coordinates = ["t"]
+        coordinates.append("t")
     if "site" in sizes and "n" not in datasets:
         values = np.arange(sizes["site"]) if sites is None else np.asarray(sites)
         _new(handle, "n", values.astype(np.int64), False)
         named["n"] = ("site",)
         coordinates.append("n")
-    added = [c for c in coordinates if c not in datasets]
+    added = [c for c in coordinates if c not in datasets] + new_coordinates
     scales = {}
     for dim, size in sizes.items():
         if dim in handle and isinstance(handle[dim], h5py.Dataset) and named.get(dim) == (dim,):
@@ -184,7 +243,7 @@ def annotate(handle: h5py.File, n_sites: int | None = None,
         for axis, dim in enumerate(dimensions):
             if not (name == dim and axis == 0):
                 ds.dims[axis].attach_scale(scales[dim])
-        known = _known(name)
+        known = _described(name)
         if known is not None:
             ds.attrs["units"] = known[1]
             ds.attrs["long_name"] = known[2]

@@ -51,6 +51,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from floquet_breathers._repr import Displayed, number
 from floquet_breathers.integrators.api import IntegrationBlowUp, integrate
 from floquet_breathers.io import read_result, write_result
 from floquet_breathers.model.energy import force, phonon_frequency, reversibility_defect
@@ -182,8 +183,8 @@ class HarmonicBalanceStatus(SolverStatus):
                    tuple(str(a) for a in data.get("advice", ())), str(data["code"]))
 
 
-@dataclass(frozen=True)
-class HarmonicBalanceResult:
+@dataclass(frozen=True, repr=False)
+class HarmonicBalanceResult(Displayed):
     """A harmonic-balance breather: coefficients, convergence record and the orbit.
 
     Attributes
@@ -293,7 +294,17 @@ class HarmonicBalanceResult:
         acc = basis.evaluate(c, t, derivative=2)
         return float(np.max(np.abs(acc - force(self.params, basis.evaluate(c, t), t))))
 
-    def summary(self) -> dict[str, Any]:
+    def _display(self) -> tuple[list[tuple[str, Any]], list[tuple[str, Any]]]:
+        fields: list[tuple[str, Any]] = [
+            ("family", repr(self.family)), ("N", self.params.N), ("T", number(self.period)),
+            ("harmonics", self.n_harmonics), ("residual", number(self.residual, 2)),
+            ("status", repr(self.status.code))]
+        rows = [("reason", self.status.reason), ("Newton updates", self.iterations),
+                ("truncation estimate", number(self.truncation_estimate, 2))]
+        return fields, rows
+
+    def to_dict(self) -> dict[str, Any]:
+        """A JSON-able record of the solution and its status."""
         return {"status": self.status.code, "reason": self.status.reason,
                 "advice": list(self.status.advice), "converged": self.converged,
                 "family": self.family, "period": self.period, "n_harmonics": self.n_harmonics,

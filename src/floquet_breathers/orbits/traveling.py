@@ -37,6 +37,7 @@ from typing import Any
 
 import numpy as np
 
+from floquet_breathers._repr import Displayed, number
 from floquet_breathers.integrators import (
     DEFAULT_SCHEME,
     Trajectory,
@@ -137,8 +138,8 @@ def describe_free(fractions: dict[str, float], count: int) -> str:
             f"translation: {fractions['explained']:.2f}")
 
 
-@dataclass(frozen=True, eq=False)
-class TravelingBreather:
+@dataclass(frozen=True, eq=False, repr=False)
+class TravelingBreather(Displayed):
     """An exact (to the residual) traveling breather and, once attached, its spectrum.
 
     Attributes
@@ -392,6 +393,26 @@ class TravelingBreather:
                    str(attrs["stability"]), number("stability_tolerance"),
                    str(attrs["spectrum_message"]), number("symplecticity_error"),
                    str(attrs["scheme"]), number("wall_time"))
+
+    def _display(self) -> tuple[list[tuple[str, Any]], list[tuple[str, Any]]]:
+        fields: list[tuple[str, Any]] = [
+            ("N", self.params.N), ("kappa", number(self.params.kappa)),
+            ("d2", number(self.params.d2)), ("V_b", number(self.V_b)),
+            ("T_F", number(self.T_F)),
+            ("", "converged" if self.converged else "NOT converged"),
+            ("residual", number(self.residual, 2))]
+        if self.has_spectrum:
+            fields.append(("stability", repr(self.stability)))
+        rows = [("status", str(self.status)), ("problem", self.problem.describe()),
+                ("Newton updates", self.iterations),
+                ("|S_s x(T_F) - x(0)|", number(self.shift_periodicity_error, 2)),
+                ("H(0)", number(self.energy, 12)),
+                ("core, wing (relative)", f"{number(self.core_amplitude, 4)}, "
+                                          f"{number(self.wing_relative, 2)}")]
+        if self.has_spectrum:
+            rows.append(("max |lambda| (resolution)", f"{number(self.max_abs_multiplier, 12)}"
+                                                      f" ({number(self.stability_tolerance, 2)})"))
+        return fields, rows
 
     def summary(self) -> str:
         """A few readable lines."""

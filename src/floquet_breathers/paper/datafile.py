@@ -6,6 +6,10 @@ float, bool) the ``parameters`` attributes; the attributes ``figure`` (the label
 ``reproduce_mode`` (``quick`` or ``full``) and ``code_version`` (package version and git
 commit, written by :func:`floquet_breathers.io.write_result`) record how it was made.
 String lists are stored as byte arrays (:func:`strings`, read back by :func:`text`).
+For xarray, the arrays along a parameter named ``<prefix>wb`` (or ``kappa``, ``d2``,
+``values``, ... of :data:`POINT_COORDINATES`) share the dimension ``<prefix>point`` with
+that parameter as coordinate (:func:`point_layout`), so ``ds.in_max_abs.plot(x="in_wb")``
+works.
 
 A leaf of the paper application: it imports only :mod:`floquet_breathers.io`, so the
 figures, the claims, the report and ``reproduce`` can all read and write the format
@@ -29,6 +33,8 @@ from floquet_breathers.io import (
 from floquet_breathers.io import code_version as current_code_version
 
 KIND = "FigureData"
+#: Names of the 1-D arrays (after a prefix such as ``in_``) a figure's points run along.
+POINT_COORDINATES = ("wb", "Omega", "kappa", "d2", "T_F", "V_b", "values")
 
 
 def mode_name(quick: bool) -> str:
@@ -46,6 +52,30 @@ def text(values: Any) -> list[str]:
     return [v.decode() if isinstance(v, bytes) else str(v) for v in np.atleast_1d(values)]
 
 
+def point_layout(arrays: Mapping[str, np.ndarray]
+                 ) -> tuple[dict[str, str], dict[str, None]]:
+    """``(dims, coordinates)`` for :func:`~floquet_breathers.io.write_result`: each
+    ``<prefix><name>`` of :data:`POINT_COORDINATES` (1-D) is a coordinate of the dimension
+    ``<prefix>point``, the leading axis of every ``<prefix>...`` array of its length (the
+    longest prefix wins)."""
+    groups: dict[str, int] = {}
+    coordinates: dict[str, None] = {}
+    for name, array in arrays.items():
+        for coord in POINT_COORDINATES:
+            prefix = name[:-len(coord)]
+            if name.endswith(coord) and (not prefix or prefix.endswith("_")) and (
+                    np.ndim(array) == 1 and groups.get(prefix, len(array)) == len(array)):
+                groups[prefix] = len(array)
+                coordinates[name] = None
+    dims: dict[str, str] = {}
+    for name, array in arrays.items():
+        fits = [p for p, n in groups.items() if name.startswith(p) and np.ndim(array) >= 1
+                and np.shape(array)[0] == n]
+        if fits:
+            dims[name] = f"{max(fits, key=len)}point"
+    return dims, {c: None for c in coordinates if c in dims}
+
+
 def save_figure_data(path: Path, label: str, data: dict[str, Any], quick: bool | None = None
                      ) -> Path:
     """Arrays become datasets, scalars attributes (``parameters``) of one HDF5 file;
@@ -59,7 +89,9 @@ def save_figure_data(path: Path, label: str, data: dict[str, Any], quick: bool |
     extra = {"figure": label}
     if quick is not None:
         extra["reproduce_mode"] = mode_name(quick)
-    return write_result(path, KIND, arrays=arrays, parameters=scalars, extra_attrs=extra)
+    dims, coordinates = point_layout(arrays)
+    return write_result(path, KIND, arrays=arrays, parameters=scalars, extra_attrs=extra,
+                        dims=dims, coordinates=coordinates)
 
 
 def load_figure_data(path: Path) -> dict[str, Any]:
@@ -115,5 +147,6 @@ def reuse_problem(data_path: Path, quick: bool) -> str | None:
     return None
 
 
-__all__ = ["KIND", "file_attributes", "load_figure_data", "mode_name", "recorded_mode",
-           "recorded_version", "reuse_problem", "save_figure_data", "strings", "text"]
+__all__ = ["KIND", "POINT_COORDINATES", "file_attributes", "load_figure_data", "mode_name",
+           "point_layout", "recorded_mode", "recorded_version", "reuse_problem",
+           "save_figure_data", "strings", "text"]

@@ -75,6 +75,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 from scipy.optimize import linear_sum_assignment
 
+from floquet_breathers._repr import Displayed, number
 from floquet_breathers.io import read_result, write_result
 from floquet_breathers.model.params import ParameterError
 from floquet_breathers.spectral._checks import (
@@ -168,8 +169,8 @@ def companion_matrix(stiffness: np.ndarray, shift: np.ndarray) -> np.ndarray:
     return out
 
 
-@dataclass(frozen=True)
-class FloquetBlochBands:
+@dataclass(frozen=True, repr=False)
+class FloquetBlochBands(Displayed):
     """Exact Floquet-Bloch bands on a grid of wave numbers (module docstring).
 
     Modes are columns ``j = 0 .. 2K-1`` (``K = 2M+1``, or ``L`` for ``Omega = 0``): the
@@ -218,6 +219,18 @@ class FloquetBlochBands:
     status: str = "ok"
     phi: float = 0.0
     epsilon: float = 0.0
+
+    def _display(self) -> tuple[list[tuple[str, Any]], list[tuple[str, Any]]]:
+        fields: list[tuple[str, Any]] = [
+            ("q", int(np.size(self.q))), ("harmonics", self.n_harmonics),
+            ("kappa", number(self.kappa)), ("delta", number(self.delta)),
+            ("Omega", number(self.Omega)), ("h", number(self.h)),
+            ("max_growth", number(self.max_growth_rate, 3)), ("status", repr(self.status))]
+        rows = [("method", self.method), ("omega0, phi, epsilon",
+                                          f"{number(self.omega0)}, {number(self.phi)}, "
+                                          f"{number(self.epsilon)}"),
+                ("unstable (q, band) pairs", int(np.count_nonzero(self.unstable)))]
+        return fields, rows
 
     # -- layout ------------------------------------------------------------------------------
     @property

@@ -50,6 +50,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+from floquet_breathers._repr import Displayed, number
 from floquet_breathers.io import read_result, write_result
 from floquet_breathers.model.params import ParameterError
 from floquet_breathers.spectral._checks import (
@@ -224,8 +225,8 @@ def degenerate_matrix_elements(q: ArrayLike, N: int, h: float, phi: float = 0.0
     return a, b
 
 
-@dataclass(frozen=True)
-class SpaceModulationSplitting:
+@dataclass(frozen=True, repr=False)
+class SpaceModulationSplitting(Displayed):
     """First-order splitting of ``w^2`` on a compatible ring (module docstring).
 
     Attributes
@@ -254,6 +255,17 @@ class SpaceModulationSplitting:
     w2_unperturbed: np.ndarray
     w2_lower: np.ndarray
     w2_upper: np.ndarray
+
+    def _display(self) -> tuple[list[tuple[str, Any]], list[tuple[str, Any]]]:
+        finite = bool(np.all(np.isfinite(self.w2_lower)) and np.all(np.isfinite(self.w2_upper)))
+        split = float(np.max(self.splitting)) if np.size(self.splitting) else math.nan
+        fields: list[tuple[str, Any]] = [
+            ("N", self.N), ("kappa", number(self.kappa)), ("delta", number(self.delta)),
+            ("h", number(self.h)), ("max_splitting", number(split, 4)),
+            ("status", "'ok'" if finite else "'non-finite frequencies'")]
+        rows = [("omega0, phi", f"{number(self.omega0)}, {number(self.phi)}"),
+                ("a", number(self.a, 6)), ("wave numbers", int(np.size(self.q)))]
+        return fields, rows
 
     @property
     def splitting(self) -> np.ndarray:

@@ -33,6 +33,7 @@ from typing import Any
 
 import numpy as np
 
+from floquet_breathers._repr import Displayed, number
 from floquet_breathers.io import read_result, write_result
 from floquet_breathers.model.params import LatticeParams
 
@@ -152,8 +153,8 @@ def _window(kind: str | None, n: int) -> np.ndarray:
 
 
 # -- result object -----------------------------------------------------------------------------
-@dataclass(frozen=True)
-class DispersionMap:
+@dataclass(frozen=True, repr=False)
+class DispersionMap(Displayed):
     """Normalized XTDFT intensity over (q, w) (module docstring).
 
     Attributes
@@ -187,6 +188,20 @@ class DispersionMap:
     window: str | None = None
     params: LatticeParams | None = None
     metadata: dict = field(default_factory=dict)
+
+    def _display(self) -> tuple[list[tuple[str, Any]], list[tuple[str, Any]]]:
+        finite = bool(np.all(np.isfinite(self.intensity)))
+        fields: list[tuple[str, Any]] = [
+            ("q", int(np.size(self.q))), ("w", int(np.size(self.w))),
+            ("w_max", number(float(np.max(self.w)) if np.size(self.w) else math.nan)),
+            ("t_record", number(self.t_record)), ("window", repr(self.window)),
+            ("status", "'ok'" if finite else "'non-finite intensity'")]
+        rows = [("sample dt, samples", f"{number(self.sample_dt)}, {self.n_samples}"),
+                ("resolution 2 pi / t_record", number(self.resolution, 4)),
+                ("peak |F|^2 (before scaling to 1)", number(self.peak, 4))]
+        if self.params is not None:
+            rows.append(("N, kappa", f"{self.params.N}, {number(self.params.kappa)}"))
+        return fields, rows
 
     @property
     def resolution(self) -> float:

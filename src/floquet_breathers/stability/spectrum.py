@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from floquet_breathers._repr import html_table, number, short_repr
+from floquet_breathers._repr import html_table, number, short_repr, text_table
 from floquet_breathers.io import read_result, write_result
 from floquet_breathers.model.params import LatticeParams
 from floquet_breathers.stability.classify import multipliers_from_mu
@@ -269,8 +269,15 @@ class FloquetSpectrum:
             ("krein", self._krein_counts()), ("symmetry", repr(self.symmetry)),
             ("extended", self.extended)])
 
+    def summary(self) -> str:
+        """A few readable lines: the verdict, max |lambda| and how it was computed."""
+        return text_table("FloquetSpectrum", self._rows())
+
     def _repr_html_(self) -> str:
-        return html_table("FloquetSpectrum", [
+        return html_table("FloquetSpectrum", self._rows())
+
+    def _rows(self) -> list[tuple[str, Any]]:
+        return [
             ("verdict", self.verdict), ("max |lambda|", number(self.max_abs, 12)),
             ("threshold", number(self.tolerance, 3)),
             ("direct eigenvalues", f"{self.stability_direct}, max |lambda| = "
@@ -282,4 +289,4 @@ class FloquetSpectrum:
             ("symmetry (reversor)", self.symmetry or "none"),
             ("extended system", self.extended),
             ("symplecticity error", number(self.symplecticity_error, 3)),
-            ("message", self.message)])
+            ("message", self.message)]

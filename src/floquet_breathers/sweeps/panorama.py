@@ -25,6 +25,7 @@ from typing import Any, cast
 
 import numpy as np
 
+from floquet_breathers._repr import Displayed
 from floquet_breathers.continuation import (
     Branch,
     ContinuationOptions,
@@ -170,8 +171,8 @@ def panorama_branch(ratio: str, family: str, mode: str, params: LatticeParams,
     return branch
 
 
-@dataclass(frozen=True, eq=False)
-class Panorama:
+@dataclass(frozen=True, eq=False, repr=False)
+class Panorama(Displayed):
     """Every point of the panorama's branches, as a flat table.
 
     Attributes
@@ -270,6 +271,19 @@ class Panorama:
                     failures[key] = str(json.loads(fail.read_text()).get("error", ""))
         return cls.from_branches(spec, found, tuple(missing), failures)
 
+    def _display(self) -> tuple[list[tuple[str, Any]], list[tuple[str, Any]]]:
+        sp = self.spec
+        status = "complete" if not self.missing and not self.failures else (
+            f"{len(self.missing)} branches missing, {len(self.failures)} failed")
+        fields: list[tuple[str, Any]] = [
+            ("m_b", sp.m_b), ("m_m", f"{min(sp.m_m)}..{max(sp.m_m)}"),
+            ("families", "/".join(sp.families)), ("points", len(self)),
+            ("events", len(self.events)), ("status", repr(status))]
+        rows = [(fam, ", ".join(f"{c}: {n}" for c, n in counts.items()))
+                for fam, counts in self.counts().items()]
+        rows += [(f"failed {key}", why) for key, why in self.failures.items()]
+        return fields, rows
+
     def counts(self) -> dict[str, dict[str, int]]:
         """Points per stability class for each family (a stable point whose verdict rests
         on an unresolved pair counts as "stable within resolution")."""
@@ -303,8 +317,10 @@ class Panorama:
                  "missing_json": json.dumps(list(self.missing)),
                  "failures_json": json.dumps(self.failures),
                  "events_json": json.dumps(self.events)}
+        # one `point` dimension; the parameters and labels of each point as coordinates
         return write_result(path, KIND, arrays=arrays, parameters=self.spec.params.to_dict(),
-                            extra_attrs=attrs)
+                            extra_attrs=attrs, dims=dict.fromkeys(arrays, "point"),
+                            coordinates=dict.fromkeys(("wb", "Omega", "m_m", "family")))
 
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> Panorama:

@@ -23,6 +23,7 @@ from typing import Any
 
 import numpy as np
 
+from floquet_breathers._repr import Displayed, number
 from floquet_breathers.continuation import Branch, ContinuationOptions, continue_both_ways
 from floquet_breathers.continuation.parameter import (
     check_parameter,
@@ -175,8 +176,8 @@ def classify_grid(branch: Branch, values: np.ndarray) -> tuple[np.ndarray, np.nd
     return codes, max_abs
 
 
-@dataclass(frozen=True, eq=False)
-class StabilityMap:
+@dataclass(frozen=True, eq=False, repr=False)
+class StabilityMap(Displayed):
     """The map: classes on the grid and the located events of every row.
 
     Attributes
@@ -240,6 +241,19 @@ class StabilityMap:
                 failures[key] = str(json.loads(fail.read_text()).get("error", ""))
         return cls.from_branches(spec, found, tuple(missing), failures)
 
+    def _display(self) -> tuple[list[tuple[str, Any]], list[tuple[str, Any]]]:
+        sp = self.spec
+        status = "complete" if not self.missing and not self.failures else (
+            f"{len(self.missing)} rows missing, {len(self.failures)} failed")
+        fields: list[tuple[str, Any]] = [
+            (sp.parameter, f"{number(min(sp.values))}..{number(max(sp.values))}"),
+            (sp.second, f"{number(min(sp.second_values))}..{number(max(sp.second_values))}"),
+            ("grid", f"{len(sp.second_values)}x{len(sp.values)}"),
+            ("events", len(self.events)), ("status", repr(status))]
+        rows = [(name, n) for name, n in self.counts().items() if n]
+        rows += [(f"failed {key}", why) for key, why in self.failures.items()]
+        return fields, rows
+
     def counts(self) -> dict[str, int]:
         out = {SHORT[c]: int(np.count_nonzero(self.codes == i))
                for i, c in enumerate(CLASS_CODES)}
@@ -270,8 +284,16 @@ class StabilityMap:
                  "rows_json": json.dumps(self.rows),
                  "missing_json": json.dumps(list(self.missing)),
                  "failures_json": json.dumps(self.failures)}
-        return write_result(path, KIND, arrays=arrays,
-                            parameters=self.spec.problem.params.to_dict(), extra_attrs=attrs)
+        # rows (second parameter) by points (continuation parameter), both as coordinates
+        sp = self.spec
+        dims: dict[str, tuple[str, ...] | str] = {
+            "values": "point", "second_values": "row", "codes": ("row", "point"),
+            "max_abs": ("row", "point"), sp.parameter: "point", sp.second: "row",
+            **{name: "event" for name in arrays if name.startswith("event_")}}
+        return write_result(path, KIND, arrays=arrays, parameters=sp.problem.params.to_dict(),
+                            extra_attrs=attrs, dims=dims,
+                            coordinates={sp.parameter: np.asarray(sp.values, float),
+                                         sp.second: np.asarray(sp.second_values, float)})
 
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> StabilityMap:

@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from floquet_breathers._repr import Displayed, number
 from floquet_breathers.integrators import (
     DEFAULT_SCHEME,
     IntegrationBlowUp,
@@ -27,7 +28,7 @@ from floquet_breathers.integrators import (
     integrate_stream,
 )
 from floquet_breathers.integrators.lattice_model import sampled_local_energies
-from floquet_breathers.io import read_result, write_result
+from floquet_breathers.io import ResultFileError, read_result, write_result
 from floquet_breathers.io.hdf5 import StoredRows, iterate_rows
 from floquet_breathers.model.params import LatticeParams
 from floquet_breathers.spectral.xtdft import (
@@ -124,8 +125,8 @@ class ThermalSetup:
         return asdict(self)
 
 
-@dataclass(frozen=True)
-class ThermalRun:
+@dataclass(frozen=True, repr=False)
+class ThermalRun(Displayed):
     """A thermalization run (or noisy system) and its record.
 
     Attributes
@@ -358,7 +359,22 @@ class ThermalRun:
         return ThermalDiagnosis.build(mean_p, target, test, self.max_relative_k_error,
                                       self.status, test_note)
 
-    def summary(self) -> dict[str, Any]:
+    def _display(self) -> tuple[list[tuple[str, Any]], list[tuple[str, Any]]]:
+        # only stored numbers: no pass over the record for a repr
+        fields: list[tuple[str, Any]] = [
+            ("N", self.params.N), ("core_sites", int(np.sum(self.core))),
+            ("init", repr(self.initial.kind)), ("t_therm", number(self.setup.t_therm)),
+            ("t_record", number(self.setup.t_record)), ("samples", int(np.size(self.times))),
+            ("K_error", number(self.max_relative_k_error, 2)), ("status", repr(self.status))]
+        rows = [("seed", self.initial.seed), ("sample dt, dt", f"{number(self.setup.sample_dt)}"
+                                                               f", {number(self.setup.dt)}"),
+                ("record", "on disk" if self.record_on_disk else "in memory"),
+                ("wall time (s)", number(self.wall_time, 3))]
+        return fields, rows
+
+    def to_dict(self) -> dict[str, Any]:
+        """The run and its diagnosis as a JSON-able record (what ``thermalize --json``
+        prints; a pass over the record)."""
         diagnosis = self.diagnose()
         return {"N": self.params.N, "core_sites": int(self.core.sum()),
                 "seed": self.initial.seed, "init": self.initial.kind,
@@ -390,6 +406,10 @@ class ThermalRun:
         otherwise they stay in the file (:class:`~floquet_breathers.io.hdf5.StoredRows`)
         and every analysis reads them by chunks, in bounded memory."""
         arrays, parameters, attrs = read_result(path, KIND, lazy=("u", "p"))
+        if "u" not in arrays or "p" not in arrays:  # streamed with --save/--observables
+            raise ResultFileError(
+                f"{path}: a thermal record without the states u, p (saved with --save/"
+                "--observables); open it with floquet_breathers.open_dataset")
         stored = arrays["u"].nbytes + arrays["p"].nbytes
         if in_memory or (in_memory is None and stored <= RECORD_IN_MEMORY_BYTES):
             arrays["u"], arrays["p"] = np.asarray(arrays["u"]), np.asarray(arrays["p"])
