@@ -187,6 +187,18 @@ def read_datasets(path: str | os.PathLike[str], names: Sequence[str]) -> dict[st
         raise ResultFileError(f"{path}: not an HDF5 result file ({exc})") from exc
 
 
+def open_result(path: str | os.PathLike[str]) -> h5py.File:
+    """The result file ``path`` opened for reading (:class:`ResultFileError` when it is
+    missing or not HDF5)."""
+    path = Path(path)
+    if not path.exists():
+        raise ResultFileError(f"{path}: no such file")
+    try:
+        return h5py.File(path, "r")
+    except OSError as exc:
+        raise ResultFileError(f"{path}: not an HDF5 result file ({exc})") from exc
+
+
 def read_result(path: str | os.PathLike[str], kind: str | None = None,
                 lazy: Collection[str] = ()
                 ) -> tuple[dict[str, Any], dict[str, Any], dict[str, Any]]:
@@ -198,13 +210,7 @@ def read_result(path: str | os.PathLike[str], kind: str | None = None,
     the file is missing, not HDF5, or of another kind.
     """
     path = Path(path)
-    if not path.exists():
-        raise ResultFileError(f"{path}: no such file")
-    try:
-        handle = h5py.File(path, "r")
-    except OSError as exc:
-        raise ResultFileError(f"{path}: not an HDF5 result file ({exc})") from exc
-    with handle:
+    with open_result(path) as handle:
         found = handle.attrs.get("kind")
         if kind is not None and found != kind:
             raise ResultFileError(

@@ -15,9 +15,7 @@ from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import Any
 
-import h5py
-
-from floquet_breathers.io.hdf5 import ResultFileError
+from floquet_breathers.io.hdf5 import ResultFileError, open_result
 
 Loader = Callable[[Path], Any]
 
@@ -25,14 +23,8 @@ Loader = Callable[[Path], Any]
 def file_kind(path: str | os.PathLike[str]) -> str:
     """The ``kind`` attribute of the result file ``path`` (:class:`ResultFileError` when
     the file is missing, not HDF5 or has no kind)."""
-    path = Path(path)
-    if not path.exists():
-        raise ResultFileError(f"{path}: no such file")
-    try:
-        with h5py.File(path, "r") as handle:
-            kind = handle.attrs.get("kind")
-    except OSError as exc:
-        raise ResultFileError(f"{path}: not an HDF5 result file ({exc})") from exc
+    with open_result(path) as handle:
+        kind = handle.attrs.get("kind")
     if kind is None:
         raise ResultFileError(f"{path}: has no 'kind' attribute, so it was not written by "
                               "floquet-breathers")

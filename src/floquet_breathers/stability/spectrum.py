@@ -270,7 +270,7 @@ class FloquetSpectrum:
             ("extended", self.extended)])
 
     def summary(self) -> str:
-        """A few readable lines: the verdict, max |lambda| and how it was computed."""
+        """A few readable lines: the verdict, the largest modulus and how it was computed."""
         return text_table("FloquetSpectrum", self._rows())
 
     def _repr_html_(self) -> str:

@@ -279,7 +279,7 @@ class Panorama(Displayed):
             ("m_b", sp.m_b), ("m_m", f"{min(sp.m_m)}..{max(sp.m_m)}"),
             ("families", "/".join(sp.families)), ("points", len(self)),
             ("events", len(self.events)), ("status", repr(status))]
-        rows = [(fam, ", ".join(f"{c}: {n}" for c, n in counts.items()))
+        rows: list[tuple[str, Any]] = [(fam, ", ".join(f"{c}: {n}" for c, n in counts.items()))
                 for fam, counts in self.counts().items()]
         rows += [(f"failed {key}", why) for key, why in self.failures.items()]
         return fields, rows

@@ -250,7 +250,7 @@ class StabilityMap(Displayed):
             (sp.second, f"{number(min(sp.second_values))}..{number(max(sp.second_values))}"),
             ("grid", f"{len(sp.second_values)}x{len(sp.values)}"),
             ("events", len(self.events)), ("status", repr(status))]
-        rows = [(name, n) for name, n in self.counts().items() if n]
+        rows: list[tuple[str, Any]] = [(name, n) for name, n in self.counts().items() if n]
         rows += [(f"failed {key}", why) for key, why in self.failures.items()]
         return fields, rows
 
