@@ -52,7 +52,7 @@ def ours(dt: float, out_dir: Path) -> tuple[float, dict]:
                           bands=ex.bands, title="fig_mod_spt benchmark")
     fig.savefig(out_dir / "bench_dispersion.png", dpi=130)
     total = time.perf_counter() - start
-    return total, ex.summary()
+    return total, ex.to_dict()
 
 
 def scipy_segment(segment: float) -> tuple[float, np.ndarray, np.ndarray]:

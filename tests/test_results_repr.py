@@ -20,9 +20,13 @@ from floquet_breathers.orbits import BreatherProblem
 from floquet_breathers.orbits.harmonic_balance import solve_harmonic_balance_raw
 from floquet_breathers.spectral.hill import floquet_bloch_bands
 from floquet_breathers.spectral.space_modulation import first_order_splitting
-from floquet_breathers.spectral.xtdft import DispersionMap
+from floquet_breathers.spectral.xtdft import BandAgreement, DispersionMap
 from floquet_breathers.sweeps.panorama import Panorama, PanoramaSpec
+from floquet_breathers.sweeps.runner import JobOutcome, SweepReport
 from floquet_breathers.sweeps.stability_map import StabilityMap, StabilityMapSpec
+from floquet_breathers.thermal.dispersion import DispersionExperiment, RecordInfo
+from floquet_breathers.thermal.initial import InitialRecord
+from floquet_breathers.thermal.run import ThermalSetup
 
 PROBLEM = BreatherProblem.create(0.98, "10", N=12)
 N = PROBLEM.params.N
@@ -97,6 +101,23 @@ def harmonic_balance():
                                       u0, np.zeros(8), wb=0.98)
 
 
+def experiment() -> DispersionExperiment:
+    params = LatticeParams(N=16)
+    info = RecordInfo(params, ThermalSetup(t_therm=10, t_record=400), InitialRecord("random"),
+                      2e-9, 1.5)
+    return DispersionExperiment(info, dispersion_map(), "first-order", np.arange(-1, 2),
+                                np.zeros((3, 16)), (0.0, 3.0),
+                                BandAgreement(0.83, 0.2, 2.0, 0.5, (0.0, 3.0), 3))
+
+
+def sweep_report():
+    from pathlib import Path
+
+    outcomes = (JobOutcome("a", "done", Path("out/a.h5")),
+                JobOutcome("b", "failed", Path("out/b.h5"), "no convergence at wb = 0.97"))
+    return SweepReport(Path("out"), "processes", 2, outcomes, 3.5)
+
+
 #: type name -> (a cheap result, a word its status shows)
 RESULTS = {
     "BranchEvent": (lambda: event(3), "located"),
@@ -107,6 +128,8 @@ RESULTS = {
     "StabilityMap": (stability_map, "failed"),
     "Panorama": (panorama, "complete"),
     "DispersionMap": (dispersion_map, "ok"),
+    "DispersionExperiment": (experiment, "ok"),
+    "SweepReport": (sweep_report, "failed"),
     "HarmonicBalanceResult": (harmonic_balance, "converged"),
     "FloquetBlochBands": (lambda: floquet_bloch_bands(np.linspace(0, np.pi, 5), 0.1, 0.05,
                                                       0.05, 0.5), "ok"),

@@ -201,7 +201,7 @@ def run_dispersion(args: argparse.Namespace) -> int:
                                                        "t_therm": setup.t_therm})
     experiment = compare_with_theory(RecordInfo(params, setup, record, k_error, wall), dmap,
                                      args.theory, orders, w_range)
-    summary = experiment.summary()
+    summary = experiment.to_dict()
     require_finite("the thermal run", {"summary": summary}, "use a smaller --dt")
     require_finite("the dispersion map", experiment.map.intensity, "use a smaller --dt")
     if args.out is not None:

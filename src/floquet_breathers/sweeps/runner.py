@@ -44,6 +44,7 @@ from typing import Any
 
 from tqdm import tqdm
 
+from floquet_breathers._repr import Displayed, number
 from floquet_breathers.integrators.threads import fork_is_safe, single_thread_worker
 from floquet_breathers.io import write_json_atomic
 from floquet_breathers.sweeps.jobs import (
@@ -90,8 +91,8 @@ class JobOutcome:
                 "message": self.message, "seconds": self.seconds, "worker": self.worker}
 
 
-@dataclass(frozen=True)
-class SweepReport:
+@dataclass(frozen=True, repr=False)
+class SweepReport(Displayed):
     """Outcomes of a sweep run, in the order the jobs finished (skipped ones first)."""
 
     out_dir: Path
@@ -119,7 +120,16 @@ class SweepReport:
     def ok(self) -> bool:
         return not self.failed
 
+    def _display(self) -> tuple[list[tuple[str, Any]], list[tuple[str, Any]]]:
+        fields: list[tuple[str, Any]] = [
+            ("out_dir", repr(str(self.out_dir))), ("backend", self.backend),
+            ("done", len(self.done)), ("skipped", len(self.skipped)),
+            ("failed", len(self.failed)), ("seconds", number(self.seconds, 3)),
+            ("status", "'ok'" if self.ok else "'failed jobs'")]
+        return fields, [(f"failed {o.key}", o.message) for o in self.failed]
+
     def summary(self) -> str:
+        """What ran, what was skipped and why a job failed (one line each)."""
         lines = [f"sweep in {self.out_dir} ({self.backend}, {self.workers} worker(s)): "
                  f"{len(self.done)} done, {len(self.skipped)} already finished, "
                  f"{len(self.failed)} failed, {self.seconds:.1f} s"]

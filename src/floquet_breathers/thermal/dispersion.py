@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from floquet_breathers._repr import Displayed, number
 from floquet_breathers.model.params import LatticeParams
 from floquet_breathers.spectral.bands import first_order_bands
 from floquet_breathers.spectral.hill import floquet_bloch_bands
@@ -92,8 +93,8 @@ class RecordInfo:
     status: str = "ok"
 
 
-@dataclass(frozen=True)
-class DispersionExperiment:
+@dataclass(frozen=True, repr=False)
+class DispersionExperiment(Displayed):
     """A thermal run, its XTDFT map, the theory curves and their agreement.
 
     Attributes
@@ -119,7 +120,22 @@ class DispersionExperiment:
     w_range: tuple[float, float]
     agreement: BandAgreement | None
 
-    def summary(self) -> dict[str, Any]:
+    def _display(self) -> tuple[list[tuple[str, Any]], list[tuple[str, Any]]]:
+        p = self.run.params
+        fields: list[tuple[str, Any]] = [
+            ("N", p.N), ("kappa", number(p.kappa)), ("Omega", number(p.Omega)),
+            ("theory", repr(self.theory)), ("t_record", number(self.map.t_record))]
+        if self.agreement is not None:
+            fields.append(("agreement", number(self.agreement.fraction, 3)))
+        fields.append(("status", repr(self.run.status)))
+        rows = [("map", repr(self.map)), ("w range", f"{number(self.w_range[0])} .. "
+                                                    f"{number(self.w_range[1])}"),
+                ("K error", number(self.run.max_relative_k_error, 2))]
+        return fields, rows
+
+    def to_dict(self) -> dict[str, Any]:
+        """The experiment's numbers as a JSON-able record (what ``dispersion --json``
+        prints)."""
         p = self.run.params
         out = {"N": p.N, "kappa": p.kappa, "delta": p.modulation_depth, "Omega": p.Omega,
                "h": p.h, "potential": p.potential, "seed": self.run.initial.seed,
