@@ -1,9 +1,12 @@
 """Short text and HTML representations of result objects (for terminals and notebooks).
 
 A base utility like :mod:`floquet_breathers.io`: it imports nothing from the package.
-Result classes build ``__repr__`` with :func:`short_repr` (one line, well under 300
-characters, no arrays) and ``_repr_html_`` with :func:`html_table` (a two-column table
-that Jupyter shows instead of the text).
+A result class derives from :class:`Displayed` and lists once, in ``_display``, what
+it shows: ``repr`` is then one line (:func:`short_repr`, well under 300 characters, no
+arrays), ``summary()`` a few lines of text (:func:`text_table`) and ``_repr_html_`` a
+two-column table that Jupyter shows instead of the text (:func:`html_table`).  The few
+older classes with their own ``__repr__`` use the same three functions.  A tuple of
+results held as :class:`Records` (the events of a branch) prints one line per item.
 """
 
 from __future__ import annotations
