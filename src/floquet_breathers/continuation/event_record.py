@@ -116,7 +116,7 @@ class BranchEvent(Displayed):
         return out
 
     def _display(self) -> tuple[list[tuple[str, Any]], list[tuple[str, Any]]]:
-        located = "located" if math.isfinite(self.residual) else "bracketed only"
+        located = "located" if math.isfinite(self.residual) else "residual not recorded"
         fields: list[tuple[str, Any]] = [
             ("", self.type), (self.parameter, number(self.value, 10)),
             ("amplitude", number(self.amplitude, 4))]
