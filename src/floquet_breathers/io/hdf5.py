@@ -71,7 +71,8 @@ def n_sites_of(parameters: Mapping[str, Any]) -> int | None:
 def write_result(path: str | os.PathLike[str], kind: str, arrays: Mapping[str, Any],
                  parameters: Mapping[str, Any], extra_attrs: Mapping[str, Any] | None = None,
                  groups: Mapping[str, Mapping[str, Any]] | None = None,
-                 dims: Mapping[str, tuple[str, ...] | str] | None = None) -> Path:
+                 dims: Mapping[str, tuple[str, ...] | str] | None = None,
+                 coordinates: Mapping[str, Any] | None = None) -> Path:
     """Write arrays and attributes to ``path`` atomically.
 
     Parameters
@@ -91,6 +92,9 @@ def write_result(path: str | os.PathLike[str], kind: str, arrays: Mapping[str, A
     dims : mapping, optional
         Dataset name -> its dimension names (or the name of its leading dimension) where
         the conventions of :mod:`floquet_breathers.io.netcdf` do not name them.
+    coordinates : mapping, optional
+        Further coordinates for xarray: name -> ``None`` (an array of ``arrays``) or the
+        values of a new one (its dimension in ``dims``); readers skip the new ones.
     """
     path = Path(path)
     with atomic_path(path) as tmp_name:
@@ -102,7 +106,7 @@ def write_result(path: str | os.PathLike[str], kind: str, arrays: Mapping[str, A
                 group = handle.create_group(group_name)
                 for name, array in members.items():
                     group.create_dataset(name, data=np.asarray(array))
-            annotate(handle, n_sites_of(parameters), dims)
+            annotate(handle, n_sites_of(parameters), dims, coordinates=coordinates)
     return path
 
 
@@ -183,6 +187,18 @@ def read_datasets(path: str | os.PathLike[str], names: Sequence[str]) -> dict[st
         raise ResultFileError(f"{path}: not an HDF5 result file ({exc})") from exc
 
 
+def open_result(path: str | os.PathLike[str]) -> h5py.File:
+    """The result file ``path`` opened for reading (:class:`ResultFileError` when it is
+    missing or not HDF5)."""
+    path = Path(path)
+    if not path.exists():
+        raise ResultFileError(f"{path}: no such file")
+    try:
+        return h5py.File(path, "r")
+    except OSError as exc:
+        raise ResultFileError(f"{path}: not an HDF5 result file ({exc})") from exc
+
+
 def read_result(path: str | os.PathLike[str], kind: str | None = None,
                 lazy: Collection[str] = ()
                 ) -> tuple[dict[str, Any], dict[str, Any], dict[str, Any]]:
@@ -194,13 +210,7 @@ def read_result(path: str | os.PathLike[str], kind: str | None = None,
     the file is missing, not HDF5, or of another kind.
     """
     path = Path(path)
-    if not path.exists():
-        raise ResultFileError(f"{path}: no such file")
-    try:
-        handle = h5py.File(path, "r")
-    except OSError as exc:
-        raise ResultFileError(f"{path}: not an HDF5 result file ({exc})") from exc
-    with handle:
+    with open_result(path) as handle:
         found = handle.attrs.get("kind")
         if kind is not None and found != kind:
             raise ResultFileError(
