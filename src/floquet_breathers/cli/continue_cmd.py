@@ -44,6 +44,12 @@ from floquet_breathers.continuation import (
     continue_in_parameter,
     resume_branch,
 )
+from floquet_breathers.continuation.event_kinds import (
+    BUILTIN_NAMES,
+    LEVEL_QUANTITIES,
+    EventError,
+    level,
+)
 from floquet_breathers.continuation.parameter import parameter_value
 from floquet_breathers.integrators import DEFAULT_SCHEME, SCHEMES
 from floquet_breathers.io import ResultFileError
@@ -52,7 +58,24 @@ from floquet_breathers.orbits import ShootingOptions
 #: Flags of the continuation options -> how each sets a ContinuationOptions field.
 OPTION_FLAGS = ("step", "min_step", "max_step", "predictor", "stop_at_band", "max_background",
                 "max_points", "no_spectrum", "no_events", "dt_max", "scheme", "spectrum_method",
-                "multipliers")
+                "multipliers", "stop_at")
+
+
+def _stop_at(args: argparse.Namespace) -> Any:
+    """The terminal level event of ``--stop-at QUANTITY=VALUE`` (None without the flag)."""
+    text = getattr(args, "stop_at", None)
+    if text is None:
+        return None
+    quantity, _, value = str(text).partition("=")
+    try:
+        event = level(quantity.strip(), value.strip(), terminal=True)
+    except EventError as exc:
+        raise CommandError(f"--stop-at {text}: {exc} (give e.g. --stop-at energy=1.5; "
+                           f"quantities: {', '.join(LEVEL_QUANTITIES)})") from None
+    if event.needs_spectrum and args.no_spectrum:
+        raise CommandError(f"--stop-at {text}: {quantity} needs the Floquet spectrum; drop "
+                           "--no-spectrum or stop at energy, amplitude or max_u")
+    return event
 #: Flags that define the branch itself (refused with --resume).
 PROBLEM_FLAGS = (*MODEL_FLAGS.values(), "wb", "ratio", "family", "turning", "mode", "code", "vary",
                  "seed_file")
@@ -99,6 +122,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     c.add_argument("--no-events", action="store_true",
                    help="do not locate events (folds, multipliers through +1/-1, Krein "
                         "collisions, band entries, delocalization)")
+    c.add_argument("--stop-at", default=None, metavar="QUANTITY=VALUE",
+                   help="end the branch where QUANTITY (energy, amplitude, max_u or max_abs) "
+                        "reaches VALUE: a terminal event located like the built-in ones")
     c.add_argument("--from-event", default=None, metavar="FILE:INDEX",
                    help="branch switching: start the family born at event INDEX of the "
                         "branch FILE (a period-doubling event: the period-2T family; a "
@@ -149,15 +175,22 @@ def _options(args: argparse.Namespace, stored: ContinuationOptions | None = None
         raise CommandError("--spectrum-method krylov: the events need every Floquet multiplier "
                            "(the band, Krein collisions), which Krylov does not give; add "
                            "--no-events or use --spectrum-method dense")
+    stop = _stop_at(args)
     if stored is None:
+        if stop is not None:
+            flags["events"] = (*(BUILTIN_NAMES if flags["events"] else ()), stop)
         return ContinuationOptions(**flags, shooting=ShootingOptions(**shooting))
     dest_of = {"spectrum": "no_spectrum", "events": "no_events"}
     changes = {k: v for k, v in flags.items() if given(args, dest_of.get(k, k))}
+    names = [flag_of(dest_of.get(k, k)) for k in changes]
+    if stop is not None:
+        base = changes.get("events", stored.events)
+        changes["events"] = (*(BUILTIN_NAMES if base is True else base or ()), stop)
+        names.append("--stop-at")
     shoot = {k: v for k, v in shooting.items() if given(args, k)}
     if shoot:
         changes["shooting"] = replace(stored.shooting, **shoot)
     if changes:
-        names = [flag_of(dest_of.get(k, k)) for k in changes if k != "shooting"]
         names += [flag_of(k) for k in shoot]
         notify(args, f"resuming with the branch's stored options except {', '.join(names)} "
                      "(given on the command line)")

@@ -42,6 +42,7 @@ from floquet_breathers.continuation.bordered import (
     tangent,
 )
 from floquet_breathers.continuation.branch import Branch, BranchEnd, BranchPoint
+from floquet_breathers.continuation.events import terminal_reason
 from floquet_breathers.continuation.family import family_of
 from floquet_breathers.continuation.options import ContinuationError
 from floquet_breathers.continuation.parameter import problem_at
@@ -131,6 +132,7 @@ def advance_arclength(branch: Branch, stop: float, window: tuple[float, float],
                                                   + bordered.jacobian_evaluations))
             extended, refusal = events(branch, anchor, point)
         if refusal is None:
+            fired = terminal_reason(branch, extended, anchor)
             branch = extended
             anchor, t = point, t_new
             system = PathSystem.create(branch.problem, branch.parameter, branch.form,
@@ -142,7 +144,9 @@ def advance_arclength(branch: Branch, stop: float, window: tuple[float, float],
                 save(branch)
             if progress is not None:
                 progress(branch)
-            if edge is not None:
+            if fired is not None:
+                end = BranchEnd(side, "event", fired, value)
+            elif edge is not None:
                 came_back = (edge == lower) == (direction > 0)
                 what = (f"returned to {branch.parameter} = {edge:.8g} (the start's side) "
                         "after a fold" if came_back else

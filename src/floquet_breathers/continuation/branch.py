@@ -62,6 +62,7 @@ STOP_CODES = {
     "vanished": "the orbit shrank to u = p = 0",
     "band": "the next value enters a phonon band / replica where the user asked to stop",
     "max_points": "the branch has the maximum number of points",
+    "event": "a terminal event fired (the branch ends at the point past it)",
 }
 
 

@@ -39,8 +39,10 @@ where the amplitude grows twenty-fold while wb hardly changes).
 
 With ``options.events`` the events between every two new neighbours are located
 (:mod:`.events`: folds, multipliers through +1 / -1, Krein collisions and
-restabilizations, band entries and exits) and a branch that ends delocalized gets the
-place where its background passed ``max_background``.
+restabilizations, band entries and exits, and your own kinds, :mod:`.event_kinds`) and a
+branch that ends delocalized gets the place where its background passed
+``max_background``.  A terminal event ends the branch at the point past it (stop code
+``"event"``).
 """
 
 from __future__ import annotations
@@ -57,9 +59,13 @@ import numpy as np
 from floquet_breathers.continuation.arclength import advance_arclength
 from floquet_breathers.continuation.branch import Branch, BranchEnd, BranchPoint
 from floquet_breathers.continuation.events import (
+    active_kinds,
     locate_between,
     locate_delocalization,
+    new_events,
+    terminal_reason,
     unexplained_change,
+    wants,
 )
 from floquet_breathers.continuation.family import family_of
 from floquet_breathers.continuation.options import ContinuationError, ContinuationOptions
@@ -108,8 +114,8 @@ def _checked(branch: Branch, a: BranchPoint, b: BranchPoint
     extended = _with_events(branch.with_points([b]), a, b)
     if not branch.options.events:
         return extended, None
-    new = [e for e in extended.events if all(e is not old for old in branch.events)]
-    jump = unexplained_change(a, b, new)
+    jump = unexplained_change(a, b, new_events(branch, extended),
+                              active_kinds(branch.options))
     return extended, None if jump is None else ("coding", jump)
 
 
@@ -180,6 +186,7 @@ def _advance(branch: Branch, stop: float, save: Callable[[Branch], None] | None,
                             + (value - anchor.value))
             extended, refusal = _checked(branch, anchor, point)
         if refusal is None:
+            fired = terminal_reason(branch, extended, anchor)
             branch = extended
             previous, anchor = anchor, point
             if corrected.result.iterations <= options.easy_iterations:
@@ -190,12 +197,14 @@ def _advance(branch: Branch, stop: float, save: Callable[[Branch], None] | None,
                 save(branch)
             if progress is not None:
                 progress(branch)
+            if fired is not None:
+                end = BranchEnd(side, "event", fired, anchor.value)
             continue
         if 0.5 * h >= min_step * (1.0 - 1e-9):
             step = 0.5 * h
             continue
         code, reason = refusal
-        if code == "delocalized" and options.events:
+        if code == "delocalized" and wants(options, "delocalized"):
             result = corrected.result
             event = locate_delocalization(branch, anchor, value, result.u0, result.p0,
                                           result.n_steps, options)

@@ -49,9 +49,17 @@ import numpy as np
 import scipy.optimize
 
 from floquet_breathers.continuation.bordered import PathSystem, point_z, solve_on_plane, tangent
+from floquet_breathers.continuation.event_kinds import (
+    BUILTIN_NAMES,
+    CountEvent,
+    EndEvent,
+    EventKind,
+    ValueEvent,
+)
 from floquet_breathers.continuation.event_record import CAUSES, BranchEvent
 from floquet_breathers.continuation.family import family_of
 from floquet_breathers.continuation.options import ContinuationOptions
+from floquet_breathers.model.energy import hamiltonian
 from floquet_breathers.orbits import Breather, SolverStatus
 from floquet_breathers.stability import FloquetSpectrum, floquet_spectrum
 from floquet_breathers.stability.classify import multipliers_from_mu
@@ -345,16 +353,14 @@ def _ordered_real(mu: np.ndarray, target: float) -> np.ndarray:
     return np.sort(beyond)[::-1]
 
 
-def _track_real(segment: Segment, target: float, kind: str, census_a: Census,
-                census_b: Census) -> list[BranchEvent]:
+def _track_real(segment: Segment, target: float, kind: str, count_a: int,
+                count_b: int) -> list[BranchEvent]:
     """Real ``mu`` through ``target`` (0: +1, -2: -1), one event per change of the count.
 
     The test function of the crossing from ``k`` to ``k + 1`` pairs beyond ``target`` is
     the ``(k + 1)``-th largest distance beyond it (an order statistic: continuous, and
     robust when several pairs - degenerate phonons - cross in one interval)."""
     a, b = segment.a, segment.b
-    count_a = census_a.real if target == 0.0 else census_a.doubling
-    count_b = census_b.real if target == 0.0 else census_b.doubling
     found = []
     low, high = sorted((count_a, count_b))
     for level in range(low, high):
@@ -410,11 +416,11 @@ def _sigma_of(segment: Segment, probe: Probe) -> float:
                  / max(float(segment.chord @ (w * segment.chord)), 1e-300))
 
 
-def _collision_centres(a: Any, b: Any, census_a: Census, census_b: Census
+def _collision_centres(a: Any, b: Any, complex_a: int, complex_b: int
                        ) -> tuple[float, float]:
     """Where on the real mu axis the new complex pair sits at the end that has it, and the
     nearest non-degenerate close pair at the other end."""
-    grows = census_b.complex > census_a.complex
+    grows = complex_b > complex_a
     cplx_pt, real_pt = (b, a) if grows else (a, b)
     mu_c = point_mu(cplx_pt)
     cand = np.flatnonzero(np.abs(mu_c.imag) > resolution(cplx_pt))
@@ -428,7 +434,7 @@ def _collision_centres(a: Any, b: Any, census_a: Census, census_b: Census
     return (c_real, c_complex) if grows else (c_complex, c_real)
 
 
-def _track_collision(segment: Segment, census_a: Census, census_b: Census
+def _track_collision(segment: Segment, complex_a: int, complex_b: int
                      ) -> list[BranchEvent]:
     """Two real ``mu`` colliding into a complex pair (or the reverse), one event per new
     pair.  Test function: ``-(Im mu)^2`` of the ``k``-th complex pair (by decreasing
@@ -437,9 +443,9 @@ def _track_collision(segment: Segment, census_a: Census, census_b: Census
     phonons come in equal pairs): both linear in the distance from the collision, of
     opposite signs."""
     a, b = segment.a, segment.b
-    low, high = sorted((census_a.complex // 2, census_b.complex // 2))
+    low, high = sorted((complex_a // 2, complex_b // 2))
     found = []
-    centres = _collision_centres(a, b, census_a, census_b)
+    centres = _collision_centres(a, b, complex_a, complex_b)
     for level in range(low, high):
         def signed(mu: np.ndarray, thr: float, centre: float, level: int = level) -> float:
             imag = np.sort(np.abs(mu.imag[mu.imag > thr]))[::-1]
@@ -486,7 +492,7 @@ def _track_collision(segment: Segment, census_a: Census, census_b: Census
         lam, vec, _ = _involved(spec, pair)
         krein = _collision_signatures(real_side, complex(lam[0]) if lam.size else 1.0)
         # named in increasing parameter: the onset of the oscillatory instability
-        grows = census_b.complex > census_a.complex
+        grows = complex_b > complex_a
         kind = "krein-collision" if (grows == (b.value >= a.value)) else "restabilization"
         detail = ("opposite Krein signatures" if krein.size == 2 and krein[0] * krein[1] < 0
                   else "Krein signatures " + "/".join(f"{int(k):+d}" for k in krein))
@@ -511,12 +517,12 @@ def _circle_angles(multipliers: np.ndarray) -> np.ndarray:
     return np.abs(np.angle(lam[keep]))
 
 
-def _track_band(segment: Segment, census_a: Census, census_b: Census) -> list[BranchEvent]:
+def _track_band(segment: Segment, internal_a: int, internal_b: int) -> list[BranchEvent]:
     """A localized mode entering (count falls) or leaving (grows) the band.  Test
     function: the signed distance from the band arc of the multiplier on the circle
     followed from the localized mode's argument (interpolated between the two points)."""
     a, b = segment.a, segment.b
-    more_a = census_a.internal > census_b.internal
+    more_a = internal_a > internal_b
     outer, inner_pt = (a, b) if more_a else (b, a)
     angles = np.asarray(outer.internal_angles, float)
     if not angles.size:
@@ -591,41 +597,177 @@ def _track_fold(segment: Segment) -> BranchEvent | None:
                                             "changes sign", lam, vec[:, None], krein)
 
 
+# -- the built-in kinds -------------------------------------------------------------------
+def _tangent_sign(point: Any) -> int | None:
+    """Sign of the tangent's parameter component (None without tangent or at zero)."""
+    t = np.asarray(getattr(point, "tangent", ()))
+    if not t.size or float(t[-1]) == 0.0:
+        return None
+    return 1 if float(t[-1]) > 0 else -1
+
+
+def _search_fold(segment: Segment, count_a: int, count_b: int) -> list[BranchEvent]:
+    event = _track_fold(segment)
+    return [] if event is None else [event]
+
+
+def _search_real(segment: Segment, count_a: int, count_b: int) -> list[BranchEvent]:
+    return _track_real(segment, 0.0, "real", count_a, count_b)
+
+
+def _search_doubling(segment: Segment, count_a: int, count_b: int) -> list[BranchEvent]:
+    return _track_real(segment, -2.0, "period-doubling", count_a, count_b)
+
+
+#: The built-in kinds by name (:data:`.event_kinds.BUILTIN_NAMES`).
+BUILTIN_KINDS: dict[str, EventKind] = {k.name: k for k in (
+    CountEvent("fold", ("fold",), _tangent_sign, _search_fold),
+    CountEvent("real", ("real",), lambda p: Census.of(p).real, _search_real, True),
+    CountEvent("period-doubling", ("period-doubling",), lambda p: Census.of(p).doubling,
+               _search_doubling, True),
+    CountEvent("krein", ("krein-collision", "restabilization"),
+               lambda p: Census.of(p).complex, _track_collision, True),
+    CountEvent("band", ("band-entry", "band-exit"), lambda p: Census.of(p).internal,
+               _track_band, True),
+    EndEvent("delocalized", ("delocalized",)),
+)}
+assert tuple(BUILTIN_KINDS) == BUILTIN_NAMES
+
+
+def active_kinds(options: ContinuationOptions) -> tuple[EventKind, ...]:
+    """The kinds of ``options.events`` as objects (built-in names resolved)."""
+    return tuple(BUILTIN_KINDS[k] if isinstance(k, str) else k for k in options.events)
+
+
+def wants(options: ContinuationOptions, name: str) -> bool:
+    """Whether the built-in kind ``name`` is among ``options.events``."""
+    return name in options.events
+
+
+# -- user test functions -------------------------------------------------------------------
+class EventPoint:
+    """What a :class:`.event_kinds.ValueEvent` test function reads: a branch point or an
+    orbit between two (``value``, ``u0``, ``p0``, ``problem``, ``n_steps``; ``energy``
+    ``H(u0, p0, 0)``, ``amplitude`` the centre amplitude, ``max_u = max |u0|``;
+    ``multipliers`` and ``max_abs`` - the point's own or computed on first use)."""
+
+    def __init__(self, segment: Segment, probe: Probe, point: Any = None) -> None:
+        self._segment, self._probe, self._point = segment, probe, point
+        self.value = probe.value
+        self.u0, self.p0 = probe.u0, probe.p0
+        self.n_steps = segment.system.n_steps
+
+    @property
+    def problem(self) -> Any:
+        return self._segment.system.problem(self.value)
+
+    @property
+    def energy(self) -> float:
+        return float(hamiltonian(self.problem.params, self.u0, self.p0, 0.0))
+
+    @property
+    def amplitude(self) -> float:
+        return centre_amplitude(self.problem, self.u0, self.p0)
+
+    @property
+    def max_u(self) -> float:
+        return float(np.max(np.abs(self.u0)))
+
+    @property
+    def multipliers(self) -> np.ndarray:
+        stored = np.asarray(getattr(self._point, "multipliers", ()), complex)
+        if stored.size and np.all(np.isfinite(stored)):
+            return stored
+        return np.asarray(self._segment.spectrum(self._probe).multipliers, complex)
+
+    @property
+    def max_abs(self) -> float:
+        return float(np.max(np.abs(self.multipliers)))
+
+
+def _locate_value(kind: ValueEvent, segment: Segment) -> list[BranchEvent]:
+    """The sign change of ``kind.function`` between the segment's ends (if any), located by
+    :func:`find_root`."""
+    a, b = segment.a, segment.b
+
+    def value_at(probe: Probe, point: Any = None) -> float | None:
+        g = float(kind.function(EventPoint(segment, probe, point)))
+        return g if math.isfinite(g) else None
+
+    g_a = value_at(Probe(segment.za, a.u0, a.p0, float(a.value), math.nan), a)
+    g_b = value_at(Probe(segment.zb, b.u0, b.p0, float(b.value), math.nan), b)
+    if g_a is None or g_b is None or g_a == 0.0 or g_a * g_b > 0:
+        return []  # a zero at a point is the event of the segment ending there
+    if kind.direction and np.sign(g_b - g_a) != kind.direction:
+        return []
+    probe, g = find_root(segment, value_at, g_a, g_b, segment.options.event_tol)
+    if probe is None:
+        return []
+    n = probe.u0.size
+    return [_make(segment, kind.name, probe, g, kind.detail or f"{kind.name}: test changes sign",
+                  np.zeros(0, complex), np.zeros((2 * n, 0), complex), np.zeros(0, int))]
+
+
+# -- the events of a segment ---------------------------------------------------------------
 def locate_between(branch: Any, a: Any, b: Any, options: ContinuationOptions
                    ) -> list[BranchEvent]:
-    """The events between the neighbouring points ``a`` and ``b`` of ``branch``."""
+    """The events of the kinds of ``options.events`` between the neighbouring points ``a``
+    and ``b`` of ``branch`` (``a`` first in the order the branch is computed).
+
+    A kind that needs the spectrum is looked for only between points that have it (and,
+    with ``event_scope="changes"``, a built-in one only where the stability class
+    changes); a count kind only where its count differs (in its ``direction``)."""
     found: list[BranchEvent] = []
-    ta, tb = np.asarray(a.tangent), np.asarray(b.tangent)
-    if ta.size and tb.size and float(ta[-1]) * float(tb[-1]) < 0:
-        event = _track_fold(Segment(branch, a, b, options))
-        if event is not None:
-            found.append(event)
-    if not (a.stability and b.stability):
-        return found
-    if options.event_scope == "changes" and a.stability == b.stability:
-        return found
-    ca, cb = Census.of(a), Census.of(b)
-    if ca.real != cb.real:
-        found += _track_real(Segment(branch, a, b, options), 0.0, "real", ca, cb)
-    if ca.doubling != cb.doubling:
-        found += _track_real(Segment(branch, a, b, options), -2.0, "period-doubling", ca, cb)
-    if ca.complex != cb.complex:
-        found += _track_collision(Segment(branch, a, b, options), ca, cb)
-    if ca.internal != cb.internal:
-        segment = Segment(branch, a, b, options)
-        found += _track_band(segment, ca, cb)
+    spectra = bool(a.stability and b.stability)
+    changes = options.event_scope == "changes" and a.stability == b.stability
+    for kind in active_kinds(options):
+        if isinstance(kind, ValueEvent):
+            found += _locate_value(kind, Segment(branch, a, b, options))
+            continue
+        if not isinstance(kind, CountEvent):
+            continue  # located where the branch ends (delocalized)
+        if kind.needs_spectrum and (not spectra or changes):
+            continue
+        count_a, count_b = kind.count(a), kind.count(b)
+        if count_a is None or count_b is None or count_a == count_b:
+            continue
+        if kind.direction and np.sign(count_b - count_a) != kind.direction:
+            continue
+        found += kind.search(Segment(branch, a, b, options), count_a, count_b)
     return found
 
 
-def unexplained_change(a: Any, b: Any, events: list[BranchEvent]) -> str | None:
+def new_events(before: Any, after: Any) -> list[BranchEvent]:
+    """The events of the branch ``after`` that the branch ``before`` does not have."""
+    return [e for e in after.events if all(e is not old for old in before.events)]
+
+
+def terminal_reason(before: Any, after: Any, a: Any) -> str | None:
+    """Why the branch ends after the step from its point ``a`` (``before`` the step,
+    ``after`` with the new point and its events): the first, nearest ``a``, of the new
+    events whose kind is terminal (None if none is)."""
+    terminal = {t for k in active_kinds(after.options) if k.terminal for t in k.types}
+    fired = [e for e in new_events(before, after) if e.type in terminal]
+    if not fired:
+        return None
+    start = a.position(after.origin)
+    first = min(fired, key=lambda e: abs(e.arclength - start))
+    return f"terminal event {first.type} at {first.parameter} = {first.value:.10g}"
+
+
+def unexplained_change(a: Any, b: Any, events: list[BranchEvent],
+                       kinds: tuple[EventKind, ...] | None = None) -> str | None:
     """Why the step from ``a`` to ``b`` must be refused: their stability classes differ but
     no event of the change's mechanism (:data:`.event_record.CAUSES`) was located between
     them, so the step jumped to another orbit (None when the change is explained or there
-    is none)."""
+    is none, or when ``kinds`` - default every built-in one - has no kind of that
+    mechanism to look for it)."""
     if not (a.stability and b.stability) or a.stability == b.stability:
         return None
-    wanted = {t for c in (a.stability, b.stability) for t in CAUSES.get(c, ())}
-    if any(e.type in wanted for e in events):
+    types = {t for k in (kinds if kinds is not None else tuple(BUILTIN_KINDS.values()))
+             for t in k.types}
+    wanted = {t for c in (a.stability, b.stability) for t in CAUSES.get(c, ())} & types
+    if not wanted or any(e.type in wanted for e in events):
         return None
     return (f"the stability class changed from {a.stability} to {b.stability} with no "
             f"{' / '.join(sorted(wanted))} event between the points: the step jumped to "
@@ -689,6 +831,8 @@ def internal_and_band(problem: Any, spectrum: FloquetSpectrum, n_steps: int,
     return internal_angles(spectrum), band_angles(problem, n_steps, options)
 
 
-__all__ = ["MAX_EVALUATIONS", "Census", "band_angles", "centre_amplitude", "internal_and_band",
-           "internal_angles",
-           "locate_between", "locate_delocalization", "pair_mu", "point_mu"]
+__all__ = ["BUILTIN_KINDS", "MAX_EVALUATIONS", "Census", "EventPoint", "active_kinds",
+           "band_angles", "centre_amplitude", "internal_and_band", "internal_angles",
+           "locate_between", "locate_delocalization", "new_events", "pair_mu", "point_mu",
+           "terminal_reason",
+           "unexplained_change", "wants"]

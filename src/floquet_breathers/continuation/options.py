@@ -10,6 +10,12 @@ import math
 from dataclasses import asdict, dataclass, field, fields, replace
 from typing import Any, Literal
 
+from floquet_breathers.continuation.event_kinds import (
+    BUILTIN_NAMES,
+    EventError,
+    canonical,
+    needs_spectrum,
+)
 from floquet_breathers.orbits import ShootingOptions
 
 PREDICTORS = ("secant", "natural", "arclength")
@@ -68,10 +74,16 @@ class ContinuationOptions:
         Largest angle (radians, in the weighted norm) between the tangents of two
         neighbouring arclength points; a sharper turn refuses the step (it may have
         jumped to another family).
-    events : bool
-        Locate the events (folds, multipliers through +1 / -1, Krein collisions and
-        restabilizations, band entries and exits, delocalization) between neighbouring
-        points (:mod:`.events`).
+    events : bool or tuple of event kinds / names
+        The events located between neighbouring points (:mod:`.events`): a tuple of
+        built-in kind names (:data:`.event_kinds.BUILTIN_NAMES`: ``fold``, ``real``,
+        ``period-doubling``, ``krein`` - Krein collisions and restabilizations -,
+        ``band`` - band entries and exits -, ``delocalized``; an event type name selects
+        its kind) and your own kinds (:class:`.event_kinds.ValueEvent`,
+        :func:`.event_kinds.level`).  ``True`` (the default) is every built-in kind,
+        ``False`` none.  Stored normalized (a tuple of names and kind objects); a saved
+        branch keeps the built-in names (your own kinds' functions are not saved: pass
+        them again to resume with them).
     event_tol : float
         Tolerance of an event's location in the parameter.
     event_scope : {"all", "changes"}
@@ -118,7 +130,7 @@ class ContinuationOptions:
     max_jump: float = 0.5
     norm_weight: float = 1.0
     max_turn: float = 0.5
-    events: bool = True
+    events: bool | tuple[Any, ...] = True
     event_tol: float = 1e-9
     event_scope: str = "all"
     spectrum: bool = True
@@ -164,7 +176,11 @@ class ContinuationOptions:
         if self.spectrum_method not in ("auto", "dense", "krylov"):
             raise ContinuationError(f"unknown spectrum_method {self.spectrum_method!r}; use "
                                     "auto, dense or krylov")
-        if self.spectrum_method == "krylov" and self.events:
+        try:
+            object.__setattr__(self, "events", canonical(self.events))
+        except EventError as exc:
+            raise ContinuationError(f"events: {exc}") from None
+        if self.spectrum_method == "krylov" and any(needs_spectrum(k) for k in self.events):
             raise ContinuationError("events need every Floquet multiplier (the band, Krein "
                                     "collisions), which the krylov method does not give; turn "
                                     "events off or use the dense method")
@@ -194,6 +210,12 @@ class ContinuationOptions:
     def to_dict(self) -> dict[str, Any]:
         out = {f.name: getattr(self, f.name) for f in fields(self) if f.name != "shooting"}
         out["shooting"] = asdict(self.shooting)
+        # the built-in kinds by name (True: all); your own kinds' names for the record
+        names = [k for k in self.events if isinstance(k, str)]
+        out["events"] = True if set(names) == set(BUILTIN_NAMES) else names
+        users = [k.name for k in self.events if not isinstance(k, str)]
+        if users:
+            out["user_events"] = users
         return out
 
     @classmethod
@@ -208,7 +230,9 @@ class ContinuationOptions:
                 values[name] = int(values[name])
         values["spectrum"] = bool(values.get("spectrum", True))
         # files written before events existed: no event location on resume either
-        values["events"] = bool(values.get("events", False))
+        stored = values.get("events", False)
+        values["events"] = (tuple(str(k) for k in stored) if isinstance(stored, list | tuple)
+                            else bool(stored))
         return cls(**values)
 
 
