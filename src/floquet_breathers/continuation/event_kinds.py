@@ -148,22 +148,6 @@ class CountEvent:
         return self.event_types
 
 
-@dataclass(frozen=True)
-class EndEvent:
-    """A built-in event looked for only where the branch ends (``delocalized``: where the
-    background passed ``max_background`` before the refused orbit)."""
-
-    name: str
-    event_types: tuple[str, ...]
-    needs_spectrum: bool = False
-    direction: int = 0
-    terminal: bool = False
-
-    @property
-    def types(self) -> tuple[str, ...]:
-        return self.event_types
-
-
 def _level_test(quantity: str, target: float) -> Callable[[Any], float]:
     def g(point: Any) -> float:
         return float(getattr(point, quantity)) - target
@@ -235,5 +219,5 @@ def needs_spectrum(item: Any) -> bool:
 
 
 __all__ = ["ALIASES", "BUILTIN_NAMES", "LEVEL_QUANTITIES", "SPECTRAL_BUILTINS", "CountEvent",
-           "EndEvent", "EventError", "EventKind", "ValueEvent", "canonical", "level",
+           "EventError", "EventKind", "ValueEvent", "canonical", "level",
            "needs_spectrum"]

@@ -52,7 +52,6 @@ from floquet_breathers.continuation.bordered import PathSystem, point_z, solve_o
 from floquet_breathers.continuation.event_kinds import (
     BUILTIN_NAMES,
     CountEvent,
-    EndEvent,
     EventKind,
     ValueEvent,
 )
@@ -619,6 +618,14 @@ def _search_doubling(segment: Segment, count_a: int, count_b: int) -> list[Branc
     return _track_real(segment, -2.0, "period-doubling", count_a, count_b)
 
 
+def _not_between(point: Any) -> None:
+    return None
+
+
+def _search_none(segment: Segment, count_a: int, count_b: int) -> list[BranchEvent]:
+    return []
+
+
 #: The built-in kinds by name (:data:`.event_kinds.BUILTIN_NAMES`).
 BUILTIN_KINDS: dict[str, EventKind] = {k.name: k for k in (
     CountEvent("fold", ("fold",), _tangent_sign, _search_fold),
@@ -629,7 +636,8 @@ BUILTIN_KINDS: dict[str, EventKind] = {k.name: k for k in (
                lambda p: Census.of(p).complex, _track_collision, True),
     CountEvent("band", ("band-entry", "band-exit"), lambda p: Census.of(p).internal,
                _track_band, True),
-    EndEvent("delocalized", ("delocalized",)),
+    # looked for only where the branch ends delocalized (:func:`locate_delocalization`)
+    CountEvent("delocalized", ("delocalized",), _not_between, _search_none),
 )}
 assert tuple(BUILTIN_KINDS) == BUILTIN_NAMES
 
@@ -725,7 +733,7 @@ def locate_between(branch: Any, a: Any, b: Any, options: ContinuationOptions
             found += _locate_value(kind, Segment(branch, a, b, options))
             continue
         if not isinstance(kind, CountEvent):
-            continue  # located where the branch ends (delocalized)
+            continue
         if kind.needs_spectrum and (not spectra or changes):
             continue
         count_a, count_b = kind.count(a), kind.count(b)
