@@ -55,10 +55,17 @@ class EventError(ValueError):
 class EventKind(Protocol):
     """What every event kind has (module docstring)."""
 
-    name: str
-    needs_spectrum: bool
-    direction: int
-    terminal: bool
+    @property
+    def name(self) -> str: ...
+
+    @property
+    def needs_spectrum(self) -> bool: ...
+
+    @property
+    def direction(self) -> int: ...
+
+    @property
+    def terminal(self) -> bool: ...
 
     @property
     def types(self) -> tuple[str, ...]: ...
@@ -155,7 +162,7 @@ def _level_test(quantity: str, target: float) -> Callable[[Any], float]:
     return g
 
 
-def level(quantity: str, target: float, direction: int = 0, terminal: bool = False,
+def level(quantity: str, target: float | str, direction: int = 0, terminal: bool = False,
           name: str | None = None) -> ValueEvent:
     """The event ``quantity(point) = target`` (a :class:`ValueEvent` with ``g = quantity -
     target``).
@@ -177,6 +184,11 @@ def level(quantity: str, target: float, direction: int = 0, terminal: bool = Fal
     return ValueEvent(name or f"{quantity}={value:g}", _level_test(quantity, value),
                       LEVEL_QUANTITIES[quantity], direction, terminal,
                       f"{quantity} reaches {value:g}")
+
+
+def kinds_of(events: bool | tuple[Any, ...]) -> tuple[Any, ...]:
+    """``ContinuationOptions.events`` as the tuple it is after construction."""
+    return events if isinstance(events, tuple) else canonical(events)
 
 
 def canonical(events: Any) -> tuple[Any, ...]:
@@ -219,5 +231,5 @@ def needs_spectrum(item: Any) -> bool:
 
 
 __all__ = ["ALIASES", "BUILTIN_NAMES", "LEVEL_QUANTITIES", "SPECTRAL_BUILTINS", "CountEvent",
-           "EventError", "EventKind", "ValueEvent", "canonical", "level",
+           "EventError", "EventKind", "ValueEvent", "canonical", "kinds_of", "level",
            "needs_spectrum"]

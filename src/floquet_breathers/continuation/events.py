@@ -54,6 +54,7 @@ from floquet_breathers.continuation.event_kinds import (
     CountEvent,
     EventKind,
     ValueEvent,
+    kinds_of,
 )
 from floquet_breathers.continuation.event_record import CAUSES, BranchEvent
 from floquet_breathers.continuation.family import family_of
@@ -644,12 +645,13 @@ assert tuple(BUILTIN_KINDS) == BUILTIN_NAMES
 
 def active_kinds(options: ContinuationOptions) -> tuple[EventKind, ...]:
     """The kinds of ``options.events`` as objects (built-in names resolved)."""
-    return tuple(BUILTIN_KINDS[k] if isinstance(k, str) else k for k in options.events)
+    return tuple(BUILTIN_KINDS[k] if isinstance(k, str) else k
+                 for k in kinds_of(options.events))
 
 
 def wants(options: ContinuationOptions, name: str) -> bool:
     """Whether the built-in kind ``name`` is among ``options.events``."""
-    return name in options.events
+    return name in kinds_of(options.events)
 
 
 # -- user test functions -------------------------------------------------------------------

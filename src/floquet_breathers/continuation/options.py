@@ -14,6 +14,7 @@ from floquet_breathers.continuation.event_kinds import (
     BUILTIN_NAMES,
     EventError,
     canonical,
+    kinds_of,
     needs_spectrum,
 )
 from floquet_breathers.orbits import ShootingOptions
@@ -180,7 +181,8 @@ class ContinuationOptions:
             object.__setattr__(self, "events", canonical(self.events))
         except EventError as exc:
             raise ContinuationError(f"events: {exc}") from None
-        if self.spectrum_method == "krylov" and any(needs_spectrum(k) for k in self.events):
+        if self.spectrum_method == "krylov" and any(needs_spectrum(k)
+                                                    for k in kinds_of(self.events)):
             raise ContinuationError("events need every Floquet multiplier (the band, Krein "
                                     "collisions), which the krylov method does not give; turn "
                                     "events off or use the dense method")
@@ -211,9 +213,10 @@ class ContinuationOptions:
         out = {f.name: getattr(self, f.name) for f in fields(self) if f.name != "shooting"}
         out["shooting"] = asdict(self.shooting)
         # the built-in kinds by name (True: all); your own kinds' names for the record
-        names = [k for k in self.events if isinstance(k, str)]
+        kinds = kinds_of(self.events)
+        names = [k for k in kinds if isinstance(k, str)]
         out["events"] = True if set(names) == set(BUILTIN_NAMES) else names
-        users = [k.name for k in self.events if not isinstance(k, str)]
+        users = [k.name for k in kinds if not isinstance(k, str)]
         if users:
             out["user_events"] = users
         return out
