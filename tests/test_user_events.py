@@ -101,6 +101,20 @@ def test_terminal_event_ends_the_branch_and_is_saved(plain, tmp_path):
     assert branch.options.to_dict()["user_events"] == ["energy-stop"]
 
 
+def test_terminal_event_ends_an_arclength_branch(plain):
+    energies = [energy_of(plain.problem_at(i), q.u0, q.p0) for i, q in enumerate(plain.points)]
+    target = 0.5 * (energies[1] + energies[2])
+    branch = continue_in_parameter(problem(), "wb", STOP + 0.01, ContinuationOptions(
+        step=STEP, predictor="arclength", spectrum=False,
+        events=(level("energy", target, terminal=True),), event_tol=1e-12))
+    assert branch.stop_code == "event"
+    event = branch.events[-1]
+    assert event.type == f"energy={target:g}"
+    assert branch.values[-2] < event.value < branch.values[-1] < STOP + 0.01
+    at = branch.problem_at(0).with_(wb=event.value)
+    assert abs(energy_of(at, event.u0, event.p0) - target) < 1e-8
+
+
 def test_a_kind_without_spectrum_computes_no_spectrum(plain, monkeypatch):
     calls = []
     original = family.point_spectrum
@@ -179,3 +193,21 @@ def test_cli_stop_at_refuses_bad_input_before_computing(tmp_path, capsys):
         err = capsys.readouterr().err.strip().splitlines()
         assert len(err) == 1 and "--stop-at" in err[0], err
         assert not out.exists()
+
+
+def test_built_in_kinds_by_name_give_the_events_of_all_built_ins():
+    every = continue_in_parameter(problem(), "wb", STOP, ContinuationOptions(step=STEP))
+    krein = [e for e in every.events if e.type in ("krein-collision", "restabilization")]
+    assert krein  # the oscillatory instability starts in this range
+    only = continue_in_parameter(problem(), "wb", STOP, ContinuationOptions(
+        step=STEP, events=("krein-collision", "fold")))
+    assert only.options.events == ("krein", "fold")
+    np.testing.assert_array_equal(only.values, every.values)
+    assert [e.type for e in only.events] == [e.type for e in krein]
+    np.testing.assert_allclose([e.value for e in only.events], [e.value for e in krein],
+                               rtol=0, atol=1e-13)
+    # a user event beside them changes none of them
+    with_user = continue_in_parameter(problem(), "wb", STOP, ContinuationOptions(
+        step=STEP, events=(*BUILTIN_NAMES, level("max_u", 1e3))))
+    assert [(e.type, e.value) for e in with_user.events] == [
+        (e.type, e.value) for e in every.events]

@@ -710,7 +710,10 @@ def _locate_value(kind: ValueEvent, segment: Segment) -> list[BranchEvent]:
         return []  # a zero at a point is the event of the segment ending there
     if kind.direction and np.sign(g_b - g_a) != kind.direction:
         return []
-    probe, g = find_root(segment, value_at, g_a, g_b, segment.options.event_tol)
+    if g_b == 0.0:  # the root is the point b itself
+        probe, g = Probe(segment.zb, b.u0, b.p0, float(b.value), float(b.residual)), 0.0
+    else:
+        probe, g = find_root(segment, value_at, g_a, g_b, segment.options.event_tol)
     if probe is None:
         return []
     n = probe.u0.size
