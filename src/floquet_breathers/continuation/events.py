@@ -35,6 +35,13 @@ steps with bisection safeguards; each evaluation: one orbit solve and its spectr
 ``event_tol`` in the parameter (for a fold, where the parameter is stationary, to
 ``sqrt(event_tol)`` in arclength, i.e. ``~event_tol`` in the parameter).  Nothing is
 refined on a grid.
+
+**Kinds.**  Each row of the table is a registered :class:`.event_kinds.CountEvent`
+(:data:`BUILTIN_KINDS`: its count is the census that triggers it, its search the
+tracked test functions above); ``options.events`` says which are looked for, beside
+your own kinds (:class:`.event_kinds.ValueEvent`: ``g(point)`` of an :class:`EventPoint`,
+whose sign change is located by the same :func:`find_root`; a spectrum is computed for it
+only if it ``needs_spectrum``).  A terminal kind ends the branch (:func:`terminal_reason`).
 """
 
 from __future__ import annotations

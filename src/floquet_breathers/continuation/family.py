@@ -163,8 +163,9 @@ def point_spectrum(problem: BreatherProblem, u0: np.ndarray, p0: np.ndarray, n_s
 
 
 def spectrum_method_of(options: ContinuationOptions) -> str:
-    """The method of the points' spectra: the option, dense when events are located."""
-    return "dense" if options.events else options.spectrum_method
+    """The method of the points' spectra: the option, dense when events that read the
+    spectrum are located."""
+    return "dense" if options.spectral_events else options.spectrum_method
 
 
 class BreatherFamily:

@@ -110,7 +110,8 @@ class ContinuationOptions:
         How (:func:`~floquet_breathers.stability.floquet_spectrum`): the dense monodromy,
         matrix-free Krylov (the ``multipliers`` of largest modulus, those nearest +1 and
         -1, the localized modes) or by N (auto).  Events need every multiplier, so with
-        ``events`` the points and events use the dense path ("krylov" is refused).
+        ``events`` that read the spectrum (every built-in kind but ``fold`` and
+        ``delocalized``) the points and events use the dense path ("krylov" is refused).
     multipliers : int
         Multipliers of largest modulus the Krylov method computes.
     form : {"auto", "reduced", "full"}
@@ -181,8 +182,7 @@ class ContinuationOptions:
             object.__setattr__(self, "events", canonical(self.events))
         except EventError as exc:
             raise ContinuationError(f"events: {exc}") from None
-        if self.spectrum_method == "krylov" and any(needs_spectrum(k)
-                                                    for k in kinds_of(self.events)):
+        if self.spectrum_method == "krylov" and self.spectral_events:
             raise ContinuationError("events need every Floquet multiplier (the band, Krein "
                                     "collisions), which the krylov method does not give; turn "
                                     "events off or use the dense method")
@@ -194,6 +194,12 @@ class ContinuationOptions:
             raise ContinuationError(f"unknown form {self.form!r}; use auto, reduced or full")
         if not isinstance(self.shooting, ShootingOptions):
             raise ContinuationError("shooting must be a ShootingOptions")
+
+    @property
+    def spectral_events(self) -> bool:
+        """Whether a kind of ``events`` reads the Floquet spectrum (then every point's
+        spectrum is dense: the built-in kinds need every multiplier)."""
+        return any(needs_spectrum(k) for k in kinds_of(self.events))
 
     @property
     def step_range(self) -> tuple[float, float]:
