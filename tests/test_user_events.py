@@ -164,7 +164,10 @@ def test_event_names_and_bad_kinds_are_checked_up_front():
     with pytest.raises(ValueError, match="unknown level quantity"):
         level("enrgy", 1.0)
     # a kind that needs no spectrum goes with the Krylov method; built-in spectral ones not
-    ContinuationOptions(events=(level("energy", 1.0),), spectrum_method="krylov")
+    cheap = ContinuationOptions(events=(level("energy", 1.0), "fold"), spectrum_method="krylov")
+    assert not cheap.spectral_events and family.spectrum_method_of(cheap) == "krylov"
+    assert family.spectrum_method_of(ContinuationOptions(events=(level("max_abs", 1.0),))) == (
+        "dense")
     with pytest.raises(ContinuationError, match="krylov"):
         ContinuationOptions(events=("real",), spectrum_method="krylov")
 
