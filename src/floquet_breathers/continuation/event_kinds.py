@@ -2,7 +2,7 @@
 
 An event kind (the :class:`EventKind` protocol) has a ``name``, the event ``types`` it
 can produce, whether it ``needs_spectrum`` (the Floquet spectrum of the orbits it is
-tested on; a kind that does not never makes a spectrum be computed), a ``direction``
+tested on; a kind that does not need it is located without computing any), a ``direction``
 (``+1``: only where its test grows along the branch, in the order the branch is
 computed; ``-1``: falls; ``0``: both) and ``terminal`` (the branch ends at the point
 past the event, with the stop code ``"event"`` and a reason naming it).  It is one of
@@ -71,10 +71,11 @@ class EventKind(Protocol):
     def types(self) -> tuple[str, ...]: ...
 
 
-def _check_common(name: Any, direction: Any) -> None:
+def _check_common(name: Any, direction: Any, builtin: bool = False) -> None:
+    """A non-empty name (not a built-in one unless ``builtin``) and a direction."""
     if not isinstance(name, str) or not name.strip():
         raise EventError(f"an event kind needs a non-empty name, got {name!r}")
-    if name in BUILTIN_NAMES or name in ALIASES:
+    if not builtin and (name in BUILTIN_NAMES or name in ALIASES):
         raise EventError(f"the name {name!r} is a built-in event kind; give your own name")
     if direction not in (-1, 0, 1):
         raise EventError(f"direction must be -1, 0 or +1, got {direction!r}")
@@ -149,6 +150,11 @@ class CountEvent:
     needs_spectrum: bool = False
     direction: int = 0
     terminal: bool = False
+
+    def __post_init__(self) -> None:
+        _check_common(self.name, self.direction, builtin=True)
+        if not (callable(self.count) and callable(self.search)):
+            raise EventError(f"count and search of event {self.name!r} must be callable")
 
     @property
     def types(self) -> tuple[str, ...]:
