@@ -292,10 +292,11 @@ class RecordedOrbit:
 def record_orbit(params: LatticeParams, u0, p0, t0: float, duration: float, n_steps: int,
                  scheme: str | Scheme = DEFAULT_SCHEME) -> RecordedOrbit | None:
     """Integrate the orbit once and store its kick curvatures (:class:`RecordedOrbit`);
-    ``None`` when the bonds are not harmonic and unmodulated or the record would exceed
-    :data:`MAX_RECORD_BYTES`."""
+    ``None`` when the bonds are not harmonic and unmodulated, the lattice is damped or
+    driven, or the record would exceed :data:`MAX_RECORD_BYTES`."""
     _check_steps(duration, n_steps)
-    if params.coupling_epsilon or params.coupling_alpha or params.coupling_beta:
+    if (params.coupling_epsilon or params.coupling_alpha or params.coupling_beta
+            or not params.is_hamiltonian):
         return None
     chosen = get_scheme(scheme)
     c = _Compiled.build(params, chosen)

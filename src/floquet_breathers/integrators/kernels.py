@@ -10,7 +10,22 @@ The lattice (:mod:`floquet_breathers.model.params`) is data for one set of kerne
   ``cfunc`` pointers of signature ``float64(float64)``);
 * bonds ``W_b = kappa_b r^2/2 + alpha3 r^3/3 + beta4 r^4/4``, ``r_b = u_{b+1} - u_b``,
   ``kappa_b = kappa (1 + eps cos(beta_b - Omega t))``, ``beta_b = h (b + 1/2) + phi``;
-* ends: ``boundary`` 0 periodic, 1 free, 2 fixed (module constants below).
+* ends: ``boundary`` 0 periodic, 1 free, 2 fixed (module constants below);
+* damping ``gamma_n`` (``gamma``, empty for none) and the additive drive
+  ``A_n cos(omega_d t + psi_n)`` (``drive_cos = A_n cos psi_n``,
+  ``drive_sin = A_n sin psi_n``, empty for none; ``omega_d``).
+
+The damped, driven lattice ``u'' + gamma u' = F(u, t) + D(t)`` splits into a kick by
+``F + D`` (the drive is the potential ``V_d = -D(t) . u``, so the kick stays exact and
+``E`` takes ``-dV_d/dt``) and a drift that is the exact flow of ``u' = p, p' = -gamma p``:
+``u += (1 - exp(-gamma h))/gamma p, p *= exp(-gamma h)``.  Both vector fields keep the
+structure of the Runge-Kutta-Nystrom splitting (``[B, [B, [B, A]]] = 0``: the kick depends
+on the coordinates only and the drift is affine in the momenta), so every scheme keeps its
+order; the drift's Jacobian has determinant ``exp(-gamma h)``, so the step is conformally
+symplectic.  The drift's kinetic-energy loss ``(1 - exp(-2 gamma h)) p^2/2`` is exactly
+the energy the damping takes in that stage; it is added to ``E``, so ``K = H + E`` (``H``
+with the drive's potential) is the conserved energy balance of a damped, driven run too.
+With ``gamma`` and ``drive_cos`` empty the kernels run the Hamiltonian arithmetic unchanged.
 
 All of it travels in one tuple ``model`` (built by ``integrators.api``), see
 :data:`MODEL_FIELDS`.  ``cos_alpha``, ``sin_alpha`` (sites) and ``cos_beta``,
@@ -63,7 +78,8 @@ BOUNDARY_CODES = {"periodic": PERIODIC, "free": FREE, "fixed": FIXED}
 #: Order of the entries of the ``model`` tuple taken by every kernel.
 MODEL_FIELDS = ("kind", "coef", "a", "c", "b0", "b1", "omega", "cos_alpha", "sin_alpha",
                 "kappa", "eps", "alpha3", "beta4", "boundary", "cos_beta", "sin_beta",
-                "user_value", "user_slope", "user_curvature")
+                "user_value", "user_slope", "user_curvature", "gamma", "drive_cos", "drive_sin",
+                "omega_d")
 
 
 @cfunc("float64(float64)", cache=True)
@@ -214,6 +230,41 @@ def _onsite_terms(kind, coef, un, cos_th, sin_th, a, c, b0, b1, user, need_curva
             -cos_th * (c * half_u2 + b1 * big_g))
 
 
+@njit(cache=True, inline="always")
+def _drive_terms(force, un, drive_cos_n, drive_sin_n, c_d, s_d):
+    """(force + D_n(t), u_n dD_n/dt / (-omega_d)) of the drive ``D_n = A_n cos(omega_d t +
+    psi_n)`` at a site (``c_d, s_d = cos, sin(omega_d t)``): ``dV_d/dt = omega_d`` times the
+    second value, for ``V_d = -D_n u_n``."""
+    return (force + (drive_cos_n * c_d - drive_sin_n * s_d),
+            un * (drive_cos_n * s_d + drive_sin_n * c_d))
+
+
+@njit(cache=True)
+def damping_flows(gamma, drift, dt):
+    """The exact flow of ``u' = p, p' = -gamma_n p`` over every drift ``drift[i] dt``:
+    ``(shift, decay, loss)`` (each ``stages x N``) with ``u += shift p``,
+    ``p *= decay = exp(-gamma h)``, ``shift = (1 - exp(-gamma h)) / gamma`` (``h`` at
+    ``gamma = 0``) and the energy taken, ``loss p^2``, ``loss = (1 - exp(-2 gamma h))/2``."""
+    n_stages = drift.shape[0]
+    n_sites = gamma.shape[0]
+    shift = np.empty((n_stages, n_sites))
+    decay = np.empty((n_stages, n_sites))
+    loss = np.empty((n_stages, n_sites))
+    for i in range(n_stages):
+        h = drift[i] * dt
+        for n in range(n_sites):
+            g = gamma[n]
+            if g == 0.0:
+                shift[i, n] = h
+                decay[i, n] = 1.0
+                loss[i, n] = 0.0
+            else:
+                shift[i, n] = -math.expm1(-g * h) / g
+                decay[i, n] = math.exp(-g * h)
+                loss[i, n] = -0.5 * math.expm1(-2.0 * g * h)
+    return shift, decay, loss
+
+
 #: Sites per block of the state-alone kernel (the unit of work of a thread).
 STATE_BLOCK_SITES = 2048
 
@@ -283,11 +334,15 @@ def _evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt, n_st
     give identical numbers.
     """
     (kind, coef, a, c, b0, b1, omega, cos_alpha, sin_alpha, kappa, eps, alpha3, beta4,
-     boundary, cos_beta, sin_beta, user_value, user_slope, user_curvature) = model
+     boundary, cos_beta, sin_beta, user_value, user_slope, user_curvature, gamma, drive_cos,
+     drive_sin, omega_d) = model
     user = (user_value, user_slope, user_curvature)
     n_sites = u.shape[0]
     m = du.shape[1]
     n_stages = kick.shape[0]
+    damped = gamma.shape[0] > 0
+    driven = drive_cos.shape[0] > 0
+    shift, decay, loss = damping_flows(gamma, drift, dt)
     simple_bonds = eps == 0.0 and alpha3 == 0.0 and beta4 == 0.0
     # the state alone: contiguous blocks of sites, fixed by N only (so the threaded and
     # serial kernels add dV/dt in the same order)
@@ -299,6 +354,8 @@ def _evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt, n_st
     ghost_left = np.empty(n_blocks)
     ghost_right = np.empty(n_blocks)
     block_dvdt = np.empty(n_blocks)
+    block_drive = np.empty(n_blocks)
+    block_loss = np.empty(n_blocks)
     written = 0
     for k in range(n_steps):
         # FSAL merges the last kick of step k with the first of step k + 1, except where a
@@ -315,10 +372,15 @@ def _evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt, n_st
                 w += kick[0]
             c_om = 1.0
             s_om = 0.0
+            c_d = 1.0
+            s_d = 0.0
             if w != 0.0:
                 t = t0 + (first_step + k + stage_time[i]) * dt
                 c_om = math.cos(omega * t)
                 s_om = math.sin(omega * t)
+                if driven:
+                    c_d = math.cos(omega_d * t)
+                    s_d = math.sin(omega_d * t)
             wk = w * dt
             wd = drift[i] * dt
             if m == 0 and (w != 0.0 or wd != 0.0):  # the state alone, block by block
@@ -349,6 +411,8 @@ def _evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt, n_st
                     hi = block_start[b + 1]
                     last = hi - one
                     block_sum = 0.0
+                    drive_sum = 0.0
+                    loss_sum = 0.0
                     if wk != 0.0:
                         # the first site, the inner sites (no end logic), the last site
                         right = u[lo + one] if last > lo else ghost_right[b]
@@ -357,6 +421,10 @@ def _evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt, n_st
                             cos_beta[lo], sin_beta[lo], cos_beta[lo + one], sin_beta[lo + one],
                             c_om, s_om, simple_bonds, kind, coef, a, c, b0, b1, user, kappa, eps,
                             alpha3, beta4)
+                        if driven:
+                            force, dv_d = _drive_terms(force, u[lo], drive_cos[lo], drive_sin[lo],
+                                                       c_d, s_d)
+                            drive_sum += dv_d
                         p[lo] += wk * force
                         block_sum += dv
                         if simple_bonds:  # its own loop: no bond phases to load
@@ -365,6 +433,10 @@ def _evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt, n_st
                                     u[n], u[n - one], u[n + one], cos_alpha[n], sin_alpha[n], 1.0,
                                     0.0, 1.0, 0.0, c_om, s_om, True, kind, coef, a, c, b0, b1,
                                     user, kappa, eps, alpha3, beta4)
+                                if driven:
+                                    force, dv_d = _drive_terms(force, u[n], drive_cos[n],
+                                                               drive_sin[n], c_d, s_d)
+                                    drive_sum += dv_d
                                 p[n] += wk * force
                                 block_sum += dv
                         else:
@@ -374,6 +446,10 @@ def _evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt, n_st
                                     cos_beta[n], sin_beta[n], cos_beta[n + one],
                                     sin_beta[n + one], c_om, s_om, False, kind, coef, a, c, b0,
                                     b1, user, kappa, eps, alpha3, beta4)
+                                if driven:
+                                    force, dv_d = _drive_terms(force, u[n], drive_cos[n],
+                                                               drive_sin[n], c_d, s_d)
+                                    drive_sum += dv_d
                                 p[n] += wk * force
                                 block_sum += dv
                         if last > lo:
@@ -382,20 +458,45 @@ def _evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt, n_st
                                 sin_alpha[last], cos_beta[last], sin_beta[last], cos_beta[hi],
                                 sin_beta[hi], c_om, s_om, simple_bonds, kind, coef, a, c, b0, b1,
                                 user, kappa, eps, alpha3, beta4)
+                            if driven:
+                                force, dv_d = _drive_terms(force, u[last], drive_cos[last],
+                                                           drive_sin[last], c_d, s_d)
+                                drive_sum += dv_d
                             p[last] += wk * force
                             block_sum += dv
                     if wd != 0.0:
-                        for n in range(lo, hi):
-                            u[n] += wd * p[n]
+                        if damped:  # the exact damped drift (module docstring)
+                            for n in range(lo, hi):
+                                pn = p[n]
+                                u[n] += shift[i, n] * pn
+                                p[n] = pn * decay[i, n]
+                                loss_sum += loss[i, n] * pn * pn
+                        else:
+                            for n in range(lo, hi):
+                                u[n] += wd * p[n]
                     block_dvdt[b] = block_sum
+                    block_drive[b] = drive_sum
+                    block_loss[b] = loss_sum
                 if w != 0.0:
                     for b in range(n_blocks):
                         dvdt += block_dvdt[b]
                     energy[0] -= wk * omega * dvdt
+                    if driven:
+                        drive_total = 0.0
+                        for b in range(n_blocks):
+                            drive_total += block_drive[b]
+                        energy[0] -= wk * omega_d * drive_total
+                if wd != 0.0 and damped:
+                    loss_total = 0.0
+                    for b in range(n_blocks):
+                        loss_total += block_loss[b]
+                    energy[0] += loss_total
             elif m > 0:  # the state and its tangent columns
                 if w != 0.0:
                     dvdt = 0.0
                     d2v_dt2 = 0.0
+                    drive_sum = 0.0
+                    drive_d2 = 0.0
                     if not simple_bonds and boundary == FIXED:
                         # the wall bond left of site 0 is not the right bond of any site
                         r_wall = u[0]
@@ -421,7 +522,16 @@ def _evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt, n_st
                         f_right, k_right, ks_right, kc_right = _bond_terms(
                             r_right, kappa, eps, alpha3, beta4, cos_beta[n + 1], sin_beta[n + 1],
                             c_om, s_om)
-                        p[n] += wk * (force + f_right - f_left)
+                        total = force + f_right - f_left
+                        drive_mixed = 0.0
+                        if driven:
+                            total, dv_d = _drive_terms(total, un, drive_cos[n], drive_sin[n],
+                                                       c_d, s_d)
+                            drive_sum += dv_d
+                            drive_d2 += omega_d * omega_d * un * (drive_cos[n] * c_d
+                                                                  - drive_sin[n] * s_d)
+                            drive_mixed = omega_d * (drive_cos[n] * s_d + drive_sin[n] * c_d)
+                        p[n] += wk * total
                         dvdt += dv + ks_right * 0.5 * r_right * r_right
                         # a free end has no bond (its ghost bond's stiffness must not
                         # count); a clamped end's neighbour does not move
@@ -443,6 +553,8 @@ def _evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt, n_st
                             # d2V/(du_n dt) / Omega: on-site part - ks_right r_right
                             # + ks_left r_left
                             mixed_n = omega * (mixed - ks_right * r_right + ks_left * r_left)
+                            if driven:
+                                mixed_n += drive_mixed
                             for j in range(m):
                                 dp[n, j] -= wk * mixed_n * dt_row[j]
                                 de_row[j] -= wk * mixed_n * du[n, j]
@@ -454,8 +566,29 @@ def _evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt, n_st
                     if extended:
                         for j in range(m):
                             de_row[j] -= wk * omega * omega * d2v_dt2 * dt_row[j]
+                        if driven:
+                            for j in range(m):
+                                de_row[j] -= wk * drive_d2 * dt_row[j]
                     energy[0] -= wk * omega * dvdt
-                if wd != 0.0:
+                    if driven:
+                        energy[0] -= wk * omega_d * drive_sum
+                if wd != 0.0 and damped:
+                    # the exact damped drift; its Jacobian [[1, shift], [0, decay]] per site
+                    lost = 0.0
+                    for n in range(n_sites):
+                        pn = p[n]
+                        s_n = shift[i, n]
+                        e_n = decay[i, n]
+                        u[n] += s_n * pn
+                        p[n] = pn * e_n
+                        lost += loss[i, n] * pn * pn
+                        for j in range(m):
+                            du[n, j] += s_n * dp[n, j]
+                            if extended:
+                                de_row[j] += 2.0 * loss[i, n] * pn * dp[n, j]
+                            dp[n, j] *= e_n
+                    energy[0] += lost
+                elif wd != 0.0:
                     for n in range(n_sites):
                         u[n] += wd * p[n]
                         for j in range(m):
@@ -550,7 +683,8 @@ def _sample_energies(u, p, times, model, local, want_local):
     """H at every sample (returned, shape ``(S,)``) and, with ``want_local``, the local
     energies into ``local`` (S x N):
 
-    ``e_n = p_n^2/2 + V_n(u_n, t) + W_{n-1}/2 + W_n/2``, the energy of a bond split
+    ``e_n = p_n^2/2 + V_n(u_n, t) + W_{n-1}/2 + W_n/2`` (``- A_n cos(omega_d t + psi_n)
+    u_n`` with a drive), the energy of a bond split
     half and half between its sites, a bond to a clamped end wholly its one site's
     (:mod:`floquet_breathers.model.energy`, which this compiles for long runs).  A free
     end's ghost bond has zero stretch, so it adds nothing.  The samples run on the
@@ -559,13 +693,17 @@ def _sample_energies(u, p, times, model, local, want_local):
     is accurate for any N.
     """
     (kind, coef, a, c, b0, b1, omega, cos_alpha, sin_alpha, kappa, eps, alpha3, beta4,
-     boundary, cos_beta, sin_beta, user_value, user_slope, user_curvature) = model
+     boundary, cos_beta, sin_beta, user_value, user_slope, user_curvature, gamma, drive_cos,
+     drive_sin, omega_d) = model
+    driven = drive_cos.shape[0] > 0
     n_samples = u.shape[0]
     n_sites = u.shape[1]
     total = np.empty(n_samples)
     for s in prange(n_samples):
         c_om = math.cos(omega * times[s])
         s_om = math.sin(omega * times[s])
+        c_d = math.cos(omega_d * times[s]) if driven else 1.0
+        s_d = math.sin(omega_d * times[s]) if driven else 0.0
         row = u[s]
         acc = 0.0
         lost = 0.0
@@ -583,6 +721,8 @@ def _sample_energies(u, p, times, model, local, want_local):
                                              sin_beta[n], c_om, s_om)
                  + share_right * _bond_energy(right - un, kappa, eps, alpha3, beta4,
                                               cos_beta[n + 1], sin_beta[n + 1], c_om, s_om))
+            if driven:  # the drive's potential -D_n(t) u_n
+                e -= un * (drive_cos[n] * c_d - drive_sin[n] * s_d)
             if want_local:
                 local[s, n] = e
             summed = acc + e
@@ -620,9 +760,10 @@ def record_curvatures(u, p, energy, t0, dt, n_steps, kick, drift, stage_time, fs
     curvature ``d2V_n/du_n^2`` of every site (row ``r`` of ``curvatures`` for the ``r``-th
     kick), so that :func:`replay_tangent` can move tangent columns along the same orbit
     without recomputing it.  Only for unmodulated harmonic bonds (``eps = alpha3 = beta4
-    = 0``); returns the number of kicks stored."""
+    = 0``) of the Hamiltonian lattice (no damping, no drive); returns the number of kicks
+    stored."""
     (kind, coef, a, c, b0, b1, omega, cos_alpha, sin_alpha, kappa, eps, alpha3, beta4,
-     boundary, cos_beta, sin_beta, user_value, user_slope, user_curvature) = model
+     boundary, cos_beta, sin_beta, user_value, user_slope, user_curvature, _, _, _, _) = model
     user = (user_value, user_slope, user_curvature)
     n_sites = u.shape[0]
     row = 0
@@ -704,7 +845,7 @@ def test_model(n_sites: int = 3, kind: int = KIND_CANTILEVER) -> tuple:
     zeros = np.zeros(n_sites)
     return (kind, np.array([4.0, 0.5]), 1.0, 0.0, 1.0, 0.5, 0.1, ones, zeros, 0.1, 0.0, 0.0,
             0.0, PERIODIC, np.ones(n_sites + 1), np.zeros(n_sites + 1), no_user_function,
-            no_user_function, no_user_function)
+            no_user_function, no_user_function, np.empty(0), np.empty(0), np.empty(0), 0.0)
 
 
 def warm_up(threaded: bool = False) -> None:

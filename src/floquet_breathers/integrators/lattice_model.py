@@ -43,7 +43,20 @@ def kernel_model(params: LatticeParams) -> tuple:
             float(a), float(c), float(b0), float(b1), float(params.Omega), np.cos(alpha),
             np.sin(alpha), float(params.kappa), float(params.coupling_epsilon),
             float(params.coupling_alpha), float(params.coupling_beta),
-            kernels.BOUNDARY_CODES[params.boundary], np.cos(beta), np.sin(beta), *user)
+            kernels.BOUNDARY_CODES[params.boundary], np.cos(beta), np.sin(beta), *user,
+            *dissipation_fields(params))
+
+
+def dissipation_fields(params: LatticeParams) -> tuple:
+    """``(gamma, drive_cos, drive_sin, omega_d)`` of the ``model`` tuple: the damping per
+    site and ``A_n cos psi_n``, ``A_n sin psi_n`` of the drive, empty arrays for an
+    undamped or undriven lattice (the kernels then skip the terms)."""
+    empty = np.empty(0)
+    gamma = params.gamma if params.is_damped else empty
+    if not params.is_driven:
+        return gamma, empty, empty, 0.0
+    amplitude, psi = params.drive_amplitudes, params.drive_site_phases
+    return gamma, amplitude * np.cos(psi), amplitude * np.sin(psi), float(params.drive_frequency)
 
 
 def _evaluate(params: LatticeParams, times, u, p, local: bool, threads: int | None

@@ -21,6 +21,12 @@ belongs wholly to its one site), ``H = sum_n e_n`` and (paper eq. ``dHdt``)
         = \\Omega \\Big[\\sum_n \\sin\\theta_n \\big(\\tfrac12 c u_n^2 + b_1 G(u_n)\\big)
         + \\sum_b \\kappa \\epsilon \\sin\\theta_{b+1/2} \\tfrac12 r_b^2\\Big].
 
+With an additive drive ``D_n(t) = A_n cos(omega_d t + psi_n)`` the lattice is the
+Hamiltonian one with the drive's potential ``-D_n(t) u_n`` in ``e_n`` (so ``F`` includes
+``D`` and ``dH/dt`` its ``-dD_n/dt u_n``); damping adds ``-gamma_n p_n`` to the
+acceleration (:func:`acceleration`) and takes the power ``sum_n gamma_n p_n^2``
+(:func:`dissipated_power`), so that ``H(t) - H(0) = int (dH/dt - sum_n gamma_n p_n^2) dt``.
+
 Arrays ``u, p`` have sites on the last axis; ``t`` broadcasts against the leading axes.
 """
 
@@ -205,8 +211,31 @@ def onsite_force(params: LatticeParams, u: ArrayLike, t: ArrayLike) -> Array:
 
 
 def force(params: LatticeParams, u: ArrayLike, t: ArrayLike) -> Array:
-    """Right-hand side of u'' = F(u, t): on-site plus bond forces (module docstring)."""
-    return onsite_force(params, u, t) + coupling_force(params, u, t)
+    """``F(u, t) = -dH/du``: on-site plus bond forces, plus the drive ``D_n(t)`` of a driven
+    lattice (module docstring)."""
+    total = onsite_force(params, u, t) + coupling_force(params, u, t)
+    if params.is_driven:
+        total = total + params.drive_force(t)
+    return total
+
+
+def acceleration(params: LatticeParams, u: ArrayLike, p: ArrayLike, t: ArrayLike) -> Array:
+    """Right-hand side of ``u'' = F(u, t) - gamma_n u'`` (``p = u'``)."""
+    out = force(params, u, t)
+    if params.is_damped:
+        out = out - params.gamma * np.asarray(p, dtype=float)
+    return out
+
+
+def drive_potential(params: LatticeParams, u: ArrayLike, t: ArrayLike) -> Array:
+    """``-D_n(t) u_n = -A_n cos(omega_d t + psi_n) u_n`` of every site."""
+    return -params.drive_force(t) * np.asarray(u, dtype=float)
+
+
+def dissipated_power(params: LatticeParams, p: ArrayLike) -> Array:
+    """``sum_n gamma_n p_n^2``, the power the damping takes from the lattice."""
+    p = np.asarray(p, dtype=float)
+    return (params.gamma * p * p).sum(axis=-1)
 
 
 def force_jacobian_diagonal(params: LatticeParams, u: ArrayLike, t: ArrayLike) -> Array:
@@ -226,7 +255,10 @@ def local_energies(params: LatticeParams, u: ArrayLike, p: ArrayLike, t: ArrayLi
     if params.boundary == "fixed":  # a clamped end's bond belongs to its one site
         share[..., 0] += 0.5 * bonds[..., 0]
         share[..., -1] += 0.5 * bonds[..., -1]
-    return 0.5 * p * p + onsite_potential(params, u, t) + share
+    energies = 0.5 * p * p + onsite_potential(params, u, t) + share
+    if params.is_driven:
+        energies = energies + drive_potential(params, u, t)
+    return energies
 
 
 def hamiltonian(params: LatticeParams, u: ArrayLike, p: ArrayLike, t: ArrayLike) -> Array:
@@ -235,7 +267,14 @@ def hamiltonian(params: LatticeParams, u: ArrayLike, p: ArrayLike, t: ArrayLike)
 
 
 def hamiltonian_time_derivative(params: LatticeParams, u: ArrayLike, t: ArrayLike) -> Array:
-    """dH/dt = partial H / partial t (paper eq. ``dHdt``, module docstring)."""
+    """dH/dt = partial H / partial t (paper eq. ``dHdt``, module docstring; with a drive
+    its ``-u_n dD_n/dt``)."""
+    if params.is_driven:
+        u = np.asarray(u, dtype=float)
+        t_sites = np.asarray(t, dtype=float)[..., None]
+        drive_rate = (params.drive_frequency * params.drive_amplitudes * u * np.sin(
+            params.drive_frequency * t_sites + params.drive_site_phases)).sum(axis=-1)
+        return hamiltonian_time_derivative(params.with_(drive_amplitude=0.0), u, t) + drive_rate
     _, c, _, b1 = params.onsite_coefficients
     u = np.asarray(u, dtype=float)
     sin_theta = np.sin(modulation_phase(params, t))

@@ -38,7 +38,17 @@ shape of :mod:`floquet_breathers.model.potentials`; ``(a, c, b0, b1)``
 
 ``delta`` is therefore always the depth of the linearized equation
 ``u'' = -(omega_lin^2 + delta cos theta_n) u + ...`` (paper eq. ``linearscaled``;
-``delta = d1 d2`` for the cantilever).  Ends (``boundary``): ``periodic`` (a ring, bonds
+``delta = d1 d2`` for the cantilever).  Damping and an additive drive
+(:mod:`floquet_breathers.model.params` fields ``damping`` / ``quality_factor`` and
+``drive_*``) turn it into
+
+.. math::
+
+    \\ddot u_n + \\gamma_n \\dot u_n = -\\partial_u V_n(u_n, t) - \\partial_u \\sum_b W_b
+        + A_n \\cos(\\omega_d t + \\psi_n),
+
+with ``gamma_n >= 0`` (one value, per site, or ``omega_lin / Q``); ``gamma = 0, A = 0`` is
+the Hamiltonian lattice above.  Ends (``boundary``): ``periodic`` (a ring, bonds
 ``b = 0..N-1`` with ``u_N = u_0``), ``free`` (bonds ``0..N-2``), ``fixed`` (clamped:
 ``u_{-1} = u_N = 0``, bonds ``-1..N-1``).
 """
@@ -48,6 +58,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 from typing import Any
+
+import numpy as np
 
 from floquet_breathers.model.potentials import (
     Potential,
@@ -64,6 +76,9 @@ POTENTIALS = ("cantilever", "linear", "phi4", "poly", "morse", "sine-gordon")
 MODULATIONS = ("auto", "magnetic", "whole", "harmonic")
 #: Ends of the chain.
 BOUNDARIES = ("periodic", "free", "fixed")
+#: Profiles of the additive drive: A_n = A, psi_n = psi (uniform); psi_n = psi + n pi
+#: (staggered); only site K driven ("site:K"); per-site weights and phases (custom).
+DRIVE_PROFILES = ("uniform", "staggered", "site:K", "custom")
 
 #: Paper defaults (Sec. 2): kappa = 0.0052, d0 = 2.1087, d2 = 0.6996.
 PAPER_KAPPA = 0.0052
@@ -87,6 +102,29 @@ def _finite(name: str, value: Any) -> float:
         raise ParameterError(f"{name} must be a real number, got {value!r}") from exc
     _require(math.isfinite(number), f"{name} must be finite, got {value!r}")
     return number
+
+
+def _finite_sites(name: str, values: Any, n_sites: int) -> tuple[float, ...]:
+    """A per-site tuple of finite numbers of length ``n_sites`` (ParameterError otherwise)."""
+    try:
+        numbers = tuple(_finite(name, v) for v in values)
+    except TypeError as exc:
+        raise ParameterError(f"{name} must be a number or {n_sites} numbers (one per site), "
+                             f"got {values!r}") from exc
+    _require(len(numbers) == n_sites,
+             f"{name} must have one value per site (N = {n_sites}), got {len(numbers)}")
+    return numbers
+
+
+def drive_site(profile: str) -> int | None:
+    """K of a ``"site:K"`` drive profile (None for the other profiles)."""
+    if not profile.startswith("site:"):
+        return None
+    try:
+        return int(profile[5:])
+    except ValueError:
+        raise ParameterError(f"drive_profile {profile!r}: K of site:K must be an integer site "
+                             "index, e.g. site:0") from None
 
 
 @dataclass(frozen=True)
@@ -132,6 +170,21 @@ class LatticeParams:
         Cubic and quartic bond terms (FPU-type coupling) ``alpha r^3/3 + beta r^4/4``.
     boundary : {"periodic", "free", "fixed"}
         Ends of the chain.
+    damping : float or tuple of float
+        Viscous damping ``gamma >= 0`` of ``u'' + gamma u'``, one value or one per site
+        (``0``: no damping).
+    quality_factor : float or None
+        Quality factor ``Q > 0`` instead of ``damping``: ``gamma = omega_lin / Q`` (not
+        with a nonzero ``damping``).
+    drive_amplitude, drive_frequency, drive_phase : float
+        Additive drive ``A_n cos(omega_d t + psi_n)``: ``A``, ``omega_d > 0`` (when
+        ``A != 0``) and ``psi``.
+    drive_profile : str
+        ``"uniform"`` (``A_n = A, psi_n = psi``), ``"staggered"`` (``psi_n = psi + n pi``),
+        ``"site:K"`` (only site ``K`` driven) or ``"custom"`` (``A_n = A w_n``,
+        ``psi_n = psi + phi_n`` from ``drive_weights`` and ``drive_phases``).
+    drive_weights, drive_phases : tuple of float or None
+        Per-site ``w_n`` and ``phi_n`` of the custom profile (None: 1 and 0).
     """
 
     N: int = 16
@@ -149,6 +202,14 @@ class LatticeParams:
     coupling_alpha: float = 0.0
     coupling_beta: float = 0.0
     boundary: str = "periodic"
+    damping: float | tuple[float, ...] = 0.0
+    quality_factor: float | None = None
+    drive_amplitude: float = 0.0
+    drive_frequency: float = 0.0
+    drive_phase: float = 0.0
+    drive_profile: str = "uniform"
+    drive_weights: tuple[float, ...] | None = None
+    drive_phases: tuple[float, ...] | None = None
 
     def __post_init__(self) -> None:
         if isinstance(self.N, bool) or not isinstance(self.N, int | float):
@@ -199,6 +260,48 @@ class LatticeParams:
             _require(abs(self.modulation_depth) < w2,
                      f"|delta| = {abs(self.modulation_depth):.4g} must be < omega_lin^2 = "
                      f"{w2:.4g} so that the on-site stiffness stays positive")
+        self._check_dissipation()
+
+    def _check_dissipation(self) -> None:
+        """Validate (and normalize) the damping and drive fields."""
+        if isinstance(self.damping, int | float | str) or np.ndim(self.damping) == 0:
+            gamma = _finite("damping", self.damping)
+            _require(gamma >= 0, f"damping must be >= 0 (gamma of u'' + gamma u'), got {gamma}")
+            object.__setattr__(self, "damping", gamma)
+        else:
+            gammas = _finite_sites("damping", self.damping, self.N)
+            _require(min(gammas) >= 0,
+                     f"damping must be >= 0 at every site, got {min(gammas)}")
+            object.__setattr__(self, "damping", gammas)
+        if self.quality_factor is not None:
+            q = _finite("quality_factor", self.quality_factor)
+            _require(q > 0, f"quality_factor Q must be > 0 (gamma = omega_lin / Q), got {q}")
+            _require(not np.any(np.asarray(self.damping)),
+                     "give the damping either as damping (gamma) or as quality_factor (Q = "
+                     "omega_lin / gamma), not both")
+            object.__setattr__(self, "quality_factor", q)
+        for name in ("drive_amplitude", "drive_frequency", "drive_phase"):
+            object.__setattr__(self, name, _finite(name, getattr(self, name)))
+        _require(self.drive_frequency >= 0,
+                 f"drive_frequency must be >= 0, got {self.drive_frequency}")
+        _require(self.drive_amplitude == 0 or self.drive_frequency > 0,
+                 f"drive_frequency must be > 0 with drive_amplitude = {self.drive_amplitude:g} "
+                 "(a static force shifts the equilibrium; give omega_d > 0 or A = 0)")
+        site = drive_site(self.drive_profile)
+        if site is not None:
+            _require(0 <= site < self.N, f"drive_profile site:{site}: K must be a site "
+                     f"0..{self.N - 1} of the N = {self.N} lattice")
+        else:
+            _require(self.drive_profile in DRIVE_PROFILES,
+                     f"drive_profile must be one of {', '.join(DRIVE_PROFILES)}, got "
+                     f"{self.drive_profile!r}")
+        for name in ("drive_weights", "drive_phases"):
+            values = getattr(self, name)
+            if values is not None:
+                _require(self.drive_profile == "custom",
+                         f"{name} belongs to drive_profile='custom', not "
+                         f"{self.drive_profile!r}")
+                object.__setattr__(self, name, _finite_sites(name, values, self.N))
 
     # -- the model --------------------------------------------------------------------------
     @property
@@ -288,6 +391,58 @@ class LatticeParams:
         w = self.linear_frequency
         return w, math.sqrt(w**2 + 4 * self.kappa)
 
+    # -- damping and drive ---------------------------------------------------------------------
+    @property
+    def gamma(self) -> np.ndarray:
+        """Damping ``gamma_n`` of every site (``omega_lin / Q`` with a quality factor)."""
+        if self.quality_factor is not None:
+            return np.full(self.N, self.linear_frequency / self.quality_factor)
+        return np.broadcast_to(np.asarray(self.damping, dtype=np.float64), (self.N,)).copy()
+
+    @property
+    def is_damped(self) -> bool:
+        """Some site is damped (gamma_n > 0)."""
+        return self.quality_factor is not None or bool(np.any(np.asarray(self.damping)))
+
+    @property
+    def is_driven(self) -> bool:
+        """An additive drive acts on some site (A_n != 0)."""
+        return bool(np.any(self.drive_amplitudes))
+
+    @property
+    def is_hamiltonian(self) -> bool:
+        """Neither damped nor driven: the Hamiltonian lattice."""
+        return not (self.is_damped or self.is_driven)
+
+    @property
+    def drive_amplitudes(self) -> np.ndarray:
+        """``A_n`` of the additive drive ``A_n cos(omega_d t + psi_n)`` (N values)."""
+        amplitude = np.zeros(self.N)
+        site = drive_site(self.drive_profile)
+        if site is not None:
+            amplitude[site] = self.drive_amplitude
+        elif self.drive_profile == "custom" and self.drive_weights is not None:
+            amplitude[:] = self.drive_amplitude * np.asarray(self.drive_weights)
+        else:
+            amplitude[:] = self.drive_amplitude
+        return amplitude
+
+    @property
+    def drive_site_phases(self) -> np.ndarray:
+        """``psi_n`` of the additive drive (N values)."""
+        psi = np.full(self.N, self.drive_phase)
+        if self.drive_profile == "staggered":
+            psi += np.pi * np.arange(self.N)
+        elif self.drive_profile == "custom" and self.drive_phases is not None:
+            psi += np.asarray(self.drive_phases)
+        return psi
+
+    def drive_force(self, t: Any) -> np.ndarray:
+        """``A_n cos(omega_d t + psi_n)`` at the times ``t`` (shape ``t.shape + (N,)``)."""
+        t = np.asarray(t, dtype=np.float64)[..., None]
+        return self.drive_amplitudes * np.cos(self.drive_frequency * t
+                                              + self.drive_site_phases)
+
     def with_(self, **changes: Any) -> LatticeParams:
         """A copy with some fields changed (validated again)."""
         return replace(self, **changes)
@@ -297,6 +452,9 @@ class LatticeParams:
         out = {name: getattr(self, name) for name in self.__dataclass_fields__}
         if not isinstance(self.potential, str):
             out["potential"] = self.potential.spec
+        for name in ("damping", "drive_weights", "drive_phases"):
+            if isinstance(out[name], tuple):
+                out[name] = list(out[name])
         return out
 
     @classmethod
@@ -304,12 +462,16 @@ class LatticeParams:
                   ) -> LatticeParams:
         """Inverse of :meth:`to_dict`; ``potential`` supplies a user potential by object."""
         known = {k: data[k] for k in cls.__dataclass_fields__ if k in data}
-        if known.get("delta") is not None and isinstance(known["delta"], float) and math.isnan(
-            known["delta"]
-        ):
-            known["delta"] = None
-        if known.get("delta") == "None":
-            known["delta"] = None
+        for name in ("delta", "quality_factor", "drive_weights", "drive_phases"):
+            value = known.get(name)
+            if value is not None and (str(value) == "None" or (
+                    np.ndim(value) == 0 and isinstance(value, float) and math.isnan(value))):
+                known[name] = None  # (files before: None stored as a string or NaN)
+        for name in ("damping", "drive_weights", "drive_phases"):
+            if known.get(name) is not None and np.ndim(known[name]) > 0:
+                known[name] = tuple(float(v) for v in np.asarray(known[name]).ravel())
+        if isinstance(known.get("drive_profile"), bytes):
+            known["drive_profile"] = known["drive_profile"].decode()
         if potential is not None:
             known["potential"] = potential
         elif str(known.get("potential", "")).startswith("user:"):
