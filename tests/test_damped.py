@@ -281,3 +281,14 @@ def test_every_normal_mode_of_the_damped_linear_chain_decays_at_half_gamma():
     envelope = np.hypot(run.u @ mode, (run.p @ mode) / damped_w[3])
     rate = -np.polyfit(run.times, np.log(envelope), 1)[0]
     assert rate == pytest.approx(gamma / 2, rel=2e-3)
+
+
+def test_tol_chooses_a_step_whose_damped_run_meets_the_balance_tolerance():
+    from floquet_breathers.integrators.tolerance import dt_for_tolerance
+
+    params = damped_lattice(damping=0.1, drive_amplitude=0.05)
+    u0, p0 = initial(params.N)
+    choice = dt_for_tolerance(params, u0, p0, tol=1e-8, duration=60.0, scheme="srkn6b")
+    assert choice.dt <= 2 * math.pi / params.drive_frequency / 20
+    run = api.integrate(params, u0, p0, 60.0, choice.dt, scheme="srkn6b")
+    assert run.status == "ok" and run.max_relative_k_error <= 1e-8

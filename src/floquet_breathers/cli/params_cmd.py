@@ -8,6 +8,7 @@ from dataclasses import asdict
 
 import numpy as np
 
+from floquet_breathers.cli import dissipation_flags
 from floquet_breathers.cli.common import (
     NONNEGATIVE,
     POSITIVE,
@@ -17,7 +18,7 @@ from floquet_breathers.cli.common import (
     print_json,
     warn,
 )
-from floquet_breathers.model.lab import LabParameters, compare_with_paper, scale
+from floquet_breathers.model.lab import LabParameters, ScaledModel, compare_with_paper, scale
 
 #: Number type of each lab flag (chi0, chi1, I_DC: any sign; see LabParameters).
 _LAB_TYPES = {"omega_00": POSITIVE, "d0": POSITIVE, "chi0": REAL, "chi1": REAL,
@@ -45,13 +46,21 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         parser.add_argument(f"--{name.replace('_', '-')}", dest=name, type=_LAB_TYPES[name],
                             default=getattr(defaults, name),
                             help=f"{text} (default {getattr(defaults, name):.6g})")
+    dissipation_flags.add_arguments(parser, lab=True)
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     add_quiet_arguments(parser, progress=False)
     parser.set_defaults(func=run)
 
 
+#: Damping and drive flags (destinations) -> LabParameters fields.
+_LAB_DRIVE = {"Q": "Q", "damping": "damping", "drive_amplitude": "base_acceleration",
+              "drive_frequency": "drive_frequency", "drive_phase": "drive_phase"}
+
+
 def run(args: argparse.Namespace) -> int:
-    lab = LabParameters(**{name: getattr(args, name) for name in _LAB_HELP})
+    dissipation_flags.check(args)
+    lab = LabParameters(**{name: getattr(args, name) for name in _LAB_HELP},
+                        **{field: getattr(args, dest) for dest, field in _LAB_DRIVE.items()})
     advice = "give lab values of physical size (SI units: --d0 in m, e.g. 3e-3)"
     try:
         with np.errstate(all="ignore"):
@@ -83,6 +92,17 @@ def run(args: argparse.Namespace) -> int:
     print(f"  d2          = {model.d2:.6g}")
     print(f"  phonon band = [{model.band_bottom:.6g}, {model.band_top:.6g}] scaled, "
           f"[{model.band_bottom_hz:.5g}, {model.band_top_hz:.5g}] Hz")
+    if model.gamma or model.drive_amplitude:
+        print("\nDamping and base excitation, scaled (u'' + gamma u' = ... + A cos(omega_d t "
+              "+ psi))")
+        quality = f"{1 / model.gamma:.6g}" if model.gamma else "inf"
+        print(f"  gamma       = {model.gamma:.6g}   (Q = omega_lin / gamma = {quality})")
+        print(f"  A           = {model.drive_amplitude:.6g}   (base acceleration / "
+              "(omega_phys^2 sigma))")
+        print(f"  omega_d     = {model.drive_frequency:.6g}")
+        print(f"  psi         = {model.drive_phase:.6g}   (the inertial force -m a_base: "
+              "the support's phase + pi)")
+        print(f"  simulate with: {simulate_flags(model, args.drive_profile)}")
     print("\nBeside the paper's quoted numbers:")
     print(f"  {'quantity':10s} {'ours':>12s} {'paper':>12s} {'rel. diff':>10s}")
     for row in rows:
@@ -93,3 +113,13 @@ def run(args: argparse.Namespace) -> int:
     print(f"\nNote: leaving chi0 out of omega_phys gives tau = {tau_without_chi0:.4g} ms; the "
           "paper's tau seems computed that way, while its sigma, d0bar and d2 include chi0.")
     return 0
+
+
+def simulate_flags(model: ScaledModel, profile: str) -> str:
+    """The ``simulate`` flags of the scaled damping and drive (full precision)."""
+    text = f"--damping {model.gamma!r}"
+    if model.drive_amplitude:
+        text += (f" --drive-amplitude {model.drive_amplitude!r} --drive-frequency "
+                 f"{model.drive_frequency!r} --drive-phase {model.drive_phase!r} "
+                 f"--drive-profile {profile}")
+    return text

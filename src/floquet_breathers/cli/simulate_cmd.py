@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from floquet_breathers.cli import dissipation_flags
 from floquet_breathers.cli.common import (
     NONNEGATIVE,
     POSITIVE,
@@ -66,6 +67,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                     "A blow-up ends the run with exit code 2; the samples before it are kept "
                     "in --out with the status.")
     add_model_arguments(parser, N=128, Omega=0.0)
+    dissipation_flags.add_arguments(parser)
     run = parser.add_argument_group("run")
     run.add_argument("--init", default="random-positions",
                      help=f"initial state: one of {', '.join(INIT_CHOICES)}, or an HDF5 / .npz "
@@ -185,11 +187,14 @@ def run_simulate(args: argparse.Namespace) -> int:
     source = f"--init {args.init}" if state is not None and state.params is not None else None
     if checkpoint is not None:
         params = params_from_args(args, base=checkpoint.params, source=f"--resume {args.out}")
+        params = dissipation_flags.apply(args, params, base=checkpoint.params)
         if params != checkpoint.params:
             raise CommandError(f"--resume: {args.out} holds another lattice than the flags give "
                                "(N, kappa, ...); resume with the same model flags or none")
     else:
-        params = params_from_args(args, base=state.params if state else None, source=source)
+        base = state.params if state else None
+        params = dissipation_flags.apply(args, params_from_args(args, base=base, source=source),
+                                         base=base)
     if state is not None and given(args, "amplitude"):
         warn("--amplitude has no effect with a state read from --init")
     check_stream_arguments(args, params)
@@ -263,7 +268,10 @@ def run_simulate(args: argparse.Namespace) -> int:
     else:
         print(f"integrated {summary['steps']} steps ({summary['scheme']}, dt={summary['dt']:.4g}) "
               f"to t={summary['t_final']:g} in {summary['wall_time_s']:.3g} s")
-        print(f"  max relative error of K = H + E: {summary['max_relative_K_error']:.3e}")
+        balance = "" if params.is_hamiltonian else " (the energy balance: E holds the " \
+            "damping's loss and the drive's work)"
+        print(f"  max relative error of K = H + E{balance}: "
+              f"{summary['max_relative_K_error']:.3e}")
         print(f"  H(0) = {summary['H_initial']:.10g}, H(t_final) = {summary['H_final']:.10g}")
         print(f"  status: {status}")
         for key in ("out", "plot"):

@@ -93,14 +93,19 @@ def check_dt(params: LatticeParams, dt: float, scheme: str | Scheme = DEFAULT_SC
 def required_steps(params: LatticeParams, duration: float, dt_max: float
                    ) -> tuple[float, str]:
     """``(steps, why)``: the steps over ``duration`` that ``dt <= dt_max`` and at least
-    :data:`MIN_STEPS_PER_PERIOD` per modulation period and per period of the fastest
-    linear mode ask for, and which of these rules sets the number."""
+    :data:`MIN_STEPS_PER_PERIOD` per modulation period, per drive period and per period of
+    the fastest linear mode ask for, and which of these rules sets the number."""
     needed, why = duration / dt_max, f"dt <= {dt_max:g}"
     if params.Omega > 0 and params.is_modulated:
         per_mod = MIN_STEPS_PER_PERIOD * duration / params.modulation_period
         if per_mod > needed:
             needed, why = per_mod, (f"{MIN_STEPS_PER_PERIOD} steps per modulation period "
                                     f"2 pi/Omega = {params.modulation_period:.3g}")
+    if params.is_driven:
+        per_drive = MIN_STEPS_PER_PERIOD * duration * params.drive_frequency / (2 * math.pi)
+        if per_drive > needed:
+            needed, why = per_drive, (f"{MIN_STEPS_PER_PERIOD} steps per drive period "
+                                      f"2 pi/omega_d = {2 * math.pi / params.drive_frequency:.3g}")
     fastest = 2 * math.pi / highest_frequency(params)
     per_mode = MIN_STEPS_PER_PERIOD * duration / fastest
     if per_mode > needed:

@@ -1,7 +1,9 @@
 """The time step for a tolerance: :func:`dt_for_tolerance`.
 
 For a symplectic scheme of order ``r`` the relative error of the conserved ``K = H + E``
-stays bounded over a run and scales as
+stays bounded over a run and scales as (for a damped, driven lattice ``E`` holds the
+energy the damping took and the drive's work, so ``K`` is the energy balance and its
+error converges at the same order: :mod:`.kernels`)
 
 .. math::
 
@@ -13,8 +15,8 @@ long run visits states the probe did not).  A second probe at that ``dt`` checks
 prediction and corrects it once more with the same law.  The step is never beyond
 :func:`~floquet_breathers.integrators.max_stable_dt` (scaled by :data:`STABLE_FRACTION`)
 nor coarser than :data:`~floquet_breathers.integrators.MIN_STEPS_PER_PERIOD` steps per
-modulation period; the resolution of the fastest mode is left to the tolerance (the K
-error measures it).  A tolerance that would need more than
+modulation period and per drive period; the resolution of the fastest mode is left to
+the tolerance (the K error measures it).  A tolerance that would need more than
 :data:`~floquet_breathers.integrators.MAX_STEPS` steps is refused with the estimate.
 """
 
@@ -86,6 +88,8 @@ def largest_dt(params: LatticeParams, scheme: str | Scheme = DEFAULT_SCHEME) -> 
     limit = STABLE_FRACTION * max_stable_dt(params, chosen)
     if params.is_modulated and params.Omega > 0:
         limit = min(limit, params.modulation_period / MIN_STEPS_PER_PERIOD)
+    if params.is_driven:
+        limit = min(limit, 2 * math.pi / params.drive_frequency / MIN_STEPS_PER_PERIOD)
     return limit
 
 

@@ -11,6 +11,14 @@ Scaling (paper after eq. ``dynphyslin``)::
     sigma^3 = (|chi0| + |chi1| I_DC) / omega_phys^2,               d0bar = d0/sigma,
     kappa = C / omega_phys^2,   delta = |chi1| I_AC / (omega_phys^2 d0^3),
     d1 = 1/d0bar^3,             d2 = delta d0bar^3 = |chi1| I_AC / (|chi0| + |chi1| I_DC).
+
+Damping and base excitation (Kimura-Hikihara: the support of the array is shaken with the
+acceleration ``a0 cos(omega t + psi)``; in the frame of the support each cantilever feels
+the inertial force ``-m a0 cos(omega t + psi)``)::
+
+    gamma_phys = omega_00 / Q  (or a given rate),   gamma = gamma_phys tau,
+    A = a0 tau^2 / sigma = a0 / (omega_phys^2 sigma),   omega_d = omega tau,
+    psi_scaled = psi + pi  (the inertial force opposes the support's acceleration).
 """
 
 from __future__ import annotations
@@ -50,6 +58,17 @@ class LabParameters:
         Coupling constant [s^-2].
     I_DC, I_AC : float
         DC and AC electromagnet currents [A].
+    Q : float or None
+        Quality factor of an isolated cantilever (its ringdown at ``omega_00``):
+        ``gamma_phys = omega_00 / Q``; not with ``damping``.
+    damping : float
+        Damping rate ``gamma_phys >= 0`` [1/s] of ``u'' + gamma_phys u'``.
+    base_acceleration : float
+        Amplitude ``a0`` of the support's acceleration [m/s^2] (0: no drive).
+    drive_frequency : float
+        Angular frequency of the support's motion [rad/s], > 0 with a drive.
+    drive_phase : float
+        Phase ``psi`` of the support's acceleration [rad].
     """
 
     omega_00: float = 2 * math.pi * 35.72
@@ -59,10 +78,15 @@ class LabParameters:
     C: float = 284.0
     I_DC: float = 12e-3
     I_AC: float = 12e-3
+    Q: float | None = None
+    damping: float = 0.0
+    base_acceleration: float = 0.0
+    drive_frequency: float = 0.0
+    drive_phase: float = 0.0
 
     def __post_init__(self) -> None:
         for name, value in asdict(self).items():
-            if not math.isfinite(float(value)):
+            if value is not None and not math.isfinite(float(value)):
                 raise ParameterError(f"{name} must be finite, got {value!r}")
         if self.omega_00 <= 0:
             raise ParameterError(f"omega_00 must be > 0 rad/s, got {self.omega_00}")
@@ -74,6 +98,22 @@ class LabParameters:
             raise ParameterError(f"I_AC must be >= 0 A (its sign is a phase), got {self.I_AC}")
         if abs(self.chi0) + abs(self.chi1) * self.I_DC <= 0:
             raise ParameterError("|chi0| + |chi1| I_DC must be > 0 (no magnetic force at all)")
+        if self.damping < 0:
+            raise ParameterError(f"damping must be >= 0 1/s, got {self.damping}")
+        if self.Q is not None and not self.Q > 0:
+            raise ParameterError(f"Q must be > 0, got {self.Q}")
+        if self.Q is not None and self.damping != 0:
+            raise ParameterError("give the damping either as Q or as a rate, not both")
+        if self.drive_frequency < 0:
+            raise ParameterError(f"drive_frequency must be >= 0 rad/s, got "
+                                 f"{self.drive_frequency}")
+        if self.base_acceleration != 0 and self.drive_frequency == 0:
+            raise ParameterError("drive_frequency must be > 0 rad/s with a base acceleration")
+
+    @property
+    def damping_rate(self) -> float:
+        """``gamma_phys`` [1/s]: ``omega_00 / Q`` or the given rate."""
+        return self.omega_00 / self.Q if self.Q is not None else self.damping
 
 
 @dataclass(frozen=True)
@@ -92,6 +132,10 @@ class ScaledModel:
     band_top: float  # scaled
     band_bottom_hz: float
     band_top_hz: float
+    gamma: float = 0.0
+    drive_amplitude: float = 0.0
+    drive_frequency: float = 0.0
+    drive_phase: float = 0.0
 
     @property
     def is_finite(self) -> bool:
@@ -120,8 +164,12 @@ class ScaledModel:
         return out
 
     def lattice(self, N: int = 16, **overrides: Any) -> LatticeParams:
-        """A :class:`LatticeParams` with these scaled values."""
-        return LatticeParams(N=N, kappa=self.kappa, d0=self.d0bar, d2=self.d2, **overrides)
+        """A :class:`LatticeParams` with these scaled values (damping and drive included)."""
+        fields = dict(kappa=self.kappa, d0=self.d0bar, d2=self.d2, damping=self.gamma,
+                      drive_amplitude=self.drive_amplitude,
+                      drive_frequency=self.drive_frequency, drive_phase=self.drive_phase)
+        fields.update(overrides)
+        return LatticeParams(N=N, **fields)
 
 
 def scale(lab: LabParameters) -> ScaledModel:
@@ -146,6 +194,10 @@ def scale(lab: LabParameters) -> ScaledModel:
         band_top=top,
         band_bottom_hz=omega_phys / (2 * math.pi),
         band_top_hz=top * omega_phys / (2 * math.pi),
+        gamma=lab.damping_rate / omega_phys,
+        drive_amplitude=lab.base_acceleration / (omega_phys**2 * sigma),
+        drive_frequency=lab.drive_frequency / omega_phys,
+        drive_phase=lab.drive_phase + math.pi if lab.base_acceleration else lab.drive_phase,
     )
 
 
