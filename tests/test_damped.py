@@ -292,3 +292,15 @@ def test_tol_chooses_a_step_whose_damped_run_meets_the_balance_tolerance():
     assert choice.dt <= 2 * math.pi / params.drive_frequency / 20
     run = api.integrate(params, u0, p0, 60.0, choice.dt, scheme="srkn6b")
     assert run.status == "ok" and run.max_relative_k_error <= 1e-8
+
+
+def test_per_site_damping_follows_the_flow_and_shrinks_volume_by_its_sum():
+    gammas = (0.0, 0.05, 0.2, 0.1, 0.0, 0.3)
+    params = damped_lattice(damping=gammas, drive_profile="site:2", drive_amplitude=0.1)
+    u0, p0 = initial(params.N)
+    exact = reference_flow(params, u0, p0, 0.1, 4.0)
+    u, p, _ = api.evolve(params, u0, p0, 0.1, 4.0, 80, scheme="srkn14a")
+    assert np.max(np.abs(np.concatenate([u, p]) - exact)) < 1e-9
+    matrix, u_t, p_t = api.monodromy(params, u0, p0, 0.1, 4.0, 80, scheme="srkn14a")
+    assert np.allclose(u_t, u, rtol=0, atol=1e-13) and np.allclose(p_t, p, rtol=0, atol=1e-13)
+    assert np.linalg.det(matrix) == pytest.approx(math.exp(-sum(gammas) * 4.0), rel=1e-10)

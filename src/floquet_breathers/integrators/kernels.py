@@ -343,6 +343,10 @@ def _evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt, n_st
     damped = gamma.shape[0] > 0
     driven = drive_cos.shape[0] > 0
     shift, decay, loss = damping_flows(gamma, drift, dt)
+    uniform = damped  # one gamma for all sites: the state-alone drift takes scalars
+    for n in range(gamma.shape[0]):
+        if gamma[n] != gamma[0]:
+            uniform = False
     simple_bonds = eps == 0.0 and alpha3 == 0.0 and beta4 == 0.0
     # the state alone: contiguous blocks of sites, fixed by N only (so the threaded and
     # serial kernels add dV/dt in the same order)
@@ -465,7 +469,17 @@ def _evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt, n_st
                             p[last] += wk * force
                             block_sum += dv
                     if wd != 0.0:
-                        if damped:  # the exact damped drift (module docstring)
+                        if uniform:  # the exact damped drift (module docstring)
+                            shift_i = shift[i, 0]
+                            decay_i = decay[i, 0]
+                            squares = 0.0
+                            for n in range(lo, hi):
+                                pn = p[n]
+                                u[n] += shift_i * pn
+                                p[n] = pn * decay_i
+                                squares += pn * pn
+                            loss_sum = loss[i, 0] * squares
+                        elif damped:
                             for n in range(lo, hi):
                                 pn = p[n]
                                 u[n] += shift[i, n] * pn
