@@ -472,13 +472,26 @@ def _evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt, n_st
                         if uniform:  # the exact damped drift (module docstring)
                             shift_i = shift[i, 0]
                             decay_i = decay[i, 0]
-                            squares = 0.0
-                            for n in range(lo, hi):
-                                pn = p[n]
-                                u[n] += shift_i * pn
-                                p[n] = pn * decay_i
-                                squares += pn * pn
-                            loss_sum = loss[i, 0] * squares
+                            # the sum of p^2 in two interleaved halves: two short
+                            # dependency chains instead of one long one
+                            even = 0.0
+                            odd = 0.0
+                            pairs_end = lo + ((hi - lo) // np.uint64(2)) * np.uint64(2)
+                            for n in range(lo, pairs_end, 2):
+                                p0 = p[n]
+                                p1 = p[n + one]
+                                u[n] += shift_i * p0
+                                u[n + one] += shift_i * p1
+                                p[n] = p0 * decay_i
+                                p[n + one] = p1 * decay_i
+                                even += p0 * p0
+                                odd += p1 * p1
+                            if pairs_end < hi:
+                                pn = p[pairs_end]
+                                u[pairs_end] += shift_i * pn
+                                p[pairs_end] = pn * decay_i
+                                even += pn * pn
+                            loss_sum = loss[i, 0] * (even + odd)
                         elif damped:
                             for n in range(lo, hi):
                                 pn = p[n]

@@ -1,6 +1,8 @@
 """Model layer: parameters, lab-to-scaled conversion, forces, energies (no time stepping)."""
 
 from floquet_breathers.model.energy import (
+    acceleration,
+    dissipated_power,
     force,
     hamiltonian,
     hamiltonian_time_derivative,
@@ -16,7 +18,9 @@ __all__ = [
     "LatticeParams",
     "ParameterError",
     "ScaledModel",
+    "acceleration",
     "compare_with_paper",
+    "dissipated_power",
     "force",
     "hamiltonian",
     "hamiltonian_time_derivative",

@@ -165,9 +165,10 @@ class ScaledModel:
 
     def lattice(self, N: int = 16, **overrides: Any) -> LatticeParams:
         """A :class:`LatticeParams` with these scaled values (damping and drive included)."""
-        fields = dict(kappa=self.kappa, d0=self.d0bar, d2=self.d2, damping=self.gamma,
-                      drive_amplitude=self.drive_amplitude,
-                      drive_frequency=self.drive_frequency, drive_phase=self.drive_phase)
+        fields: dict[str, Any] = dict(
+            kappa=self.kappa, d0=self.d0bar, d2=self.d2, damping=self.gamma,
+            drive_amplitude=self.drive_amplitude, drive_frequency=self.drive_frequency,
+            drive_phase=self.drive_phase)
         fields.update(overrides)
         return LatticeParams(N=N, **fields)
 
