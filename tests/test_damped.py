@@ -304,3 +304,26 @@ def test_per_site_damping_follows_the_flow_and_shrinks_volume_by_its_sum():
     matrix, u_t, p_t = api.monodromy(params, u0, p0, 0.1, 4.0, 80, scheme="srkn14a")
     assert np.allclose(u_t, u, rtol=0, atol=1e-13) and np.allclose(p_t, p, rtol=0, atol=1e-13)
     assert np.linalg.det(matrix) == pytest.approx(math.exp(-sum(gammas) * 4.0), rel=1e-10)
+
+
+def test_a_run_from_rest_measures_its_balance_against_the_energy_it_gains():
+    """K(0) = H(0) = 0 from rest: the balance error is relative to the largest |H|, |E|,
+    the same in memory and streamed."""
+    from floquet_breathers.integrators.api import integrate_stream
+
+    class Keep:
+        def write(self, block, state):
+            pass
+
+    params = damped_lattice(damping=0.05, drive_amplitude=0.05)
+    zero = np.zeros(params.N)
+    errors = []
+    for dt in (0.2, 0.1):
+        run = api.integrate(params, zero, zero, 40.0, dt, scheme="srkn6b")
+        streamed = integrate_stream(params, zero, zero, 40.0, dt, Keep(), scheme="srkn6b",
+                                    block_rows=37)
+        assert run.status == "ok" == streamed.status and run.hamiltonian[0] == 0.0
+        assert streamed.max_relative_k_error == pytest.approx(run.max_relative_k_error,
+                                                              rel=1e-9)
+        errors.append(run.max_relative_k_error)
+    assert math.log2(errors[0] / errors[1]) == pytest.approx(4, abs=0.5), errors

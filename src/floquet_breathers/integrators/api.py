@@ -24,7 +24,11 @@ from typing import Any, Protocol
 import numpy as np
 
 from floquet_breathers.integrators import kernels
-from floquet_breathers.integrators.lattice_model import kernel_model, sampled_hamiltonian
+from floquet_breathers.integrators.lattice_model import (
+    energy_scale,
+    kernel_model,
+    sampled_hamiltonian,
+)
 from floquet_breathers.integrators.schemes import DEFAULT_SCHEME, Scheme, get_scheme
 from floquet_breathers.integrators.threads import apply as apply_threads
 from floquet_breathers.integrators.threads import threads_for
@@ -598,7 +602,10 @@ def integrate_stream(params: LatticeParams, u0, p0, t_final: float, dt: float,
         energy[0] = resume.energy
         state = resume
     k0 = state.k_start
-    scale = max(abs(k0), np.finfo(float).tiny)
+    # a damped or driven run: the largest |H| and |E| seen (from the resumed state on)
+    scale = energy_scale(params, k0, [] if resume is None else [
+        float(sampled_hamiltonian(params, t0 + state.sample * sample_every * dt_used, u, p))],
+        [state.energy])
     deviation = state.k_deviation
     h_last = k0 if resume is None else math.nan
     wall = _time.perf_counter()
@@ -619,6 +626,7 @@ def integrate_stream(params: LatticeParams, u0, p0, t_final: float, dt: float,
         if keep:
             k = h[:keep] + e_buf[:keep]
             deviation = max(deviation, float(np.max(np.abs(k - k0))))
+            scale = max(scale, energy_scale(params, k0, h[:keep], e_buf[:keep]))
             h_last = float(h[keep - 1])
             index = start + keep
             state = RunState(index, u_buf[keep - 1].copy(), p_buf[keep - 1].copy(),

@@ -59,6 +59,20 @@ def dissipation_fields(params: LatticeParams) -> tuple:
     return gamma, amplitude * np.cos(psi), amplitude * np.sin(psi), float(params.drive_frequency)
 
 
+def energy_scale(params: LatticeParams, k0: float, hamiltonian, energy_momentum) -> float:
+    """The scale of the relative K error: ``|K(0)|`` (at least the smallest normal float);
+    for a damped or driven lattice the largest of ``|K(0)|``, ``|H|`` and ``|E|`` at the
+    samples given, since the energy balance ``K = H + E`` of a run from rest starts at 0
+    while the drive and the damping move energy through the lattice."""
+    scale = max(abs(float(k0)), np.finfo(float).tiny)
+    if not params.is_hamiltonian:
+        for values in (hamiltonian, energy_momentum):
+            values = np.abs(np.asarray(values, dtype=float))
+            if values.size and np.all(np.isfinite(values)):
+                scale = max(scale, float(np.max(values)))
+    return scale
+
+
 def _evaluate(params: LatticeParams, times, u, p, local: bool, threads: int | None
               ) -> tuple[np.ndarray, np.ndarray]:
     """(local energies or an empty array, H) of the samples, by
@@ -103,4 +117,4 @@ def sampled_local_energies(params: LatticeParams, times, u, p, threads: int | No
     return _evaluate(params, times, u, p, True, threads)
 
 
-__all__ = ["kernel_model", "sampled_hamiltonian", "sampled_local_energies"]
+__all__ = ["energy_scale", "kernel_model", "sampled_hamiltonian", "sampled_local_energies"]

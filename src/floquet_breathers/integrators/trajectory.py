@@ -10,6 +10,7 @@ import numpy as np
 
 from floquet_breathers._repr import html_table, number, short_repr
 from floquet_breathers.integrators.lattice_model import (
+    energy_scale,
     sampled_hamiltonian,
     sampled_local_energies,
 )
@@ -64,9 +65,11 @@ class Trajectory:
 
     @property
     def max_relative_k_error(self) -> float:
-        """``max |K(t) - K(0)| / max(|K(0)|, tiny)``."""
+        """``max |K(t) - K(0)| / max(|K(0)|, tiny)``; for a damped or driven lattice the
+        energy balance's error relative to the largest of ``|K(0)|``, ``|H|`` and ``|E|``
+        over the run (:func:`.lattice_model.energy_scale`: a run from rest has ``K(0) = 0``)."""
         k = self.conserved
-        scale = max(abs(k[0]), np.finfo(float).tiny)
+        scale = energy_scale(self.params, k[0], self.hamiltonian, self.energy_momentum)
         return float(np.max(np.abs(k - k[0])) / scale)
 
     def local_energies(self) -> np.ndarray:
