@@ -24,7 +24,11 @@ from typing import Any, Protocol
 import numpy as np
 
 from floquet_breathers.integrators import kernels
-from floquet_breathers.integrators.lattice_model import kernel_model, sampled_hamiltonian
+from floquet_breathers.integrators.lattice_model import (
+    energy_scale,
+    kernel_model,
+    sampled_hamiltonian,
+)
 from floquet_breathers.integrators.schemes import DEFAULT_SCHEME, Scheme, get_scheme
 from floquet_breathers.integrators.threads import apply as apply_threads
 from floquet_breathers.integrators.threads import threads_for
@@ -93,14 +97,19 @@ def check_dt(params: LatticeParams, dt: float, scheme: str | Scheme = DEFAULT_SC
 def required_steps(params: LatticeParams, duration: float, dt_max: float
                    ) -> tuple[float, str]:
     """``(steps, why)``: the steps over ``duration`` that ``dt <= dt_max`` and at least
-    :data:`MIN_STEPS_PER_PERIOD` per modulation period and per period of the fastest
-    linear mode ask for, and which of these rules sets the number."""
+    :data:`MIN_STEPS_PER_PERIOD` per modulation period, per drive period and per period of
+    the fastest linear mode ask for, and which of these rules sets the number."""
     needed, why = duration / dt_max, f"dt <= {dt_max:g}"
     if params.Omega > 0 and params.is_modulated:
         per_mod = MIN_STEPS_PER_PERIOD * duration / params.modulation_period
         if per_mod > needed:
             needed, why = per_mod, (f"{MIN_STEPS_PER_PERIOD} steps per modulation period "
                                     f"2 pi/Omega = {params.modulation_period:.3g}")
+    if params.is_driven:
+        per_drive = MIN_STEPS_PER_PERIOD * duration * params.drive_frequency / (2 * math.pi)
+        if per_drive > needed:
+            needed, why = per_drive, (f"{MIN_STEPS_PER_PERIOD} steps per drive period "
+                                      f"2 pi/omega_d = {2 * math.pi / params.drive_frequency:.3g}")
     fastest = 2 * math.pi / highest_frequency(params)
     per_mode = MIN_STEPS_PER_PERIOD * duration / fastest
     if per_mode > needed:
@@ -292,10 +301,11 @@ class RecordedOrbit:
 def record_orbit(params: LatticeParams, u0, p0, t0: float, duration: float, n_steps: int,
                  scheme: str | Scheme = DEFAULT_SCHEME) -> RecordedOrbit | None:
     """Integrate the orbit once and store its kick curvatures (:class:`RecordedOrbit`);
-    ``None`` when the bonds are not harmonic and unmodulated or the record would exceed
-    :data:`MAX_RECORD_BYTES`."""
+    ``None`` when the bonds are not harmonic and unmodulated, the lattice is damped or
+    driven, or the record would exceed :data:`MAX_RECORD_BYTES`."""
     _check_steps(duration, n_steps)
-    if params.coupling_epsilon or params.coupling_alpha or params.coupling_beta:
+    if (params.coupling_epsilon or params.coupling_alpha or params.coupling_beta
+            or not params.is_hamiltonian):
         return None
     chosen = get_scheme(scheme)
     c = _Compiled.build(params, chosen)
@@ -592,7 +602,10 @@ def integrate_stream(params: LatticeParams, u0, p0, t_final: float, dt: float,
         energy[0] = resume.energy
         state = resume
     k0 = state.k_start
-    scale = max(abs(k0), np.finfo(float).tiny)
+    # a damped or driven run: the largest |H| and |E| seen (from the resumed state on)
+    scale = energy_scale(params, k0, [] if resume is None else [
+        float(sampled_hamiltonian(params, t0 + state.sample * sample_every * dt_used, u, p))],
+        [state.energy])
     deviation = state.k_deviation
     h_last = k0 if resume is None else math.nan
     wall = _time.perf_counter()
@@ -613,6 +626,7 @@ def integrate_stream(params: LatticeParams, u0, p0, t_final: float, dt: float,
         if keep:
             k = h[:keep] + e_buf[:keep]
             deviation = max(deviation, float(np.max(np.abs(k - k0))))
+            scale = max(scale, energy_scale(params, k0, h[:keep], e_buf[:keep]))
             h_last = float(h[keep - 1])
             index = start + keep
             state = RunState(index, u_buf[keep - 1].copy(), p_buf[keep - 1].copy(),

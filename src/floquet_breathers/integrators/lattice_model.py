@@ -43,7 +43,34 @@ def kernel_model(params: LatticeParams) -> tuple:
             float(a), float(c), float(b0), float(b1), float(params.Omega), np.cos(alpha),
             np.sin(alpha), float(params.kappa), float(params.coupling_epsilon),
             float(params.coupling_alpha), float(params.coupling_beta),
-            kernels.BOUNDARY_CODES[params.boundary], np.cos(beta), np.sin(beta), *user)
+            kernels.BOUNDARY_CODES[params.boundary], np.cos(beta), np.sin(beta), *user,
+            *dissipation_fields(params))
+
+
+def dissipation_fields(params: LatticeParams) -> tuple:
+    """``(gamma, drive_cos, drive_sin, omega_d)`` of the ``model`` tuple: the damping per
+    site and ``A_n cos psi_n``, ``A_n sin psi_n`` of the drive, empty arrays for an
+    undamped or undriven lattice (the kernels then skip the terms)."""
+    empty = np.empty(0)
+    gamma = params.gamma if params.is_damped else empty
+    if not params.is_driven:
+        return gamma, empty, empty, 0.0
+    amplitude, psi = params.drive_amplitudes, params.drive_site_phases
+    return gamma, amplitude * np.cos(psi), amplitude * np.sin(psi), float(params.drive_frequency)
+
+
+def energy_scale(params: LatticeParams, k0: float, hamiltonian, energy_momentum) -> float:
+    """The scale of the relative K error: ``|K(0)|`` (at least the smallest normal float);
+    for a damped or driven lattice the largest of ``|K(0)|``, ``|H|`` and ``|E|`` at the
+    samples given, since the energy balance ``K = H + E`` of a run from rest starts at 0
+    while the drive and the damping move energy through the lattice."""
+    scale = max(abs(float(k0)), np.finfo(float).tiny)
+    if not params.is_hamiltonian:
+        for values in (hamiltonian, energy_momentum):
+            values = np.abs(np.asarray(values, dtype=float))
+            if values.size and np.all(np.isfinite(values)):
+                scale = max(scale, float(np.max(values)))
+    return scale
 
 
 def _evaluate(params: LatticeParams, times, u, p, local: bool, threads: int | None
@@ -90,4 +117,4 @@ def sampled_local_energies(params: LatticeParams, times, u, p, threads: int | No
     return _evaluate(params, times, u, p, True, threads)
 
 
-__all__ = ["kernel_model", "sampled_hamiltonian", "sampled_local_energies"]
+__all__ = ["energy_scale", "kernel_model", "sampled_hamiltonian", "sampled_local_energies"]
