@@ -43,13 +43,9 @@ figures                    :func:`reproduce`
 from __future__ import annotations
 
 import importlib
-from importlib.metadata import PackageNotFoundError, version
 from typing import TYPE_CHECKING, Any
 
-try:
-    __version__ = version("floquet-breathers")
-except PackageNotFoundError:  # running from a source tree without installation
-    __version__ = "0.0.0+unknown"
+from floquet_breathers._version import __version__
 
 #: Top-level name -> module that defines it (imported lazily by :func:`__getattr__`).
 _EXPORTS: dict[str, str] = {

@@ -26,7 +26,7 @@ import traceback
 from pathlib import Path
 from typing import Any
 
-from floquet_breathers import __version__
+from floquet_breathers._version import __version__
 from floquet_breathers.cli.common import (
     CommandError,
     NumericalTrouble,

@@ -27,24 +27,18 @@ import numpy as np
 
 from floquet_breathers.io.atomic import atomic_path
 from floquet_breathers.io.netcdf import ADDED_ATTRIBUTE, added_variables, annotate, attribute_value
-from floquet_breathers.io.provenance import code_version
+from floquet_breathers.io.provenance import code_version, package_version
 
 
 class ResultFileError(ValueError):
     """A result file that cannot be read as the expected kind of object."""
 
 
-def _version() -> str:
-    from floquet_breathers import __version__
-
-    return __version__
-
-
 def write_header(handle: h5py.File, kind: str, parameters: Mapping[str, Any],
                  extra_attrs: Mapping[str, Any] | None = None) -> None:
     """The attributes every result file carries (module docstring)."""
     handle.attrs["kind"] = kind
-    handle.attrs["package_version"] = _version()
+    handle.attrs["package_version"] = package_version()
     handle.attrs["code_version"] = code_version()
     handle.attrs["created"] = _dt.datetime.now(_dt.timezone.utc).isoformat()
     handle.attrs["parameters_json"] = json.dumps(dict(parameters), default=float)

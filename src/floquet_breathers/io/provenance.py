@@ -13,6 +13,8 @@ import functools
 import subprocess
 from pathlib import Path
 
+from floquet_breathers._version import __version__
+
 _PACKAGE_DIR = Path(__file__).resolve().parent.parent
 
 
@@ -26,8 +28,7 @@ def _git(*args: str) -> str | None:
 
 
 def package_version() -> str:
-    from floquet_breathers import __version__
-
+    """The installed package version (:mod:`floquet_breathers._version`)."""
     return __version__
 
 
