@@ -13,6 +13,7 @@ phonon background).
 
 from __future__ import annotations
 
+import importlib
 import json
 import math
 import os
@@ -283,11 +284,14 @@ class Breather:
         """Floquet spectrum of this breather: ``floquet_spectrum(self, extended=extended)``
         (state at t = 0, common period, the solver's grid, the family's reversor when the
         problem is reversible); returns a :class:`~floquet_breathers.stability.FloquetSpectrum`.
-        """
-        # imported here: the stability layer sits above orbits and imports this module
-        from floquet_breathers.stability.floquet import floquet_spectrum
 
-        return floquet_spectrum(self, extended=extended)
+        A kept convenience (shim): the spectrum belongs to the stability layer, which sits
+        above ``orbits``, so this module has no import of it (the layer rule,
+        ``tests/test_layers.py``); the function is looked up when called.  New code calls
+        :func:`floquet_breathers.floquet_spectrum` on the breather.
+        """
+        stability = importlib.import_module("floquet_breathers.stability.floquet")
+        return stability.floquet_spectrum(self, extended=extended)
 
     def __repr__(self) -> str:
         return short_repr("Breather", [

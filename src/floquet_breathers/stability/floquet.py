@@ -23,6 +23,7 @@ integrated and the verdict is made on ``mu`` (:mod:`floquet_breathers.stability.
 from __future__ import annotations
 
 import math
+from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -37,7 +38,6 @@ from floquet_breathers.integrators import (
     symplecticity_error,
 )
 from floquet_breathers.model.params import LatticeParams
-from floquet_breathers.orbits.breather import Breather
 from floquet_breathers.stability.classify import (
     classify_mu,
     classify_multipliers,
@@ -60,6 +60,25 @@ from floquet_breathers.stability.reversible import (
     normalize_symmetry,
 )
 from floquet_breathers.stability.spectrum import FloquetSpectrum
+
+
+@runtime_checkable
+class SolvedBreather(Protocol):
+    """What :func:`floquet_spectrum` reads from a solved stationary breather.
+
+    :class:`floquet_breathers.orbits.Breather` has these attributes; the stability layer
+    sits above ``orbits`` and takes the orbit by what it has, never by a type test on a
+    class of the layer below (which would make the two modules import each other).
+    """
+
+    params: LatticeParams
+    u0: np.ndarray
+    p0: np.ndarray
+    period: float
+    n_steps: int
+    family: str
+    scheme: str
+    problem: Any
 
 #: Largest time step of the default step count.
 DEFAULT_MAX_DT = 0.05
@@ -239,7 +258,7 @@ def _most_localized(centre_weight: np.ndarray, participation: np.ndarray,
     return int(candidates[np.argmax(score)])
 
 
-def floquet_spectrum(params: LatticeParams | Breather, u0: ArrayLike | None = None,
+def floquet_spectrum(params: LatticeParams | SolvedBreather, u0: ArrayLike | None = None,
                      p0: ArrayLike | None = None, t0: float = 0.0,
                      period: float | None = None, n_steps: int | None = None,
                      symmetry: str | None = None, extended: bool = False,
@@ -303,7 +322,7 @@ def floquet_spectrum(params: LatticeParams | Breather, u0: ArrayLike | None = No
         ``message`` states the verdict, its resolution and any warning (e.g. an
         initial state that is not periodic).
     """
-    if isinstance(params, Breather):
+    if not isinstance(params, LatticeParams) and isinstance(params, SolvedBreather):
         return _breather_spectrum(params, u0, p0, period, n_steps, symmetry, extended,
                                   center, localization_radius, method, n_multipliers)
     if u0 is None or p0 is None or period is None:
@@ -426,11 +445,11 @@ def floquet_spectrum(params: LatticeParams | Breather, u0: ArrayLike | None = No
         resolution=resolution, shift=int(shift))
 
 
-def _breather_spectrum(breather: Breather, u0: ArrayLike | None, p0: ArrayLike | None,
+def _breather_spectrum(breather: SolvedBreather, u0: ArrayLike | None, p0: ArrayLike | None,
                        period: float | None, n_steps: int | None, symmetry: str | None,
                        extended: bool, center: int | None, localization_radius: int,
                        method: str = "auto", n_multipliers: int = 20) -> FloquetSpectrum:
-    """:func:`floquet_spectrum` of a :class:`Breather` (its state, grid, family, centre)."""
+    """:func:`floquet_spectrum` of a solved breather (its state, grid, family, centre)."""
     given = [name for name, value in (("u0", u0), ("p0", p0), ("period", period),
                                       ("n_steps", n_steps), ("symmetry", symmetry),
                                       ("center", center)) if value is not None]
