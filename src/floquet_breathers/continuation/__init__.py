@@ -21,7 +21,6 @@ from floquet_breathers.continuation.branch import (
     STOP_CODES,
     Branch,
     BranchEnd,
-    BranchPoint,
     point_spectrum,
 )
 from floquet_breathers.continuation.engine import (
@@ -50,6 +49,7 @@ from floquet_breathers.continuation.parameter import (
     check_parameter,
     problem_at,
 )
+from floquet_breathers.continuation.point import BranchPoint
 from floquet_breathers.continuation.traveling_search import TravelingSearch, solve_traveling
 
 __all__ = [

@@ -48,6 +48,7 @@ from typing import Any
 import numpy as np
 import scipy.optimize
 
+from floquet_breathers.continuation.angles import internal_angles
 from floquet_breathers.continuation.bordered import PathSystem, point_z, solve_on_plane, tangent
 from floquet_breathers.continuation.event_record import BranchEvent
 from floquet_breathers.continuation.family import family_of
@@ -58,8 +59,6 @@ from floquet_breathers.stability.classify import multipliers_from_mu
 
 #: Largest number of orbit solves spent locating one event.
 MAX_EVALUATIONS = 60
-#: Arguments this close to 0 or pi are not band events (multipliers at +-1).
-AXIS_GAP = 1e-4
 #: Smallest resolution used for mu (round-off of a well-conditioned spectrum).
 MU_FLOOR = 1e-12
 
@@ -637,18 +636,6 @@ def locate_delocalization(branch: Any, a: Any, value: float, u0: np.ndarray, p0:
         return None
     return _make(segment, "delocalized", probe, g, f"background {limit:g} of the core",
                  np.zeros(0, complex), np.zeros((2 * u0.size, 0), complex), np.zeros(0, int))
-
-
-def internal_angles(spectrum: FloquetSpectrum) -> np.ndarray:
-    """Arguments in ``[0, pi]`` of the localized modes on the unit circle (pairs at +-1
-    excluded)."""
-    lam = spectrum.multipliers
-    on_circle = np.abs(np.abs(lam) - 1.0) <= np.maximum(spectrum.thresholds, 1e-9)
-    angle = np.abs(np.angle(lam))
-    # pairs at +-1 (the phase mode of an unmodulated orbit, events of their own) excluded
-    keep = (on_circle & np.asarray(spectrum.localized, bool) & (lam.imag >= 0)
-            & (angle > AXIS_GAP) & (angle < np.pi - AXIS_GAP))
-    return np.sort(angle[keep])
 
 
 def band_angles(problem: Any, n_steps: int, options: ContinuationOptions) -> np.ndarray:

@@ -9,7 +9,7 @@ everything that depends on the kind of orbit:
 * ``refusal`` - acceptance checks of a corrected state (blown up, trivial, jumped to another
   orbit, delocalized);
 * ``stop_before`` - a reason to stop before solving at a value (e.g. a phonon band);
-* ``point`` - the :class:`.branch.BranchPoint` with the Floquet spectrum of the orbit;
+* ``point`` - the :class:`.point.BranchPoint` with the Floquet spectrum of the orbit;
 * ``orbit`` / ``spectrum`` - a stored point as its result object, or its fresh spectrum;
 * ``to_dict`` / ``from_dict`` and ``kind`` - save and load of the problem in branch files;
 * ``label`` - a few words naming the family in summaries;
@@ -34,7 +34,9 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from floquet_breathers.continuation.angles import internal_angles
 from floquet_breathers.continuation.options import ContinuationError, ContinuationOptions
+from floquet_breathers.continuation.point import BranchPoint
 from floquet_breathers.model.params import LatticeParams
 from floquet_breathers.orbits import (
     Breather,
@@ -119,9 +121,7 @@ class OrbitFamily(Protocol):
 def _branch_point(result: ShootingResult, value: float, step: float, status: str,
                   background: float, *, wb: float, Omega: float, period: float,  # noqa: N803
                   **extra: Any):
-    """The :class:`.branch.BranchPoint` of a corrected state (spectrum added later)."""
-    from floquet_breathers.continuation.branch import BranchPoint  # branch imports families
-
+    """The :class:`.point.BranchPoint` of a corrected state (spectrum added later)."""
     return BranchPoint(value=float(value), wb=wb, Omega=Omega, period=period,
                        n_steps=int(result.n_steps), u0=np.array(result.u0, float),
                        p0=np.array(result.p0, float), iterations=int(result.iterations),
@@ -139,8 +139,6 @@ def _with_spectrum(point: Any, spec: FloquetSpectrum, problem: Any = None,
                     tolerance=float(spec.tolerance), spectrum_message=spec.message,
                     resolution=float(spec.resolution))
     if options is not None and options.events and problem is not None:
-        from floquet_breathers.continuation.events import internal_angles
-
         point = replace(point, internal_angles=internal_angles(spec))
     return point
 
