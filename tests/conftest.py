@@ -1,15 +1,107 @@
-"""Shared fixtures: one quick ``reproduce`` run for the report tests (and the browser test).
+"""Shared test set-up: tests by kind, one kernel thread per test, shared fixtures.
 
-With pytest-xdist every worker would otherwise run it again: the first worker to take
-the lock makes it in the session's shared temporary folder, the others wait and reuse it.
+Tests by kind (markers declared in ``pyproject.toml``; all but the unit and physics tests
+are left out of the default run, ``bash scripts/test.sh --all`` runs every kind):
+
+* ``slow`` - heavier physics checks;
+* ``faults`` - subprocess kill / lock / signal drills of the real command;
+* ``app`` - application runs (``reproduce``, the examples);
+* ``threads`` - thread scaling and the thread settings of the kernels;
+* ``docs`` - the Sphinx build and mypy;
+* ``browser`` - the report in headless Chromium.
+
+A file whose tests are all of one kind is listed in :data:`KIND_OF_FILE` (its tests get
+the marker here); a file that mixes kinds marks its tests itself.
+
+Every test but those marked ``threads`` runs its kernels on one thread
+(``FLOQUET_BREATHERS_THREADS=1``, inherited by the commands a test starts), so two test
+workers do not fight over two cores; a value set by the user is kept.
+
+One quick ``reproduce`` run for the report tests (and the browser test): with
+pytest-xdist every worker would otherwise run it again: the first worker to take the
+lock makes it in the session's shared temporary folder, the others wait and reuse it.
 """
 
 from __future__ import annotations
 
 import fcntl
+import math
+import os
 from pathlib import Path
 
 import pytest
+
+#: ``floquet_breathers.integrators.threads.ENV_VARIABLE`` (not imported here: collecting
+#: a test file must not load the kernels).
+THREADS_VARIABLE = "FLOQUET_BREATHERS_THREADS"
+
+#: Test files whose tests are all of one kind -> the marker they get.
+KIND_OF_FILE = {
+    "test_cli_faults.py": "faults",
+    "test_docs.py": "docs",
+    "test_examples.py": "app",
+    "test_mypy.py": "docs",
+    "test_report_browser.py": "browser",
+    "test_reproduce.py": "app",
+    "test_threads.py": "threads",
+}
+
+#: The thread setting the user gave (None: the tests run their kernels on one thread).
+USER_THREADS = os.environ.get(THREADS_VARIABLE)
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        kind = KIND_OF_FILE.get(item.path.name)
+        if kind is not None:
+            item.add_marker(kind)
+
+
+@pytest.fixture(autouse=True)
+def _one_kernel_thread(request, monkeypatch):
+    """One kernel thread for every test not about threads (unless the user set one)."""
+    if USER_THREADS is None and request.node.get_closest_marker("threads") is None:
+        monkeypatch.setenv(THREADS_VARIABLE, "1")
+
+
+# -- a user potential compiled once per session ------------------------------------------------
+def _pendulum(u):
+    return 1.0 - math.cos(u)
+
+
+def _pendulum_slope(u):
+    return math.sin(u)
+
+
+def _pendulum_curvature(u):
+    return math.cos(u)
+
+
+@pytest.fixture(scope="session")
+def pendulum():
+    """``V = 1 - cos u`` as a specialized :class:`UserPotential`, made once per session.
+
+    Every new instance carries new njit functions, for which the kernels are compiled
+    again (:data:`floquet_breathers.integrators.kernels.UNCACHED`, seconds each); tests
+    that only need some user potential share this one.
+    """
+    return _pendulum_potential(specialize=True)
+
+
+@pytest.fixture(scope="session")
+def pendulum_pointers():
+    """The same pendulum passed to the kernels as ``cfunc`` pointers (``specialize=False``):
+    it runs on the disk-cached kernels, nothing is compiled for it."""
+    return _pendulum_potential(specialize=False)
+
+
+def _pendulum_potential(specialize: bool):
+    from numba import njit
+
+    from floquet_breathers.model.potentials import UserPotential
+
+    return UserPotential(njit(_pendulum), njit(_pendulum_slope), njit(_pendulum_curvature),
+                         label="pendulum", specialize=specialize)
 
 
 @pytest.fixture(scope="session")
