@@ -160,11 +160,13 @@ def test_k_is_conserved_and_tangent_is_the_exact_jacobian(model, coupling, bound
 @pytest.mark.parametrize("boundary", ["periodic", "free", "fixed"])
 @pytest.mark.parametrize("coupling", list(COUPLINGS))
 @pytest.mark.parametrize("model", [*MODELS, "user"])
-def test_compiled_energies_equal_the_numpy_energies(model, coupling, boundary):
+def test_compiled_energies_equal_the_numpy_energies(model, coupling, boundary,
+                                                   pendulum_pointers):
     """The compiled local energies and H of sampled states (what runs report and save)
-    against the numpy formulas of ``model.energy``, at several times (the modulation)."""
-    fields = ({"potential": UserPotential(_pendulum, _pendulum_slope, _pendulum_curvature),
-               "delta": 0.05} if model == "user" else MODELS[model])
+    against the numpy formulas of ``model.energy``, at several times (the modulation).
+    The specialized user potential's energies: the slow dynamics test below."""
+    fields = ({"potential": pendulum_pointers, "delta": 0.05} if model == "user"
+              else MODELS[model])
     params = LatticeParams(N=9, kappa=0.2, Omega=0.7, h=0.9, boundary=boundary, **fields,
                            **COUPLINGS[coupling])
     rng = np.random.default_rng(11)
@@ -207,24 +209,13 @@ def test_fitted_order_holds_for_other_models():
         assert math.log2(errors[0] / errors[1]) == pytest.approx(order, abs=0.35)
 
 
-# -- user potentials --------------------------------------------------------------------------
-@njit
-def _pendulum(u):
-    return 1.0 - math.cos(u)
-
-
-@njit
-def _pendulum_slope(u):
-    return math.sin(u)
-
-
-@njit
-def _pendulum_curvature(u):
-    return math.cos(u)
-
-
-def test_user_potential_gives_the_same_dynamics_as_the_built_in_one():
-    user = UserPotential(_pendulum, _pendulum_slope, _pendulum_curvature, label="pendulum")
+# -- user potentials (the session's pendulum: tests/conftest.py) ------------------------------
+# specialized: the kernels are compiled for these very functions (kernels.UNCACHED, half a
+# minute and more); as pointers the disk-cached kernels run them
+@pytest.mark.parametrize("potential", ["pendulum_pointers",
+                                       pytest.param("pendulum", marks=pytest.mark.slow)])
+def test_user_potential_gives_the_same_dynamics_as_the_built_in_one(potential, request):
+    user = request.getfixturevalue(potential)
     assert user.is_even
     built_in = LatticeParams(N=8, kappa=0.1, Omega=0.3, h=0.5, potential="sine-gordon",
                              delta=0.05)
