@@ -37,6 +37,7 @@ def _wait_for_lock(path: Path, proc: subprocess.Popen, timeout: float = 60) -> d
     pytest.fail("no lock file")
 
 
+@pytest.mark.faults  # the real command in subprocesses, held locks
 def test_second_writer_refuses_with_the_holders_pid_and_a_waiting_one_loses_nothing(tmp_path):
     # a long first run (finer steps) so that it still holds the lock while the others start
     first = subprocess.Popen([EXE, *CONTINUE[:-3], "--step", "0.0001", "--no-progress",
@@ -65,6 +66,7 @@ def test_second_writer_refuses_with_the_holders_pid_and_a_waiting_one_loses_noth
     assert sorted(p.name for p in tmp_path.iterdir()) == ["b.h5"]
 
 
+@pytest.mark.faults  # the real command in subprocesses, held locks
 def test_two_panoramas_into_one_folder_the_second_refuses(tmp_path):
     args = ["panorama", "--mb", "10", "--mm", "2:9", "--wb-min", "0.97", "--wb-max", "0.99",
             "--workers", "0", "--no-progress", "--out", "pan"]
@@ -94,21 +96,20 @@ def test_busy_lock_refuses_or_waits(tmp_path):
     with pytest.raises(LockBusy, match=f"PID {child.pid} .*holder"):
         OutputLock(target).acquire()
     notes: list[str] = []
-    ctx_timer = time.monotonic()
-    release_later = ctx.Process(target=_set_after, args=(release, 0.5))
-    release_later.start()
-    with OutputLock(target, wait=True, note=notes.append, poll=0.05):
-        waited = time.monotonic() - ctx_timer
+
+    def waiting(message: str) -> None:
+        # the waiter met the held lock and says so: only now does the holder let go, so
+        # the lock below is taken after a wait, whatever the machine's speed
+        notes.append(message)
+        assert child.is_alive()
+        release.set()
+
+    with OutputLock(target, wait=True, note=waiting, poll=0.05):
         assert json.loads(lock_path_of(target).read_text())["pid"] == os.getpid()
-    assert waited >= 0.4 and notes and f"PID {child.pid}" in notes[0]
+    assert len(notes) == 1 and f"PID {child.pid}" in notes[0]
     child.join(10)
-    release_later.join(10)
+    assert child.exitcode == 0
     assert not lock_path_of(target).exists()
-
-
-def _set_after(event, seconds: float) -> None:
-    time.sleep(seconds)
-    event.set()
 
 
 def test_stale_lock_is_taken_over_and_stale_temporaries_removed(tmp_path):

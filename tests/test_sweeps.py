@@ -30,13 +30,20 @@ from floquet_breathers.sweeps import (
 
 
 # -- cheap module-level jobs (picklable) --------------------------------------------------------
-def square(x: float, log: str | None = None, delay: float = 0.0) -> dict:
-    if delay:
-        time.sleep(delay)
+def square(x: float, log: str | None = None) -> dict:
     if log is not None:
         with open(log, "a") as handle:
             handle.write(f"{x}\n")
     return {"x": x, "square": x * x, "pid": os.getpid(), "values": np.arange(3) * x}
+
+
+def square_once_there(x: float, path: str) -> dict:
+    """:func:`square`, returned only once the file ``path`` exists (a guard of 120 s)."""
+    for _ in range(12000):
+        if os.path.exists(path):
+            return square(x)
+        time.sleep(0.01)
+    raise TimeoutError(f"{path} never appeared")
 
 
 def explode(x: float) -> dict:
@@ -75,8 +82,9 @@ def test_in_process_backend_gives_the_same_results(tmp_path):
 
 
 def test_each_result_is_saved_as_soon_as_it_finishes(tmp_path):
-    jobs = [Job("slow", square, {"x": 1.0, "delay": 1.5}),
-            Job("fast", square, {"x": 2.0, "delay": 0.0})]
+    # the slow job ends only once the fast one's result is on disk
+    jobs = [Job("slow", square_once_there, {"x": 1.0, "path": str(tmp_path / "fast.h5")}),
+            Job("fast", square, {"x": 2.0})]
     seen = []
 
     def check(outcome):
