@@ -71,14 +71,22 @@ class SolvedBreather(Protocol):
     class of the layer below (which would make the two modules import each other).
     """
 
-    params: LatticeParams
-    u0: np.ndarray
-    p0: np.ndarray
-    period: float
-    n_steps: int
-    family: str
-    scheme: str
-    problem: Any
+    @property
+    def params(self) -> LatticeParams: ...
+    @property
+    def u0(self) -> Any: ...
+    @property
+    def p0(self) -> Any: ...
+    @property
+    def period(self) -> float: ...
+    @property
+    def n_steps(self) -> int: ...
+    @property
+    def family(self) -> str: ...
+    @property
+    def scheme(self) -> str: ...
+    @property
+    def problem(self) -> Any: ...
 
 #: Largest time step of the default step count.
 DEFAULT_MAX_DT = 0.05
