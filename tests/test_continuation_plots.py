@@ -110,6 +110,7 @@ def test_doubled_lattice_is_parametrically_unstable_only_near_the_band():
     np.testing.assert_allclose(data["in_max_abs"][near], lat[near], rtol=1e-3)
 
 
+@pytest.mark.app  # a paper figure: a panorama computed twice
 def test_panorama_figure_contract(tmp_path, monkeypatch):
     small = PanoramaSpec(m_m=(5, 20), wb_min=0.975, wb_max=0.985,
                          options=ContinuationOptions(step=0.005))

@@ -64,6 +64,7 @@ def test_krylov_equals_dense_at_n_160(ratio, stability):
 @pytest.mark.parametrize("fields", [{}, {"boundary": "fixed"},
                                     {"boundary": "free", "potential": "sine-gordon",
                                      "delta": 0.05}])
+@pytest.mark.threads  # two kernel threads (two blocks)
 def test_the_replayed_tangent_map_is_the_integrated_one(fields, monkeypatch):
     from floquet_breathers.integrators import threads as thread_setting
 

@@ -16,6 +16,7 @@ ARGS = ["panorama", "--mb", "10", "--mm", "5,10", "--family", "in,quad", "--wb-s
         "--wb-min", "0.975", "--wb-max", "0.985", "--step", "0.005"]
 
 
+@pytest.mark.slow  # a panorama on a process pool
 def test_panorama_runs_saves_plots_and_resumes(tmp_path, capsys):
     out, png = tmp_path / "pan", tmp_path / "pan.png"
     code = main([*ARGS, "--out", str(out), "--workers", "2", "--plot", str(png), "--json"])
