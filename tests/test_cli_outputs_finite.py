@@ -80,7 +80,11 @@ RUNS = {
 }
 
 
-@pytest.mark.parametrize("name", sorted(RUNS))
+#: Runs of another kind than a unit test: a panorama (slow), a reproduction (app).
+KINDS = {"panorama": pytest.mark.slow, "reproduce": pytest.mark.app}
+
+
+@pytest.mark.parametrize("name", [pytest.param(n, marks=KINDS.get(n, ())) for n in sorted(RUNS)])
 def test_files_and_json_hold_only_finite_numbers(name, tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
     code = main([*RUNS[name], "--quiet"])

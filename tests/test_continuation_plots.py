@@ -80,6 +80,7 @@ def test_panorama_panel_places_circles_at_omega_wb():
     assert draw_band_replicas(other, KAPPA, (0.98, 1.02), (0.95, 1.02)) == 2
 
 
+@pytest.mark.app  # paper figures, made quick
 @pytest.mark.parametrize("label", ["fig_floquetbr_evolution", "fig_doubled_br_evolution"])
 def test_evolution_figures_compute_save_and_plot(tmp_path, label):
     spec = figure_specs()[label]

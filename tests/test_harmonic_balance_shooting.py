@@ -44,6 +44,7 @@ def test_harmonic_balance_and_shooting_give_the_same_orbit(ratio, family):
     assert amp[centre] > 1.0 > 50 * amp[(centre + problem.params.N // 2) % problem.params.N]
 
 
+@pytest.mark.slow  # tens of seconds
 def test_page_mode_agrees_at_ratio_10():
     problem = BreatherProblem.create(0.98, "10", "in", "page-anti", N=16)
     hb = solve_harmonic_balance(problem, n_harmonics="auto")

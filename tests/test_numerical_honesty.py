@@ -73,6 +73,7 @@ def test_steps_resolve_the_modulation_and_refuse_the_impossible():
         find_breather(BreatherProblem.create(0.98, "1/1000000000"))
 
 
+@pytest.mark.slow  # tens of seconds
 def test_fourier_solution_with_a_non_periodic_orbit_is_not_converged():
     """wb = 0.95 at ratio 10 with the default truncation: the coefficients solve the
     truncated system but the orbit they give drifts in time."""
