@@ -80,6 +80,7 @@ def test_panorama_panel_places_circles_at_omega_wb():
     assert draw_band_replicas(other, KAPPA, (0.98, 1.02), (0.95, 1.02)) == 2
 
 
+@pytest.mark.app  # paper figures, made quick
 @pytest.mark.parametrize("label", ["fig_floquetbr_evolution", "fig_doubled_br_evolution"])
 def test_evolution_figures_compute_save_and_plot(tmp_path, label):
     spec = figure_specs()[label]
@@ -110,6 +111,7 @@ def test_doubled_lattice_is_parametrically_unstable_only_near_the_band():
     np.testing.assert_allclose(data["in_max_abs"][near], lat[near], rtol=1e-3)
 
 
+@pytest.mark.app  # a paper figure: a panorama computed twice
 def test_panorama_figure_contract(tmp_path, monkeypatch):
     small = PanoramaSpec(m_m=(5, 20), wb_min=0.975, wb_max=0.985,
                          options=ContinuationOptions(step=0.005))
