@@ -285,6 +285,53 @@ def _cases(f: Path) -> list[tuple[list[str], str]]:
         # -- reproduce ------------------------------------------------------------------
         (["reproduce", "--only", "fig_nope", "--out", "figs"], "argument --only"),
         (["reproduce", "--out", "afile"], "--out afile is a file"),
+        (["reproduce", "--out", ""], "argument --out: empty path"),
+        # -- two outputs on one path, figure suffixes (every command, one rule) -----------
+        (["dispersion", "--save-run", "o.h5", "--out", "o.h5"],
+         "--out and --save-run both name o.h5"),
+        (["dispersion", "--out", "o.png", "--plot", "o.png"], "--out and --plot both name"),
+        (["simulate", "--out", "r.h5", "--plot", "./r.h5"], "--out and --plot both name"),
+        (["breather", "--out", "b.h5", "--plot", "b.h5"], "--out and --plot both name"),
+        (["simulate", "--plot", "noext"], "--plot noext has no suffix; give the format, e.g. "
+                                          "noext.png"),
+        *[([cmd, *extra, "--plot", "fig.xyz"], "--plot fig.xyz: matplotlib cannot write .xyz")
+          for cmd, extra in (("simulate", []), ("bands", []), ("breather", []),
+                             ("dispersion", []), ("thermalize", []),
+                             ("continue", ["--ratio", "10", "--wb-stop", "0.97"]),
+                             ("panorama", ["--out", "pan"]), ("stability-map", ["--out", "m"]),
+                             ("traveling", ["--mb", "1", "--TF", "10"]))],
+        # -- two flags for one quantity (every command, one rule) --------------------------
+        *[([cmd, *extra, "--delta", "0.05", "--d2", "0.3"], "--delta and --d2 both set")
+          for cmd, extra in (("simulate", []), ("breather", []), ("dispersion", []),
+                             ("thermalize", []), ("panorama", ["--out", "pan"]),
+                             ("continue", ["--ratio", "10", "--wb-stop", "0.97"]))],
+        (["thermalize", "--kinetic-energy", "1", "--amplitude", "0.5"],
+         "--kinetic-energy and --amplitude both set"),
+        (["dispersion", "--kinetic-energy", "1", "--amplitude", "0.5"],
+         "--kinetic-energy and --amplitude both set"),
+        # -- no breathers in a linear lattice, out-of-range energies, contradicting files --
+        (["panorama", "--out", "pan", "--potential", "linear"], "--potential linear: the linear "
+                                                                 "lattice has no"),
+        (["stability-map", "--out", "m", "--potential", "linear"], "--potential linear"),
+        (["thermalize", "--kinetic-energy", "1e300"], "argument --kinetic-energy: 1e300 is out "
+                                                      "of range"),
+        (["thermalize", "--breather", str(f / "breather.h5"), "--N", "20"],
+         "--N 20: with --breather"),
+        # -- nested number expressions ----------------------------------------------------
+        (["simulate", "--kappa", "(" * 3000 + "1" + ")" * 3000], "argument --kappa: "),
+        (["breather", "--wb", "2**" * 3000 + "1"], "nested too deeply"),
+        (["stability-map", "--out", "m", "--values", "2**" * 3000 + "1:2:3"],
+         "nested too deeply"),
+        (["continue", "--wb-stop", "(" * 150 + "1" + ")" * 150], "nested too deeply"),
+        # -- memory estimate before computing -----------------------------------------------
+        *[([cmd, *extra, "--N", "1e6"], "a shooting Newton step needs about")
+          for cmd, extra in (("breather", []), ("traveling", ["--mb", "1", "--TF", "10"]),
+                             ("continue", ["--ratio", "10", "--wb-stop", "0.97"]),
+                             ("panorama", ["--out", "pan"]), ("stability-map", ["--out", "m"]))],
+        # -- a Dask scheduler that cannot work --------------------------------------------
+        (["panorama", "--out", "pan", "--scheduler", "bogus"], "--scheduler 'bogus': write"),
+        (["stability-map", "--out", "m", "--scheduler", "tcp://127.0.0.1:1"],
+         "no Dask scheduler answers"),
     ]
 
 

@@ -9,6 +9,7 @@ from typing import Any
 from floquet_breathers.cli.common import (
     COUNT,
     POSITIVE,
+    SHOOTING_MATRICES,
     CommandError,
     add_lock_arguments,
     add_model_arguments,
@@ -16,6 +17,7 @@ from floquet_breathers.cli.common import (
     add_quiet_arguments,
     add_spectrum_method_arguments,
     check_budget,
+    check_memory,
     check_output_path,
     check_seed_state,
     given,
@@ -156,8 +158,11 @@ def harmonics_count(text: str) -> int | str:
 def check_breather_budget(args: argparse.Namespace, wb: float, ratio: str, N: int,
                           method: str = "shooting", n_harmonics: int | str | None = None
                           ) -> None:
-    """Refuse a breather whose common period needs too many steps, or whose Fourier
-    system too much memory (before any allocation)."""
+    """Refuse a breather whose dense Newton matrices (:func:`check_memory`) or Fourier
+    system need too much memory, or whose common period too many steps (before any
+    allocation)."""
+    check_memory(f"--N {N}: a shooting Newton step", N, dense_matrices=SHOOTING_MATRICES,
+                 fix="use a smaller --N")
     r = FrequencyRatio.parse(ratio)
     period = r.common_period(wb)
     steps = getattr(args, "steps_per_period", None)

@@ -153,8 +153,17 @@ def parse_number(text: str) -> float:
         pos = match.end()
     if not tokens:
         raise ValueError("empty number; give e.g. 0.5 or 2pi/3")
+    depth = deepest = 0
+    for token in tokens:  # parentheses, powers and signs each nest one level
+        depth += {("op", "("): 1, ("op", ")"): -1}.get(token, 0)
+        deepest = max(deepest, depth)
+    nested = _nesting_error(text)
+    if deepest > MAX_NESTING:
+        raise ValueError(nested)
     try:
         value, end = _expression(tokens, 0)
+    except RecursionError:  # chained powers or signs nested too deeply
+        raise ValueError(nested) from None
     except (OverflowError, ZeroDivisionError) as exc:
         kind = "divides by zero" if isinstance(exc, ZeroDivisionError) else "overflows"
         raise ValueError(f"{text!r} {kind}; give a finite number") from None
@@ -166,6 +175,16 @@ def parse_number(text: str) -> float:
     if not math.isfinite(value):
         raise ValueError(f"{text!r} is not finite (overflow); give a finite number")
     return value
+
+
+#: Deepest nesting of parentheses a number expression may have.
+MAX_NESTING = 100
+
+
+def _nesting_error(text: str) -> str:
+    shown = text if len(text) <= 40 else text[:37] + "..."
+    return (f"{shown!r} is nested too deeply (at most {MAX_NESTING} levels of parentheses, "
+            "powers or signs); write the number more simply, e.g. 0.5 or 2pi/3")
 
 
 def _expression(tokens: list[tuple[str, str]], i: int) -> tuple[float, int]:
@@ -458,6 +477,34 @@ def params_from_args(args: argparse.Namespace, base: LatticeParams | None = None
     return LatticeParams(**fields)
 
 
+#: Pairs of flags that set one quantity (dest, dest, the quantity): given together, one of
+#: them would be silently dropped, so they are refused together in every command.
+ONE_QUANTITY = (
+    ("delta", "d2", "the modulation depth (with the cantilever potential --delta sets "
+                    "d2 = delta d0^3)"),
+    ("kinetic_energy", "amplitude", "the size of the random initial state"),
+)
+
+
+def check_one_quantity(args: argparse.Namespace) -> None:
+    """Refuse two flags of :data:`ONE_QUANTITY` given together (before any computing)."""
+    for first, second, what in ONE_QUANTITY:
+        if given(args, first) and given(args, second):
+            raise CommandError(f"{flag_of(first)} and {flag_of(second)} both set {what}; "
+                               "give only one of them")
+
+
+def require_breathers(params: LatticeParams) -> None:
+    """Refuse, before any job starts, a lattice with no anticontinuous breathers (a
+    harmonic on-site potential), with the message ``breather`` gives."""
+    from floquet_breathers.orbits.oscillator import OscillatorError, require_anharmonic
+
+    try:
+        require_anharmonic(params)
+    except OscillatorError as exc:
+        raise CommandError(f"--potential {params.potential}: {exc}") from None
+
+
 def check_seed_state(flag: str, u0: Any, p0: Any, converged: bool | None) -> None:
     """Refuse a seed file whose breather did not converge, is not finite or is zero."""
     if converged is not None and not bool(converged):
@@ -495,20 +542,69 @@ class OutputSpec:
     dest: str
     kind: str = "file"
     lock_name: str | None = None
+    figure: bool = False
 
     @property
     def flag(self) -> str:
         return flag_of(self.dest)
 
 
+def output_path(text: str) -> Path:
+    """argparse ``type=`` of an output flag: a non-empty path (``''`` would silently be
+    the current folder)."""
+    if not str(text).strip():
+        raise argparse.ArgumentTypeError("empty path; give a file or folder name")
+    return Path(text)
+
+
 def add_output_flag(parser: argparse.ArgumentParser, group: Any, flag: str, help: str,
                     kind: str = "file", lock_name: str | None = None, **kwargs: Any) -> None:
-    """Declare an output path flag; ``main`` checks and locks it before computing."""
-    action = group.add_argument(flag, type=Path, default=kwargs.pop("default", None),
+    """Declare an output path flag; ``main`` checks and locks it before computing.
+
+    ``--plot`` is a figure: its suffix must be a format matplotlib writes
+    (:func:`check_figure_path`)."""
+    figure = kwargs.pop("figure", flag == "--plot")
+    action = group.add_argument(flag, type=output_path, default=kwargs.pop("default", None),
                                 metavar=kwargs.pop("metavar", "DIR" if kind == "folder"
                                                    else "FILE"), help=help, **kwargs)
     specs = tuple(parser.get_default("outputs") or ())
-    parser.set_defaults(outputs=(*specs, OutputSpec(action.dest, kind, lock_name)))
+    parser.set_defaults(outputs=(*specs, OutputSpec(action.dest, kind, lock_name, figure)))
+
+
+def figure_formats() -> tuple[str, ...]:
+    """The file suffixes matplotlib can write (``png``, ``pdf``, ``svg``, ...)."""
+    from matplotlib.backend_bases import FigureCanvasBase
+
+    return tuple(sorted(FigureCanvasBase.get_supported_filetypes()))
+
+
+def check_figure_path(flag: str, path: Path) -> None:
+    """Refuse a figure path whose suffix matplotlib cannot write, before any computing.
+
+    A path without a suffix is refused too (matplotlib would write ``<path>.png`` and
+    the reported name would be wrong)."""
+    suffix = Path(path).suffix.lower().lstrip(".")
+    formats = figure_formats()
+    if suffix in formats:
+        return
+    shown = ", ".join(formats)
+    if not suffix:
+        raise CommandError(f"{flag} {path} has no suffix; give the format, e.g. {path}.png "
+                           f"(one of {shown})")
+    raise CommandError(f"{flag} {path}: matplotlib cannot write .{suffix} figures; use one "
+                       f"of {shown}, e.g. {Path(path).with_suffix('.png')}")
+
+
+def check_distinct_outputs(named: Iterable[tuple[str, Path]]) -> None:
+    """Refuse two output flags of one command that name the same file (the second would
+    overwrite the first)."""
+    seen: dict[Path, str] = {}
+    for flag, path in named:
+        key = Path(os.path.abspath(path))
+        if key in seen:
+            raise CommandError(f"{seen[key]} and {flag} both name {path}; give each output "
+                               "its own file")
+        seen[key] = flag
 
 
 def add_lock_arguments(parser: argparse.ArgumentParser) -> None:
@@ -595,6 +691,29 @@ def check_budget(what: str, *, steps: float | None = None, memory: float | None 
             raise CommandError(f"{what} needs about {_bytes(memory)} of memory, more than the "
                                f"limit {_bytes(limit)}; {fix + '; ' if fix else ''}or raise "
                                f"the limit with {MAX_MEMORY_ENV}=... (e.g. 32G)")
+
+
+#: Dense 2N x 2N float64 matrices a shooting Newton step holds at once: the identity
+#: columns it integrates, the tangent map, the Jacobian and the two SVD factors, plus one
+#: for the Floquet analysis.
+SHOOTING_MATRICES = 6
+
+
+def memory_estimate(N: int, *, samples: float = 0.0, bytes_per_site_sample: int = 0,
+                    dense_matrices: int = 0) -> float:
+    r"""Bytes of arrays a run on ``N`` sites holds: ``samples`` rows of
+    ``bytes_per_site_sample`` per site, and ``dense_matrices`` matrices of size
+    2N x 2N,
+
+    .. math:: B = s N b + m (2N)^2 \cdot 8.
+    """
+    return float(samples) * N * bytes_per_site_sample + dense_matrices * 8.0 * (2.0 * N) ** 2
+
+
+def check_memory(what: str, N: int, fix: str, **estimate: Any) -> None:
+    """Refuse, before any allocation, a run whose :func:`memory_estimate` (``estimate``: its
+    keyword arguments) exceeds the memory budget (:func:`check_budget`)."""
+    check_budget(what, memory=memory_estimate(N, **estimate), fix=fix)
 
 
 # -- finiteness and JSON ----------------------------------------------------------------------

@@ -18,6 +18,7 @@ from floquet_breathers.cli.common import (
     add_output_flag,
     add_quiet_arguments,
     check_budget,
+    check_memory,
     notify,
     params_from_args,
     print_json,
@@ -49,6 +50,10 @@ from floquet_breathers.thermal.dispersion import (
 )
 from floquet_breathers.thermal.streamed import StreamedThermalRun
 
+#: Largest --kinetic-energy per site: far above any physical run of the scaled model, and
+#: low enough that the energies, their squares (the participation P) and sums stay finite.
+MAX_KINETIC_ENERGY = 1e6
+
 
 def add_run_arguments(parser: argparse.ArgumentParser, init: str, t_therm: float,
                       t_record: float) -> None:
@@ -58,9 +63,10 @@ def add_run_arguments(parser: argparse.ArgumentParser, init: str, t_therm: float
                      help=f"random initial positions or velocities (default {init})")
     run.add_argument("--amplitude", type=NONNEGATIVE, default=None,
                      help="random values uniform in [-amplitude, amplitude] (default 0.5)")
-    run.add_argument("--kinetic-energy", type=POSITIVE, default=None,
-                     help="random velocities rescaled to this mean p^2/2 per site "
-                          "(overrides --amplitude)")
+    run.add_argument("--kinetic-energy", type=Number(0.0, MAX_KINETIC_ENERGY, low_open=True),
+                     default=None,
+                     help="random velocities rescaled to this mean p^2/2 per site, "
+                          f"0 < K <= {MAX_KINETIC_ENERGY:g} (instead of --amplitude)")
     run.add_argument("--seed", type=SEED, default=0,
                      help="seed (>= 0) of the random initial state (recorded in the outputs)")
     run.add_argument("--t-therm", type=NONNEGATIVE, default=t_therm,
@@ -92,8 +98,8 @@ def check_thermal_run(args: argparse.Namespace, params, setup: ThermalSetup,
     samples = (setup.t_record / setup.sample_dt if record_held
                else setup.t_record / setup.sample_dt / 4)  # the map: half the w grid, complex
     samples += setup.t_therm / setup.therm_sample_dt
-    check_budget(f"--N {params.N} with {samples:.3g} samples",
-                 memory=samples * params.N * BYTES_PER_SITE_SAMPLE,
+    check_memory(f"--N {params.N} with {samples:.3g} samples", params.N, samples=samples,
+                 bytes_per_site_sample=BYTES_PER_SITE_SAMPLE,
                  fix="use a larger --sample-dt, a shorter --t-record or a smaller --N")
     seam = seam_warning(params)
     if seam:

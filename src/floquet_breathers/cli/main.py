@@ -34,6 +34,9 @@ from floquet_breathers.cli.common import (
     Parser,
     add_threads_argument,
     apply_threads_argument,
+    check_distinct_outputs,
+    check_figure_path,
+    check_one_quantity,
     check_output_path,
     explicit_dests,
     notify,
@@ -108,6 +111,10 @@ class _Outputs:
     def check(self) -> None:
         for spec in self.specs:
             check_output_path(spec.flag, getattr(self.args, spec.dest), spec.kind)
+        check_distinct_outputs((s.flag, getattr(self.args, s.dest)) for s in self.specs)
+        for spec in self.specs:
+            if spec.figure:
+                check_figure_path(spec.flag, getattr(self.args, spec.dest))
 
     def lock(self) -> None:
         wait = bool(getattr(self.args, "wait_lock", False))
@@ -170,6 +177,7 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError:  # not the main thread
         pass
     try:
+        check_one_quantity(args)
         apply_threads_argument(args)
         outputs.check()
         outputs.lock()

@@ -12,10 +12,11 @@ from floquet_breathers.cli.common import (
     CommandError,
     add_model_arguments,
     params_from_args,
+    require_breathers,
     require_finite,
     show_progress,
 )
-from floquet_breathers.cli.sweeps import add_sweep_arguments, finish_sweep
+from floquet_breathers.cli.sweeps import add_sweep_arguments, check_scheduler, finish_sweep
 from floquet_breathers.continuation import BAND_STOPS, ContinuationOptions
 from floquet_breathers.orbits import MODES, ShootingOptions
 from floquet_breathers.sweeps import PanoramaSpec, reduced_ratio, run_panorama
@@ -100,6 +101,8 @@ def run_panorama_cmd(args: argparse.Namespace) -> int:
                         wb_seed=args.wb_seed, wb_min=args.wb_min, wb_max=args.wb_max,
                         mode=args.mode, params=params_from_args(args, Omega=0.0),
                         options=options)
+    require_breathers(spec.params)
+    check_scheduler(args.scheduler)
     for m in spec.m_m:  # the longest common period of each ratio is at wb_min
         check_breather_budget(args, spec.wb_min, str(reduced_ratio(spec.m_b, m)), spec.params.N)
     panorama, report = run_panorama(spec, args.out, workers=args.workers,

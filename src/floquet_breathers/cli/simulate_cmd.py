@@ -19,6 +19,7 @@ from floquet_breathers.cli.common import (
     add_output_flag,
     add_quiet_arguments,
     check_budget,
+    check_memory,
     given,
     params_from_args,
     print_json,
@@ -197,8 +198,8 @@ def run_simulate(args: argparse.Namespace) -> int:
     # memory before anything is computed (the probe of --tol runs on the whole lattice)
     held = (min(args.t_final / sample_dt_estimate(args), STREAM_BUFFER / (8 * params.N)) + 1
             if streamed else args.t_final / sample_dt_estimate(args) + 1)
-    check_budget(f"--N {params.N} with {held:.3g} samples in memory",
-                 memory=(held + 8) * params.N * BYTES_PER_SITE_SAMPLE,
+    check_memory(f"--N {params.N} with {held:.3g} samples in memory", params.N,
+                 samples=held + 8, bytes_per_site_sample=BYTES_PER_SITE_SAMPLE,
                  fix="give --out (streamed to the file) or a larger --sample-every / "
                      "--sample-dt, or a smaller --N")
     if checkpoint is not None:
@@ -221,8 +222,8 @@ def run_simulate(args: argparse.Namespace) -> int:
     check_budget(f"--t-final {args.t_final:g} with dt {dt:.4g}", steps=steps,
                  fix="use a larger --dt (or --tol) or a shorter --t-final")
     if not streamed:
-        check_budget(f"--N {params.N} with {samples:.3g} samples in memory",
-                     memory=samples * params.N * BYTES_PER_SITE_SAMPLE,
+        check_memory(f"--N {params.N} with {samples:.3g} samples in memory", params.N,
+                     samples=samples, bytes_per_site_sample=BYTES_PER_SITE_SAMPLE,
                      fix="give --out (streamed to the file) or a larger --sample-every")
     if sample_every > max(1, round(steps)):
         raise CommandError(f"--sample-every {sample_every} exceeds the {round(steps)} "

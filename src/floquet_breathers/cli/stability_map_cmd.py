@@ -19,10 +19,11 @@ from floquet_breathers.cli.common import (
     add_model_arguments,
     given,
     parse_number,
+    require_breathers,
     require_finite,
     show_progress,
 )
-from floquet_breathers.cli.sweeps import add_sweep_arguments, finish_sweep
+from floquet_breathers.cli.sweeps import add_sweep_arguments, check_scheduler, finish_sweep
 from floquet_breathers.continuation import PARAMETERS, ContinuationError, ContinuationOptions
 from floquet_breathers.orbits import ProblemError, ShootingOptions
 from floquet_breathers.sweeps.jobs import SweepError
@@ -94,6 +95,8 @@ def run_stability_map_cmd(args: argparse.Namespace) -> int:
     if args.second == args.vary:
         raise CommandError(f"--second {args.second}: must differ from --vary {args.vary}")
     problem = problem_from_args(args)
+    require_breathers(problem.params)
+    check_scheduler(args.scheduler)
     if args.vary == "wb" and not given(args, "wb"):
         problem = problem.with_(wb=values[len(values) // 2])  # start in the grid's middle
     step = args.step if args.step is not None else float(values[1] - values[0])

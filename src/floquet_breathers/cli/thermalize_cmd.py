@@ -13,6 +13,7 @@ from floquet_breathers.cli.common import (
     add_model_arguments,
     add_output_flag,
     check_seed_state,
+    given,
     params_from_args,
     print_json,
     require_finite,
@@ -132,6 +133,10 @@ def run_thermalize(args: argparse.Namespace) -> int:
     if resumed is not None:
         params = resumed.params
     elif args.breather is not None:
+        if given(args, "N"):
+            raise CommandError(f"--N {args.N}: with --breather the lattice is the breather's, "
+                               f"embedded in --embed-N sites (now {args.embed_N}); drop --N "
+                               f"and give --embed-N {args.N} for a lattice of {args.N} sites")
         state = _breather_state(args)
         params = params_from_args(args, base=embedding_lattice(state, args.embed_N),
                                   source=f"--breather {args.breather}", N=args.embed_N)

@@ -11,11 +11,13 @@ from floquet_breathers.cli.common import (
     NONNEGATIVE,
     POSITIVE,
     REAL,
+    SHOOTING_MATRICES,
     Number,
     add_lock_arguments,
     add_model_arguments,
     add_output_flag,
     add_quiet_arguments,
+    check_memory,
     not_computed_as_null,
     params_from_args,
     print_json,
@@ -136,6 +138,8 @@ def problem_from_args(args: argparse.Namespace) -> TravelingProblem:
     flag, value = next(iter(given.items()))
     names = {"--TF": "T_F", "--Omega": "Omega", "--omega-i": "omega_i", "--Vb": "V_b"}
     params = params_from_args(args, h=h, phi=phi, Omega=0.0)
+    check_memory(f"--N {params.N}: a shooting Newton step", params.N,
+                 dense_matrices=SHOOTING_MATRICES, fix="use a smaller --N")
     try:
         return TravelingProblem.create(step, m_b, m_m, params=params,
                                        **{names[flag]: float(value)})

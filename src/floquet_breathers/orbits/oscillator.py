@@ -160,6 +160,16 @@ def is_soft(params: LatticeParams, turning: int = 1) -> bool:
     return bool(oscillator_frequency(params, 10 * small, turning) < params.linear_frequency)
 
 
+def require_anharmonic(params: LatticeParams) -> None:
+    """Raise :class:`OscillatorError` for a harmonic on-site potential: its frequency does
+    not depend on the amplitude, so ``omega(A) = wb`` has no anticontinuous breather."""
+    if params.onsite.is_harmonic:
+        raise OscillatorError(
+            "the linear lattice has no anticontinuous breathers (its frequency does not "
+            "depend on the amplitude); use a nonlinear potential (cantilever, phi4, morse, "
+            "sine-gordon, poly)")
+
+
 def amplitude_for_frequency(params: LatticeParams, wb: float, turning: int = 1,
                             near: float | None = None) -> float:
     """Amplitude ``A`` with ``omega(A) = wb`` (module docstring).
@@ -172,11 +182,7 @@ def amplitude_for_frequency(params: LatticeParams, wb: float, turning: int = 1,
     and when no amplitude gives ``wb``, saying on which side of the band the
     oscillator's frequencies lie.
     """
-    if params.onsite.is_harmonic:
-        raise OscillatorError(
-            "the linear lattice has no anticontinuous breathers (its frequency does not "
-            "depend on the amplitude); use a nonlinear potential (cantilever, phi4, morse, "
-            "sine-gordon, poly)")
+    require_anharmonic(params)
     small, large = amplitude_range(params, turning)
     grid = np.geomspace(small, large, 400)
     mismatch = oscillator_frequency(params, grid, turning) - wb
@@ -206,5 +212,6 @@ def amplitude_for_frequency(params: LatticeParams, wb: float, turning: int = 1,
 
 
 __all__ = ["OscillatorError", "amplitude_for_frequency", "amplitude_range", "escape_energy",
+           "require_anharmonic",
            "frequency_range", "is_soft", "length_scale", "oscillator_frequency",
            "other_turning_point"]
