@@ -58,3 +58,80 @@ def test_reprs_are_short_and_informative(breather):
         assert len(text) <= MAX_REPR and all(w in text for w in words), text
         table = obj._repr_html_()
         assert table.startswith("<table>") and table.count("<tr>") >= 4
+
+
+# -- API input checks: a clear exception of the right type, naming the input ----------------
+@pytest.mark.parametrize("n", [np.int64(16), np.int32(16), np.uint16(16), 16.0])
+def test_lattice_size_of_any_integer_type_is_a_plain_int(n):
+    params = fb.LatticeParams(N=n)
+    assert params.N == 16 and type(params.N) is int
+    assert params == fb.LatticeParams(N=16)
+
+
+@pytest.mark.parametrize("n", [np.float64(16.5), True, "16", np.int64(2)])
+def test_lattice_size_that_is_not_a_site_count_is_refused(n):
+    with pytest.raises(ValueError, match="N must be an integer >= 3"):
+        fb.LatticeParams(N=n)
+
+
+@pytest.mark.parametrize("t_final", [np.inf, np.nan, -np.inf])
+def test_integrate_to_a_non_finite_time_is_a_value_error(t_final):
+    params = fb.LatticeParams(N=8)
+    with pytest.raises(ValueError, match="t_final must be a finite number"):
+        fb.integrate(params, np.zeros(8), np.zeros(8), t_final=t_final, dt=0.1)
+
+
+def test_a_dict_as_params_is_a_type_error_saying_what_to_pass():
+    fields = fb.LatticeParams(N=8).to_dict()
+    with pytest.raises(TypeError, match=r"LatticeParams\.from_dict"):
+        fb.integrate(fields, np.zeros(8), np.zeros(8), t_final=1.0, dt=0.1)
+    with pytest.raises(TypeError, match="must be a LatticeParams"):
+        fb.BreatherProblem(fields, 0.98, "10", "in", "st")
+    # what the message advises works
+    run = fb.integrate(fb.LatticeParams.from_dict(fields), np.zeros(8), np.zeros(8),
+                       t_final=1.0, dt=0.1)
+    assert run.status == "ok"
+
+
+def test_breather_file_without_its_state_names_the_file(breather, tmp_path):
+    import h5py
+
+    from floquet_breathers.io import ResultFileError
+
+    path = tmp_path / "cut.h5"
+    breather.save(path)
+    assert np.array_equal(fb.Breather.load(path).u0, breather.u0)
+    with h5py.File(path, "a") as handle:
+        del handle["u0"]
+    with pytest.raises(ResultFileError, match=r"cut\.h5.*lacks 'u0'"):
+        fb.Breather.load(path)
+
+
+def test_first_site_outside_the_lattice_is_refused_not_wrapped():
+    from floquet_breathers.orbits.problem import ProblemError
+
+    params = fb.LatticeParams(N=12)
+    inside = fb.BreatherProblem(params, 0.98, "10", "in", "st", first_site=11)
+    assert inside.first_site == 11
+    for site in (12, 100, -1):
+        with pytest.raises(ProblemError, match="first_site must be a site 0..11"):
+            fb.BreatherProblem(params, 0.98, "10", "in", "st", first_site=site)
+
+
+def test_traveling_problem_needs_a_ring():
+    from floquet_breathers.orbits import ProblemError, TravelingProblem
+
+    ring = fb.LatticeParams(N=16, kappa=0.1, d2=0.0)
+    assert TravelingProblem.create(1, 1, 0, params=ring, T_F=10.0).step == 1
+    for ends in ("free", "fixed"):
+        with pytest.raises(ProblemError, match="needs a ring"):
+            TravelingProblem.create(1, 1, 0, params=ring.with_(boundary=ends), T_F=10.0)
+
+
+def test_commensurate_sets_refuse_steps_beyond_the_ring():
+    from floquet_breathers.orbits import ProblemError, commensurate_sets
+
+    rows = commensurate_sets(8, 0.0, 0.1, 0.9, max_step=8)
+    assert rows and all(1 <= r.step <= 8 for r in rows)
+    with pytest.raises(ProblemError, match="max_step must be in 1..N = 8"):
+        commensurate_sets(8, 0.0, 0.1, 0.9, max_step=10**9)

@@ -328,6 +328,14 @@ def _cases(f: Path) -> list[tuple[list[str], str]]:
           for cmd, extra in (("breather", []), ("traveling", ["--mb", "1", "--TF", "10"]),
                              ("continue", ["--ratio", "10", "--wb-stop", "0.97"]),
                              ("panorama", ["--out", "pan"]), ("stability-map", ["--out", "m"]))],
+        # -- ranges that would hang ----------------------------------------------------------
+        (["bands", "--orders", "-1000000:1000000"], "band labels m must lie in -1000..1000"),
+        (["bands", "--orders", "0,5000"], "band labels m must lie in"),
+        (["traveling", "--list-sets", "--max-step", "1e9", "--Vb", "0.1", "--omega-i", "0.9"],
+         "--max-step 1000000000: need 1 .. 32"),
+        (["traveling", "--step", "0", "--mb", "1", "--TF", "10"], "--step 0: need a nonzero"),
+        (["traveling", "--boundary", "free", "--mb", "1", "--TF", "10"],
+         "--boundary free: a traveling breather needs a ring"),
         # -- a Dask scheduler that cannot work --------------------------------------------
         (["panorama", "--out", "pan", "--scheduler", "bogus"], "--scheduler 'bogus': write"),
         (["stability-map", "--out", "m", "--scheduler", "tcp://127.0.0.1:1"],

@@ -39,18 +39,30 @@ THEORIES = ("first-order", "exact", "both")
 HILL_BYTES = 64
 
 
+#: Largest |m| of a band label: replicas w - m Omega that far out are far outside any
+#: XTDFT window, and every label costs a pass over the wave numbers.
+MAX_ORDER = 1000
+
+
 def parse_orders(text: str) -> list[int]:
-    """``-3:3`` (inclusive range) or a comma list ``0,1,-1``."""
+    """``-3:3`` (inclusive range) or a comma list ``0,1,-1``, labels in
+    ``-MAX_ORDER .. MAX_ORDER``."""
     try:
         if ":" in text:
             lo, hi = (int(x) for x in text.split(":"))
             if hi < lo:
                 raise ValueError
-            return list(range(lo, hi + 1))
-        return [int(x) for x in text.split(",") if x.strip()]
+            orders = [lo, hi]
+        else:
+            orders = [int(x) for x in text.split(",") if x.strip()]
     except ValueError:
         raise argparse.ArgumentTypeError(
             f"--orders {text!r}: use an inclusive range like -3:3 or a list like 0,1,-1") from None
+    if any(abs(m) > MAX_ORDER for m in orders):
+        raise argparse.ArgumentTypeError(
+            f"--orders {text!r}: band labels m must lie in -{MAX_ORDER}..{MAX_ORDER}; give a "
+            "smaller range such as -3:3")
+    return list(range(orders[0], orders[1] + 1)) if ":" in text else orders
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:

@@ -109,6 +109,9 @@ def problem_from_args(args: argparse.Namespace) -> TravelingProblem:
         raise CommandError("--mb is required: the breather line m_b >= 1 (omega_i = 2 pi m_b/T_F; "
                            "see --list-sets)")
     step, m_b, m_m = int(args.step), int(args.mb), int(args.mm)
+    if step == 0:
+        raise CommandError("--step 0: need a nonzero integer s (sites advanced per T_F); a "
+                           "standing breather is `floquet-breathers breather`")
     try:
         h = ring_wavenumber(args.h, args.N)
     except ProblemError as exc:
@@ -138,6 +141,10 @@ def problem_from_args(args: argparse.Namespace) -> TravelingProblem:
     flag, value = next(iter(given.items()))
     names = {"--TF": "T_F", "--Omega": "Omega", "--omega-i": "omega_i", "--Vb": "V_b"}
     params = params_from_args(args, h=h, phi=phi, Omega=0.0)
+    if not params.is_periodic:
+        raise CommandError(f"--boundary {params.boundary}: a traveling breather needs a ring "
+                           "(its shift by s sites is a symmetry only there); use --boundary "
+                           "periodic")
     check_memory(f"--N {params.N}: a shooting Newton step", params.N,
                  dense_matrices=SHOOTING_MATRICES, fix="use a smaller --N")
     try:
@@ -151,6 +158,9 @@ def _list_sets(args: argparse.Namespace) -> int:
     if args.Vb is None or args.omega_i is None:
         raise CommandError("--list-sets needs --Vb and --omega-i (the wished velocity and "
                            "internal frequency)")
+    if args.max_step > args.N:
+        raise CommandError(f"--max-step {args.max_step}: need 1 .. {args.N} (--N): on a ring "
+                           f"of {args.N} sites a step s > N is the step s - N")
     try:
         rows = commensurate_sets(args.N, args.h, args.Vb, args.omega_i, Omega=args.Omega,
                                  max_step=args.max_step, count=args.count,

@@ -16,6 +16,7 @@ the symplectic form is ``J = [[0, I], [-I, 0]]`` in both cases.
 from __future__ import annotations
 
 import math
+import numbers
 import time as _time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, replace
@@ -29,7 +30,7 @@ from floquet_breathers.integrators.schemes import DEFAULT_SCHEME, Scheme, get_sc
 from floquet_breathers.integrators.threads import apply as apply_threads
 from floquet_breathers.integrators.threads import threads_for
 from floquet_breathers.integrators.trajectory import Trajectory
-from floquet_breathers.model.params import LatticeParams
+from floquet_breathers.model.params import LatticeParams, require_params
 
 
 class IntegrationBlowUp(RuntimeError):
@@ -344,6 +345,10 @@ K_ERROR_LIMIT = 1e-6
 def _check_run(params: LatticeParams, t_final: float, dt: float, t0: float, sample_every: int,
                k_error_limit: float, chosen: Scheme) -> tuple[int, float, int]:
     """Refuse bad run arguments; returns ``(n_steps, dt_used, n_samples)``."""
+    require_params(params)
+    for name, value in (("t_final", t_final), ("t0", t0)):
+        if not (isinstance(value, numbers.Real) and math.isfinite(value)):
+            raise ValueError(f"{name} must be a finite number, got {value!r}")
     if not (dt > 0 and math.isfinite(dt)):
         raise ValueError(f"dt must be a positive number, got {dt!r}")
     if not t_final > t0:

@@ -34,6 +34,20 @@ class ResultFileError(ValueError):
     """A result file that cannot be read as the expected kind of object."""
 
 
+@contextlib.contextmanager
+def incomplete_file(path: str | os.PathLike[str], kind: str) -> Iterator[None]:
+    """Turn a missing entry (array or attribute) or an unreadable value met while an object
+    is built from ``path`` into a :class:`ResultFileError` naming the file and the entry."""
+    try:
+        yield
+    except KeyError as exc:
+        raise ResultFileError(f"{path}: this {kind!r} file lacks {exc.args[0]!r} (a damaged or "
+                              f"partly written file); write it again") from None
+    except (TypeError, json.JSONDecodeError) as exc:
+        raise ResultFileError(f"{path}: an entry of this {kind!r} file cannot be read ({exc}); "
+                              "write it again") from None
+
+
 def _version() -> str:
     from floquet_breathers import __version__
 

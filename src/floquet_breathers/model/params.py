@@ -46,6 +46,7 @@ shape of :mod:`floquet_breathers.model.potentials`; ``(a, c, b0, b1)``
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -73,6 +74,17 @@ PAPER_D2 = 0.6996
 
 class ParameterError(ValueError):
     """An invalid model parameter; the message names the field and the valid range."""
+
+
+def require_params(params: Any, what: str = "params") -> LatticeParams:
+    """``params`` when it is a :class:`LatticeParams`; otherwise a TypeError saying what to
+    pass (a dict of fields is turned into parameters by ``LatticeParams.from_dict``)."""
+    if not isinstance(params, LatticeParams):
+        hint = (" (for a dict d of fields pass LatticeParams.from_dict(d))"
+                if isinstance(params, dict) else "")
+        raise TypeError(f"{what} must be a LatticeParams, e.g. LatticeParams(N=16), got "
+                        f"{type(params).__name__}{hint}")
+    return params
 
 
 def _require(condition: bool, message: str) -> None:
@@ -151,11 +163,12 @@ class LatticeParams:
     boundary: str = "periodic"
 
     def __post_init__(self) -> None:
-        if isinstance(self.N, bool) or not isinstance(self.N, int | float):
+        # any integer type (numpy's too: N read back from a file is np.int64)
+        if isinstance(self.N, bool) or not isinstance(self.N, numbers.Real):
             raise ParameterError(f"N must be an integer >= 3, got {self.N!r}")
         _require(float(self.N).is_integer() and self.N >= 3,
                  f"N must be an integer >= 3 (sites of the lattice), got {self.N!r}")
-        object.__setattr__(self, "N", int(self.N))
+        object.__setattr__(self, "N", int(self.N))  # a plain int (hashes, JSON, HDF5 attrs)
         for name in ("kappa", "d0", "d2", "omega0", "Omega", "h", "phi", "coupling_epsilon",
                      "coupling_alpha", "coupling_beta"):
             object.__setattr__(self, name, _finite(name, getattr(self, name)))

@@ -25,7 +25,7 @@ import numpy as np
 
 from floquet_breathers._repr import html_table, number, short_repr
 from floquet_breathers.integrators import DEFAULT_SCHEME, Trajectory, integrate
-from floquet_breathers.io import read_result, write_result
+from floquet_breathers.io import incomplete_file, read_result, write_result
 from floquet_breathers.model.energy import hamiltonian
 from floquet_breathers.model.params import LatticeParams
 from floquet_breathers.orbits.continuation_kappa import continue_in_kappa
@@ -245,19 +245,20 @@ class Breather:
     def load(cls, path: str | os.PathLike[str]) -> Breather:
         """Read a file written by :meth:`save`."""
         arrays, parameters, attrs = read_result(path, KIND)
-        params = LatticeParams.from_dict(parameters)
-        prob = {k[len("problem_"):]: v for k, v in attrs.items() if k.startswith("problem_")}
-        prob["coding"] = json.loads(prob["coding"]) if isinstance(prob["coding"], str) else list(
-            prob["coding"])
-        problem = BreatherProblem.from_dict(params.with_(Omega=0.0), prob)
-        status = SolverStatus.from_dict(json.loads(attrs["status_json"]))
-        return cls(problem, np.asarray(arrays["u0"], dtype=float),
-                   np.asarray(arrays["p0"], dtype=float), status, str(attrs["method"]),
-                   str(attrs["form"]), int(attrs["n_steps"]), int(attrs["iterations"]),
-                   float(attrs["residual"]), np.asarray(arrays["residual_history"]),
-                   float(attrs["sigma_min"]), float(attrs["periodicity_error"]),
-                   tuple(float(k) for k in np.atleast_1d(arrays["kappa_path"])),
-                   str(attrs["scheme"]), float(attrs["wall_time"]))
+        with incomplete_file(path, KIND):
+            params = LatticeParams.from_dict(parameters)
+            prob = {k[len("problem_"):]: v for k, v in attrs.items() if k.startswith("problem_")}
+            coding = prob["coding"]
+            prob["coding"] = json.loads(coding) if isinstance(coding, str) else list(coding)
+            problem = BreatherProblem.from_dict(params.with_(Omega=0.0), prob)
+            status = SolverStatus.from_dict(json.loads(attrs["status_json"]))
+            return cls(problem, np.asarray(arrays["u0"], dtype=float),
+                       np.asarray(arrays["p0"], dtype=float), status, str(attrs["method"]),
+                       str(attrs["form"]), int(attrs["n_steps"]), int(attrs["iterations"]),
+                       float(attrs["residual"]), np.asarray(arrays["residual_history"]),
+                       float(attrs["sigma_min"]), float(attrs["periodicity_error"]),
+                       tuple(float(k) for k in np.atleast_1d(arrays["kappa_path"])),
+                       str(attrs["scheme"]), float(attrs["wall_time"]))
 
     def summary(self) -> str:
         """A few readable lines."""

@@ -30,7 +30,7 @@ from typing import Any, Literal, cast
 
 import numpy as np
 
-from floquet_breathers.model.params import LatticeParams, ParameterError
+from floquet_breathers.model.params import LatticeParams, ParameterError, require_params
 from floquet_breathers.orbits.ratio import FrequencyRatio
 
 #: Named codings of the anticontinuous limit (site amplitudes in units of the
@@ -186,8 +186,7 @@ class BreatherProblem:
                 f"unknown family {self.family!r}; use 'in' (in phase, p(0) = 0) or 'quad' "
                 "(in quadrature, u(0) = 0)")
         object.__setattr__(self, "coding", parse_coding(self.coding))
-        if not isinstance(self.params, LatticeParams):
-            raise ProblemError(f"params must be a LatticeParams, got {type(self.params).__name__}")
+        require_params(self.params)
         if self.turning not in (1, -1) or isinstance(self.turning, bool):
             raise ProblemError(f"turning must be +1 (u > 0) or -1 (u < 0), got {self.turning!r}")
         object.__setattr__(self, "turning", int(self.turning))
@@ -216,7 +215,10 @@ class BreatherProblem:
             first = n // 2 - (length - 1) // 2
         if isinstance(first, bool) or int(first) != first:
             raise ProblemError(f"first_site must be an integer, got {first!r}")
-        object.__setattr__(self, "first_site", int(first) % n)
+        if not 0 <= int(first) < n:  # not reduced modulo N: a site outside is a mistake
+            raise ProblemError(f"first_site must be a site 0..{n - 1} of the N = {n} lattice, "
+                               f"got {first!r}")
+        object.__setattr__(self, "first_site", int(first))
 
     # -- construction ---------------------------------------------------------------------
     @classmethod

@@ -33,7 +33,7 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-from floquet_breathers.model.params import LatticeParams
+from floquet_breathers.model.params import LatticeParams, require_params
 from floquet_breathers.orbits.problem import ProblemError
 
 #: Relative tolerance of ``h N / (2 pi)`` being an integer (h is then snapped to 2 pi j/N).
@@ -129,9 +129,12 @@ class TravelingProblem:
     T_F: float
 
     def __post_init__(self) -> None:
-        if not isinstance(self.params, LatticeParams):
-            raise ProblemError(f"params must be a LatticeParams, got {type(self.params).__name__}")
-        step = _integer("step", self.step)
+        require_params(self.params)
+        if not self.params.is_periodic:
+            raise ProblemError(f"a traveling breather needs a ring (boundary='periodic'), got "
+                               f"boundary={self.params.boundary!r}: with free or fixed ends the "
+                               "shift S_s of the orbit is not a symmetry of the lattice")
+        step = _integer("step", self.step)  # (0: the stationary limit, is_stationary)
         m_b = _integer("m_b", self.m_b, minimum=1)
         m_m = _integer("m_m", self.m_m)
         try:
@@ -355,8 +358,9 @@ def commensurate_sets(N: int, h: float, V_b: float, omega_i: float,
             raise ProblemError(f"{name} must be a positive number, got {value!r}")
     if Omega is not None and not (math.isfinite(Omega) and Omega > 0):
         raise ProblemError(f"Omega must be a positive number, got {Omega!r}")
-    if int(max_step) < 1:
-        raise ProblemError(f"max_step must be >= 1, got {max_step!r}")
+    if not 1 <= int(max_step) <= int(N):
+        raise ProblemError(f"max_step must be in 1..N = {int(N)} (on a ring a step s > N is "
+                           f"the step s - N), got {max_step!r}")
     found: list[CommensurateSet] = []
 
     def add(step: int, m_b: int, mm: int, t_f: float) -> None:

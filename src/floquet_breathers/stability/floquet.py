@@ -36,7 +36,7 @@ from floquet_breathers.integrators import (
     resolved_steps,
     symplecticity_error,
 )
-from floquet_breathers.model.params import LatticeParams
+from floquet_breathers.model.params import LatticeParams, require_params
 from floquet_breathers.orbits.breather import Breather
 from floquet_breathers.stability.classify import (
     classify_mu,
@@ -124,8 +124,7 @@ def whole_modulation_periods(params: LatticeParams, period: float, tol: float = 
 
 def _validate(params: LatticeParams, t0: float, period: float, n_steps: int | None,
               symmetry: str | None, shift: int = 0) -> int:
-    if not isinstance(params, LatticeParams):
-        raise TypeError(f"params must be a LatticeParams, got {type(params).__name__}")
+    require_params(params)
     if not (isinstance(period, int | float | np.floating) and math.isfinite(period)
             and period > 0):
         raise ValueError(f"period must be a positive finite number, got {period!r}")
