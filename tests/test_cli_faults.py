@@ -234,3 +234,73 @@ def test_reproduce_killed_inside_the_panorama_resumes_its_branches(tmp_path):
     for key in ours:
         np.testing.assert_array_equal(ours[key], theirs[key])
     assert leftovers(tmp_path) == []
+
+
+# -- a system-wide install: read-only package folder and HOME --------------------------------
+#: Run in a fresh interpreter: numba's own cache places (beside the source, ~/.cache/numba)
+#: fail as on a read-only install (their write probe raises PermissionError; as root,
+#: file modes would not stop the writes), then the command runs.
+READ_ONLY_INSTALL = r"""
+import sys, tempfile
+from numba.core import caching
+
+def refuse(self):
+    raise PermissionError(13, "Permission denied", self.get_cache_path())
+
+caching.InTreeCacheLocator.ensure_cache_path = refuse
+caching.UserWideCacheLocator.ensure_cache_path = refuse
+if sys.argv[1] == "nothing-writable":
+    tempfile.gettempdir = lambda: sys.argv[2] + "/afile/tmp"  # under a file: not creatable
+
+# the simulation reproduces the failure: a plain cached function cannot be declared
+from numba import njit
+try:
+    njit(cache=True)(lambda x: x + 1)
+except RuntimeError as exc:
+    assert "no locator available" in str(exc), exc
+    print("plain numba:", exc, file=sys.stderr)
+else:
+    raise SystemExit("the simulation did not reproduce the read-only install")
+
+from floquet_breathers.cli.main import main
+from numba.core import config
+code = main(sys.argv[3:])
+print("cache dir:", config.CACHE_DIR, file=sys.stderr)
+sys.exit(code)
+"""
+
+
+def _read_only_run(tmp_path: Path, case: str, argv: list[str]) -> subprocess.CompletedProcess:
+    (tmp_path / "afile").write_text("x")
+    env = {**os.environ, "XDG_CACHE_HOME": str(tmp_path / ("afile/xdg" if case ==
+                                                              "nothing-writable" else "xdg"))}
+    env.pop("NUMBA_CACHE_DIR", None)
+    return subprocess.run([sys.executable, "-c", READ_ONLY_INSTALL, case, str(tmp_path), *argv],
+                          cwd=tmp_path, env=env, capture_output=True, text=True, timeout=600)
+
+
+def test_read_only_install_caches_kernels_in_the_user_cache(tmp_path):
+    done = _read_only_run(tmp_path, "user-cache", ["params"])
+    assert done.returncode == 0, done.stderr
+    assert "no locator available" in done.stderr  # what a plain cached function meets
+    folder = tmp_path / "xdg" / "floquet-breathers" / "numba"
+    notes = [line for line in done.stderr.splitlines() if line.startswith("note: numba")]
+    assert len(notes) == 1 and f"caching them in {folder}" in notes[0], done.stderr
+    assert f"cache dir: {folder}" in done.stderr and folder.is_dir()
+    assert "Traceback" not in done.stderr
+
+
+def test_read_only_install_without_any_writable_folder_runs_uncached(tmp_path):
+    done = _read_only_run(tmp_path, "nothing-writable", ["params"])
+    assert done.returncode == 0, done.stderr
+    assert "note: numba finds no writable cache folder" in done.stderr, done.stderr
+    assert "Traceback" not in done.stderr
+
+
+@pytest.mark.slow
+def test_read_only_install_simulates_with_uncached_kernels(tmp_path):
+    done = _read_only_run(tmp_path, "nothing-writable",
+                          ["simulate", "--N", "8", "--t-final", "1", "--json", "--no-progress"])
+    assert done.returncode == 0, done.stderr
+    summary = json.loads(done.stdout)
+    assert summary["steps"] > 0 and summary["max_relative_K_error"] < 1e-6

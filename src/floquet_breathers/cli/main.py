@@ -41,7 +41,7 @@ from floquet_breathers.cli.common import (
     explicit_dests,
     notify,
 )
-from floquet_breathers.integrators import IntegrationBlowUp, threads
+from floquet_breathers.integrators import IntegrationBlowUp, numba_cache, threads
 from floquet_breathers.io.lock import LockBusy, OutputLock
 
 #: Subcommand modules of this package; each defines ``register(subparsers)`` which adds
@@ -170,6 +170,8 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     args.argv = argv
     args.explicit = explicit_dests(args.commands[args.command], argv)
+    if numba_cache.NOTE:  # a read-only install: where the compiled kernels are kept
+        notify(args, numba_cache.NOTE)
     outputs = _Outputs(args)
     previous = None
     try:

@@ -43,12 +43,17 @@ from numba import cfunc, njit, prange
 from numba.core.dispatcher import Dispatcher
 from numba.core.errors import NumbaExperimentalFeatureWarning
 
+from floquet_breathers.integrators import numba_cache
 from floquet_breathers.model.potentials import (
     KIND_CANTILEVER,
     KIND_MORSE,
     KIND_POLY,
     KIND_SINE_GORDON,
 )
+
+#: Whether the kernels use numba's disk cache: True unless no cache folder is writable
+#: (:mod:`floquet_breathers.integrators.numba_cache`, a read-only system-wide install).
+KERNEL_CACHE = numba_cache.configure(__file__)
 
 # The user-potential slots hold first-class functions (cfunc pointers for the built-in
 # shapes' placeholders); numba labels them experimental at every compilation.
@@ -66,7 +71,7 @@ MODEL_FIELDS = ("kind", "coef", "a", "c", "b0", "b1", "omega", "cos_alpha", "sin
                 "user_value", "user_slope", "user_curvature")
 
 
-@cfunc("float64(float64)", cache=True)
+@cfunc("float64(float64)", cache=KERNEL_CACHE)
 def no_user_function(x):  # pragma: no cover - a placeholder, never called by the kernels
     """Placeholder for the user-potential slots of built-in potentials."""
     return 0.0
@@ -83,7 +88,7 @@ _TWO_OVER_PI = 6.36619772367581382433e-01
 _ROUNDER = 6755399441055744.0  # 1.5 * 2^52: x + it - it rounds x to an integer
 
 
-@njit(cache=True, inline="always")
+@njit(cache=KERNEL_CACHE, inline="always")
 def sincos(x):
     """(sin x, cos x) in one go, to about one ulp, for the sine-Gordon shape.
 
@@ -110,7 +115,7 @@ def sincos(x):
             cos_sign * ((1.0 - swap) * c + swap * s))
 
 
-@njit(cache=True, inline="always")
+@njit(cache=KERNEL_CACHE, inline="always")
 def _shape_terms(kind, coef, un, user_value, user_slope, user_curvature, need_value=True,
                  need_curvature=True):
     """(G'(u), G(u), G''(u)) of the on-site shape at displacement ``un``.
@@ -152,7 +157,7 @@ def _shape_terms(kind, coef, un, user_value, user_slope, user_curvature, need_va
             user_curvature(un) if need_curvature else 0.0)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=KERNEL_CACHE, inline="always")
 def _bond_terms(r, kappa, eps, alpha3, beta4, cos_beta_b, sin_beta_b, c_om, s_om):
     """(W'(r), W''(r), kappa eps sin theta_b, kappa eps cos theta_b) of one bond."""
     k = kappa
@@ -172,7 +177,7 @@ def _bond_terms(r, kappa, eps, alpha3, beta4, cos_beta_b, sin_beta_b, c_om, s_om
     return f, stiff, k_sin, k_cos
 
 
-@njit(cache=True, inline="always")
+@njit(cache=KERNEL_CACHE, inline="always")
 def _neighbours(u, n, n_sites, boundary):
     """(u_{n-1}, u_{n+1}) with the ends' ghost values: the ring's other end, the clamped
     value 0, or u_n itself at a free end (a bond of zero stretch, i.e. no bond)."""
@@ -196,7 +201,7 @@ def _neighbours(u, n, n_sites, boundary):
     return left, right
 
 
-@njit(cache=True, inline="always")
+@njit(cache=KERNEL_CACHE, inline="always")
 def _onsite_terms(kind, coef, un, cos_th, sin_th, a, c, b0, b1, user, need_curvature=True):
     """On-site force ``-dV_n/du``, ``(dV_n/dt) / Omega``, ``d2V_n/du2``,
     ``(d2V_n/(du dt)) / Omega`` and ``(d2V_n/dt2) / Omega^2`` at ``un`` (the curvature
@@ -218,7 +223,7 @@ def _onsite_terms(kind, coef, un, cos_th, sin_th, a, c, b0, b1, user, need_curva
 STATE_BLOCK_SITES = 2048
 
 
-@njit(cache=True, inline="always")
+@njit(cache=KERNEL_CACHE, inline="always")
 def _site_force(un, left, right, cos_alpha_n, sin_alpha_n, cos_beta_l, sin_beta_l, cos_beta_r,
                 sin_beta_r, c_om, s_om, simple_bonds, kind, coef, a, c, b0, b1, user, kappa, eps,
                 alpha3, beta4):
@@ -487,8 +492,8 @@ def _twin(function: Any, name: str, names: dict[str, Any] | None = None) -> Any:
     return twin
 
 
-evolve_tangent = njit(cache=True)(_evolve_tangent)
-evolve_tangent_threaded = njit(cache=True, parallel=True)(
+evolve_tangent = njit(cache=KERNEL_CACHE)(_evolve_tangent)
+evolve_tangent_threaded = njit(cache=KERNEL_CACHE, parallel=True)(
     _twin(_evolve_tangent, "_evolve_tangent_threaded"))
 
 #: Empty sample buffers (no sampling).
@@ -496,7 +501,7 @@ NO_SAMPLES = np.empty((0, 0))
 NO_ENERGIES = np.empty(0)
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=KERNEL_CACHE, parallel=True)
 def evolve_tangent_blocks(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt, n_steps, kick,
                           drift, stage_time, fsal, model, n_blocks):
     """:func:`evolve_tangent` with the tangent columns split into ``n_blocks`` blocks run
@@ -537,7 +542,7 @@ def evolve_tangent_blocks(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt
     energy[0] = energies[0]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=KERNEL_CACHE, inline="always")
 def _bond_energy(r, kappa, eps, alpha3, beta4, cos_beta_b, sin_beta_b, c_om, s_om):
     """``W_b = kappa_b r^2/2 + alpha3 r^3/3 + beta4 r^4/4`` of one bond."""
     k = kappa
@@ -595,12 +600,12 @@ def _sample_energies(u, p, times, model, local, want_local):
     return total
 
 
-sample_energies = njit(cache=True)(_sample_energies)
-sample_energies_threaded = njit(cache=True, parallel=True)(
+sample_energies = njit(cache=KERNEL_CACHE)(_sample_energies)
+sample_energies_threaded = njit(cache=KERNEL_CACHE, parallel=True)(
     _twin(_sample_energies, "_sample_energies_threaded"))
 
 
-@njit(cache=True, inline="always")
+@njit(cache=KERNEL_CACHE, inline="always")
 def _stage_weight(kick, i, k, n_steps, fsal):
     """Kick weight of stage ``i`` of step ``k`` (FSAL: the last kick of a step merged with
     the first of the next), as in :func:`_evolve_tangent`."""
@@ -613,7 +618,7 @@ def _stage_weight(kick, i, k, n_steps, fsal):
     return w
 
 
-@njit(cache=True)
+@njit(cache=KERNEL_CACHE)
 def record_curvatures(u, p, energy, t0, dt, n_steps, kick, drift, stage_time, fsal, model,
                       curvatures):
     """Advance the state like :func:`evolve_tangent` and store, at every kick, the on-site
@@ -654,7 +659,7 @@ def record_curvatures(u, p, energy, t0, dt, n_steps, kick, drift, stage_time, fs
     return row
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=KERNEL_CACHE, parallel=True)
 def replay_tangent(curvatures, du, dp, dt, n_steps, kick, drift, fsal, kappa, boundary,
                    n_blocks):
     """Move tangent columns (in place) with the kicks and drifts of the orbit whose
