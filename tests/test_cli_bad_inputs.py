@@ -51,6 +51,19 @@ def files(tmp_path_factory):
     continue_in_parameter(half, "wb", 0.97, ContinuationOptions(step=0.005, events=False)
                           ).save(folder / "noevents.h5")
     (folder / "afile").write_text("x")
+    import shutil
+
+    import h5py
+
+    shutil.copy(folder / "breather.h5", folder / "partial.h5")  # 6 of its 12 sites
+    with h5py.File(folder / "partial.h5", "a") as handle:
+        for name in ("u0", "p0"):
+            values = handle[name][:6]
+            del handle[name]
+            handle[name] = values
+    np.savez(folder / "text.npz", u0=np.array(["a", "b", "c"]), p0=np.zeros(3))
+    np.savez(folder / "two.npz", u0=np.zeros((2, 16)), p0=np.zeros((2, 16)))
+    np.savez(folder / "complex.npz", u0=np.zeros(16) + 1j, p0=np.zeros(16))
     return folder
 
 
@@ -336,6 +349,19 @@ def _cases(f: Path) -> list[tuple[list[str], str]]:
         (["traveling", "--step", "0", "--mb", "1", "--TF", "10"], "--step 0: need a nonzero"),
         (["traveling", "--boundary", "free", "--mb", "1", "--TF", "10"],
          "--boundary free: a traveling breather needs a ring"),
+        # -- misleading messages ---------------------------------------------------------
+        (["simulate", "--init", str(f / "branch.h5")], "a 'Branch' file whose u0 holds"),
+        (["simulate", "--init", str(f / "branch.h5"), "--N", "36"], "not one breather"),
+        (["thermalize", "--breather", str(f / "branch.h5")], "not one breather"),
+        (["simulate", "--init", str(f / "partial.h5"), "--N", "12"],
+         "holds 6 of the 12 sites of its lattice"),
+        (["simulate", "--init", str(f / "text.npz"), "--N", "3"], "not real numbers"),
+        (["simulate", "--init", str(f / "complex.npz"), "--N", "16"], "complex128 values"),
+        (["simulate", "--init", str(f / "two.npz"), "--N", "16"], "has shape (2, 16)"),
+        (["simulate", "--N", "16", "--init", str(f / "breather.h5")], "pass --N 12"),
+        (["simulate", "--tol", "1e-30", "--t-final", "1"], "below the round-off of K"),
+        (["breather", "--d0", "1e300"], "d0 must be > 0 and <= 1e+100"),
+        (["params", "--d0", "1e-300"], "(a scaled quantity divides by zero)"),
         # -- a Dask scheduler that cannot work --------------------------------------------
         (["panorama", "--out", "pan", "--scheduler", "bogus"], "--scheduler 'bogus': write"),
         (["stability-map", "--out", "m", "--scheduler", "tcp://127.0.0.1:1"],
@@ -389,3 +415,21 @@ def test_the_real_command_exits_2_with_one_line(argv, tmp_path):
     assert done.stderr.count("\n") == 1 and done.stderr.startswith("error:")
     assert done.stdout == ""
     assert _listing(tmp_path) == ["adir"]
+
+
+def test_failed_linear_algebra_is_a_status_not_its_raw_text(monkeypatch, tmp_path, capsys):
+    """numpy's LinAlgError ("SVD did not converge") is a ValueError whose text names no
+    cause: the command says what happened and what to try, exit 2."""
+    import floquet_breathers.cli.breather_cmd as breather_cmd
+
+    def fails(*args, **kwargs):
+        raise np.linalg.LinAlgError("SVD did not converge")
+
+    monkeypatch.setattr(breather_cmd, "find_breather", fails)
+    monkeypatch.chdir(tmp_path)
+    code = main(["breather", "--N", "12", "--out", "b.h5", "--quiet"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1
+    assert err[0].startswith("error: the linear algebra of the solve failed (SVD did not "
+                             "converge)") and "try a smaller step" in err[0]
+    assert _listing(tmp_path) == []

@@ -26,6 +26,8 @@ import traceback
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from floquet_breathers import __version__
 from floquet_breathers.cli.common import (
     CommandError,
@@ -184,6 +186,11 @@ def main(argv: list[str] | None = None) -> int:
         outputs.check()
         outputs.lock()
         return int(args.func(args) or 0)
+    except np.linalg.LinAlgError as exc:  # (a ValueError, but its text says nothing useful)
+        print(f"error: the linear algebra of the solve failed ({exc}): its matrices hold "
+              "non-finite or extreme numbers; nothing reported as ok; try a smaller step "
+              "(--dt-max or --dt), less extreme parameters or another seed", file=sys.stderr)
+        return EXIT_REFUSED
     except (CommandError, NumericalTrouble, ValueError, LockBusy, IntegrationBlowUp) as exc:
         # ValueError covers ParameterError and the library's input checks: their messages
         # name the bad input and the fix, so no traceback is shown; a blow-up's message

@@ -57,7 +57,9 @@ def run(args: argparse.Namespace) -> int:
         with np.errstate(all="ignore"):
             model = scale(lab)
     except (OverflowError, ZeroDivisionError) as exc:
-        raise CommandError(f"these lab values overflow the scaled model ({exc}); {advice}"
+        kind = ("a scaled quantity divides by zero" if isinstance(exc, ZeroDivisionError)
+                else "a scaled quantity exceeds the floating-point range")
+        raise CommandError(f"these lab values overflow the scaled model ({kind}); {advice}"
                            ) from None
     if not model.is_finite:
         bad = [k for k, v in asdict(model).items() if not math.isfinite(v)]

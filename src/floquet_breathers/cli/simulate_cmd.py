@@ -117,7 +117,7 @@ def read_initial_file(init: str) -> InitialState:
             raise CommandError(f"--init {path}: not a readable .npz file ({exc})") from None
         if "u0" not in arrays or "p0" not in arrays:
             raise CommandError(f"--init {path}: holds no u0 and p0 arrays to start from")
-        return InitialState(np.asarray(arrays["u0"], float), np.asarray(arrays["p0"], float))
+        return InitialState(*(_state_array(path, name, arrays[name]) for name in ("u0", "p0")))
     try:
         arrays, _, attrs = read_result(path)
     except ResultFileError as exc:
@@ -134,6 +134,17 @@ def read_initial_file(init: str) -> InitialState:
     raise CommandError(f"--init {path}: holds no u0/p0 (or u/p) arrays to start from")
 
 
+def _state_array(path: Path, name: str, array: np.ndarray) -> np.ndarray:
+    """``array`` of an .npz file as one real state of the lattice (one value per site)."""
+    if array.dtype.kind not in "biuf":
+        raise CommandError(f"--init {path}: {name} holds {array.dtype} values, not real "
+                           "numbers; save the state as a float array")
+    if array.ndim != 1:
+        raise CommandError(f"--init {path}: {name} has shape {array.shape}, not one value per "
+                           "site; save one state (a 1-D array of N values)")
+    return np.asarray(array, dtype=float)
+
+
 def initial_state(params: LatticeParams, init: str, amplitude: float, seed: int,
                   state: InitialState | None = None) -> tuple[np.ndarray, np.ndarray]:
     """The initial (u0, p0) named by ``--init`` (``state``: what the file held)."""
@@ -147,9 +158,15 @@ def initial_state(params: LatticeParams, init: str, amplitude: float, seed: int,
         return np.zeros(n), rng.uniform(-amplitude, amplitude, n)
     state = state or read_initial_file(init)
     u0, p0 = state.u0, state.p0
+    size = np.size(u0)
+    if state.params is not None and (size != state.params.N or np.size(p0) != size):
+        # a partial record (--sites, or u without p): no --N makes it a whole state
+        raise CommandError(f"--init {init}: holds {size} of the {state.params.N} sites of its "
+                           "lattice (a partial record), not a whole state; pass a file with "
+                           "u and p of every site (simulate --out without --sites)")
     if np.shape(u0) != (n,) or np.shape(p0) != (n,):
-        raise CommandError(f"--init {init}: its state has N = {np.size(u0)} sites but --N is "
-                           f"{n}; pass --N {np.size(u0)}")
+        raise CommandError(f"--init {init}: its state has N = {size} sites but --N is {n}; "
+                           f"pass --N {size}")
     return np.asarray(u0, float), np.asarray(p0, float)
 
 

@@ -122,12 +122,12 @@ def resolved_steps(params: LatticeParams, duration: float, dt_max: float, even: 
                          f"{duration!r}")
     needed, why = required_steps(params, duration, dt_max)
     if needed > MAX_STEPS:
-        advice = ("the duration is too long for this step: a shorter period (a ratio with a "
-                  "smaller m_b) or a larger dt_max" if why.startswith("dt") else
-                  "the modulation or the lattice is too fast for this duration: a slower "
-                  "modulation (another ratio), a softer lattice or a shorter run")
+        advice = ("the duration is too long for this step: choose a shorter period (a ratio "
+                  "with a smaller m_b) or a larger dt_max" if why.startswith("dt") else
+                  "the modulation or the lattice is too fast for this duration: choose a "
+                  "slower modulation (another ratio), a softer lattice or a shorter run")
         raise ValueError(f"{what} over t = {duration:.4g} needs {needed:.3g} time steps ({why}), "
-                         f"more than the limit {MAX_STEPS:.0e}; choose {advice}")
+                         f"more than the limit {MAX_STEPS:.0e}; {advice}")
     n = max(1, math.ceil(needed - 1e-9))
     if even:
         n += n % 2

@@ -127,6 +127,9 @@ def dt_for_tolerance(params: LatticeParams, u0, p0, tol: float = DEFAULT_TOL, t0
     """
     if not (isinstance(tol, int | float) and math.isfinite(tol) and 0 < tol < 1):
         raise ValueError(f"tol must be a number in (0, 1), got {tol!r}")
+    if tol < ROUND_OFF:  # refused before any probe: no step can reach it or show it reached
+        raise ValueError(f"tol = {tol:g} is below the round-off of K ({ROUND_OFF:g}): no step "
+                         f"reaches it; give a tolerance >= {ROUND_OFF:g}")
     chosen = get_scheme(scheme)
     u0 = np.asarray(u0, dtype=float)
     p0 = np.asarray(p0, dtype=float)

@@ -70,6 +70,8 @@ BOUNDARIES = ("periodic", "free", "fixed")
 PAPER_KAPPA = 0.0052
 PAPER_D0 = 2.1087
 PAPER_D2 = 0.6996
+#: Largest d0: d0^3 (and so d1 = 1/d0^3) stays inside the floating-point range.
+MAX_D0 = 1e100
 
 
 class ParameterError(ValueError):
@@ -173,7 +175,8 @@ class LatticeParams:
                      "coupling_alpha", "coupling_beta"):
             object.__setattr__(self, name, _finite(name, getattr(self, name)))
         _require(self.kappa >= 0, f"kappa must be >= 0, got {self.kappa}")
-        _require(self.d0 > 0, f"d0 must be > 0, got {self.d0}")
+        _require(0 < self.d0 <= MAX_D0, f"d0 must be > 0 and <= {MAX_D0:g} (d1 = 1/d0^3 and "
+                 f"d0^3 must be numbers), got {self.d0}")
         _require(self.d2 >= 0, f"d2 must be >= 0 (relative AC amplitude), got {self.d2}")
         _require(self.omega0 > 0, f"omega0 must be > 0, got {self.omega0}")
         _require(self.Omega >= 0, f"Omega must be >= 0, got {self.Omega}")

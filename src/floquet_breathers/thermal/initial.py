@@ -221,6 +221,13 @@ def load_breather_state(path: str | os.PathLike[str]) -> BreatherState:
     if "u0" not in arrays or "p0" not in arrays:
         raise InitialStateError(f"{path}: holds no u0 / p0 datasets; pass a breather file "
                                 f"(found {sorted(arrays)})")
+    kind = attrs.get("kind", "result")
+    for name in ("u0", "p0"):
+        if np.ndim(arrays[name]) != 1:
+            raise InitialStateError(
+                f"{path}: a {kind!r} file whose {name} holds {np.shape(arrays[name])[0]} states "
+                f"(shape {np.shape(arrays[name])}), not one breather; pass a breather file "
+                "(e.g. from `floquet-breathers breather --out`)")
     params = None
     nested = parameters.get("params") if isinstance(parameters.get("params"), dict) else None
     for candidate in (parameters, nested):
