@@ -433,3 +433,24 @@ def test_failed_linear_algebra_is_a_status_not_its_raw_text(monkeypatch, tmp_pat
     assert err[0].startswith("error: the linear algebra of the solve failed (SVD did not "
                              "converge)") and "try a smaller step" in err[0]
     assert _listing(tmp_path) == []
+
+
+def test_a_non_finite_result_is_never_a_file_with_status_ok(monkeypatch, tmp_path, capsys):
+    """The analysis of a streamed thermal run turns non-finite (as P did when the energies'
+    squares overflowed): exit 2, one line, and the file's status says so."""
+    from floquet_breathers.thermal import ThermalRun
+
+    real = ThermalRun.summary
+
+    def overflowing(self, *args, **kwargs):
+        return {**real(self, *args, **kwargs), "mean_participation": float("nan")}
+
+    monkeypatch.setattr(ThermalRun, "summary", overflowing)
+    monkeypatch.chdir(tmp_path)
+    code = main(["thermalize", "--N", "18", "--t-therm", "10", "--t-record", "20", "--out",
+                 "t.h5", "--quiet", "--no-progress"])
+    err = [line for line in capsys.readouterr().err.splitlines() if line.strip()]
+    assert code == 2 and len(err) == 1 and err[0].startswith("error:"), err
+    assert "mean_participation" in err[0] and "t.h5 keeps the run with that status" in err[0]
+    status = ThermalRun.load(tmp_path / "t.h5").status
+    assert status.startswith("non-finite result:") and "mean_participation" in status

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 import math
+from pathlib import Path
+from typing import Any
 
 from floquet_breathers.cli.common import (
     NONNEGATIVE,
@@ -133,6 +135,23 @@ def stream_thermal_run(args: argparse.Namespace, path, params, setup: ThermalSet
     return k_error, time.perf_counter() - wall
 
 
+def require_finite_result(path: Path | None, what: str, value: Any, advice: str) -> None:
+    """:func:`require_finite` of a result derived from the run file ``path``; when it holds
+    non-finite numbers the file's status stops being ``ok`` (it says what was not finite),
+    so that no file of a failed analysis reads as a good run."""
+    try:
+        require_finite(what, value, advice)
+    except NumericalTrouble as exc:
+        if path is not None and Path(path).is_file():
+            import h5py
+
+            with h5py.File(path, "r+") as handle:
+                if str(handle.attrs.get("status", "ok")) == "ok":
+                    handle.attrs["status"] = f"non-finite result: {exc}"
+            raise NumericalTrouble(f"{exc}; {path} keeps the run with that status") from None
+        raise
+
+
 def add_thermal_outputs(parser: argparse.ArgumentParser, out) -> None:
     """--json, --wait-lock, --quiet, --no-progress of the thermal commands."""
     out.add_argument("--json", action="store_true", help="print a JSON summary")
@@ -208,8 +227,10 @@ def run_dispersion(args: argparse.Namespace) -> int:
     experiment = compare_with_theory(RecordInfo(params, setup, record, k_error, wall), dmap,
                                      args.theory, orders, w_range)
     summary = experiment.summary()
-    require_finite("the thermal run", {"summary": summary}, "use a smaller --dt")
-    require_finite("the dispersion map", experiment.map.intensity, "use a smaller --dt")
+    require_finite_result(args.save_run, "the thermal run", {"summary": summary},
+                          "use a smaller --dt")
+    require_finite_result(args.save_run, "the dispersion map", experiment.map.intensity,
+                          "use a smaller --dt")
     if args.out is not None:
         experiment.map.save(args.out)
         summary["out"] = str(args.out)

@@ -23,6 +23,7 @@ from floquet_breathers.cli.dispersion_cmd import (
     add_run_arguments,
     add_thermal_outputs,
     check_thermal_run,
+    require_finite_result,
     setup_from_args,
     stream_thermal_run,
 )
@@ -175,7 +176,8 @@ def run_thermalize(args: argparse.Namespace) -> int:
     outside = run.has_core
     test = run.exponential_test(outside_core=outside, method=args.test, bins=args.bins)
     summary = {**run.summary(), "test": test.summary()}
-    require_finite("the thermal diagnostics", summary, "use a longer --t-record or more sites")
+    require_finite_result(args.out, "the thermal diagnostics", summary,
+                          "use a longer --t-record, more sites or a smaller --kinetic-energy")
     if args.out is not None:
         summary["out"] = str(args.out)
     if args.plot is not None:
