@@ -362,6 +362,7 @@ def _cases(f: Path) -> list[tuple[list[str], str]]:
         (["simulate", "--tol", "1e-30", "--t-final", "1"], "below the round-off of K"),
         (["breather", "--d0", "1e300"], "d0 must be > 0 and <= 1e+100"),
         (["params", "--d0", "1e-300"], "(a scaled quantity divides by zero)"),
+        (["bands", "--Omega", "1e-300", "--delta", "0.05"], "(here: --harmonics M)"),
         # -- a Dask scheduler that cannot work --------------------------------------------
         (["panorama", "--out", "pan", "--scheduler", "bogus"], "--scheduler 'bogus': write"),
         (["stability-map", "--out", "m", "--scheduler", "tcp://127.0.0.1:1"],

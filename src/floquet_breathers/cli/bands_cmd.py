@@ -141,8 +141,9 @@ def check_bands_budget(args: argparse.Namespace, nq: int) -> int | None:
         try:
             harmonics = suggest_harmonics(args.delta, args.Omega, args.omega0, args.kappa,
                                           epsilon=args.coupling_epsilon)
-        except ValueError:
-            return None  # floquet_bloch_bands says why and what to pass
+        except ValueError as exc:  # the library's advice names its argument, not the flag
+            raise CommandError(f"--Omega {args.Omega:g}: {exc} (here: --harmonics M)"
+                               ) from None
     if harmonics is not None:
         dim = 2 * (2 * harmonics + 1)
         check_budget(f"the exact bands with M = {harmonics} harmonics at {nq} wave numbers",
