@@ -304,3 +304,24 @@ def test_read_only_install_simulates_with_uncached_kernels(tmp_path):
     assert done.returncode == 0, done.stderr
     summary = json.loads(done.stdout)
     assert summary["steps"] > 0 and summary["max_relative_K_error"] < 1e-6
+
+
+def test_a_damaged_failure_record_does_not_stop_the_sweep(tmp_path, capsys):
+    """A ``<key>.failed.json`` cut short (a kill while it was written by an older version,
+    a full disk) is reported as unreadable, not as a raw JSON decoder error."""
+    from floquet_breathers.cli.main import main
+    from floquet_breathers.sweeps.jobs import failure_message
+
+    argv = ["panorama", "--mm", "2", "--family", "in", "--N", "12", "--wb-min", "0.975",
+            "--wb-max", "0.98", "--step", "0.005", "--workers", "0", "--out",
+            str(tmp_path / "pan"), "--quiet", "--json"]
+    assert main(argv) == 0
+    capsys.readouterr()
+    (tmp_path / "pan" / "mb10_mm02_in.h5").unlink()
+    record = tmp_path / "pan" / "mb10_mm02_in.failed.json"
+    record.write_text('{"error": "Newton fail')
+    assert "cannot be read" in failure_message(record)
+    assert main([*argv, "--no-retry"]) == 0  # (skipped, as --no-retry asks)
+    out = json.loads(capsys.readouterr().out)
+    assert out["missing"] == ["mb10_mm02_in"]
+    assert "cannot be read" in out["failures"]["mb10_mm02_in"]

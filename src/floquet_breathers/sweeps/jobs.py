@@ -101,6 +101,16 @@ def failure_path(out_dir: str | os.PathLike[str], key: str) -> Path:
     return Path(out_dir) / f"{key}.failed.json"
 
 
+def failure_message(path: str | os.PathLike[str]) -> str:
+    """The error recorded in a job's ``<key>.failed.json``; a record that cannot be read
+    (damaged, cut short) says so instead of stopping the whole sweep."""
+    try:
+        record = json.loads(Path(path).read_text())
+        return str(record.get("error", "")) if isinstance(record, dict) else str(record)
+    except (OSError, ValueError) as exc:
+        return f"the failure record {path} cannot be read ({type(exc).__name__}); delete it"
+
+
 def is_done(out_dir: str | os.PathLike[str], key: str) -> bool:
     """True when the job's result file exists and is a readable HDF5 file."""
     path = result_path(out_dir, key)
@@ -128,6 +138,6 @@ def load_dict_result(path: str | os.PathLike[str]) -> dict[str, Any]:
     return {**scalars, **arrays}
 
 
-__all__ = ["DICT_KIND", "Job", "SweepError", "check_jobs", "claim_folder", "failure_path",
-           "is_done",
+__all__ = ["DICT_KIND", "Job", "SweepError", "check_jobs", "claim_folder", "failure_message",
+           "failure_path", "is_done",
            "load_dict_result", "result_path", "save_result"]

@@ -38,6 +38,7 @@ from floquet_breathers.sweeps.jobs import (
     Job,
     SweepError,
     claim_folder,
+    failure_message,
     failure_path,
     result_path,
 )
@@ -267,7 +268,7 @@ class Panorama:
                 missing.append(key)
                 fail = failure_path(out_dir, key)
                 if fail.exists():
-                    failures[key] = str(json.loads(fail.read_text()).get("error", ""))
+                    failures[key] = failure_message(fail)
         return cls.from_branches(spec, found, tuple(missing), failures)
 
     def counts(self) -> dict[str, dict[str, int]]:
