@@ -110,3 +110,27 @@ def test_bad_input_is_refused_before_computing(argv, message, capsys, tmp_path):
     code, stdout, err = run(capsys, "traveling", *flags, "--out", str(out))
     assert code == 2 and message in err and not out.exists() and stdout == ""
     assert err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_non_finite_spectrum_writes_no_orbit_file(monkeypatch, capsys, tmp_path):
+    """Multipliers that are not finite are numerical trouble (exit 2, one line), and no orbit
+    file is written as if the run were good."""
+    import dataclasses
+
+    import floquet_breathers.continuation as continuation
+
+    real = continuation.traveling_spectrum
+
+    def overflowing(orbit):
+        spectrum = real(orbit)
+        return dataclasses.replace(spectrum, multipliers=np.full_like(spectrum.multipliers,
+                                                                      np.nan))
+
+    monkeypatch.setattr(continuation, "traveling_spectrum", overflowing)
+    out = tmp_path / "t.h5"
+    code, stdout, err = run(capsys, *EXAMPLE, "--d2", "0", "--json", "--out", str(out),
+                            "--quiet")
+    lines = [line for line in err.splitlines() if line.strip()]
+    assert code == 2 and stdout == "" and len(lines) == 1, err
+    assert lines[0].startswith("error: the orbit holds non-finite numbers (multipliers")
+    assert not out.exists()

@@ -21,6 +21,7 @@ from floquet_breathers.cli.common import (
     not_computed_as_null,
     params_from_args,
     print_json,
+    require_finite,
 )
 from floquet_breathers.cli.main import CommandError
 from floquet_breathers.integrators import DEFAULT_SCHEME, SCHEMES
@@ -250,6 +251,9 @@ def run_traveling(args: argparse.Namespace) -> int:
         report["status"] = {"converged": False, "reason": info.get("reason", ""),
                             "advice": ["the last orbit reached is reported (its parameters "
                                        "differ from the target)"]}
+    # nothing non-finite is written as a converged orbit (the JSON refuses it too)
+    require_finite("the orbit", {"u0": orbit.u0, "p0": orbit.p0, "multipliers":
+                                 orbit.multipliers}, "try a smaller --dt-max or another seed")
     files = {}
     if args.out is not None:
         orbit.save(args.out)
