@@ -135,3 +135,14 @@ def test_commensurate_sets_refuse_steps_beyond_the_ring():
     assert rows and all(1 <= r.step <= 8 for r in rows)
     with pytest.raises(ProblemError, match="max_step must be in 1..N = 8"):
         commensurate_sets(8, 0.0, 0.1, 0.9, max_step=10**9)
+
+
+def test_describe_free_of_an_orbit_whose_null_space_was_not_analysed():
+    """An orbit the search stopped with (no null-space analysis) is described, not a
+    KeyError ('time shift') in every summary and JSON of `traveling`."""
+    from floquet_breathers.orbits.traveling import describe_free
+
+    assert "not analysed" in describe_free({}, 1)
+    assert "isolated" in describe_free({}, 0)
+    full = describe_free({"time shift": 0.9, "translation": 0.1, "explained": 1.0}, 1)
+    assert "time shift 0.90" in full and "translation 0.10" in full

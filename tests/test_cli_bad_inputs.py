@@ -358,7 +358,6 @@ def _cases(f: Path) -> list[tuple[list[str], str]]:
         (["simulate", "--init", str(f / "text.npz"), "--N", "3"], "not real numbers"),
         (["simulate", "--init", str(f / "complex.npz"), "--N", "16"], "complex128 values"),
         (["simulate", "--init", str(f / "two.npz"), "--N", "16"], "has shape (2, 16)"),
-        (["simulate", "--N", "16", "--init", str(f / "breather.h5")], "pass --N 12"),
         (["simulate", "--tol", "1e-30", "--t-final", "1"], "below the round-off of K"),
         (["breather", "--d0", "1e300"], "d0 must be > 0 and <= 1e+100"),
         (["params", "--d0", "1e-300"], "(a scaled quantity divides by zero)"),

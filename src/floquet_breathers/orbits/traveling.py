@@ -131,6 +131,8 @@ def describe_free(fractions: dict[str, float], count: int) -> str:
     """Words for :func:`free_directions`."""
     if count == 0:
         return "no near-null direction: the orbit is isolated"
+    if not {"time shift", "translation", "explained"} <= set(fractions):
+        return f"{count} near-null direction(s) (not analysed: the solve stopped before)"
     parts = [f"{name} {fractions[name]:.2f}" for name in ("time shift", "translation")]
     return (f"{count} near-null direction(s); share of each generator in them: "
             + ", ".join(parts) + f"; share of the null space spanned by time shift and "
