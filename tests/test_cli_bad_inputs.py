@@ -417,21 +417,25 @@ def test_the_real_command_exits_2_with_one_line(argv, tmp_path):
     assert _listing(tmp_path) == ["adir"]
 
 
-def test_failed_linear_algebra_is_a_status_not_its_raw_text(monkeypatch, tmp_path, capsys):
-    """numpy's LinAlgError ("SVD did not converge") is a ValueError whose text names no
-    cause: the command says what happened and what to try, exit 2."""
+@pytest.mark.parametrize("raised", [np.linalg.LinAlgError("SVD did not converge"),
+                                    ValueError("array must not contain infs or NaNs")])
+def test_failed_linear_algebra_is_a_status_not_its_raw_text(raised, monkeypatch, tmp_path,
+                                                            capsys):
+    """numpy's LinAlgError ("SVD did not converge") and scipy's finiteness check are
+    ValueErrors whose text names no cause: the command says what happened and what to
+    try, exit 2."""
     import floquet_breathers.cli.breather_cmd as breather_cmd
 
     def fails(*args, **kwargs):
-        raise np.linalg.LinAlgError("SVD did not converge")
+        raise raised
 
     monkeypatch.setattr(breather_cmd, "find_breather", fails)
     monkeypatch.chdir(tmp_path)
     code = main(["breather", "--N", "12", "--out", "b.h5", "--quiet"])
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2 and len(err) == 1
-    assert err[0].startswith("error: the linear algebra of the solve failed (SVD did not "
-                             "converge)") and "try a smaller step" in err[0]
+    assert err[0].startswith(f"error: the linear algebra of the solve failed ({raised})")
+    assert "try a smaller step" in err[0]
     assert _listing(tmp_path) == []
 
 

@@ -156,6 +156,22 @@ class _Outputs:
                 folder.rmdir()
 
 
+#: ValueErrors of numpy / scipy whose own text names no cause: non-finite or extreme
+#: numbers reached their linear algebra.
+_RAW_NUMERICAL = ("array must not contain infs or NaNs",)
+
+
+def _numerical_failure(exc: Exception) -> str | None:
+    """The message of a numerical failure raised by numpy / scipy themselves (a
+    LinAlgError such as "SVD did not converge", a check for non-finite input), or None
+    for the library's own messages (which name the input and the fix)."""
+    if not (isinstance(exc, np.linalg.LinAlgError) or str(exc) in _RAW_NUMERICAL):
+        return None
+    return (f"the linear algebra of the solve failed ({exc}): its matrices hold non-finite "
+            "or extreme numbers; nothing reported as ok; try a smaller step (--dt-max or "
+            "--dt), less extreme parameters or another seed")
+
+
 def _on_sigterm(signum: int, frame: Any) -> None:
     raise Terminated()
 
@@ -186,12 +202,11 @@ def main(argv: list[str] | None = None) -> int:
         outputs.check()
         outputs.lock()
         return int(args.func(args) or 0)
-    except np.linalg.LinAlgError as exc:  # (a ValueError, but its text says nothing useful)
-        print(f"error: the linear algebra of the solve failed ({exc}): its matrices hold "
-              "non-finite or extreme numbers; nothing reported as ok; try a smaller step "
-              "(--dt-max or --dt), less extreme parameters or another seed", file=sys.stderr)
-        return EXIT_REFUSED
     except (CommandError, NumericalTrouble, ValueError, LockBusy, IntegrationBlowUp) as exc:
+        numerical = _numerical_failure(exc)
+        if numerical is not None:
+            print(f"error: {numerical}", file=sys.stderr)
+            return EXIT_REFUSED
         # ValueError covers ParameterError and the library's input checks: their messages
         # name the bad input and the fix, so no traceback is shown; a blow-up's message
         # has the time and what to try.
