@@ -270,6 +270,43 @@ sys.exit(code)
 """
 
 
+@pytest.fixture
+def read_only_numba(monkeypatch):
+    """numba's own cache places refuse writes, as on a read-only install (in process)."""
+    from numba.core import caching, config
+
+    from floquet_breathers.integrators import numba_cache
+
+    def refuse(self):
+        raise PermissionError(13, "Permission denied", self.get_cache_path())
+
+    for locator in (caching.InTreeCacheLocator, caching.UserWideCacheLocator):
+        monkeypatch.setattr(locator, "ensure_cache_path", refuse)
+    monkeypatch.setattr(config, "CACHE_DIR", "")
+    monkeypatch.setattr(numba_cache, "NOTE", None)
+    return numba_cache
+
+
+def test_cache_fallback_order_on_a_read_only_install(read_only_numba, tmp_path, monkeypatch):
+    from numba.core import config
+
+    from floquet_breathers.integrators import kernels
+
+    (tmp_path / "afile").write_text("x")
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
+    assert read_only_numba.configure(kernels.__file__) is True
+    folder = tmp_path / "xdg" / "floquet-breathers" / "numba"
+    assert config.CACHE_DIR == str(folder) and folder.is_dir()
+    assert f"caching them in {folder}" in read_only_numba.NOTE
+    # neither the user cache nor the temporary folder: no disk cache, said so
+    monkeypatch.setattr(config, "CACHE_DIR", "")
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "afile" / "xdg"))
+    monkeypatch.setattr(read_only_numba.tempfile, "gettempdir",
+                        lambda: str(tmp_path / "afile" / "tmp"))
+    assert read_only_numba.configure(kernels.__file__) is False
+    assert config.CACHE_DIR == "" and "compiled in every run" in read_only_numba.NOTE
+
+
 def _read_only_run(tmp_path: Path, case: str, argv: list[str]) -> subprocess.CompletedProcess:
     (tmp_path / "afile").write_text("x")
     env = {**os.environ, "XDG_CACHE_HOME": str(tmp_path / ("afile/xdg" if case ==
@@ -279,6 +316,7 @@ def _read_only_run(tmp_path: Path, case: str, argv: list[str]) -> subprocess.Com
                           cwd=tmp_path, env=env, capture_output=True, text=True, timeout=600)
 
 
+@pytest.mark.slow
 def test_read_only_install_caches_kernels_in_the_user_cache(tmp_path):
     done = _read_only_run(tmp_path, "user-cache", ["params"])
     assert done.returncode == 0, done.stderr
@@ -290,6 +328,7 @@ def test_read_only_install_caches_kernels_in_the_user_cache(tmp_path):
     assert "Traceback" not in done.stderr
 
 
+@pytest.mark.slow
 def test_read_only_install_without_any_writable_folder_runs_uncached(tmp_path):
     done = _read_only_run(tmp_path, "nothing-writable", ["params"])
     assert done.returncode == 0, done.stderr
