@@ -337,7 +337,7 @@ def _cases(f: Path) -> list[tuple[list[str], str]]:
          "nested too deeply"),
         (["continue", "--wb-stop", "(" * 150 + "1" + ")" * 150], "nested too deeply"),
         # -- memory estimate before computing -----------------------------------------------
-        *[([cmd, *extra, "--N", "1e6"], "a shooting Newton step needs about")
+        *[([cmd, *extra, "--N", "1e6"], "--N 1000000: a shooting Newton step")
           for cmd, extra in (("breather", []), ("traveling", ["--mb", "1", "--TF", "10"]),
                              ("continue", ["--ratio", "10", "--wb-stop", "0.97"]),
                              ("panorama", ["--out", "pan"]), ("stability-map", ["--out", "m"]))],

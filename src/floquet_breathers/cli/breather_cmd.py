@@ -9,6 +9,7 @@ from typing import Any
 from floquet_breathers.cli.common import (
     COUNT,
     POSITIVE,
+    REDUCED_SHOOTING_MATRICES,
     SHOOTING_MATRICES,
     CommandError,
     add_lock_arguments,
@@ -161,7 +162,10 @@ def check_breather_budget(args: argparse.Namespace, wb: float, ratio: str, N: in
     """Refuse a breather whose dense Newton matrices (:func:`check_memory`) or Fourier
     system need too much memory, or whose common period too many steps (before any
     allocation)."""
-    check_memory(f"--N {N}: a shooting Newton step", N, dense_matrices=SHOOTING_MATRICES,
+    # (the reduced form, the default of a reversible problem, holds a quarter of it)
+    full = getattr(args, "form", "auto") == "full" or getattr(args, "h", 0.0) != 0.0
+    check_memory(f"--N {N}: a shooting Newton step ({'full' if full else 'reduced'} form)", N,
+                 dense_matrices=SHOOTING_MATRICES if full else REDUCED_SHOOTING_MATRICES,
                  fix="use a smaller --N")
     r = FrequencyRatio.parse(ratio)
     period = r.common_period(wb)

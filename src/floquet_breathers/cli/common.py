@@ -693,14 +693,16 @@ def check_budget(what: str, *, steps: float | None = None, memory: float | None 
                                f"the limit with {MAX_MEMORY_ENV}=... (e.g. 32G)")
 
 
-#: Dense 2N x 2N float64 matrices a shooting Newton step holds at once: the identity
-#: columns it integrates, the tangent map, the Jacobian and the two SVD factors, plus one
-#: for the Floquet analysis.
-SHOOTING_MATRICES = 6
+#: Dense 2N x 2N float64 matrices a full-form shooting Newton step holds at once: the
+#: identity columns it integrates, the tangent map, the Jacobian and the two SVD factors.
+SHOOTING_MATRICES = 5
+#: The same for the reduced (symmetric) form: 2N x N columns and tangent, an N x N
+#: Jacobian and its two SVD factors, 7/4 of a 2N x 2N matrix, rounded up.
+REDUCED_SHOOTING_MATRICES = 2
 
 
 def memory_estimate(N: int, *, samples: float = 0.0, bytes_per_site_sample: int = 0,
-                    dense_matrices: int = 0) -> float:
+                    dense_matrices: float = 0) -> float:
     r"""Bytes of arrays a run on ``N`` sites holds: ``samples`` rows of
     ``bytes_per_site_sample`` per site, and ``dense_matrices`` matrices of size
     2N x 2N,
