@@ -328,6 +328,8 @@ def _cases(f: Path) -> list[tuple[list[str], str]]:
         (["stability-map", "--out", "m", "--potential", "linear"], "--potential linear"),
         (["thermalize", "--kinetic-energy", "1e300"], "argument --kinetic-energy: 1e300 is out "
                                                       "of range"),
+        (["thermalize", "--amplitude", "1e150"], "argument --amplitude: 1e150 is out of range"),
+        (["dispersion", "--amplitude", "0"], "argument --amplitude: 0 is out of range"),
         (["thermalize", "--breather", str(f / "breather.h5"), "--N", "20"],
          "--N 20: with --breather"),
         # -- nested number expressions ----------------------------------------------------

@@ -55,6 +55,9 @@ from floquet_breathers.thermal.streamed import StreamedThermalRun
 #: Largest --kinetic-energy per site: far above any physical run of the scaled model, and
 #: low enough that the energies, their squares (the participation P) and sums stay finite.
 MAX_KINETIC_ENERGY = 1e6
+#: Largest --amplitude of the random state: velocities of that size carry a mean kinetic
+#: energy A^2/6 below MAX_KINETIC_ENERGY.
+MAX_AMPLITUDE = 1e3
 
 
 def add_run_arguments(parser: argparse.ArgumentParser, init: str, t_therm: float,
@@ -63,8 +66,10 @@ def add_run_arguments(parser: argparse.ArgumentParser, init: str, t_therm: float
     run = parser.add_argument_group("thermal run")
     run.add_argument("--init", choices=INIT_KINDS, default=init,
                      help=f"random initial positions or velocities (default {init})")
-    run.add_argument("--amplitude", type=NONNEGATIVE, default=None,
-                     help="random values uniform in [-amplitude, amplitude] (default 0.5)")
+    run.add_argument("--amplitude", type=Number(0.0, MAX_AMPLITUDE, low_open=True),
+                     default=None,
+                     help="random values uniform in [-amplitude, amplitude], 0 < A <= "
+                          f"{MAX_AMPLITUDE:g} (default 0.5)")
     run.add_argument("--kinetic-energy", type=Number(0.0, MAX_KINETIC_ENERGY, low_open=True),
                      default=None,
                      help="random velocities rescaled to this mean p^2/2 per site, "
