@@ -244,3 +244,15 @@ def test_seam_warning_exactly_off_the_seamless_wave_numbers(N, j, offset):
     h = 2 * math.pi * (j + offset) / N
     text = seam_warning(base.with_(h=h))
     assert text is not None and f"2pi*{j}/{N}" in text
+
+
+@pytest.mark.parametrize("text", ["(" * 3000 + "1" + ")" * 3000, "2**" * 3000 + "1",
+                                  "-" * 3000 + "1", "[" * 5000, "1+" * 5000])
+def test_huge_or_deeply_nested_expressions_are_short_refusals(text):
+    """No RecursionError, and the message quotes the start of the text, not all of it."""
+    with pytest.raises(ValueError) as info:
+        parse_number(text)
+    message = str(info.value)
+    assert len(message) < 250 and "..." in message
+    if text.startswith(("(", "2**", "-")):
+        assert "nested too deeply" in message

@@ -136,6 +136,7 @@ def parse_number(text: str) -> float:
     ``1e400``, ``1/0``) and for overflow, with a message saying what to write.
     """
     source = str(text).strip().lower()
+    shown = short(text)
     tokens: list[tuple[str, str]] = []
     pos = 0
     while pos < len(source):
@@ -145,8 +146,8 @@ def parse_number(text: str) -> float:
             if not rest:
                 break
             if rest.lstrip("+-") in ("inf", "infinity", "nan"):
-                raise ValueError(f"{text!r} is not finite; give a finite number")
-            raise ValueError(f"{text!r} is not a number expression (use e.g. 0.5, 1e-3, "
+                raise ValueError(f"{shown} is not finite; give a finite number")
+            raise ValueError(f"{shown} is not a number expression (use e.g. 0.5, 1e-3, "
                              "2pi/3, -pi/6, 3*pi)")
         number, pi, op = match.groups()
         tokens.append(("num", number) if number else ("pi", pi) if pi else ("op", op))
@@ -157,7 +158,8 @@ def parse_number(text: str) -> float:
     for token in tokens:  # parentheses, powers and signs each nest one level
         depth += {("op", "("): 1, ("op", ")"): -1}.get(token, 0)
         deepest = max(deepest, depth)
-    nested = _nesting_error(text)
+    nested = (f"{shown} is nested too deeply (at most {MAX_NESTING} levels of parentheses, "
+              "powers or signs); write the number more simply, e.g. 0.5 or 2pi/3")
     if deepest > MAX_NESTING:
         raise ValueError(nested)
     try:
@@ -166,14 +168,14 @@ def parse_number(text: str) -> float:
         raise ValueError(nested) from None
     except (OverflowError, ZeroDivisionError) as exc:
         kind = "divides by zero" if isinstance(exc, ZeroDivisionError) else "overflows"
-        raise ValueError(f"{text!r} {kind}; give a finite number") from None
+        raise ValueError(f"{shown} {kind}; give a finite number") from None
     except IndexError:
-        raise ValueError(f"{text!r} ends too early (a number or ')' is missing)") from None
+        raise ValueError(f"{shown} ends too early (a number or ')' is missing)") from None
     if end != len(tokens):
-        raise ValueError(f"{text!r} is not a number expression (unexpected "
+        raise ValueError(f"{shown} is not a number expression (unexpected "
                          f"{tokens[end][1]!r}; use e.g. 0.5, 2pi/3, -pi/6)")
     if not math.isfinite(value):
-        raise ValueError(f"{text!r} is not finite (overflow); give a finite number")
+        raise ValueError(f"{shown} is not finite (overflow); give a finite number")
     return value
 
 
@@ -181,10 +183,10 @@ def parse_number(text: str) -> float:
 MAX_NESTING = 100
 
 
-def _nesting_error(text: str) -> str:
-    shown = text if len(text) <= 40 else text[:37] + "..."
-    return (f"{shown!r} is nested too deeply (at most {MAX_NESTING} levels of parentheses, "
-            "powers or signs); write the number more simply, e.g. 0.5 or 2pi/3")
+def short(text: str, limit: int = 40) -> str:
+    """``repr(text)`` cut to about ``limit`` characters (an error line stays one line)."""
+    text = str(text)
+    return repr(text if len(text) <= limit else text[:limit - 3] + "...")
 
 
 def _expression(tokens: list[tuple[str, str]], i: int) -> tuple[float, int]:

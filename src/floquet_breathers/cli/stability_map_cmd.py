@@ -21,6 +21,7 @@ from floquet_breathers.cli.common import (
     parse_number,
     require_breathers,
     require_finite,
+    short,
     show_progress,
 )
 from floquet_breathers.cli.sweeps import add_sweep_arguments, check_scheduler, finish_sweep
@@ -74,18 +75,18 @@ def parse_grid(flag: str, text: str) -> tuple[float, ...]:
     """``A:B:N`` -> N values from A to B (number expressions allowed)."""
     parts = str(text).split(":")
     if len(parts) != 3:
-        raise CommandError(f"{flag} {text!r}: write A:B:N (N values from A to B), e.g. "
+        raise CommandError(f"{flag} {short(text)}: write A:B:N (N values from A to B), e.g. "
                            "0.955:0.98:11")
     try:
         a, b = parse_number(parts[0]), parse_number(parts[1])
         count = parse_number(parts[2])
     except ValueError as exc:
-        raise CommandError(f"{flag} {text!r}: {exc}; write A:B:N, e.g. 0.955:0.98:11"
+        raise CommandError(f"{flag} {short(text)}: {exc}; write A:B:N, e.g. 0.955:0.98:11"
                            ) from None
     if not float(count).is_integer() or not 2 <= count <= MAX_GRID:
-        raise CommandError(f"{flag} {text!r}: N must be a whole number in 2..{MAX_GRID}")
+        raise CommandError(f"{flag} {short(text)}: N must be a whole number in 2..{MAX_GRID}")
     if not a < b:
-        raise CommandError(f"{flag} {text!r}: need A < B")
+        raise CommandError(f"{flag} {short(text)}: need A < B")
     return tuple(float(v) for v in np.linspace(a, b, int(count)))
 
 
