@@ -51,6 +51,19 @@ def files(tmp_path_factory):
     continue_in_parameter(half, "wb", 0.97, ContinuationOptions(step=0.005, events=False)
                           ).save(folder / "noevents.h5")
     (folder / "afile").write_text("x")
+    import shutil
+
+    import h5py
+
+    shutil.copy(folder / "breather.h5", folder / "partial.h5")  # 6 of its 12 sites
+    with h5py.File(folder / "partial.h5", "a") as handle:
+        for name in ("u0", "p0"):
+            values = handle[name][:6]
+            del handle[name]
+            handle[name] = values
+    np.savez(folder / "text.npz", u0=np.array(["a", "b", "c"]), p0=np.zeros(3))
+    np.savez(folder / "two.npz", u0=np.zeros((2, 16)), p0=np.zeros((2, 16)))
+    np.savez(folder / "complex.npz", u0=np.zeros(16) + 1j, p0=np.zeros(16))
     return folder
 
 
@@ -285,6 +298,76 @@ def _cases(f: Path) -> list[tuple[list[str], str]]:
         # -- reproduce ------------------------------------------------------------------
         (["reproduce", "--only", "fig_nope", "--out", "figs"], "argument --only"),
         (["reproduce", "--out", "afile"], "--out afile is a file"),
+        (["reproduce", "--out", ""], "argument --out: empty path"),
+        # -- two outputs on one path, figure suffixes (every command, one rule) -----------
+        (["dispersion", "--save-run", "o.h5", "--out", "o.h5"],
+         "--out and --save-run both name o.h5"),
+        (["dispersion", "--out", "o.png", "--plot", "o.png"], "--out and --plot both name"),
+        (["simulate", "--out", "r.h5", "--plot", "./r.h5"], "--out and --plot both name"),
+        (["breather", "--out", "b.h5", "--plot", "b.h5"], "--out and --plot both name"),
+        (["simulate", "--plot", "noext"], "--plot noext has no suffix; give the format, e.g. "
+                                          "noext.png"),
+        *[([cmd, *extra, "--plot", "fig.xyz"], "--plot fig.xyz: matplotlib cannot write .xyz")
+          for cmd, extra in (("simulate", []), ("bands", []), ("breather", []),
+                             ("dispersion", []), ("thermalize", []),
+                             ("continue", ["--ratio", "10", "--wb-stop", "0.97"]),
+                             ("panorama", ["--out", "pan"]), ("stability-map", ["--out", "m"]),
+                             ("traveling", ["--mb", "1", "--TF", "10"]))],
+        # -- two flags for one quantity (every command, one rule) --------------------------
+        *[([cmd, *extra, "--delta", "0.05", "--d2", "0.3"], "--delta and --d2 both set")
+          for cmd, extra in (("simulate", []), ("breather", []), ("dispersion", []),
+                             ("thermalize", []), ("panorama", ["--out", "pan"]),
+                             ("continue", ["--ratio", "10", "--wb-stop", "0.97"]))],
+        (["thermalize", "--kinetic-energy", "1", "--amplitude", "0.5"],
+         "--kinetic-energy and --amplitude both set"),
+        (["dispersion", "--kinetic-energy", "1", "--amplitude", "0.5"],
+         "--kinetic-energy and --amplitude both set"),
+        # -- no breathers in a linear lattice, out-of-range energies, contradicting files --
+        (["panorama", "--out", "pan", "--potential", "linear"], "--potential linear: the linear "
+                                                                 "lattice has no"),
+        (["stability-map", "--out", "m", "--potential", "linear"], "--potential linear"),
+        (["thermalize", "--kinetic-energy", "1e300"], "argument --kinetic-energy: 1e300 is out "
+                                                      "of range"),
+        (["thermalize", "--amplitude", "1e150"], "argument --amplitude: 1e150 is out of range"),
+        (["dispersion", "--amplitude", "0"], "argument --amplitude: 0 is out of range"),
+        (["thermalize", "--breather", str(f / "breather.h5"), "--N", "20"],
+         "--N 20: with --breather"),
+        # -- nested number expressions ----------------------------------------------------
+        (["simulate", "--kappa", "(" * 3000 + "1" + ")" * 3000], "argument --kappa: "),
+        (["breather", "--wb", "2**" * 3000 + "1"], "nested too deeply"),
+        (["stability-map", "--out", "m", "--values", "2**" * 3000 + "1:2:3"],
+         "nested too deeply"),
+        (["continue", "--wb-stop", "(" * 150 + "1" + ")" * 150], "nested too deeply"),
+        # -- memory estimate before computing -----------------------------------------------
+        *[([cmd, *extra, "--N", "1e6"], "--N 1000000: a shooting Newton step")
+          for cmd, extra in (("breather", []), ("traveling", ["--mb", "1", "--TF", "10"]),
+                             ("continue", ["--ratio", "10", "--wb-stop", "0.97"]),
+                             ("panorama", ["--out", "pan"]), ("stability-map", ["--out", "m"]))],
+        # -- ranges that would hang ----------------------------------------------------------
+        (["bands", "--orders", "-1000000:1000000"], "band labels m must lie in -1000..1000"),
+        (["bands", "--orders", "0,5000"], "band labels m must lie in"),
+        (["traveling", "--list-sets", "--max-step", "1e9", "--Vb", "0.1", "--omega-i", "0.9"],
+         "--max-step 1000000000: need 1 .. 32"),
+        (["traveling", "--step", "0", "--mb", "1", "--TF", "10"], "--step 0: need a nonzero"),
+        (["traveling", "--boundary", "free", "--mb", "1", "--TF", "10"],
+         "--boundary free: a traveling breather needs a ring"),
+        # -- misleading messages ---------------------------------------------------------
+        (["simulate", "--init", str(f / "branch.h5")], "a 'Branch' file whose u0 holds"),
+        (["simulate", "--init", str(f / "branch.h5"), "--N", "36"], "not one breather"),
+        (["thermalize", "--breather", str(f / "branch.h5")], "not one breather"),
+        (["simulate", "--init", str(f / "partial.h5"), "--N", "12"],
+         "holds 6 of the 12 sites of its lattice"),
+        (["simulate", "--init", str(f / "text.npz"), "--N", "3"], "not real numbers"),
+        (["simulate", "--init", str(f / "complex.npz"), "--N", "16"], "complex128 values"),
+        (["simulate", "--init", str(f / "two.npz"), "--N", "16"], "has shape (2, 16)"),
+        (["simulate", "--tol", "1e-30", "--t-final", "1"], "below the round-off of K"),
+        (["breather", "--d0", "1e300"], "d0 must be > 0 and <= 1e+100"),
+        (["params", "--d0", "1e-300"], "(a scaled quantity divides by zero)"),
+        (["bands", "--Omega", "1e-300", "--delta", "0.05"], "(here: --harmonics M)"),
+        # -- a Dask scheduler that cannot work --------------------------------------------
+        (["panorama", "--out", "pan", "--scheduler", "bogus"], "--scheduler 'bogus': write"),
+        (["stability-map", "--out", "m", "--scheduler", "tcp://127.0.0.1:1"],
+         "no Dask scheduler answers"),
     ]
 
 
@@ -334,3 +417,46 @@ def test_the_real_command_exits_2_with_one_line(argv, tmp_path):
     assert done.stderr.count("\n") == 1 and done.stderr.startswith("error:")
     assert done.stdout == ""
     assert _listing(tmp_path) == ["adir"]
+
+
+@pytest.mark.parametrize("raised", [np.linalg.LinAlgError("SVD did not converge"),
+                                    ValueError("array must not contain infs or NaNs")])
+def test_failed_linear_algebra_is_a_status_not_its_raw_text(raised, monkeypatch, tmp_path,
+                                                            capsys):
+    """numpy's LinAlgError ("SVD did not converge") and scipy's finiteness check are
+    ValueErrors whose text names no cause: the command says what happened and what to
+    try, exit 2."""
+    import floquet_breathers.cli.breather_cmd as breather_cmd
+
+    def fails(*args, **kwargs):
+        raise raised
+
+    monkeypatch.setattr(breather_cmd, "find_breather", fails)
+    monkeypatch.chdir(tmp_path)
+    code = main(["breather", "--N", "12", "--out", "b.h5", "--quiet"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1
+    assert err[0].startswith(f"error: the linear algebra of the solve failed ({raised})")
+    assert "try a smaller step" in err[0]
+    assert _listing(tmp_path) == []
+
+
+def test_a_non_finite_result_is_never_a_file_with_status_ok(monkeypatch, tmp_path, capsys):
+    """The analysis of a streamed thermal run turns non-finite (as P did when the energies'
+    squares overflowed): exit 2, one line, and the file's status says so."""
+    from floquet_breathers.thermal import ThermalRun
+
+    real = ThermalRun.summary
+
+    def overflowing(self, *args, **kwargs):
+        return {**real(self, *args, **kwargs), "mean_participation": float("nan")}
+
+    monkeypatch.setattr(ThermalRun, "summary", overflowing)
+    monkeypatch.chdir(tmp_path)
+    code = main(["thermalize", "--N", "18", "--t-therm", "10", "--t-record", "20", "--out",
+                 "t.h5", "--quiet", "--no-progress"])
+    err = [line for line in capsys.readouterr().err.splitlines() if line.strip()]
+    assert code == 2 and len(err) == 1 and err[0].startswith("error:"), err
+    assert "mean_participation" in err[0] and "t.h5 keeps the run with that status" in err[0]
+    status = ThermalRun.load(tmp_path / "t.h5").status
+    assert status.startswith("non-finite result:") and "mean_participation" in status

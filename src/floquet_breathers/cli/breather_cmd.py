@@ -9,6 +9,8 @@ from typing import Any
 from floquet_breathers.cli.common import (
     COUNT,
     POSITIVE,
+    REDUCED_SHOOTING_MATRICES,
+    SHOOTING_MATRICES,
     CommandError,
     add_lock_arguments,
     add_model_arguments,
@@ -16,6 +18,7 @@ from floquet_breathers.cli.common import (
     add_quiet_arguments,
     add_spectrum_method_arguments,
     check_budget,
+    check_memory,
     check_output_path,
     check_seed_state,
     given,
@@ -159,8 +162,14 @@ def harmonics_count(text: str) -> int | str:
 def check_breather_budget(args: argparse.Namespace, wb: float, ratio: str, N: int,
                           method: str = "shooting", n_harmonics: int | str | None = None
                           ) -> None:
-    """Refuse a breather whose common period needs too many steps, or whose Fourier
-    system too much memory (before any allocation)."""
+    """Refuse a breather whose dense Newton matrices (:func:`check_memory`) or Fourier
+    system need too much memory, or whose common period too many steps (before any
+    allocation)."""
+    # (the reduced form, the default of a reversible problem, holds a quarter of it)
+    full = getattr(args, "form", "auto") == "full" or getattr(args, "h", 0.0) != 0.0
+    check_memory(f"--N {N}: a shooting Newton step ({'full' if full else 'reduced'} form)", N,
+                 dense_matrices=SHOOTING_MATRICES if full else REDUCED_SHOOTING_MATRICES,
+                 fix="use a smaller --N")
     r = FrequencyRatio.parse(ratio)
     period = r.common_period(wb)
     steps = getattr(args, "steps_per_period", None)

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 import math
+from pathlib import Path
+from typing import Any
 
 from floquet_breathers.cli.common import (
     NONNEGATIVE,
@@ -18,6 +20,7 @@ from floquet_breathers.cli.common import (
     add_output_flag,
     add_quiet_arguments,
     check_budget,
+    check_memory,
     notify,
     params_from_args,
     print_json,
@@ -49,6 +52,13 @@ from floquet_breathers.thermal.dispersion import (
 )
 from floquet_breathers.thermal.streamed import StreamedThermalRun
 
+#: Largest --kinetic-energy per site: far above any physical run of the scaled model, and
+#: low enough that the energies, their squares (the participation P) and sums stay finite.
+MAX_KINETIC_ENERGY = 1e6
+#: Largest --amplitude of the random state: velocities of that size carry a mean kinetic
+#: energy A^2/6 below MAX_KINETIC_ENERGY.
+MAX_AMPLITUDE = 1e3
+
 
 def add_run_arguments(parser: argparse.ArgumentParser, init: str, t_therm: float,
                       t_record: float) -> None:
@@ -56,11 +66,14 @@ def add_run_arguments(parser: argparse.ArgumentParser, init: str, t_therm: float
     run = parser.add_argument_group("thermal run")
     run.add_argument("--init", choices=INIT_KINDS, default=init,
                      help=f"random initial positions or velocities (default {init})")
-    run.add_argument("--amplitude", type=NONNEGATIVE, default=None,
-                     help="random values uniform in [-amplitude, amplitude] (default 0.5)")
-    run.add_argument("--kinetic-energy", type=POSITIVE, default=None,
-                     help="random velocities rescaled to this mean p^2/2 per site "
-                          "(overrides --amplitude)")
+    run.add_argument("--amplitude", type=Number(0.0, MAX_AMPLITUDE, low_open=True),
+                     default=None,
+                     help="random values uniform in [-amplitude, amplitude], 0 < A <= "
+                          f"{MAX_AMPLITUDE:g} (default 0.5)")
+    run.add_argument("--kinetic-energy", type=Number(0.0, MAX_KINETIC_ENERGY, low_open=True),
+                     default=None,
+                     help="random velocities rescaled to this mean p^2/2 per site, "
+                          f"0 < K <= {MAX_KINETIC_ENERGY:g} (instead of --amplitude)")
     run.add_argument("--seed", type=SEED, default=0,
                      help="seed (>= 0) of the random initial state (recorded in the outputs)")
     run.add_argument("--t-therm", type=NONNEGATIVE, default=t_therm,
@@ -92,8 +105,8 @@ def check_thermal_run(args: argparse.Namespace, params, setup: ThermalSetup,
     samples = (setup.t_record / setup.sample_dt if record_held
                else setup.t_record / setup.sample_dt / 4)  # the map: half the w grid, complex
     samples += setup.t_therm / setup.therm_sample_dt
-    check_budget(f"--N {params.N} with {samples:.3g} samples",
-                 memory=samples * params.N * BYTES_PER_SITE_SAMPLE,
+    check_memory(f"--N {params.N} with {samples:.3g} samples", params.N, samples=samples,
+                 bytes_per_site_sample=BYTES_PER_SITE_SAMPLE,
                  fix="use a larger --sample-dt, a shorter --t-record or a smaller --N")
     seam = seam_warning(params)
     if seam:
@@ -125,6 +138,23 @@ def stream_thermal_run(args: argparse.Namespace, path, params, setup: ThermalSet
         kept = f"kept the samples before it in {path} with the status" if path else "no file"
         raise NumericalTrouble(f"{status}; {kept}")
     return k_error, time.perf_counter() - wall
+
+
+def require_finite_result(path: Path | None, what: str, value: Any, advice: str) -> None:
+    """:func:`require_finite` of a result derived from the run file ``path``; when it holds
+    non-finite numbers the file's status stops being ``ok`` (it says what was not finite),
+    so that no file of a failed analysis reads as a good run."""
+    try:
+        require_finite(what, value, advice)
+    except NumericalTrouble as exc:
+        if path is not None and Path(path).is_file():
+            import h5py
+
+            with h5py.File(path, "r+") as handle:
+                if str(handle.attrs.get("status", "ok")) == "ok":
+                    handle.attrs["status"] = f"non-finite result: {exc}"
+            raise NumericalTrouble(f"{exc}; {path} keeps the run with that status") from None
+        raise
 
 
 def add_thermal_outputs(parser: argparse.ArgumentParser, out) -> None:
@@ -202,8 +232,10 @@ def run_dispersion(args: argparse.Namespace) -> int:
     experiment = compare_with_theory(RecordInfo(params, setup, record, k_error, wall), dmap,
                                      args.theory, orders, w_range)
     summary = experiment.to_dict()
-    require_finite("the thermal run", {"summary": summary}, "use a smaller --dt")
-    require_finite("the dispersion map", experiment.map.intensity, "use a smaller --dt")
+    require_finite_result(args.save_run, "the thermal run", {"summary": summary},
+                          "use a smaller --dt")
+    require_finite_result(args.save_run, "the dispersion map", experiment.map.intensity,
+                          "use a smaller --dt")
     if args.out is not None:
         experiment.map.save(args.out)
         summary["out"] = str(args.out)

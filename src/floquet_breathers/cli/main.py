@@ -26,6 +26,8 @@ import traceback
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from floquet_breathers._version import __version__
 from floquet_breathers.cli.common import (
     CommandError,
@@ -34,11 +36,14 @@ from floquet_breathers.cli.common import (
     Parser,
     add_threads_argument,
     apply_threads_argument,
+    check_distinct_outputs,
+    check_figure_path,
+    check_one_quantity,
     check_output_path,
     explicit_dests,
     notify,
 )
-from floquet_breathers.integrators import IntegrationBlowUp, threads
+from floquet_breathers.integrators import IntegrationBlowUp, numba_cache, threads
 from floquet_breathers.io.lock import LockBusy, OutputLock
 
 #: Subcommand modules of this package; each defines ``register(subparsers)`` which adds
@@ -108,6 +113,10 @@ class _Outputs:
     def check(self) -> None:
         for spec in self.specs:
             check_output_path(spec.flag, getattr(self.args, spec.dest), spec.kind)
+        check_distinct_outputs((s.flag, getattr(self.args, s.dest)) for s in self.specs)
+        for spec in self.specs:
+            if spec.figure:
+                check_figure_path(spec.flag, getattr(self.args, spec.dest))
 
     def lock(self) -> None:
         wait = bool(getattr(self.args, "wait_lock", False))
@@ -147,6 +156,22 @@ class _Outputs:
                 folder.rmdir()
 
 
+#: ValueErrors of numpy / scipy whose own text names no cause: non-finite or extreme
+#: numbers reached their linear algebra.
+_RAW_NUMERICAL = ("array must not contain infs or NaNs",)
+
+
+def _numerical_failure(exc: Exception) -> str | None:
+    """The message of a numerical failure raised by numpy / scipy themselves (a
+    LinAlgError such as "SVD did not converge", a check for non-finite input), or None
+    for the library's own messages (which name the input and the fix)."""
+    if not (isinstance(exc, np.linalg.LinAlgError) or str(exc) in _RAW_NUMERICAL):
+        return None
+    return (f"the linear algebra of the solve failed ({exc}): its matrices hold non-finite "
+            "or extreme numbers; nothing reported as ok; try a smaller step (--dt-max or "
+            "--dt), less extreme parameters or another seed")
+
+
 def _on_sigterm(signum: int, frame: Any) -> None:
     raise Terminated()
 
@@ -163,6 +188,8 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     args.argv = argv
     args.explicit = explicit_dests(args.commands[args.command], argv)
+    if numba_cache.NOTE:  # a read-only install: where the compiled kernels are kept
+        notify(args, numba_cache.NOTE)
     outputs = _Outputs(args)
     previous = None
     try:
@@ -170,11 +197,16 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError:  # not the main thread
         pass
     try:
+        check_one_quantity(args)
         apply_threads_argument(args)
         outputs.check()
         outputs.lock()
         return int(args.func(args) or 0)
     except (CommandError, NumericalTrouble, ValueError, LockBusy, IntegrationBlowUp) as exc:
+        numerical = _numerical_failure(exc)
+        if numerical is not None:
+            print(f"error: {numerical}", file=sys.stderr)
+            return EXIT_REFUSED
         # ValueError covers ParameterError and the library's input checks: their messages
         # name the bad input and the fix, so no traceback is shown; a blow-up's message
         # has the time and what to try.

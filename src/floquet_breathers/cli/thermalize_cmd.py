@@ -13,6 +13,7 @@ from floquet_breathers.cli.common import (
     add_model_arguments,
     add_output_flag,
     check_seed_state,
+    given,
     params_from_args,
     print_json,
     require_finite,
@@ -22,6 +23,7 @@ from floquet_breathers.cli.dispersion_cmd import (
     add_run_arguments,
     add_thermal_outputs,
     check_thermal_run,
+    require_finite_result,
     setup_from_args,
     stream_thermal_run,
 )
@@ -132,6 +134,10 @@ def run_thermalize(args: argparse.Namespace) -> int:
     if resumed is not None:
         params = resumed.params
     elif args.breather is not None:
+        if given(args, "N"):
+            raise CommandError(f"--N {args.N}: with --breather the lattice is the breather's, "
+                               f"embedded in --embed-N sites (now {args.embed_N}); drop --N "
+                               f"and give --embed-N {args.N} for a lattice of {args.N} sites")
         state = _breather_state(args)
         params = params_from_args(args, base=embedding_lattice(state, args.embed_N),
                                   source=f"--breather {args.breather}", N=args.embed_N)
@@ -170,7 +176,8 @@ def run_thermalize(args: argparse.Namespace) -> int:
     outside = run.has_core
     test = run.exponential_test(outside_core=outside, method=args.test, bins=args.bins)
     summary = {**run.to_dict(), "test": test.summary()}
-    require_finite("the thermal diagnostics", summary, "use a longer --t-record or more sites")
+    require_finite_result(args.out, "the thermal diagnostics", summary,
+                          "use a longer --t-record, more sites or a smaller --kinetic-energy")
     if args.out is not None:
         summary["out"] = str(args.out)
     if args.plot is not None:

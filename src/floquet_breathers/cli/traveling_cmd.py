@@ -11,14 +11,17 @@ from floquet_breathers.cli.common import (
     NONNEGATIVE,
     POSITIVE,
     REAL,
+    SHOOTING_MATRICES,
     Number,
     add_lock_arguments,
     add_model_arguments,
     add_output_flag,
     add_quiet_arguments,
+    check_memory,
     not_computed_as_null,
     params_from_args,
     print_json,
+    require_finite,
 )
 from floquet_breathers.cli.main import CommandError
 from floquet_breathers.integrators import DEFAULT_SCHEME, SCHEMES
@@ -107,6 +110,9 @@ def problem_from_args(args: argparse.Namespace) -> TravelingProblem:
         raise CommandError("--mb is required: the breather line m_b >= 1 (omega_i = 2 pi m_b/T_F; "
                            "see --list-sets)")
     step, m_b, m_m = int(args.step), int(args.mb), int(args.mm)
+    if step == 0:
+        raise CommandError("--step 0: need a nonzero integer s (sites advanced per T_F); a "
+                           "standing breather is `floquet-breathers breather`")
     try:
         h = ring_wavenumber(args.h, args.N)
     except ProblemError as exc:
@@ -136,6 +142,12 @@ def problem_from_args(args: argparse.Namespace) -> TravelingProblem:
     flag, value = next(iter(given.items()))
     names = {"--TF": "T_F", "--Omega": "Omega", "--omega-i": "omega_i", "--Vb": "V_b"}
     params = params_from_args(args, h=h, phi=phi, Omega=0.0)
+    if not params.is_periodic:
+        raise CommandError(f"--boundary {params.boundary}: a traveling breather needs a ring "
+                           "(its shift by s sites is a symmetry only there); use --boundary "
+                           "periodic")
+    check_memory(f"--N {params.N}: a shooting Newton step", params.N,
+                 dense_matrices=SHOOTING_MATRICES, fix="use a smaller --N")
     try:
         return TravelingProblem.create(step, m_b, m_m, params=params,
                                        **{names[flag]: float(value)})
@@ -147,6 +159,9 @@ def _list_sets(args: argparse.Namespace) -> int:
     if args.Vb is None or args.omega_i is None:
         raise CommandError("--list-sets needs --Vb and --omega-i (the wished velocity and "
                            "internal frequency)")
+    if args.max_step > args.N:
+        raise CommandError(f"--max-step {args.max_step}: need 1 .. {args.N} (--N): on a ring "
+                           f"of {args.N} sites a step s > N is the step s - N")
     try:
         rows = commensurate_sets(args.N, args.h, args.Vb, args.omega_i, Omega=args.Omega,
                                  max_step=args.max_step, count=args.count,
@@ -236,6 +251,9 @@ def run_traveling(args: argparse.Namespace) -> int:
         report["status"] = {"converged": False, "reason": info.get("reason", ""),
                             "advice": ["the last orbit reached is reported (its parameters "
                                        "differ from the target)"]}
+    # nothing non-finite is written as a converged orbit (the JSON refuses it too)
+    require_finite("the orbit", {"u0": orbit.u0, "p0": orbit.p0, "multipliers":
+                                 orbit.multipliers}, "try a smaller --dt-max or another seed")
     files = {}
     if args.out is not None:
         orbit.save(args.out)

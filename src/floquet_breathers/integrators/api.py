@@ -16,6 +16,7 @@ the symplectic form is ``J = [[0, I], [-I, 0]]`` in both cases.
 from __future__ import annotations
 
 import math
+import numbers
 import time as _time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, replace
@@ -33,7 +34,7 @@ from floquet_breathers.integrators.schemes import DEFAULT_SCHEME, Scheme, get_sc
 from floquet_breathers.integrators.threads import apply as apply_threads
 from floquet_breathers.integrators.threads import threads_for
 from floquet_breathers.integrators.trajectory import Trajectory
-from floquet_breathers.model.params import LatticeParams
+from floquet_breathers.model.params import LatticeParams, require_params
 
 
 class IntegrationBlowUp(RuntimeError):
@@ -130,12 +131,12 @@ def resolved_steps(params: LatticeParams, duration: float, dt_max: float, even: 
                          f"{duration!r}")
     needed, why = required_steps(params, duration, dt_max)
     if needed > MAX_STEPS:
-        advice = ("the duration is too long for this step: a shorter period (a ratio with a "
-                  "smaller m_b) or a larger dt_max" if why.startswith("dt") else
-                  "the modulation or the lattice is too fast for this duration: a slower "
-                  "modulation (another ratio), a softer lattice or a shorter run")
+        advice = ("the duration is too long for this step: choose a shorter period (a ratio "
+                  "with a smaller m_b) or a larger dt_max" if why.startswith("dt") else
+                  "the modulation or the lattice is too fast for this duration: choose a "
+                  "slower modulation (another ratio), a softer lattice or a shorter run")
         raise ValueError(f"{what} over t = {duration:.4g} needs {needed:.3g} time steps ({why}), "
-                         f"more than the limit {MAX_STEPS:.0e}; choose {advice}")
+                         f"more than the limit {MAX_STEPS:.0e}; {advice}")
     n = max(1, math.ceil(needed - 1e-9))
     if even:
         n += n % 2
@@ -354,6 +355,10 @@ K_ERROR_LIMIT = 1e-6
 def _check_run(params: LatticeParams, t_final: float, dt: float, t0: float, sample_every: int,
                k_error_limit: float, chosen: Scheme) -> tuple[int, float, int]:
     """Refuse bad run arguments; returns ``(n_steps, dt_used, n_samples)``."""
+    require_params(params)
+    for name, value in (("t_final", t_final), ("t0", t0)):
+        if not (isinstance(value, numbers.Real) and math.isfinite(value)):
+            raise ValueError(f"{name} must be a finite number, got {value!r}")
     if not (dt > 0 and math.isfinite(dt)):
         raise ValueError(f"dt must be a positive number, got {dt!r}")
     if not t_final > t0:

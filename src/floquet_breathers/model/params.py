@@ -56,6 +56,7 @@ the Hamiltonian lattice above.  Ends (``boundary``): ``periodic`` (a ring, bonds
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -84,10 +85,23 @@ DRIVE_PROFILES = ("uniform", "staggered", "site:K", "custom")
 PAPER_KAPPA = 0.0052
 PAPER_D0 = 2.1087
 PAPER_D2 = 0.6996
+#: Largest d0: d0^3 (and so d1 = 1/d0^3) stays inside the floating-point range.
+MAX_D0 = 1e100
 
 
 class ParameterError(ValueError):
     """An invalid model parameter; the message names the field and the valid range."""
+
+
+def require_params(params: Any, what: str = "params") -> LatticeParams:
+    """``params`` when it is a :class:`LatticeParams`; otherwise a TypeError saying what to
+    pass (a dict of fields is turned into parameters by ``LatticeParams.from_dict``)."""
+    if not isinstance(params, LatticeParams):
+        hint = (" (for a dict d of fields pass LatticeParams.from_dict(d))"
+                if isinstance(params, dict) else "")
+        raise TypeError(f"{what} must be a LatticeParams, e.g. LatticeParams(N=16), got "
+                        f"{type(params).__name__}{hint}")
+    return params
 
 
 def _require(condition: bool, message: str) -> None:
@@ -212,16 +226,18 @@ class LatticeParams:
     drive_phases: tuple[float, ...] | None = None
 
     def __post_init__(self) -> None:
-        if isinstance(self.N, bool) or not isinstance(self.N, int | float):
+        # any integer type (numpy's too: N read back from a file is np.int64)
+        if isinstance(self.N, bool) or not isinstance(self.N, numbers.Real):
             raise ParameterError(f"N must be an integer >= 3, got {self.N!r}")
         _require(float(self.N).is_integer() and self.N >= 3,
                  f"N must be an integer >= 3 (sites of the lattice), got {self.N!r}")
-        object.__setattr__(self, "N", int(self.N))
+        object.__setattr__(self, "N", int(self.N))  # a plain int (hashes, JSON, HDF5 attrs)
         for name in ("kappa", "d0", "d2", "omega0", "Omega", "h", "phi", "coupling_epsilon",
                      "coupling_alpha", "coupling_beta"):
             object.__setattr__(self, name, _finite(name, getattr(self, name)))
         _require(self.kappa >= 0, f"kappa must be >= 0, got {self.kappa}")
-        _require(self.d0 > 0, f"d0 must be > 0, got {self.d0}")
+        _require(0 < self.d0 <= MAX_D0, f"d0 must be > 0 and <= {MAX_D0:g} (d1 = 1/d0^3 and "
+                 f"d0^3 must be numbers), got {self.d0}")
         _require(self.d2 >= 0, f"d2 must be >= 0 (relative AC amplitude), got {self.d2}")
         _require(self.omega0 > 0, f"omega0 must be > 0, got {self.omega0}")
         _require(self.Omega >= 0, f"Omega must be >= 0, got {self.Omega}")
