@@ -52,21 +52,15 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("thermal",),
     ("sweeps",),
     ("plotting",),
-    ("figures", "paper"),
+    ("paper",),
     ("cli",),
 )
 ROOT_RANK = len(LAYERS)
 RANK = {name: rank for rank, names in enumerate(LAYERS) for name in names}
 
-#: Import edges allowed although they close a circle: the paper application's
-#: claims / report / reproduce, which the move to its own package part untangles.  Only
-#: modules under figures/ may appear here.
-ALLOWED_EDGES: frozenset[tuple[str, str]] = frozenset({
-    ("floquet_breathers.figures.claims", "floquet_breathers.figures.reproduce"),
-    ("floquet_breathers.figures.report", "floquet_breathers.figures.claims"),
-    ("floquet_breathers.figures.reproduce", "floquet_breathers.figures.claims"),
-    ("floquet_breathers.figures.reproduce", "floquet_breathers.figures.report"),
-})
+#: Import edges allowed although they close a circle: none (the paper application's
+#: claims / report / reproduce circle went with its move to ``paper/``).
+ALLOWED_EDGES: frozenset[tuple[str, str]] = frozenset()
 
 #: (module, target) of the only late-bound calls into a higher layer: the kept
 #: convenience ``Breather.spectrum()`` (the spectrum belongs to the stability layer;

@@ -36,6 +36,7 @@ from floquet_breathers.continuation.family import (
     family_of,
     traveling_spectrum,
 )
+from floquet_breathers.continuation.kappa_path import find_breather_in_family, follow_kappa
 from floquet_breathers.continuation.options import (
     BAND_STOPS,
     EVENT_SCOPES,
@@ -53,6 +54,8 @@ from floquet_breathers.continuation.point import BranchPoint
 from floquet_breathers.continuation.traveling_search import TravelingSearch, solve_traveling
 
 __all__ = [
+    "find_breather_in_family",
+    "follow_kappa",
     "TRAVELING_PARAMETERS",
     "BreatherFamily",
     "OrbitFamily",

@@ -50,6 +50,7 @@ from floquet_breathers.orbits import (
     find_traveling_breather,
     newton_shooting,
 )
+from floquet_breathers.orbits.breather import Follow
 from floquet_breathers.orbits.identity import PARTICIPATION_JUMP, amplitudes, participation
 from floquet_breathers.orbits.shooting import (
     resolve_form,
@@ -166,6 +167,20 @@ def spectrum_method_of(options: ContinuationOptions) -> str:
     return "dense" if options.spectral_events else options.spectrum_method
 
 
+#: The path-follower in kappa of a branch's first point, registered by
+#: :mod:`.kappa_path` when the package is imported (:func:`register_first_point_follower`).
+#: That follower runs the engine, which imports this module, so this module cannot import
+#: it: the dependency is inverted.  Empty (natural continuation, orbits' default) only
+#: when this module is used without its package.
+FIRST_POINT_FOLLOWER: dict[str, Follow] = {}
+
+
+def register_first_point_follower(follow: Follow) -> None:
+    """Make ``follow`` (:data:`floquet_breathers.orbits.breather.Follow`) the follower in
+    kappa of every branch's first point."""
+    FIRST_POINT_FOLLOWER["kappa"] = follow
+
+
 class BreatherFamily:
     """Stationary breathers: Newton shooting (reduced symmetric or full form)."""
 
@@ -186,12 +201,9 @@ class BreatherFamily:
         form = resolve_form(problem, form)
         symmetry = problem.family if form == "reduced" else None
         # the first point proves its family, path-following in kappa when it must
-        # (imported here: kappa_path runs the engine, which imports this module)
-        from floquet_breathers.continuation.kappa_path import follow_kappa
-
         try:
             found = find_breather(problem, seed=seed, form=form, options=options.shooting,
-                                  follow=follow_kappa)
+                                  follow=FIRST_POINT_FOLLOWER.get("kappa"))
         except SeedError as exc:  # no anticontinuous orbit at this wb: an outcome, not bad input
             return form, symmetry, None, (f"no breather at the start {parameter} = "
                                           f"{origin:.8g}: {exc}")

@@ -27,6 +27,7 @@ import numpy as np
 
 from floquet_breathers.continuation.branch import Branch, BranchPoint
 from floquet_breathers.continuation.engine import continue_in_parameter
+from floquet_breathers.continuation.family import register_first_point_follower
 from floquet_breathers.continuation.options import ContinuationOptions
 from floquet_breathers.orbits import (
     Breather,
@@ -171,5 +172,7 @@ def find_breather_in_family(problem: BreatherProblem, **kwargs: Any) -> Breather
     kwargs.setdefault("follow", follow_kappa)
     return find_breather(problem, **kwargs)
 
+
+register_first_point_follower(follow_kappa)
 
 __all__ = ["find_breather_in_family", "fold_location", "follow_kappa"]
