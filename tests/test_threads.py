@@ -92,6 +92,24 @@ def test_small_problems_run_on_one_thread():
         threads.threads_for(100, threads=0)
 
 
+def test_a_thread_count_beyond_the_cores_is_refused_with_the_range(monkeypatch):
+    available = threads.available_threads()
+    with pytest.raises(ValueError, match=rf"exceeds the {available} kernel threads.*"
+                                         rf"use 1 \.\. {available}"):
+        threads.set_threads(10**6)
+    assert threads.get_threads() == available  # the refused call changed nothing
+    with pytest.raises(ValueError, match=rf"use 1 \.\. {available}"):
+        threads.threads_for(10**6, threads=available + 1)
+    monkeypatch.setenv(threads.ENV_VARIABLE, str(available + 1))
+    with pytest.raises(ValueError, match=rf"{threads.ENV_VARIABLE} = {available + 1} exceeds"):
+        threads.get_threads()
+    threads.set_threads(available)
+    try:
+        assert threads.get_threads() == available
+    finally:
+        threads.set_threads(None)
+
+
 def test_setting_and_environment(monkeypatch):
     monkeypatch.setenv(threads.ENV_VARIABLE, "1")
     assert threads.get_threads() == 1
@@ -239,3 +257,122 @@ def test_a_specialized_user_potential_runs_on_kernels_kept_out_of_the_disk_cache
     a = integrate(user, u0, np.zeros(6), 10.0, 0.05)
     b = integrate(pointers, u0, np.zeros(6), 10.0, 0.05)
     assert np.max(np.abs(a.u - b.u)) < 1e-13 and a.max_relative_k_error < 1e-10
+
+
+class _FakeRun:
+    """A clock and a probe for :class:`threads.ThreadChooser`: a step on ``k`` threads
+    takes ``per_step[k]`` fake seconds."""
+
+    def __init__(self, per_step):
+        self.per_step = dict(per_step)
+        self.now = 0.0
+        self.probed = []
+
+    def clock(self):
+        return self.now
+
+    def probe(self, k, steps):
+        self.probed.append(k)
+        self.now += self.per_step[k] * steps
+
+    def run(self, chooser, step, steps):
+        """The run's own window: ``steps`` steps on the chooser's current count."""
+        used, _ = chooser.window(step)
+        chooser.record(used, steps, self.per_step[used] * steps)
+        return step + steps
+
+
+def test_the_chooser_keeps_the_faster_count_and_follows_a_change_of_load():
+    fake = _FakeRun({1: 1.0, 2: 0.55})  # a quiet machine: two threads win
+    n_sites = threads.PROBE_SITE_STEPS  # one step per probe
+    chooser = threads.ThreadChooser(2, n_sites, 10**6, clock=fake.clock)
+    assert chooser.adaptive and chooser.probe_steps == 1
+    assert chooser.window(0) == (2, 0)  # a check is due at the start
+    assert chooser.check(0, fake.probe) == 2 and fake.probed == [2, 1]  # both probed
+    step, windows = 0, []
+    for _ in range(3):  # the choice holds: windows double, only one thread is probed
+        used, until = chooser.window(step)
+        assert used == 2 and until > 0
+        windows.append(until)
+        step = fake.run(chooser, step, until)
+        fake.probed.clear()
+        assert chooser.check(step, fake.probe) == 2 and fake.probed == [1]
+    assert windows == [threads.FIRST_WINDOW_PROBES * 2**i for i in range(3)]
+    fake.per_step[2] = 3.0  # a CPU hog arrives: two threads lose
+    step = fake.run(chooser, step, chooser.window(step)[1])
+    assert chooser.check(step, fake.probe) == 1
+    assert chooser.checks[-1].measured == 2 and chooser.checks[-1].per_step_many == 3.0
+    assert chooser.window(step)[1] == 4 * threads.FIRST_WINDOW_PROBES  # halved
+    fake.per_step[2] = 0.55  # the hog is gone: the next check goes back to two
+    step = fake.run(chooser, step, chooser.window(step)[1])
+    fake.probed.clear()
+    assert chooser.check(step, fake.probe) == 2 and fake.probed == [2]
+    assert "adaptive between 1 and 2, 6 checks, one thread chosen at 1" in chooser.finish()
+
+
+def test_short_and_one_thread_runs_do_not_adapt():
+    probe_steps = 1
+    n_sites = threads.PROBE_SITE_STEPS
+    short = threads.ThreadChooser(2, n_sites, threads.MIN_RUN_PROBES * probe_steps - 1)
+    assert not short.adaptive and short.window(0) == (2, None)
+    assert "run too short" in short.summary()
+    single = threads.ThreadChooser(1, n_sites, 10**9)
+    assert not single.adaptive and single.window(0) == (1, None)
+
+
+@needs_two
+def test_a_run_switching_thread_counts_equals_the_serial_run(monkeypatch):
+    """The adaptive choice changes speed only: a run forced to switch between one and two
+    threads at every check is bit-identical to a serial run (calls are cut at samples)."""
+    from floquet_breathers.integrators import api
+
+    n = 2 * threads.MIN_SITES_PER_THREAD + 777
+    monkeypatch.setattr(threads, "PROBE_SITE_STEPS", n)  # one step per probe
+    monkeypatch.setattr(threads, "MIN_RUN_PROBES", 8)
+    monkeypatch.setattr(threads, "FIRST_WINDOW_PROBES", 7)  # not a multiple of a sample
+    ran = []
+
+    class Alternating(threads.ThreadChooser):
+        def check(self, step, probe):
+            super().check(step, probe)
+            self.current = 1 if len(self.checks) % 2 else self.threads
+            return self.current
+
+        def record(self, used, steps, seconds):
+            ran.append(used)
+            super().record(used, steps, seconds)
+
+    monkeypatch.setattr(api, "ThreadChooser", Alternating)
+    params = LatticeParams(N=n, kappa=0.1, Omega=0.05, h=0.5, coupling_epsilon=0.2)
+    rng = np.random.default_rng(2)
+    u0, p0 = rng.uniform(-0.5, 0.5, n), np.zeros(n)
+    switching = integrate(params, u0, p0, 3.0, 0.05, sample_every=4, threads=2)
+    assert {1, 2} <= set(ran) and len(ran) >= 4
+    ran.clear()
+    serial = integrate(params, u0, p0, 3.0, 0.05, sample_every=4, threads=1)
+    assert set(ran) == {1}
+    assert np.array_equal(switching.u, serial.u) and np.array_equal(switching.p, serial.p)
+    assert np.array_equal(switching.conserved, serial.conserved)
+
+
+def test_idle_kernel_threads_are_asked_to_sleep_before_openmp_starts():
+    """GNU OpenMP reads its wait policy once, when it is loaded (at numba's first threaded
+    kernel): the import sets a passive policy before that, and keeps a user's own."""
+    import os
+    import subprocess
+    import sys
+
+    script = """
+import os
+import floquet_breathers.integrators
+maps = open("/proc/self/maps").read()
+print(os.environ.get("OMP_WAIT_POLICY"), "libgomp" in maps)
+"""
+    env = {k: v for k, v in os.environ.items() if k != threads.WAIT_POLICY_VARIABLE}
+    for preset, expected in ((None, "PASSIVE"), ("ACTIVE", "ACTIVE")):
+        if preset:
+            env[threads.WAIT_POLICY_VARIABLE] = preset
+        out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                             env=env, timeout=120)
+        assert out.returncode == 0, out.stderr
+        assert out.stdout.split() == [expected, "False"], out.stdout

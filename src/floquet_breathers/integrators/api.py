@@ -26,8 +26,8 @@ import numpy as np
 from floquet_breathers.integrators import kernels
 from floquet_breathers.integrators.lattice_model import kernel_model, sampled_hamiltonian
 from floquet_breathers.integrators.schemes import DEFAULT_SCHEME, Scheme, get_scheme
+from floquet_breathers.integrators.threads import ThreadChooser, threads_for
 from floquet_breathers.integrators.threads import apply as apply_threads
-from floquet_breathers.integrators.threads import threads_for
 from floquet_breathers.integrators.trajectory import Trajectory
 from floquet_breathers.model.params import LatticeParams
 
@@ -385,18 +385,36 @@ def _sample_loop(params: LatticeParams, chosen: Scheme, u: np.ndarray, p: np.nda
     where samples ``start + 1 .. start + count`` go.  Yields ``(start, written, finite)``
     after each call; stops after a call that met a non-finite state (``finite`` False,
     the last written row being the first non-finite one).
+
+    With more than one thread a long run picks one thread or all of them as it goes
+    (:class:`.threads.ThreadChooser`, timing throwaway copies of the state); calls are
+    cut at samples only, so the numbers do not depend on the choices.
     """
     c = _Compiled.build(params, chosen)
-    used = threads_for(params.N, threads=threads)
+    chooser = ThreadChooser(threads_for(params.N, threads=threads), params.N,
+                            (n_samples - first) * sample_every)
+
+    def probe(count: int, steps: int) -> None:
+        _run_state(u.copy(), p.copy(), energy.copy(), float(t0), dt_used, steps, c, count,
+                   first_step=done * sample_every)
+
     bar = _progress_bar(progress, n_samples, first)
     done = first
     try:
         while done < n_samples:
+            used, until = chooser.window(done * sample_every)
+            if until == 0:
+                chooser.check(done * sample_every, probe)
+                used, until = chooser.window(done * sample_every)
             todo = min(chunk, n_samples - done)
+            if until is not None:  # up to the sample at or after the next check
+                todo = min(todo, -(-until // sample_every))
             u_rows, p_rows, e_rows = rows(done, todo)
+            began = _time.perf_counter()
             got = _run_state(u, p, energy, float(t0), dt_used, sample_every * todo, c, used,
                              sample_every, u_rows, p_rows, e_rows,
                              first_step=done * sample_every)
+            chooser.record(used, sample_every * got, _time.perf_counter() - began)
             start, done = done, done + got
             if bar is not None:
                 bar.update(got)
@@ -406,6 +424,7 @@ def _sample_loop(params: LatticeParams, chosen: Scheme, u: np.ndarray, p: np.nda
             if got < todo:
                 return
     finally:
+        chooser.finish()
         if bar is not None:
             bar.close()
 
