@@ -2,14 +2,21 @@
 
 With pytest-xdist every worker would otherwise run it again: the first worker to take
 the lock makes it in the session's shared temporary folder, the others wait and reuse it.
+
+Every test process (each xdist worker, and the commands it starts) runs the kernels on
+one thread: workers side by side on all cores each would oversubscribe the machine.
+Tests about threads ask for their thread counts explicitly.
 """
 
 from __future__ import annotations
 
 import fcntl
+import os
 from pathlib import Path
 
 import pytest
+
+os.environ["FLOQUET_BREATHERS_THREADS"] = "1"
 
 
 @pytest.fixture(scope="session")

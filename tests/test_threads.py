@@ -93,6 +93,7 @@ def test_small_problems_run_on_one_thread():
 
 
 def test_a_thread_count_beyond_the_cores_is_refused_with_the_range(monkeypatch):
+    monkeypatch.delenv(threads.ENV_VARIABLE, raising=False)
     available = threads.available_threads()
     with pytest.raises(ValueError, match=rf"exceeds the {available} kernel threads.*"
                                          rf"use 1 \.\. {available}"):
