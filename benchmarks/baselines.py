@@ -125,10 +125,10 @@ def v01_cantilever_evolve(u, p, energy, t0, dt, n_steps, kick, drift, stage_time
                 for n in range(u.shape[0]):
                     u[n] += drift[i] * dt * p[n]
 def thread_scaling(run, repeat: int = 5, counts=(1, 2)) -> dict:
-    """Best-of-``repeat`` wall time of ``run(threads)`` for each thread count (interleaved,
-    so load from other processes hits both alike), the speedups against one thread, the
-    spread of the repeats (max/min) and the load average before: on a shared machine a
-    busy core caps what a second thread can give."""
+    """Best-of-``repeat`` (and median) wall time of ``run(threads)`` for each thread count
+    (interleaved, so load from other processes hits both alike), the speedups against one
+    thread, the spread of the repeats (max/min) and the load average before: on a shared
+    machine a busy core caps what a second thread can give."""
     import os
     import time as _time
 
@@ -143,6 +143,7 @@ def thread_scaling(run, repeat: int = 5, counts=(1, 2)) -> dict:
             times[k].append(_time.perf_counter() - start)
     best = {k: min(v) for k, v in times.items()}
     return {"seconds": {str(k): best[k] for k in counts},
+            "median": {str(k): sorted(v)[len(v) // 2] for k, v in times.items()},
             "spread": {str(k): max(v) / min(v) for k, v in times.items()},
             "speedup": {str(k): best[counts[0]] / best[k] for k in counts},
             "load_average_before": load, "repeats": repeat}

@@ -25,7 +25,8 @@ needs_two = pytest.mark.skipif(not _two_threads_available(),
                                          "delta": 0.05},
                                     {"coupling_epsilon": 0.2, "coupling_alpha": 0.1,
                                      "boundary": "fixed", "d2": 0.3}])
-def test_threaded_state_equals_the_serial_state(fields):
+def test_threaded_state_equals_the_serial_state(fields, monkeypatch):
+    monkeypatch.setattr(threads, "machine_busy", lambda: False)  # run threaded under load too
     # not a multiple of the block size, so the blocks differ in length
     n = 2 * threads.MIN_SITES_PER_THREAD + 777
     params = LatticeParams(N=n, kappa=0.1, Omega=0.05, h=0.5, **fields)
@@ -286,7 +287,7 @@ class _FakeRun:
 def test_the_chooser_keeps_the_faster_count_and_follows_a_change_of_load():
     fake = _FakeRun({1: 1.0, 2: 0.55})  # a quiet machine: two threads win
     n_sites = threads.PROBE_SITE_STEPS  # one step per probe
-    chooser = threads.ThreadChooser(2, n_sites, 10**6, clock=fake.clock)
+    chooser = threads.ThreadChooser(2, n_sites, 10**6, clock=fake.clock, busy=lambda: False)
     assert chooser.adaptive and chooser.probe_steps == 1
     assert chooser.window(0) == (2, 0)  # a check is due at the start
     assert chooser.check(0, fake.probe) == 2 and fake.probed == [2, 1]  # both probed
@@ -311,14 +312,54 @@ def test_the_chooser_keeps_the_faster_count_and_follows_a_change_of_load():
     assert "adaptive between 1 and 2, 6 checks, one thread chosen at 1" in chooser.finish()
 
 
+def test_a_busy_machine_keeps_one_thread_without_timing_more():
+    """Other runnable tasks fill every core: one thread, and no probe of two (a probe on
+    a busy machine costs what the second thread loses); a run on two threads is still
+    compared with one before it is given up."""
+    fake = _FakeRun({1: 1.0, 2: 0.55})
+    busy = [True]
+    chooser = threads.ThreadChooser(2, threads.PROBE_SITE_STEPS, 10**6, clock=fake.clock,
+                                    busy=lambda: busy[0])
+    assert chooser.check(0, fake.probe) == 1 and fake.probed == []
+    step = fake.run(chooser, 0, chooser.window(0)[1])
+    assert chooser.check(step, fake.probe) == 1 and fake.probed == []
+    assert chooser.checks[-1].busy and chooser.checks[-1].per_step_one == 1.0
+    busy[0] = False  # the load is gone: two threads are timed again, and win
+    step = fake.run(chooser, step, chooser.window(step)[1])
+    assert chooser.check(step, fake.probe) == 2 and fake.probed == [2]
+    busy[0] = True  # busy again, but two threads measured faster than a probe of one
+    step = fake.run(chooser, step, chooser.window(step)[1])
+    fake.probed.clear()
+    assert chooser.check(step, fake.probe) == 2 and fake.probed == [1]
+
+
 def test_short_and_one_thread_runs_do_not_adapt():
-    probe_steps = 1
-    n_sites = threads.PROBE_SITE_STEPS
-    short = threads.ThreadChooser(2, n_sites, threads.MIN_RUN_PROBES * probe_steps - 1)
+    n_sites = threads.PROBE_SITE_STEPS  # one step per probe
+    total = threads.MIN_RUN_PROBES - 1
+    short = threads.ThreadChooser(2, n_sites, total, busy=lambda: False)
     assert not short.adaptive and short.window(0) == (2, None)
     assert "run too short" in short.summary()
-    single = threads.ThreadChooser(1, n_sites, 10**9)
+    crowded = threads.ThreadChooser(2, n_sites, total, busy=lambda: True)
+    assert crowded.window(0) == (1, None) and "busy" in crowded.summary()
+    single = threads.ThreadChooser(1, n_sites, 10**9, busy=lambda: True)
     assert not single.adaptive and single.window(0) == (1, None)
+
+
+def test_busy_means_other_runnable_tasks_on_every_core_at_three_looks(monkeypatch):
+    import os
+
+    cores = len(os.sched_getaffinity(0))
+    looks = []
+    monkeypatch.setattr(threads, "other_runnable", lambda: looks.pop(0))
+    looks[:] = [cores, cores + 3, cores]
+    assert threads.machine_busy()
+    looks[:] = [cores + 5, cores - 1, cores + 5]  # a passing spike is not load
+    assert not threads.machine_busy()
+    looks[:] = [None]
+    assert not threads.machine_busy()
+    monkeypatch.undo()
+    count = threads.other_runnable()
+    assert count is None or count >= 0
 
 
 @needs_two
@@ -331,6 +372,7 @@ def test_a_run_switching_thread_counts_equals_the_serial_run(monkeypatch):
     monkeypatch.setattr(threads, "PROBE_SITE_STEPS", n)  # one step per probe
     monkeypatch.setattr(threads, "MIN_RUN_PROBES", 8)
     monkeypatch.setattr(threads, "FIRST_WINDOW_PROBES", 7)  # not a multiple of a sample
+    monkeypatch.setattr(threads, "machine_busy", lambda: False)
     ran = []
 
     class Alternating(threads.ThreadChooser):

@@ -22,7 +22,8 @@ Robust to a loaded machine (two threads never much slower than one):
   choose between one thread and ``n`` as they go (:class:`ThreadChooser`): the count
   that ran the last window is rated by it, the other by a few steps of a throwaway copy
   of the state; the faster runs the next window of samples, and windows double while
-  the choice holds.
+  the choice holds.  While other runnable tasks fill every core (:func:`machine_busy`)
+  one thread is kept without timing more; a short run busy at its start runs on one.
   Each choice is logged (logger ``floquet_breathers.integrators.threads``, level DEBUG).
 
 Threaded and serial runs give identical numbers: the state alone is advanced in blocks of
@@ -34,6 +35,7 @@ the energies of the samples are summed one sample per thread.
 from __future__ import annotations
 
 import logging
+import math
 import os
 import time
 from collections.abc import Callable
@@ -117,17 +119,49 @@ def threads_for(n_sites: int, n_columns: int = 0, threads: int | None = None) ->
     return max(1, min(wanted, useful, n_columns if n_columns else wanted))
 
 
+def other_runnable() -> int | None:
+    """Tasks runnable on the machine now besides the caller (``/proc/loadavg``; ``None``
+    where that cannot be read)."""
+    try:
+        with open("/proc/loadavg") as handle:
+            running = int(handle.read().split()[3].split("/")[0])
+    except (OSError, IndexError, ValueError):
+        return None
+    return max(0, running - 1)
+
+
+def machine_busy() -> bool:
+    """Whether other runnable tasks fill every core, so an extra kernel thread could only
+    take turns with them: the fewest of three looks 1 ms apart (a passing spike is not
+    load) against the cores this process may use.  False where it cannot be told."""
+    try:
+        cores = len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):  # pragma: no cover - not Linux
+        cores = os.cpu_count() or 1
+    fewest = None
+    for look in range(3):
+        if look:
+            time.sleep(0.001)
+        count = other_runnable()
+        if count is None:
+            return False
+        fewest = count if fewest is None else min(fewest, count)
+    return fewest is not None and fewest >= cores
+
+
 @dataclass(frozen=True)
 class ThreadCheck:
     """One check of :class:`ThreadChooser` at ``step``: seconds per step on one thread and
     on ``threads`` (``measured``: the count whose rate came from the window just run, 0 when
-    both were probed), and the count ``chosen`` for the next window."""
+    none; a count neither measured nor probed has ``nan``), whether the machine was
+    ``busy`` (:func:`machine_busy`), and the count ``chosen`` for the next window."""
 
     step: int
     threads: int
     per_step_one: float
     per_step_many: float
     measured: int
+    busy: bool
     chosen: int
 
 
@@ -138,13 +172,17 @@ class ThreadChooser:
     ran the window just finished is rated by that window (:meth:`record`), the other by
     ``probe(k, steps)`` (a throwaway copy of the state advanced ``probe_steps`` steps on
     ``k`` threads); at the first check both are probed.  The faster runs the next window.
-    A window is :data:`FIRST_WINDOW_PROBES` probe lengths, doubled at each check that
-    confirms the choice (up to :data:`MAX_WINDOW_PROBES`) and halved at one that changes
-    it, so the probes cost a few per cent.  Which count runs changes only the speed: the
+    While the machine is busy (:func:`machine_busy`: other runnable tasks fill every
+    core) one thread is kept without probing more (a run on ``threads`` is still compared
+    with a probe of one thread first).  A window is :data:`FIRST_WINDOW_PROBES` probe
+    lengths, doubled at each check that confirms the choice (up to
+    :data:`MAX_WINDOW_PROBES`) and halved at one that changes it, so the probes cost a
+    few per cent.  Which count runs changes only the speed: the
     threaded and serial kernels give identical numbers, and runs are cut at samples only.
 
     Runs shorter than :data:`MIN_RUN_PROBES` probe lengths and one-thread runs do not
-    adapt: :meth:`window` is then the whole run on ``threads``.
+    adapt: :meth:`window` is then the whole run, on ``threads``, or on one thread if the
+    machine is busy at the start.
 
     Parameters
     ----------
@@ -154,16 +192,21 @@ class ThreadChooser:
         Size of the run (sites, steps still to take).
     clock : callable, optional
         Seconds now (``time.perf_counter``; a test passes its own).
+    busy : callable, optional
+        Whether the machine is busy now (:func:`machine_busy`; a test passes its own).
     """
 
     def __init__(self, threads: int, n_sites: int, total_steps: int,
-                 clock: Callable[[], float] = time.perf_counter) -> None:
+                 clock: Callable[[], float] = time.perf_counter,
+                 busy: Callable[[], bool] | None = None) -> None:
         self.threads = threads
         self.probe_steps = max(1, -(-PROBE_SITE_STEPS // max(1, n_sites)))
         self.adaptive = threads > 1 and total_steps >= MIN_RUN_PROBES * self.probe_steps
-        self.current = threads
         self.checks: list[ThreadCheck] = []
         self._clock = clock
+        self._busy = machine_busy if busy is None else busy
+        self.busy_at_start = threads > 1 and not self.adaptive and self._busy()
+        self.current = 1 if self.busy_at_start else threads
         self._window_probes = FIRST_WINDOW_PROBES
         self._next_check = 0
         self._run_seconds = 0.0
@@ -190,11 +233,18 @@ class ThreadChooser:
         """Rate one thread and ``threads`` at ``step`` (``probe`` runs a throwaway copy);
         returns the count for the next window, and logs the choice."""
         measured = self.current if self.checks and self._run_steps >= self.probe_steps else 0
+        busy = self._busy()
         rate = {}
-        for k in (self.threads, 1):
-            rate[k] = (self._run_seconds / self._run_steps if k == measured
-                       else self._probe(probe, k))
-        chosen = 1 if rate[1] < rate[self.threads] else self.threads
+        if busy and measured != self.threads:  # one thread, without timing the other
+            rate = {self.threads: math.nan, 1: math.nan}
+            if measured:
+                rate[1] = self._run_seconds / self._run_steps
+            chosen = 1
+        else:
+            for k in (self.threads, 1):
+                rate[k] = (self._run_seconds / self._run_steps if k == measured
+                           else self._probe(probe, k))
+            chosen = 1 if rate[1] < rate[self.threads] else self.threads
         if not self.checks:
             self._window_probes = FIRST_WINDOW_PROBES
         elif chosen == self.current:
@@ -205,11 +255,11 @@ class ThreadChooser:
         self._next_check = step + self._window_probes * self.probe_steps
         self._run_seconds, self._run_steps = 0.0, 0
         self.checks.append(ThreadCheck(step, self.threads, rate[1], rate[self.threads],
-                                       measured, chosen))
-        _log.debug("threads at step %d: %.4g s per step on 1 thread, %.4g s on %d (%s); "
+                                       measured, busy, chosen))
+        how = f"{measured} measured on the run" if measured else "none measured"
+        _log.debug("threads at step %d: %.4g s per step on 1 thread, %.4g s on %d (%s%s); "
                    "running %d until step %d", step, rate[1], rate[self.threads], self.threads,
-                   f"{measured} measured on the run" if measured else "both probed", chosen,
-                   self._next_check)
+                   how, ", machine busy" if busy else "", chosen, self._next_check)
         return chosen
 
     def finish(self) -> str:
@@ -221,8 +271,11 @@ class ThreadChooser:
     def summary(self) -> str:
         """One line: the thread counts used and why."""
         if not self.adaptive:
-            return f"threads: {self.threads} (not adaptive: " + (
-                "one thread asked for)" if self.threads == 1 else "run too short to time)")
+            if self.threads == 1:
+                return "threads: 1 (one thread asked for)"
+            return (f"threads: {self.current} of {self.threads} (run too short to time"
+                    + ("; the machine was busy: other runnable tasks filled every core)"
+                       if self.busy_at_start else ")"))
         serial = sum(c.chosen == 1 for c in self.checks)
         return (f"threads: adaptive between 1 and {self.threads}, {len(self.checks)} checks, "
                 f"one thread chosen at {serial}")
@@ -254,5 +307,5 @@ def single_thread_worker() -> None:
 
 __all__ = ["ENV_VARIABLE", "MIN_SITES_PER_THREAD", "MIN_WORK_PER_THREAD", "ThreadCheck",
            "ThreadChooser", "WAIT_POLICY_VARIABLE", "apply", "available_threads",
-           "fork_is_safe", "get_threads", "set_threads", "single_thread_worker",
-           "threads_for"]
+           "fork_is_safe", "get_threads", "machine_busy", "other_runnable", "set_threads",
+           "single_thread_worker", "threads_for"]
