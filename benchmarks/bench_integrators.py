@@ -31,6 +31,7 @@ from scipy.integrate import solve_ivp
 from floquet_breathers.integrators import evolve, integrate
 from floquet_breathers.integrators.kernels import warm_up
 from floquet_breathers.integrators.schemes import get_scheme
+from floquet_breathers.integrators.threads import machine_busy
 from floquet_breathers.model import LatticeParams, force, hamiltonian, hamiltonian_time_derivative
 from floquet_breathers.model.energy import site_phases
 from floquet_breathers.model.potentials import UserPotential
@@ -216,7 +217,8 @@ def site_steps_per_second(n_sites: int, budget: float = 0.3) -> dict[str, float]
 
 def threads_simulate(quick: bool) -> dict:
     """(c) ``integrate`` at N = 10^5 (50 steps of srkn14a, sampling every 10) on 1 and 2
-    kernel threads (target: >= 1.7x with 2)."""
+    kernel threads (target: >= 1.7x with 2, on a quiet machine: while other runnable tasks
+    fill every core the run keeps one thread, ``benchmarks/bench_threads_load.py``)."""
     n = 100_000
     params = LatticeParams(N=n, kappa=0.1, Omega=0.05, h=2 * math.pi / n)
     u0, p0 = initial_state(n)
@@ -225,8 +227,9 @@ def threads_simulate(quick: bool) -> dict:
     def run(k: int) -> None:
         integrate(params, u0, p0, steps * 0.3, 0.3, sample_every=10, threads=k)
 
+    busy = machine_busy()  # then the 2-thread runs go on one (threads.ThreadChooser)
     result = thread_scaling(run, repeat=3 if quick else 5)
-    result.update({"N": n, "steps": steps, "target_speedup": 1.7})
+    result.update({"N": n, "steps": steps, "target_speedup": 1.7, "machine_busy": busy})
     return result
 
 
@@ -270,7 +273,9 @@ def main() -> None:
     print(f"(c) N=1e5 simulate, {c['steps']} steps: 1 thread {c['seconds']['1']:.3f} s, 2 threads "
           f"{c['seconds']['2']:.3f} s: {c['speedup']['2']:.2f}x (target 1.7x; load average "
           f"before {c['load_average_before']:.2f}, spread of repeats {c['spread']['1']:.2f} / "
-          f"{c['spread']['2']:.2f})")
+          f"{c['spread']['2']:.2f})"
+          + ("; the machine was busy: the 2-thread runs went on one thread (a quiet "
+             "machine measures the scaling)" if c["machine_busy"] else ""))
     a = report["a_keep_K_1e-9"]
     print(f"(a) N={PARAMS.N}, t={t_final:g}, |K error| < {TARGET:g}:")
     print(f"    ours srkn14a dt={ours_dt:.3g}: {ours_s:.3f} s (K err {ours_err:.1e})")

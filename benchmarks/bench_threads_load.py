@@ -6,19 +6,22 @@ thread)`` (target: at most 1.10, i.e. two threads never more than 10 % slower), 
 median of the repeats, with the load average before it:
 
 * ``short``: the run of ``bench_integrators`` (c), ``integrate`` at N = 10^5, 50 steps of
-  srkn14a sampled every 10 (too short for the adaptive choice: the wait policy alone);
+  srkn14a sampled every 10 (too short for the adaptive choice);
 * ``long``: the same lattice for 400 steps (long enough for the adaptive choice of
   :class:`floquet_breathers.integrators.threads.ThreadChooser`).
 
 Columns: 0, 1 and 2 CPU hogs (``while True: pass`` processes this script starts, each
 ending by itself after at most ``HOG_SECONDS`` and stopped by it when its cell is done).
-Rows: the OpenMP wait policy, ``PASSIVE`` (the toolkit's default) and, for ``short``
-only, ``ACTIVE`` (spinning, GNU OpenMP's behaviour before, the named baseline of the
-change), each measured in a fresh interpreter since OpenMP reads it once.  On a 2-core
-machine with one hog the second thread competes for a busy core.
+Rows, each measured in a fresh interpreter (OpenMP reads its wait policy once):
 
-Run: ``.venv/bin/python benchmarks/bench_threads_load.py [--json] [--quick]`` (about five
-minutes on a loaded 2-core machine; ``--quick``: fewer repeats).
+* ``before``: no wait policy (GNU OpenMP's default: spin, then sleep; what the toolkit
+  ran with before it set one) and no busy rule: the named baseline of the change;
+* ``passive``: the sleeping wait policy alone (no busy rule);
+* ``default``: the toolkit as it is: passive, one thread while other runnable tasks fill
+  every core (``threads.machine_busy``), and for ``long`` the adaptive choice.
+
+Run: ``.venv/bin/python benchmarks/bench_threads_load.py [--json] [--quick]`` (about 15
+minutes at load 8-10 on 2 cores; ``--quick``: fewer repeats).
 """
 
 from __future__ import annotations
@@ -27,6 +30,7 @@ import argparse
 import json
 import math
 import os
+import signal
 import subprocess
 import sys
 from pathlib import Path
@@ -37,13 +41,22 @@ TARGET_RATIO = 1.10
 WORKLOADS = {"short": 50, "long": 400}
 
 
-def child(workload: str, repeat: int) -> dict:
+#: Row name: (OpenMP wait policy, "" for none, busy rule on).
+ROWS = {"before": ("", False), "passive": ("PASSIVE", False), "default": ("PASSIVE", True)}
+
+
+def child(workload: str, repeat: int, busy_rule: bool) -> dict:
     """Time ``workload`` on 1 and 2 threads in this process (its wait policy is fixed)."""
     import numpy as np
     from baselines import thread_scaling
 
-    from floquet_breathers.integrators import integrate
+    from floquet_breathers.integrators import integrate, threads
     from floquet_breathers.model import LatticeParams
+
+    if not busy_rule:
+        threads.machine_busy = lambda: False
+    if not os.environ["OMP_WAIT_POLICY"]:  # none: OpenMP starts at the first threaded run
+        del os.environ["OMP_WAIT_POLICY"]
 
     n = 100_000
     params = LatticeParams(N=n, kappa=0.1, Omega=0.05, h=2 * math.pi / n)
@@ -73,19 +86,20 @@ def stop_hogs(hogs: list[subprocess.Popen]) -> None:
         hog.wait()
 
 
-def cell(policy: str, workload: str, hogs: int, repeat: int) -> dict:
-    """One measurement in a fresh interpreter with ``policy``, next to ``hogs`` hogs."""
+def cell(row: str, workload: str, hogs: int, repeat: int) -> dict:
+    """One measurement of ``row`` in a fresh interpreter, next to ``hogs`` hogs."""
+    policy, busy_rule = ROWS[row]
     env = {**os.environ, "OMP_WAIT_POLICY": policy}
     env.pop("FLOQUET_BREATHERS_THREADS", None)
     running = start_hogs(hogs)
     try:
-        out = subprocess.run([sys.executable, __file__, "--child", workload, str(repeat)],
-                             env=env, capture_output=True, text=True, check=True,
-                             cwd=Path(__file__).parent)
+        out = subprocess.run([sys.executable, __file__, "--child", workload, str(repeat),
+                              str(int(busy_rule))], env=env, capture_output=True, text=True,
+                             check=True, cwd=Path(__file__).parent)
     finally:
         stop_hogs(running)
     result = json.loads(out.stdout.strip().splitlines()[-1])
-    result.update({"hogs": hogs, "workload": workload})
+    result.update({"hogs": hogs, "workload": workload, "row": row})
     return result
 
 
@@ -93,31 +107,33 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--quick", action="store_true")
-    parser.add_argument("--child", nargs=2, metavar=("WORKLOAD", "REPEAT"),
+    parser.add_argument("--child", nargs=3, metavar=("WORKLOAD", "REPEAT", "BUSY_RULE"),
                         help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.child:
-        print(json.dumps(child(args.child[0], int(args.child[1]))))
+        print(json.dumps(child(args.child[0], int(args.child[1]), args.child[2] == "1")))
         return
+    # SIGTERM ends the script through its finally clauses, so the hogs are stopped too
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(1))
     cells = []
     for workload in WORKLOADS:
         repeat = (3 if args.quick else 5) if workload == "short" else (1 if args.quick else 2)
-        for policy in ("PASSIVE", "ACTIVE") if workload == "short" else ("PASSIVE",):
+        for row in ROWS if workload == "short" else ("default",):
             for hogs in (0, 1, 2):
-                cells.append(cell(policy, workload, hogs, repeat))
+                cells.append(cell(row, workload, hogs, repeat))
                 c = cells[-1]
                 if not args.json:
-                    print(f"{workload:5s} {policy:7s} {hogs} hog(s): 2 threads / 1 thread = "
+                    print(f"{workload:5s} {row:7s} {hogs} hog(s): 2 threads / 1 thread = "
                           f"{c['ratio_best']:.2f} best, {c['ratio_median']:.2f} median "
                           f"(1 thread {c['seconds']['1']:.3f} s, 2 threads "
                           f"{c['seconds']['2']:.3f} s, load before "
                           f"{c['load_average_before']:.1f})", flush=True)
-    worst = max(c["ratio_median"] for c in cells if c["policy"] == "PASSIVE")
+    worst = max(c["ratio_median"] for c in cells if c["row"] == "default")
     if args.json:
-        print(json.dumps({"cells": cells, "worst_passive_median_ratio": worst,
+        print(json.dumps({"cells": cells, "worst_default_median_ratio": worst,
                           "target_ratio": TARGET_RATIO}, indent=2))
         return
-    print(f"worst median ratio with the default (PASSIVE): {worst:.2f} (target <= "
+    print(f"worst median ratio of the default: {worst:.2f} (target <= "
           f"{TARGET_RATIO:.2f}: {'met' if worst <= TARGET_RATIO else 'NOT met'})")
 
 
