@@ -419,3 +419,36 @@ print(os.environ.get("OMP_WAIT_POLICY"), "libgomp" in maps)
                              env=env, timeout=120)
         assert out.returncode == 0, out.stderr
         assert out.stdout.split() == [expected, "False"], out.stdout
+
+
+@needs_two
+@pytest.mark.slow
+def test_next_to_cpu_hogs_an_adaptive_run_checks_and_equals_the_serial_run(caplog):
+    """Two busy-looping processes beside an adaptive run: it checks its thread count as it
+    goes (logged), ends, and gives the serial run's numbers bit for bit.  Which count wins
+    depends on the machine, so only the behaviour is asserted."""
+    import logging
+    import subprocess
+    import sys
+
+    n = 2 * threads.MIN_SITES_PER_THREAD
+    params = LatticeParams(N=n, kappa=0.1, Omega=0.05, h=0.5)
+    rng = np.random.default_rng(3)
+    u0, p0 = rng.uniform(-0.5, 0.5, n), np.zeros(n)
+    probe = -(-threads.PROBE_SITE_STEPS // n)
+    t_final = 0.1 * 2 * threads.MIN_RUN_PROBES * probe  # twice the shortest adaptive run
+    hog = "import time\nend = time.monotonic() + 300\nwhile time.monotonic() < end:\n    pass"
+    hogs = [subprocess.Popen([sys.executable, "-c", hog]) for _ in range(2)]
+    try:
+        with caplog.at_level(logging.DEBUG, logger=threads.__name__):
+            loaded = integrate(params, u0, p0, t_final, 0.1, sample_every=5, threads=2)
+    finally:
+        for process in hogs:
+            process.kill()
+            process.wait()
+    lines = [r.getMessage() for r in caplog.records if r.name == threads.__name__]
+    assert sum(line.startswith("threads at step") for line in lines) >= 2
+    assert "adaptive between 1 and 2" in lines[-1]
+    serial = integrate(params, u0, p0, t_final, 0.1, sample_every=5, threads=1)
+    assert np.array_equal(loaded.u, serial.u) and np.array_equal(loaded.p, serial.p)
+    assert np.array_equal(loaded.conserved, serial.conserved)
