@@ -180,13 +180,15 @@ def test_the_threads_flag_sets_the_process_setting(value, expected, monkeypatch)
     assert seen == [expected]
 
 
-def test_a_bad_thread_environment_is_refused_with_exit_2(monkeypatch, capsys):
+@pytest.mark.parametrize("value", ["many", "1000000"])
+def test_a_bad_thread_environment_is_refused_with_exit_2(value, monkeypatch, capsys):
     from floquet_breathers.cli.main import main
 
-    monkeypatch.setenv(threads.ENV_VARIABLE, "many")
+    monkeypatch.setenv(threads.ENV_VARIABLE, value)
     assert main(["params", "--json"]) == 2
-    err = capsys.readouterr().err
-    assert err.startswith("error:") and "FLOQUET_BREATHERS_THREADS" in err
+    captured = capsys.readouterr()
+    assert captured.err.startswith("error:") and "FLOQUET_BREATHERS_THREADS" in captured.err
+    assert len(captured.err.strip().splitlines()) == 1 and captured.out == ""
 
 
 def test_the_threaded_twin_has_its_own_cache_entry():
