@@ -54,7 +54,8 @@ WAIT_POLICY_VARIABLE = "OMP_WAIT_POLICY"
 #: thread for the cantilever chain; at least one step).
 PROBE_SITE_STEPS = 300_000
 #: A run adapts only when it is at least this many probe lengths long (so the probes
-#: cost a few per cent at most); shorter runs keep the asked-for thread count.
+#: cost a few per cent at most); shorter runs keep the asked-for thread count (one
+#: thread if the machine is busy at their start).
 MIN_RUN_PROBES = 128
 #: Steps of the first window after a check, in probe lengths; doubled while the choice
 #: holds, halved when it changes, within ``FIRST_WINDOW_PROBES .. MAX_WINDOW_PROBES``.
