@@ -1,24 +1,31 @@
-"""Streamed runs: the same samples as in memory, bounded memory, checkpoints that survive
-kill -9 and a resume that ends bit-identical to an uninterrupted run."""
+"""Streamed runs: the same samples as in memory, bounded memory, a journal whose
+checkpoints survive kill -9 and a resume that ends bit-identical to an uninterrupted run."""
 
 from __future__ import annotations
 
 import json
 import os
 import signal
-import subprocess
-import sys
-import time
 import tracemalloc
 from pathlib import Path
 
 import h5py
 import numpy as np
 import pytest
+from kill_helpers import (
+    committed_segments,
+    run_in_process,
+    run_whole_and_killed,
+    start_command,
+    wait_exit,
+    wait_for_segments,
+)
 
 from floquet_breathers.cli.main import main
 from floquet_breathers.integrators import Trajectory, integrate, integrate_stream
 from floquet_breathers.integrators.stream import TrajectoryWriter
+from floquet_breathers.io.lock import lock_path_of
+from floquet_breathers.io.stream import journal_path
 from floquet_breathers.model import LatticeParams
 from floquet_breathers.thermal.observables import energy_centre, participation
 
@@ -99,90 +106,54 @@ def test_peak_memory_does_not_grow_with_the_run_length():
     assert peaks[1] < samples_bytes / 10
 
 
-def _exe() -> str:
-    return str(Path(sys.executable).with_name("floquet-breathers"))
+ARGS = ["simulate", "--N", "64", "--kappa", "0.1", "--Omega", "0.05", "--h", "2pi/64",
+        "--t-final", "8000", "--dt", "0.05", "--sample-every", "40", "--no-progress",
+        "--checkpoint-every", "0.01", "--threads", "1"]
 
 
-ARGS = ["simulate", "--N", "1000", "--kappa", "0.1", "--Omega", "0.05", "--h", "2pi/1000",
-        "--t-final", "6000", "--dt", "0.1", "--sample-every", "10", "--no-progress",
-        "--checkpoint-every", "0.5"]
-
-
-def _wait_for_a_checkpoint(path: Path, process: subprocess.Popen) -> None:
-    """Wait until the file has changed at least 0.6 s after it appeared (a checkpoint with
-    samples, not the creation and the checkpoint of sample 0) and then stayed unchanged
-    for 0.1 s (the checkpoint written, the run computing)."""
-    deadline = time.monotonic() + 120
-    born = last = None
-    changed = 0.0
-    while True:
-        assert process.poll() is None, "the run ended before it was stopped"
-        assert time.monotonic() < deadline
-        if path.exists():
-            stamp = path.stat().st_mtime
-            if born is None:
-                born = stamp
-            if stamp != last:
-                last, changed = stamp, time.monotonic()
-            elif stamp - born > 0.6 and time.monotonic() - changed > 0.1:
-                return
-        time.sleep(0.01)
-
-
-def _default_sigint() -> None:
-    signal.signal(signal.SIGINT, signal.SIG_DFL)  # test runners may start us with it ignored
-
-
-def run_whole_and_killed(args: list[str], folder: Path
-                         ) -> tuple[subprocess.CompletedProcess, Path]:
-    """Run the command ``args`` to its end into ``folder/full.h5``, and again into
-    ``folder/cut.h5`` killed with SIGKILL after its first checkpoint; returns the whole
-    run and the cut file."""
-    full = subprocess.run([_exe(), *args, "--out", str(folder / "full.h5")],
-                          capture_output=True, text=True, timeout=600)
-    assert full.returncode == 0, full.stderr
-    cut = folder / "cut.h5"
-    process = subprocess.Popen([_exe(), *args, "--out", str(cut)], stdout=subprocess.DEVNULL,
-                               stderr=subprocess.DEVNULL)
-    try:
-        _wait_for_a_checkpoint(cut, process)
-        os.kill(process.pid, signal.SIGKILL)
-    finally:
-        process.wait(timeout=60)
-    return full, cut
+def _datasets(path: Path) -> dict[str, np.ndarray]:
+    out = {}
+    with h5py.File(path) as f:
+        f.visititems(lambda name, obj: out.__setitem__(name, obj[()])
+                     if isinstance(obj, h5py.Dataset) else None)
+    return out
 
 
 def test_kill_9_then_resume_ends_bit_identical(tmp_path):
-    full, cut = run_whole_and_killed(ARGS, tmp_path)
-    with h5py.File(cut) as f:  # a valid file holding everything to its checkpoint
-        kept = f["u"].shape[0]
-        assert f.attrs["run_status"].startswith("running")
-        assert 1 < kept < 6001 and f["checkpoint"].attrs["rows"] == kept
-    resumed = subprocess.run([_exe(), "simulate", "--out", str(cut), "--resume", "--json",
-                              "--no-progress"], capture_output=True, text=True, timeout=600)
-    assert resumed.returncode == 0, resumed.stderr
-    assert "continuing" in resumed.stderr and "took over the stale lock" in resumed.stderr
-    assert json.loads(resumed.stdout)["status"] == "ok"
+    """Killed once its journal lists two checkpoints: no result file yet, the journal
+    resumes to a file equal to the uninterrupted run's, dataset for dataset."""
+    _, cut = run_whole_and_killed(ARGS, tmp_path)
+    assert not cut.exists() and committed_segments(cut) >= 2
+    code, out, err = run_in_process(["simulate", "--out", str(cut), "--resume", "--json",
+                                     "--no-progress", "--threads", "1"])
+    assert code == 0, err
+    assert "continuing" in err and "took over the stale lock" in err
+    assert json.loads(out)["status"] == "ok"
+    assert not journal_path(cut).exists() and not lock_path_of(cut).exists()
+    full, resumed = _datasets(tmp_path / "full.h5"), _datasets(cut)
+    assert full.keys() == resumed.keys() and full["u"].shape[0] == 4001
+    for name in full:
+        assert np.array_equal(full[name], resumed[name]), name
     with h5py.File(tmp_path / "full.h5") as a, h5py.File(cut) as b:
-        assert a["u"].shape[0] == 6001
-        for name in (*SERIES, "checkpoint/u", "checkpoint/p"):
-            assert np.array_equal(a[name][()], b[name][()]), name
         assert a.attrs["run_status"] == b.attrs["run_status"] == "ok"
         assert a["checkpoint"].attrs["energy"] == b["checkpoint"].attrs["energy"]
 
 
 def test_ctrl_c_keeps_the_samples_and_says_how_to_resume(tmp_path):
-    cut = tmp_path / "cut.h5"
-    process = subprocess.Popen([_exe(), *ARGS, "--out", str(cut)], stdout=subprocess.DEVNULL,
-                               stderr=subprocess.PIPE, text=True, preexec_fn=_default_sigint)
-    _wait_for_a_checkpoint(cut, process)
-    process.send_signal(signal.SIGINT)
-    _, err = process.communicate(timeout=60)
-    assert process.returncode == 130
-    assert err.strip().splitlines()[-1].startswith(f"interrupted; kept {cut}")
-    run = Trajectory.load(cut)
+    cut, err = tmp_path / "cut.h5", tmp_path / "err.txt"
+    pid = start_command([*ARGS, "--out", str(cut)], stderr=err)
+    assert wait_for_segments(cut, pid, 2)
+    os.kill(pid, signal.SIGINT)
+    assert wait_exit(pid) == 130
+    assert err.read_text().strip().splitlines()[-1].startswith(f"interrupted; kept {cut}")
+    run = Trajectory.load(cut)  # the file of the samples so far, and the journal kept
     assert run.status.startswith("interrupted at t = ") and "--resume" in run.status
     assert run.times.size > 1 and np.isfinite(run.u).all()
+    assert committed_segments(cut) >= 2
+    # a new run into the same file would lose the stopped one: refused
+    code, _, text = run_in_process([*ARGS, "--out", str(cut)])
+    assert code == 2 and f"{journal_path(cut)} holds a run stopped at t = " in text
+    assert "--resume" in text and len(text.strip().splitlines()) == 1
 
 
 def test_resume_refusals(tmp_path, capsys, monkeypatch):

@@ -5,16 +5,16 @@ sample by sample equals the XTDFT of the stored record."""
 from __future__ import annotations
 
 import json
-import subprocess
 import tracemalloc
 
 import h5py
 import numpy as np
 import pytest
-from test_streaming import _exe, run_whole_and_killed
+from kill_helpers import run_in_process, run_whole_and_killed
 
 from floquet_breathers.cli.main import main
 from floquet_breathers.io.hdf5 import iterate_rows
+from floquet_breathers.io.stream import journal_path
 from floquet_breathers.model import LatticeParams
 from floquet_breathers.spectral.xtdft import XtdftAccumulator, xtdft
 from floquet_breathers.thermal import ThermalRun, ThermalSetup, random_state, run_from_state
@@ -102,30 +102,28 @@ def test_streamed_dispersion_memory_does_not_grow_with_the_run(tmp_path):
     assert long - short < extra / 10
 
 
-# long enough (a few seconds) that the kill lands in the run, not after its end
-ARGS = ["thermalize", "--N", "400", "--t-therm", "12000", "--t-record", "400", "--dt", "0.1",
-        "--sample-dt", "1", "--no-progress", "--checkpoint-every", "0.3", "--json"]
+ARGS = ["thermalize", "--N", "128", "--t-therm", "12000", "--t-record", "200", "--dt", "0.1",
+        "--sample-dt", "1", "--no-progress", "--checkpoint-every", "0.01", "--json",
+        "--threads", "1"]
 
 
 def test_thermalize_kill_9_then_resume_ends_bit_identical(tmp_path):
     full, cut = run_whole_and_killed(ARGS, tmp_path)
-    with h5py.File(cut) as f:
-        assert f.attrs["run_status"].startswith("running")
-        assert f["therm_times"].shape[0] + f["times"].shape[0] < 12000 + 401  # cut short
-    # a flag contradicting the file is refused before anything runs
-    before = cut.read_bytes()
-    other = subprocess.run([_exe(), "thermalize", "--out", str(cut), "--resume",
-                            "--t-record", "500"], capture_output=True, text=True, timeout=600)
-    assert other.returncode == 2 and "--t-record" in other.stderr
-    last = other.stderr.strip().splitlines()[-1]
-    assert last.startswith("error: --resume") and "Traceback" not in other.stderr
-    assert cut.read_bytes() == before
-    # the file supplies the lattice, the run times and the initial state
-    resumed = subprocess.run([_exe(), "thermalize", "--out", str(cut), "--resume", "--json",
-                              "--no-progress"], capture_output=True, text=True, timeout=600)
-    assert resumed.returncode == 0, resumed.stderr
-    assert "continuing" in resumed.stderr
-    a_summary, b_summary = json.loads(full.stdout), json.loads(resumed.stdout)
+    assert not cut.exists() and journal_path(cut).is_dir()
+    # a flag contradicting the run is refused before anything runs
+    manifest = (journal_path(cut) / "manifest.json").read_bytes()
+    for flag in (["--t-record", "500"], ["--kinetic-energy", "0.3"], ["--seed", "5"]):
+        code, _, err = run_in_process(["thermalize", "--out", str(cut), "--resume", *flag])
+        assert code == 2 and flag[0] in err, err
+        last = err.strip().splitlines()[-1]
+        assert last.startswith("error: --resume") and "Traceback" not in err
+    assert (journal_path(cut) / "manifest.json").read_bytes() == manifest
+    # the journal supplies the lattice, the run times and the initial state
+    code, out, err = run_in_process(["thermalize", "--out", str(cut), "--resume", "--json",
+                                     "--no-progress", "--threads", "1"])
+    assert code == 0, err
+    assert "continuing" in err and not journal_path(cut).exists()
+    a_summary, b_summary = json.loads(full), json.loads(out)
     for key in ("mean_participation", "mu", "max_relative_K_error", "test"):
         assert a_summary[key] == b_summary[key], key
     with h5py.File(tmp_path / "full.h5") as a, h5py.File(cut) as b:

@@ -28,7 +28,6 @@ from floquet_breathers.cli.common import (
 )
 from floquet_breathers.cli.streaming import (
     add_stream_arguments,
-    check_resumable,
     check_stream_arguments,
     observable_functions,
 )
@@ -107,8 +106,6 @@ def stream_thermal_run(args: argparse.Namespace, path, params, setup: ThermalSet
     relative K error, wall time)."""
     import time
 
-    if args.resume:
-        check_resumable(path, "ThermalRun")
     try:
         streamed = StreamedThermalRun(
             params, setup, u0, p0, path, initial=record, core=core, save=args.save,

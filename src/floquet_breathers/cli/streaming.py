@@ -28,7 +28,13 @@ from floquet_breathers.integrators import StreamSummary, integrate_stream
 from floquet_breathers.integrators.stream import SAVE_CHOICES, TrajectoryWriter
 from floquet_breathers.integrators.tolerance import DEFAULT_TOL, StepChoice, dt_for_tolerance
 from floquet_breathers.io import ResultFileError
-from floquet_breathers.io.stream import StreamWriter
+from floquet_breathers.io.stream import (
+    OPEN_STATUSES,
+    StreamWriter,
+    complete_journal,
+    journal_path,
+    refuse_stopped_run,
+)
 from floquet_breathers.model.params import LatticeParams
 from floquet_breathers.thermal.observables import energy_centre, participation
 
@@ -184,11 +190,13 @@ def add_stream_arguments(group: Any, target: str = "--out",
     group.add_argument("--checkpoint-every", type=POSITIVE, default=CHECKPOINT_SECONDS,
                        metavar="SECONDS",
                        help=f"wall time between checkpoints of {target} (default "
-                            f"{CHECKPOINT_SECONDS:g} s; a kill keeps the last one)")
+                            f"{CHECKPOINT_SECONDS:g} s; the run's journal FILE.partial keeps "
+                            "every checkpoint, also through a kill -9)")
     group.add_argument("--resume", action="store_true",
-                       help=f"continue the interrupted run in {target} from its last "
-                            "checkpoint (same flags; ends bit-identical to an uninterrupted "
-                            "run)")
+                       help=f"continue the stopped run of {target} from its last checkpoint "
+                            "(in FILE.partial; the file supplies every run flag, a flag given "
+                            "with another value is refused; ends bit-identical to an "
+                            "uninterrupted run)")
 
 
 def check_stream_arguments(args: argparse.Namespace, params: LatticeParams,
@@ -209,20 +217,57 @@ def check_stream_arguments(args: argparse.Namespace, params: LatticeParams,
     if (plot_energies and args.plot is not None and getattr(args, target) is not None
             and "e" not in args.save):
         raise CommandError("--plot draws the local energies: add e to --save (or drop --plot)")
+    if getattr(args, target) is not None and not getattr(args, "resume", False):
+        try:
+            refuse_stopped_run(getattr(args, target))
+        except ResultFileError as exc:
+            raise CommandError(f"{flag_of_target} {exc}") from None
 
 
-def check_resumable(path: Any, kind: str) -> Any:
-    """The checkpoint of a streamed file ``--resume`` may continue (a run not finished);
-    :class:`CommandError` otherwise."""
+def check_resumable(path: Any, kind: str, args: argparse.Namespace | None = None) -> Any:
+    """The checkpoint ``--resume`` continues (a run not finished: the newest verified
+    checkpoint of its journal, or a file of the previous format); :class:`CommandError`
+    otherwise.  A journal cut back to an older checkpoint is said in one line (to
+    ``args``'s notes)."""
     try:
+        if complete_journal(path):
+            raise CommandError(f"--resume: the run in {journal_path(path)} had ended; wrote "
+                               f"{path} from it - nothing left to resume")
         checkpoint = StreamWriter.read_checkpoint(path, kind)
     except ResultFileError as exc:
         raise CommandError(f"--resume: {exc}") from None
     status = str(checkpoint.file_attrs.get("run_status", ""))
-    if not status.startswith(("running", "interrupted", "terminated")):
-        raise CommandError(f"--resume: {path} holds a finished run (status: {status}); "
-                           "nothing to resume - start a new file without --resume")
+    if not status.startswith(OPEN_STATUSES):
+        raise CommandError(f"--resume: {path} holds a finished run (status: {status}): already "
+                           "complete, nothing to resume - start a new file without --resume")
+    if checkpoint.note:
+        if args is not None:
+            notify(args, f"--resume: {checkpoint.note}")
+        else:
+            warn(f"--resume: {checkpoint.note}")
     return checkpoint
+
+
+def same_value(mine: Any, theirs: Any) -> bool:
+    """A flag's value equals the file's (numbers as numbers, relative 1e-12)."""
+    try:
+        a, b = float(mine), float(theirs)
+    except (TypeError, ValueError):
+        return str(mine) == str(theirs)
+    return a == b or abs(a - b) <= 1e-12 * max(abs(a), abs(b))
+
+
+def refuse_other_value(args: argparse.Namespace, dest: str, theirs: Any, path: Any,
+                       flag: str | None = None) -> None:
+    """:class:`CommandError` when ``--dest`` was given with another value than the file's
+    ``theirs`` (``--resume`` continues the file's run; it does not change it)."""
+    if not (hasattr(args, dest) and given(args, dest)):
+        return
+    mine = getattr(args, dest)
+    if not same_value(mine, theirs):
+        flag = flag or "--" + dest.replace("_", "-")
+        raise CommandError(f"--resume: {path} was run with {flag} {theirs}, not {mine}; give "
+                           f"the same value or leave {flag} out")
 
 
 def observable_functions(names: tuple[str, ...], params: LatticeParams) -> dict[str, Any]:
@@ -246,15 +291,29 @@ def resumed_arguments(args: argparse.Namespace) -> Resumed:
     """Read the checkpoint of ``--out`` and set the run flags not given to the file's."""
     if args.out is None:
         raise CommandError("--resume continues the file of --out; give --out FILE")
-    checkpoint = check_resumable(args.out, "Trajectory")
+    checkpoint = check_resumable(args.out, "Trajectory", args)
     attrs = checkpoint.file_attrs
     import json
 
     params = LatticeParams.from_dict(json.loads(attrs["parameters_json"]))
+    t0, t_final = float(attrs["stream_t0"]), float(attrs["stream_t_final"])
+    # a flag that would change the run is refused (a longer --t-final too: the run's
+    # length is part of what it is, and a resume ends bit-identical to it)
+    if given(args, "t_final") and not same_value(t0 + float(args.t_final), t_final):
+        raise CommandError(f"--resume: {args.out} was run with --t-final {t_final - t0:g} "
+                           f"(to t = {t_final:g}), not {args.t_final:g}; leave --t-final out, "
+                           "or start a new run (--init FILE continues a finished one)")
+    meta = {k[5:]: v for k, v in attrs.items() if k.startswith("meta_")}
+    for dest in ("seed", "init", "amplitude"):
+        if dest in meta:
+            refuse_other_value(args, dest, meta[dest], args.out)
     for dest, key, kind in (("scheme", "stream_scheme", str), ("dt", "stream_dt", float),
                             ("sample_every", "stream_sample_every", int)):
-        if not given(args, dest):
-            setattr(args, dest, kind(attrs[key]))
+        refuse_other_value(args, dest, attrs[key], args.out)
+        setattr(args, dest, kind(attrs[key]))
+    if given(args, "sample_dt"):
+        refuse_other_value(args, "sample_dt", float(args.dt) * int(args.sample_every),
+                           args.out)
     args.sample_dt = None
     if not given(args, "save"):
         args.save = tuple(s for s in str(attrs["stream_save"]).split(",") if s)
@@ -263,10 +322,7 @@ def resumed_arguments(args: argparse.Namespace) -> Resumed:
         args.sites = None if (start, stop) == (0, params.N) else (start, stop)
     if not given(args, "observables"):
         args.observables = tuple(s for s in str(attrs["stream_observables"]).split(",") if s)
-    t0, t_final = float(attrs["stream_t0"]), float(attrs["stream_t_final"])
-    if not given(args, "t_final"):
-        args.t_final = t_final - t0
-    meta = {k[5:]: v for k, v in attrs.items() if k.startswith("meta_")}
+    args.t_final = t_final - t0
     notify(args, f"--resume: continuing {args.out} from t = "
                  f"{float(checkpoint.attrs['time']):.6g} ({checkpoint.rows} samples kept)")
     return Resumed(params, t0, t_final, checkpoint.arrays["u"], checkpoint.arrays["p"], meta)
@@ -327,4 +383,4 @@ def stream_run(args: argparse.Namespace, params: LatticeParams, u0: np.ndarray, 
 __all__ = ["OBSERVABLES", "Resumed", "add_sampling_arguments", "add_step_arguments",
            "check_resumable", "observable_functions", "sample_dt_estimate",
            "add_stream_arguments", "check_stream_arguments", "choose_dt", "report_tolerance",
-           "resumed_arguments", "sampling", "stream_run"]
+           "refuse_other_value", "resumed_arguments", "same_value", "sampling", "stream_run"]

@@ -18,8 +18,7 @@ from typing import Any
 import numpy as np
 
 from floquet_breathers.cli.common import CommandError, given, notify, params_from_args
-from floquet_breathers.cli.streaming import check_resumable
-from floquet_breathers.io.hdf5 import read_datasets
+from floquet_breathers.cli.streaming import check_resumable, refuse_other_value
 from floquet_breathers.model.params import LatticeParams
 from floquet_breathers.thermal import ThermalSetup
 from floquet_breathers.thermal.initial import InitialRecord
@@ -46,20 +45,6 @@ def _plain(value: Any) -> Any:
     return value.item() if isinstance(value, np.generic) else value
 
 
-def _same(mine: Any, theirs: Any) -> bool:
-    try:
-        return float(mine) == float(theirs)
-    except (TypeError, ValueError):
-        return str(mine) == str(theirs)
-
-
-def _refuse_other(args: argparse.Namespace, dest: str, theirs: Any, path: Any) -> None:
-    if hasattr(args, dest) and given(args, dest) and not _same(getattr(args, dest), theirs):
-        flag = "--" + dest.replace("_", "-")
-        raise CommandError(f"--resume: {path} was run with {flag} {theirs}, not "
-                           f"{getattr(args, dest)}; give the same value or leave {flag} out")
-
-
 def resumed_thermal_run(args: argparse.Namespace, path: Any, flag: str = "--out"
                         ) -> ResumedThermal:
     """Read the thermal run of ``path`` for ``--resume`` and set the flags not given to
@@ -68,7 +53,7 @@ def resumed_thermal_run(args: argparse.Namespace, path: Any, flag: str = "--out"
     if path is None:
         raise CommandError(f"--resume applies to the file of {flag}; give {flag} FILE (the "
                            "run to continue)")
-    checkpoint = check_resumable(path, "ThermalRun")
+    checkpoint = check_resumable(path, "ThermalRun", args)
     attrs = checkpoint.file_attrs
     base = LatticeParams.from_dict(json.loads(attrs["parameters_json"]))
     params = params_from_args(args, base=base, source=f"--resume {path}")
@@ -79,12 +64,15 @@ def resumed_thermal_run(args: argparse.Namespace, path: Any, flag: str = "--out"
                     if k.startswith("setup_")}
     for dest in SETUP_FLAGS:
         if dest in setup_fields:
-            _refuse_other(args, dest, setup_fields[dest], path)
+            refuse_other_value(args, dest, setup_fields[dest], path)
             if hasattr(args, dest):
                 setattr(args, dest, setup_fields[dest])
     record = InitialRecord.from_dict({k[len("init_"):]: _plain(v) for k, v in attrs.items()
                                       if k.startswith("init_")})
-    _refuse_other(args, "seed", record.seed, path)
+    refuse_other_value(args, "seed", record.seed, path)
+    refuse_other_value(args, "kinetic_energy", record.kinetic_energy, path)
+    if not np.isfinite(record.kinetic_energy):  # else the amplitude is the largest drawn
+        refuse_other_value(args, "amplitude", record.amplitude, path)
     if getattr(args, "breather", None) is not None or (hasattr(args, "init") and given(
             args, "init") and args.init != record.kind):
         raise CommandError(f"--resume: the initial state is {path}'s ({record.kind}, seed "
@@ -97,7 +85,11 @@ def resumed_thermal_run(args: argparse.Namespace, path: Any, flag: str = "--out"
     if hasattr(args, "sites") and not given(args, "sites"):
         start, stop = (int(x) for x in str(attrs["stream_sites"]).split(":"))
         args.sites = None if (start, stop) == (0, params.N) else (start, stop)
-    stored = read_datasets(path, ("u0", "p0", "core"))
+    stored = checkpoint.static
+    missing = [name for name in ("u0", "p0", "core") if name not in stored]
+    if missing:
+        raise CommandError(f"--resume: {path} holds no {', '.join(missing)}; not a thermal "
+                           "run to continue")
     notify(args, f"--resume: took the run times, what is kept and the initial state "
                  f"({record.kind}, seed {record.seed}) from {path}")
     return ResumedThermal(params, ThermalSetup(**setup_fields), stored["u0"], stored["p0"],

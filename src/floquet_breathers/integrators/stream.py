@@ -9,9 +9,12 @@ number ``P(t)`` and the energy centre).  ``times`` and ``E`` are always kept.  W
 everything saved the file is the one :meth:`Trajectory.save` writes, and
 :meth:`Trajectory.load` reads it.
 
-The file carries a checkpoint (the full state, sample index, ``K(0)`` and the largest
-``|K - K(0)|`` so far) at every :meth:`~floquet_breathers.io.stream.StreamWriter.checkpoint`,
-so :meth:`TrajectoryWriter.resume` continues the run exactly where the file ends.
+Every :meth:`~floquet_breathers.io.stream.StreamWriter.checkpoint` commits the rows so
+far and the full state (sample index, ``K(0)`` and the largest ``|K - K(0)|`` so far) to
+the run's journal ``<path>.partial``, so a resumed writer (``resume=True``) continues the
+run exactly where the last checkpoint ends, also after a ``kill -9``.  The file itself
+is written from the journal when the run ends (:meth:`TrajectoryWriter.finish`,
+:meth:`TrajectoryWriter.interrupted`).
 
 Runs made of several phases or with accumulated results (a thermalization before a
 record, a spectrum summed sample by sample) use the same writer: another ``kind`` with
@@ -223,13 +226,16 @@ class TrajectoryWriter:
             self._attrs(status, summary))
 
     def finish(self, summary: StreamSummary) -> Path:
-        """The last checkpoint, with the run's final status and summary."""
+        """The last checkpoint, with the run's final status and summary; the file is
+        written and the journal removed."""
         self.checkpoint(summary.status, summary)
-        return self.path
+        return self.writer.close(final=True)
 
     def interrupted(self, why: str = "interrupted") -> None:
-        """Keep everything up to the last block, with a status saying how to go on."""
+        """Keep everything up to the last block, with a status saying how to go on: the
+        file is written, the journal kept for ``--resume``."""
         self.checkpoint(f"{why} at t = {self.last_time:.6g}; continue with --resume")
+        self.writer.close(final=False)
 
     @property
     def rows(self) -> int:

@@ -6,6 +6,10 @@ before it is renamed, so result files follow the umask.  A writer killed with
 ``kill -9`` leaves its temporary behind: :func:`remove_stale_temporaries` removes those
 of one destination (call it while holding the destination's lock,
 :mod:`floquet_breathers.io.lock`).
+
+:func:`durable_write` and :func:`fsync_folder` make a write survive a crash of the whole
+machine, not only of the process: the data are flushed to the disk (``os.fsync``) before
+the rename, and the folder after it, so a file reached by its final name is complete.
 """
 
 from __future__ import annotations
@@ -99,6 +103,35 @@ def remove_stale_temporaries(path: str | os.PathLike[str], older_than: float | N
             continue
         removed.append(entry)
     return removed
+
+
+def fsync_folder(folder: str | os.PathLike[str]) -> None:
+    """Flush a folder's entries (renames, new files) to the disk."""
+    fd = os.open(folder, os.O_RDONLY | os.O_DIRECTORY)
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+
+
+@contextmanager
+def durable_write(path: str | os.PathLike[str], sync_folder: bool = True) -> Iterator[Any]:
+    """Yield a binary file open on a temporary name beside ``path``; on success flush it
+    to the disk, rename it onto ``path`` and (``sync_folder``) flush the folder.
+
+    A file reached by its final name is therefore complete, even after a ``kill -9`` or
+    a power cut; on any exception (a full disk ...) the temporary is removed and ``path``
+    is left as it was.  With ``sync_folder=False`` the caller flushes the folder once
+    after several renames (:func:`fsync_folder`) before it relies on them.
+    """
+    path = Path(path)
+    with atomic_path(path) as tmp_name:
+        with open(tmp_name, "wb") as handle:
+            yield handle
+            handle.flush()
+            os.fsync(handle.fileno())
+    if sync_folder:
+        fsync_folder(path.parent)
 
 
 def write_json_atomic(path: str | os.PathLike[str], data: Any) -> Path:
