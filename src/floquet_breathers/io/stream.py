@@ -39,7 +39,9 @@ import contextlib
 import errno
 import json
 import os
+import resource
 import signal
+import tempfile
 import time
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
@@ -49,7 +51,7 @@ from typing import Any
 import h5py
 import numpy as np
 
-from floquet_breathers.io.atomic import atomic_path, fsync_folder
+from floquet_breathers.io.atomic import atomic_path, fsync_folder, temporary_prefix
 from floquet_breathers.io.hdf5 import ResultFileError, n_sites_of, set_attributes, write_header
 from floquet_breathers.io.journal import Journal, JournalError, journal_path, plain
 from floquet_breathers.io.netcdf import ADDED_ATTRIBUTE, added_variables, annotate
@@ -108,8 +110,23 @@ class StreamDiskFull(ResultFileError):
     """The disk filled up (or the file size limit was reached) while a run streamed."""
 
 
+#: Errors of a full disk: errno, and the words HDF5 puts in its messages (no errno).
+_FULL = {errno.ENOSPC: "No space left on device", errno.EFBIG: "File too large",
+         errno.EDQUOT: "Disk quota exceeded"}
+
+
 def _disk_full(exc: OSError) -> bool:
-    return exc.errno in (errno.ENOSPC, errno.EFBIG, errno.EDQUOT)
+    if exc.errno is None:
+        for number, words in _FULL.items():
+            if words in str(exc):
+                exc.errno, exc.strerror = number, words
+    return exc.errno in _FULL
+
+
+def _what_is_full(exc: OSError) -> str:
+    what = {errno.EFBIG: "the file size limit is reached",
+            errno.EDQUOT: "the disk quota is exceeded"}.get(exc.errno or 0, "the disk is full")
+    return f"{what} ({exc.strerror})"
 
 
 def _spec_dict(spec: Series) -> dict[str, Any]:
@@ -186,8 +203,8 @@ class StreamWriter:
             journal = Journal.create(journal_path(path), header, arrays)
         except OSError as exc:
             if _disk_full(exc):
-                raise StreamDiskFull(f"{path}: the disk is full ({exc.strerror}) before the "
-                                     "run started; free space (or raise the file size "
+                raise StreamDiskFull(f"{path}: {_what_is_full(exc)} before the run "
+                                     "started; free space (or raise the file size "
                                      "limit, ulimit -f) and start again") from None
             raise
         return cls(path, series, journal, 0, **options)
@@ -294,7 +311,7 @@ class StreamWriter:
                 raise
             at = group_attrs.get("time")
             raise StreamDiskFull(
-                f"{self.path}: the disk is full ({exc.strerror}) writing the checkpoint"
+                f"{self.path}: {_what_is_full(exc)} writing the checkpoint"
                 + (f" at t = {float(at):.6g}" if at is not None else "") + "; "
                 + self._kept_line()) from None
 
@@ -313,8 +330,11 @@ class StreamWriter:
         except OSError as exc:
             if not _disk_full(exc):
                 raise
-            raise StreamDiskFull(f"{self.path}: the disk is full ({exc.strerror}) writing the "
-                                 f"result; {self._kept_line()}") from None
+            kept = (self._kept_line() if not final else
+                    f"{self.journal.folder} holds the whole run: free space (or raise the "
+                    "file size limit, ulimit -f) and write the result with --resume")
+            raise StreamDiskFull(f"{self.path}: {_what_is_full(exc)} writing the result; "
+                                 f"{kept}") from None
         if final:
             self.journal.remove()
         return self.path
@@ -520,6 +540,45 @@ def _row_blocks(journal: Journal, name: str, block_rows: int) -> Iterator[np.nda
         yield np.concatenate(pending)
 
 
+def result_bytes(journal: Journal) -> int:
+    """An upper bound of the size of the assembled result: the raw bytes of every file
+    of the journal (gzip of a state's floats saves little and never adds more than a
+    fraction of a percent), plus 1 % and 1 MiB of metadata."""
+    files = list(journal.manifest["static"].values())
+    for segment in journal.segments:
+        files += list(segment["series"].values())
+    files += list((journal.segments[-1].get("state") or {}).values())
+    raw = sum(int(e["bytes"]) for e in files)
+    return int(raw * 1.01) + 2**20
+
+
+def _check_room(path: Path, journal: Journal) -> None:
+    """Raise the OSError of a full disk (or of the file size limit) *before* HDF5 writes:
+    HDF5 cannot fail cleanly in the middle of a file (it reports the failed writes while
+    it releases its objects, and may crash).  The room is probed by allocating the
+    bound :func:`result_bytes` for a temporary file beside ``path``."""
+    need = result_bytes(journal)
+    limit = resource.getrlimit(resource.RLIMIT_FSIZE)[0]
+    if limit != resource.RLIM_INFINITY and need > limit:
+        raise OSError(errno.EFBIG, f"File too large: the result needs up to {need:,} bytes")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    # a temporary of the result's own name: a kill here leaves what the lock removes
+    fd, probe = tempfile.mkstemp(prefix=temporary_prefix(path), suffix=".tmp", dir=path.parent)
+    try:
+        os.posix_fallocate(fd, 0, need)
+    except OSError as exc:
+        if exc.errno in _FULL:
+            raise OSError(exc.errno, f"{exc.strerror}: the result needs up to {need:,} "
+                                     "bytes") from None
+        free = os.statvfs(path.parent)  # no fallocate on this file system
+        if free.f_bavail * free.f_frsize < need:
+            raise OSError(errno.ENOSPC, "No space left on device: the result needs up to "
+                                        f"{need:,} bytes") from None
+    finally:
+        os.close(fd)
+        os.unlink(probe)
+
+
 def assemble(journal: Journal, path: str | os.PathLike[str]) -> Path:
     """Write the result of a journal to ``path`` atomically, series by series in blocks
     of :data:`ASSEMBLY_CHUNKS` whole chunks (bounded memory).
@@ -534,6 +593,7 @@ def assemble(journal: Journal, path: str | os.PathLike[str]) -> Path:
         raise ResultFileError(f"{journal.folder}: no checkpoint to write a result from")
     last = segments[-1]
     total = {k: int(v) for k, v in last["rows"].items()}
+    _check_room(Path(path), journal)
     with atomic_path(path) as tmp_name, h5py.File(tmp_name, "w") as handle:
         _layout(handle, journal, series)
         for name, spec in series.items():
