@@ -82,8 +82,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     run.add_argument("--scheme", choices=sorted(SCHEMES), default=DEFAULT_SCHEME)
     add_sampling_arguments(run)
     out = parser.add_argument_group("output")
-    add_output_flag(parser, out, "--out", "HDF5 data file, written as the run goes (chunked, "
-                                          "compressed; a valid file at every checkpoint)")
+    add_output_flag(parser, out, "--out", "HDF5 data file (chunked, compressed), streamed "
+                                          "as the run goes to its journal FILE.partial and "
+                                          "written when the run ends")
     add_output_flag(parser, out, "--plot", "energy-density plot (PNG)")
     out.add_argument("--json", action="store_true", help="print a JSON summary")
     add_stream_arguments(out)
