@@ -20,11 +20,23 @@ import sys
 import time
 from pathlib import Path
 
+import h5py
+import numpy as np
+
 from floquet_breathers.cli.main import main
 from floquet_breathers.io.journal import MANIFEST, journal_path
 
 #: Longest wait for an event of a child (a failsafe only: the test waits on the event).
 FAILSAFE_SECONDS = 600.0
+
+
+def datasets(path: Path) -> dict[str, np.ndarray]:
+    """Every dataset of an HDF5 file (groups included, by path) read whole."""
+    out = {}
+    with h5py.File(path) as f:
+        f.visititems(lambda name, obj: out.__setitem__(name, obj[()])
+                     if isinstance(obj, h5py.Dataset) else None)
+    return out
 
 
 def exe() -> str:

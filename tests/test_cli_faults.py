@@ -16,9 +16,9 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
-import h5py
 import numpy as np
 import pytest
+from kill_helpers import datasets
 
 from floquet_breathers.continuation import Branch
 from floquet_breathers.sweeps import Panorama
@@ -183,14 +183,6 @@ def test_panorama_killed_and_terminated_keeps_every_finished_branch(tmp_path):
 FIGURES = "fig_initial,fig_timemod,fig_mod_spt,fig_phononL3"
 
 
-def _datasets(path: Path) -> dict[str, np.ndarray]:
-    out = {}
-    with h5py.File(path) as handle:
-        handle.visititems(lambda name, obj: out.__setitem__(name, obj[()])
-                          if isinstance(obj, h5py.Dataset) else None)
-    return out
-
-
 def test_reproduce_killed_then_rerun_reuses_what_was_finished(tmp_path):
     args = ["reproduce", "--quick", "--only", FIGURES]
     assert run([*args, "--out", "ref"], tmp_path).returncode == 0
@@ -206,7 +198,7 @@ def test_reproduce_killed_then_rerun_reuses_what_was_finished(tmp_path):
     status = {f["label"]: f["status"] for f in json.loads(done.stdout)["figures"]}
     assert {label for label, s in status.items() if s == "reused"} == finished
     for label in FIGURES.split(","):
-        ours, theirs = _datasets(tmp_path / "cut" / f"{label}.h5"), _datasets(
+        ours, theirs = datasets(tmp_path / "cut" / f"{label}.h5"), datasets(
             tmp_path / "ref" / f"{label}.h5")
         assert ours.keys() == theirs.keys()
         for key in ours:
@@ -229,8 +221,8 @@ def test_reproduce_killed_inside_the_panorama_resumes_its_branches(tmp_path):
     assert done.returncode == 0, done.stderr
     assert {k: (work / k).stat().st_mtime_ns for k in finished} == finished
     assert run([*args, "--out", "ref"], tmp_path, timeout=600).returncode == 0
-    ours = _datasets(tmp_path / "cut" / "fig_phonon_band_breathers.h5")
-    theirs = _datasets(tmp_path / "ref" / "fig_phonon_band_breathers.h5")
+    ours = datasets(tmp_path / "cut" / "fig_phonon_band_breathers.h5")
+    theirs = datasets(tmp_path / "ref" / "fig_phonon_band_breathers.h5")
     for key in ours:
         np.testing.assert_array_equal(ours[key], theirs[key])
     assert leftovers(tmp_path) == []

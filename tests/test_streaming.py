@@ -7,13 +7,13 @@ import json
 import os
 import signal
 import tracemalloc
-from pathlib import Path
 
 import h5py
 import numpy as np
 import pytest
 from kill_helpers import (
     committed_segments,
+    datasets,
     run_in_process,
     run_whole_and_killed,
     start_command,
@@ -111,14 +111,6 @@ ARGS = ["simulate", "--N", "64", "--kappa", "0.1", "--Omega", "0.05", "--h", "2p
         "--checkpoint-every", "0.01", "--threads", "1"]
 
 
-def _datasets(path: Path) -> dict[str, np.ndarray]:
-    out = {}
-    with h5py.File(path) as f:
-        f.visititems(lambda name, obj: out.__setitem__(name, obj[()])
-                     if isinstance(obj, h5py.Dataset) else None)
-    return out
-
-
 def test_kill_9_then_resume_ends_bit_identical(tmp_path):
     """Killed once its journal lists two checkpoints: no result file yet, the journal
     resumes to a file equal to the uninterrupted run's, dataset for dataset."""
@@ -130,7 +122,7 @@ def test_kill_9_then_resume_ends_bit_identical(tmp_path):
     assert "continuing" in err and "took over the stale lock" in err
     assert json.loads(out)["status"] == "ok"
     assert not journal_path(cut).exists() and not lock_path_of(cut).exists()
-    full, resumed = _datasets(tmp_path / "full.h5"), _datasets(cut)
+    full, resumed = datasets(tmp_path / "full.h5"), datasets(cut)
     assert full.keys() == resumed.keys() and full["u"].shape[0] == 4001
     for name in full:
         assert np.array_equal(full[name], resumed[name]), name
