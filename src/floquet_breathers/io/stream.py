@@ -629,20 +629,20 @@ def deferred_signals() -> Iterator[None]:
         for number in (signal.SIGINT, signal.SIGTERM):
             previous[number] = signal.signal(number, lambda n, f: caught.append((n, f)))
     except ValueError:  # not the main thread
-        for number, handler in previous.items():
-            signal.signal(number, handler)
+        for held, handler in previous.items():
+            signal.signal(held, handler)
         previous = {}
     try:
         yield
     finally:
-        for number, handler in previous.items():
-            signal.signal(number, handler)
-        for number, frame in caught[:1]:
-            handler = previous.get(number)
+        for held, handler in previous.items():
+            signal.signal(held, handler)
+        for held, frame in caught[:1]:
+            handler = previous.get(held)
             if callable(handler):
-                handler(number, frame)
+                handler(held, frame)
             elif handler == signal.SIG_DFL:
-                signal.raise_signal(number)
+                signal.raise_signal(held)
 
 
 def _resize_scales(handle: h5py.File, rows: Mapping[str, int]) -> None:
