@@ -82,7 +82,10 @@ def _kill_once(args: list[str], out: Path, rng: np.random.Generator, span: float
     if code == 2 and len(lines) == 1:
         # killed after the run's end, before its journal was removed: the result is
         # written from the journal (compared below), or the refusal says why not
-        return "completed" if "had ended; wrote" in lines[0] else "refused"
+        if "had ended; wrote" in lines[0]:
+            return "completed"
+        print(f"\nrefused: {lines[0]}")
+        return "refused"
     assert code == 0, f"resume exit {code}: {err}"
     return "resumed"
 
@@ -113,8 +116,12 @@ def _campaign(args: list[str], folder: Path, kills: int, seed: int) -> collectio
             continue
         killed += 1
         kind = "inside a checkpoint write" if in_write else "at a random delay"
-        if outcome == "refused":
+        if outcome == "refused" and not out.exists():
             tally[f"refused cleanly ({kind})"] += 1
+        elif outcome == "refused":  # e.g. "already complete": the result is in place
+            same = _same(datasets(out), expected)
+            tally[f"refused, its result {'bit-identical' if same else 'WRONG'} ({kind})"] += 1
+            assert same, "a refused run left a wrong result"
         elif _same(datasets(out), expected):
             tally[f"{outcome} bit-identical ({kind})"] += 1
         else:
