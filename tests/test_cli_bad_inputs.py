@@ -431,7 +431,7 @@ def test_failed_linear_algebra_is_a_status_not_its_raw_text(raised, monkeypatch,
     def fails(*args, **kwargs):
         raise raised
 
-    monkeypatch.setattr(breather_cmd, "find_breather", fails)
+    monkeypatch.setattr(breather_cmd, "find_breather_in_family", fails)
     monkeypatch.chdir(tmp_path)
     code = main(["breather", "--N", "12", "--out", "b.h5", "--quiet"])
     err = capsys.readouterr().err.strip().splitlines()
@@ -446,12 +446,12 @@ def test_a_non_finite_result_is_never_a_file_with_status_ok(monkeypatch, tmp_pat
     squares overflowed): exit 2, one line, and the file's status says so."""
     from floquet_breathers.thermal import ThermalRun
 
-    real = ThermalRun.summary
+    real = ThermalRun.to_dict
 
     def overflowing(self, *args, **kwargs):
         return {**real(self, *args, **kwargs), "mean_participation": float("nan")}
 
-    monkeypatch.setattr(ThermalRun, "summary", overflowing)
+    monkeypatch.setattr(ThermalRun, "to_dict", overflowing)
     monkeypatch.chdir(tmp_path)
     code = main(["thermalize", "--N", "18", "--t-therm", "10", "--t-record", "20", "--out",
                  "t.h5", "--quiet", "--no-progress"])
