@@ -407,6 +407,7 @@ def test_bad_input_is_refused_before_computing(index, files, tmp_path, monkeypat
     ["thermalize", "--N", "32", "--t-therm", "10", "--t-record", "20", "--bins", "0",
      "--no-progress"],
 ])
+@pytest.mark.slow
 def test_the_real_command_exits_2_with_one_line(argv, tmp_path):
     (tmp_path / "adir").mkdir()
     exe = Path(sys.executable).with_name("floquet-breathers")

@@ -84,6 +84,7 @@ RUNS = {
 KINDS = {"panorama": pytest.mark.slow, "reproduce": pytest.mark.app}
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", [pytest.param(n, marks=KINDS.get(n, ())) for n in sorted(RUNS)])
 def test_files_and_json_hold_only_finite_numbers(name, tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)

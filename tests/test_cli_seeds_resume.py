@@ -11,6 +11,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pytest
 from matplotlib.figure import Figure
 
 from floquet_breathers.cli.main import main
@@ -97,6 +98,7 @@ def test_resume_keeps_the_stored_options_unless_given(tmp_path, capsys):
     assert code == 2 and "--kappa" in capsys.readouterr().err
 
 
+@pytest.mark.app
 def test_reproduce_recomputes_data_of_another_mode_or_code(tmp_path, monkeypatch):
     calls: list[bool] = []
 
@@ -140,6 +142,7 @@ def test_corrupt_panorama_spec_is_named(tmp_path, capsys):
     assert f"{folder / 'panorama.json'} is not a readable panorama spec" in err
 
 
+@pytest.mark.faults
 def test_a_closed_pipe_ends_quietly_after_the_files_are_written(tmp_path):
     plot = tmp_path / "bands.png"
     done = subprocess.run(f"{EXE} bands --nq 3001 --table --plot {plot} | head -n 2",

@@ -158,6 +158,7 @@ def _as_point(spec):
                            internal_angles=np.zeros(0))
 
 
+@pytest.mark.slow
 def test_every_event_is_bracketed_and_stable_under_step_halving(half_branches):
     coarse, fine = half_branches
     kinds = {e.type for e in coarse.events}
@@ -206,6 +207,7 @@ def _hill_edge_angle(problem: fb.BreatherProblem, stiffness: float) -> float:
     return float(np.max(np.abs(np.angle(lam))))
 
 
+@pytest.mark.slow
 def test_krein_collision_sits_at_the_hill_band_edge():
     """The internal mode of the wb/Omega = 1/2 in-phase family leaves the unit circle where
     its multiplier meets the band edge of the lattice at rest: the exact edge of the Hill
@@ -239,6 +241,7 @@ def doubling_branch():
     return continue_in_parameter(problem, "wb", 0.951, ContinuationOptions(step=0.001))
 
 
+@pytest.mark.slow
 def test_period_doubled_family(doubling_branch):
     events = [i for i, e in enumerate(doubling_branch.events) if e.type == "period-doubling"]
     assert events
@@ -295,6 +298,7 @@ def test_symmetry_breaking_switch_gives_an_asymmetric_family(half_branches):
 
 
 # -- two-parameter continuation ------------------------------------------------------------
+@pytest.mark.slow
 def test_two_parameter_curve_passes_through_one_parameter_events(tmp_path):
     options = ContinuationOptions(step=0.0025)
     problem = fb.BreatherProblem.create(0.965, "1/2", "in")
@@ -372,6 +376,7 @@ def test_arclength_follows_the_fast_turn_at_ratio_10():
         assert np.max(np.abs(found.u0 - target.u0)) < 1e-8
 
 
+@pytest.mark.slow
 def test_arclength_branch_resumes_point_for_point(tmp_path):
     from floquet_breathers.continuation import resume_branch
 

@@ -5,6 +5,7 @@ real layout (no computing), rendered with Agg to measure where things landed."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
@@ -102,6 +103,7 @@ def existence_data(with_d2: bool) -> dict:
     return data
 
 
+@pytest.mark.app
 def test_traveling_existence_has_no_empty_panel_and_no_legend_over_data():
     from floquet_breathers.paper.figures import ext_traveling_existence as fig_module
 

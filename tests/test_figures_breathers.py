@@ -60,6 +60,7 @@ def test_modules_are_registered_under_their_labels():
         assert module.SPEC.label == name and module.SPEC.title
 
 
+@pytest.mark.app
 @pytest.mark.parametrize("name", list(AXES))
 def test_data_is_flat_and_survives_the_file(figures, name):
     data, back = figures[name]
@@ -75,6 +76,7 @@ def test_data_is_flat_and_survives_the_file(figures, name):
             assert type(back[key]) is type(value), key
 
 
+@pytest.mark.app
 @pytest.mark.parametrize("name", list(AXES))
 def test_plot_draws_from_the_loaded_data(figures, name):
     module = importlib.import_module(f"floquet_breathers.paper.figures.{name}")

@@ -41,6 +41,7 @@ def _compare(breather, symmetry=None):
     return dense, krylov
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("symmetry", [None, "in"])
 @pytest.mark.parametrize("ratio, stability", [("10", "stable"), ("1", "real instability")])
 def test_krylov_equals_dense_at_small_n(ratio, stability, symmetry):

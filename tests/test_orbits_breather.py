@@ -102,6 +102,7 @@ def test_breather_inside_the_band_is_allowed_but_flagged(doubling):
     assert seed.energy == pytest.approx(float(energy))
 
 
+@pytest.mark.slow
 def test_phonobreather_past_the_replica_collision():
     """wb/Omega = 40 > 32.3: wb + Omega is in the band; a q = pi background appears."""
     b = find_breather(BreatherProblem.create(WB, "40", "in", "st"))

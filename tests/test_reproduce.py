@@ -62,6 +62,7 @@ def test_every_registered_figure_has_its_paper_label():
     assert sum(label.startswith("fig_") for label in specs) >= 16
 
 
+@pytest.mark.app
 def test_paper_convention_draws_the_mirrored_figure(tmp_path, monkeypatch):
     """``paper_convention`` draws a spec's ``paper_plot`` (where it has one) from the same
     data file; specs without one are drawn as usual."""

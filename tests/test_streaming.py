@@ -111,6 +111,7 @@ ARGS = ["simulate", "--N", "64", "--kappa", "0.1", "--Omega", "0.05", "--h", "2p
         "--checkpoint-every", "0.01", "--threads", "1"]
 
 
+@pytest.mark.faults
 def test_kill_9_then_resume_ends_bit_identical(tmp_path):
     """Killed once its journal lists two checkpoints: no result file yet, the journal
     resumes to a file equal to the uninterrupted run's, dataset for dataset."""
@@ -131,6 +132,7 @@ def test_kill_9_then_resume_ends_bit_identical(tmp_path):
         assert a["checkpoint"].attrs["energy"] == b["checkpoint"].attrs["energy"]
 
 
+@pytest.mark.faults
 def test_ctrl_c_keeps_the_samples_and_says_how_to_resume(tmp_path):
     cut, err = tmp_path / "cut.h5", tmp_path / "err.txt"
     pid = start_command([*ARGS, "--out", str(cut)], stderr=err)

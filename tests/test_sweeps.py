@@ -97,6 +97,7 @@ def test_each_result_is_saved_as_soon_as_it_finishes(tmp_path):
     assert seen[1] == ("slow", True, True)
 
 
+@pytest.mark.slow
 def test_rerun_skips_finished_jobs(tmp_path):
     log = tmp_path / "executions.log"
     jobs = jobs_for(range(6), log=str(log))
@@ -115,6 +116,7 @@ def test_rerun_skips_finished_jobs(tmp_path):
     assert len(third.skipped) == 6 and not third.done
 
 
+@pytest.mark.slow
 def test_failures_are_recorded_and_do_not_stop_the_sweep(tmp_path):
     jobs = [*jobs_for([1, 2]), Job("boom", explode, {"x": 7}), Job("odd", unsavable, {"x": 1})]
     report = run_sweep(jobs, tmp_path, workers=2, progress=False)
@@ -207,6 +209,7 @@ def test_reduced_ratios():
     assert str(reduced_ratio(10, 30)) == "1/3"
 
 
+@pytest.mark.slow
 def test_panorama_points_lie_on_lines_of_slope_mb_over_mm(panorama_dir):
     _, pan = panorama_dir
     assert len(pan) == 4 * 3 and not pan.missing

@@ -50,6 +50,7 @@ def test_dispersion_command_errors(capsys):
     assert code == 2 and "2 pi" in err
 
 
+@pytest.mark.slow
 def test_thermalize_command_noisy_breather(tmp_path, capsys):
     small = LatticeParams(N=16, Omega=0.049)
     u0 = np.zeros(16)

@@ -96,6 +96,7 @@ def _peak(t_therm: float, path) -> int:
     return peak
 
 
+@pytest.mark.slow
 def test_streamed_dispersion_memory_does_not_grow_with_the_run(tmp_path):
     short, long = _peak(100.0, tmp_path / "a.h5"), _peak(2000.0, tmp_path / "b.h5")
     extra = 400 * 8 * 2 * (2000 - 100)  # u and p of the long run's extra samples (dt 1)
@@ -107,6 +108,7 @@ ARGS = ["thermalize", "--N", "128", "--t-therm", "12000", "--t-record", "200", "
         "--threads", "1"]
 
 
+@pytest.mark.faults
 def test_thermalize_kill_9_then_resume_ends_bit_identical(tmp_path):
     full, cut = run_whole_and_killed(ARGS, tmp_path)
     assert not cut.exists() and journal_path(cut).is_dir()
@@ -151,6 +153,7 @@ def test_dispersion_without_storing_u_or_p(tmp_path, capsys, monkeypatch):
         assert np.max(np.abs(a["intensity"][()] - run.dispersion().intensity)) < 1e-12
 
 
+@pytest.mark.slow
 def test_a_record_left_on_disk_is_analysed_like_the_record_in_memory(tmp_path, monkeypatch):
     """A record loaded as StoredRows (too large for memory) is read in chunks of a few
     rows; every analysis gives what the arrays in memory give, and the analysis holds far
@@ -209,6 +212,7 @@ def test_a_record_left_on_disk_is_analysed_like_the_record_in_memory(tmp_path, m
     assert peak < record_bytes / 4, (peak, record_bytes)
 
 
+@pytest.mark.slow
 def test_thermalize_analyses_a_large_record_from_its_file(tmp_path, capsys, monkeypatch):
     """The command's analysis of a record left on disk (the limit set to 0 here) prints
     the numbers of the same record read into memory, and draws its figure."""

@@ -74,6 +74,7 @@ def dop853_shift_defect(orbit: TravelingBreather) -> float:
 
 
 # -- the orbit is exact ---------------------------------------------------------------------
+@pytest.mark.slow
 @pytest.mark.parametrize("which", ["free", "surfing"])
 def test_orbit_repeats_shifted_under_an_independent_integrator(which, request):
     orbit = request.getfixturevalue(which)

@@ -198,6 +198,7 @@ def test_cli_stop_at_refuses_bad_input_before_computing(tmp_path, capsys):
         assert not out.exists()
 
 
+@pytest.mark.slow
 def test_built_in_kinds_by_name_give_the_events_of_all_built_ins():
     every = continue_in_parameter(problem(), "wb", STOP, ContinuationOptions(step=STEP))
     krein = [e for e in every.events if e.type in ("krein-collision", "restabilization")]
