@@ -31,6 +31,7 @@ from floquet_breathers.io import incomplete_file, read_result, write_result
 from floquet_breathers.model.energy import hamiltonian
 from floquet_breathers.model.params import LatticeParams
 from floquet_breathers.orbits.continuation_kappa import continue_in_kappa
+from floquet_breathers.orbits.damped_seeds import damped_seed
 from floquet_breathers.orbits.identity import IdentityCheck, check_identity, seed_error_bound
 from floquet_breathers.orbits.problem import BreatherProblem, ProblemError
 from floquet_breathers.orbits.seeds import anticontinuous_seed
@@ -402,6 +403,11 @@ def find_breather(problem: BreatherProblem, method: str = "shooting",
     chosen = resolve_form(problem, form)
     path = "direct"
     direct: ShootingResult | None = None
+    if problem.branches is not None:
+        # a branch coding: the seed is the damped driven responses, checked by their
+        # branches, not by a sign coding the identity check and kappa follower know
+        continuation = "none"
+        trusted = None
     if continuation != "kappa":
         if method == "fourier":
             direct = _fourier(problem, seed_state, options, n_steps, n_harmonics,
@@ -409,7 +415,8 @@ def find_breather(problem: BreatherProblem, method: str = "shooting",
         else:
             direct = newton_shooting(problem, *seed_state, form=chosen, options=options)
     # None when there is no converged direct solve to check
-    check = _identity(seed_state, trusted, problem, direct)
+    check = None if problem.branches is not None else _identity(seed_state, trusted, problem,
+                                                                 direct)
     if isinstance(seed, Breather) and trusted is not None and trusted != problem.params.kappa:
         origin, start_state = trusted, seed_state  # the seed file is the trusted point
     else:
@@ -499,6 +506,8 @@ def _followed(problem: BreatherProblem, form: str, options: ShootingOptions,
 def _seed_state(problem: BreatherProblem, seed, options: ShootingOptions, n_steps: int
                 ) -> tuple[np.ndarray, np.ndarray]:
     n = problem.params.N
+    if seed is None and problem.branches is not None:
+        return damped_seed(problem, options)
     if seed is None:
         return anticontinuous_seed(problem, dt_max=options.dt_max, n_half=n_steps // 2)
     if isinstance(seed, Breather):

@@ -17,6 +17,15 @@ families (in | quad) x (phi 0 | pi).  With ``h != 0`` the modulation
 ``cos(h n - Omega t)`` is mapped by ``t -> -t`` to ``cos(h n + Omega t)``, a different
 system, so no reversor exists and only the full (non-symmetric) solver applies.
 
+Damped and driven lattices (docs/damped.rst): damping breaks time reversal, so they are
+never reversible (full shooting form only).  With the additive drive alone the ratio is
+read against ``omega_d`` (``wb / omega_d = m_b / m_m``; ``drive_frequency`` must match);
+with the parametric modulation on too it sets ``Omega`` and the drive must fit a whole
+number of periods into ``T`` (:func:`.ratio.drive_periods`).  Their coding may name the
+branch of each coded site instead of a sign: ``branches`` such as ``("H", "L", "L")``, the
+high / middle / low coexisting responses of the single damped driven oscillator
+(:mod:`.damped_seeds`); sites outside the coding sit on the low branch.
+
 A breather frequency inside the phonon band or one of its replicas
 ``|omega_q + m Omega|`` is allowed but flagged (:attr:`BreatherProblem.resonances`).
 """
@@ -31,7 +40,7 @@ from typing import Any, Literal, cast
 import numpy as np
 
 from floquet_breathers.model.params import LatticeParams, ParameterError, require_params
-from floquet_breathers.orbits.ratio import FrequencyRatio
+from floquet_breathers.orbits.ratio import FrequencyRatio, RatioError, drive_periods
 
 #: Named codings of the anticontinuous limit (site amplitudes in units of the
 #: single-oscillator orbit, placed around site N // 2).
@@ -45,6 +54,10 @@ FAMILIES = ("in", "quad")
 Family = Literal["in", "quad"]
 
 _PHASE_TOL = 1e-12
+
+#: Branch names of the single damped driven oscillator's coexisting responses, by
+#: amplitude: low, middle (the unstable one of a bistable range), high.
+BRANCHES = ("L", "M", "H")
 
 
 class ProblemError(ValueError):
@@ -84,6 +97,31 @@ def parse_coding(value: str | tuple[int, ...] | list[int]) -> tuple[int, ...]:
     if all(x == 0 for x in entries):
         raise ProblemError(f"coding {value!r} excites no site; put at least one 1 or -1")
     return tuple(entries)
+
+
+def parse_branches(value: str | Sequence[str] | None) -> tuple[str, ...] | None:
+    """A branch coding from ``"H,L,L"`` or a sequence of branch names (None stays None).
+
+    Raises :class:`ProblemError` naming the valid branches when an entry is none of them.
+    """
+    if value is None:
+        return None
+    entries = [x.strip().upper() for x in (value.split(",") if isinstance(value, str)
+                                           else value)]
+    entries = [x for x in entries if x]
+    if not entries or any(x not in BRANCHES for x in entries):
+        raise ProblemError(
+            f"branch coding {value!r}: every entry must be one of {', '.join(BRANCHES)} (low, "
+            "middle, high response of the single damped driven oscillator), e.g. H,L,L")
+    return tuple(entries)
+
+
+def is_branch_coding(value: object) -> bool:
+    """True for a string whose comma-separated entries are single letters (``"H,L,L"``)."""
+    if not isinstance(value, str):
+        return False
+    entries = [x.strip() for x in value.split(",") if x.strip()]
+    return bool(entries) and all(len(x) == 1 and x.isalpha() for x in entries)
 
 
 def mode_name(coding: tuple[int, ...]) -> str:
@@ -173,6 +211,7 @@ class BreatherProblem:
     coding: tuple[int, ...] = (1,)
     first_site: int | None = field(default=None)
     turning: int = 1
+    branches: tuple[str, ...] | None = None
 
     def __post_init__(self) -> None:
         try:
@@ -187,8 +226,18 @@ class BreatherProblem:
             raise ProblemError(
                 f"unknown family {self.family!r}; use 'in' (in phase, p(0) = 0) or 'quad' "
                 "(in quadrature, u(0) = 0)")
+        branches = parse_branches(self.branches)
+        object.__setattr__(self, "branches", branches)
+        if branches is not None:
+            # every coded site carries a response; the branch says which one
+            object.__setattr__(self, "coding", (1,) * len(branches))
         object.__setattr__(self, "coding", parse_coding(self.coding))
         require_params(self.params)
+        if branches is not None and not self.params.is_driven:
+            raise ProblemError(
+                f"branch coding {','.join(branches)} names responses to an additive drive, "
+                "but the lattice is not driven: give drive_amplitude and drive_frequency, or "
+                "a coding of signs such as 1,0,-1")
         if self.turning not in (1, -1) or isinstance(self.turning, bool):
             raise ProblemError(f"turning must be +1 (u > 0) or -1 (u < 0), got {self.turning!r}")
         object.__setattr__(self, "turning", int(self.turning))
@@ -200,6 +249,20 @@ class BreatherProblem:
                 f"force odd in u; {why} breaks it: use family 'in' (choose its turning point "
                 "with turning=+1 or -1)")
         omega = self.ratio.omega_for(wb)
+        if self.params.is_driven and not self.params.is_modulated:
+            # the additive drive alone: the ratio is against omega_d
+            drive = self.params.drive_frequency
+            if abs(drive - omega) > 1e-12 * omega:
+                raise ProblemError(
+                    f"drive_frequency = {drive:.15g} contradicts wb/omega_d = {self.ratio}: "
+                    "with the additive drive alone the ratio is against omega_d (here wb "
+                    f"m_m/m_b = {omega:.15g}); set wb = {drive * self.ratio.value:.15g} or "
+                    "change the ratio")
+        elif self.params.is_driven:
+            try:
+                drive_periods(self.params.drive_frequency, self.ratio.common_period(wb))
+            except RatioError as exc:
+                raise ProblemError(str(exc)) from None
         given = self.params.Omega
         if given != 0 and abs(given - omega) > 1e-12 * omega:
             raise ProblemError(
@@ -241,6 +304,9 @@ class BreatherProblem:
             base = base.with_(Omega=0.0, **param_fields)
         except TypeError as exc:
             raise ProblemError(f"unknown lattice field: {exc}") from None
+        if is_branch_coding(mode):
+            return cls(base, wb, FrequencyRatio.parse(ratio), family, (1,), first_site,
+                       turning, parse_branches(str(mode)))
         return cls(base, wb, FrequencyRatio.parse(ratio), family, parse_coding(mode), first_site,
                    turning)
 
@@ -261,7 +327,20 @@ class BreatherProblem:
 
     @property
     def mode(self) -> str:
+        if self.branches is not None:
+            return ",".join(self.branches)
         return mode_name(self.coding)
+
+    @property
+    def site_branches(self) -> tuple[str, ...]:
+        """The branch of every site (``"L"`` outside the coded window); empty without a
+        branch coding."""
+        if self.branches is None:
+            return ()
+        out = ["L"] * self.params.N
+        for site, name in zip(self.sites, self.branches, strict=True):
+            out[int(site)] = name
+        return tuple(out)
 
     @property
     def modulation_phase_kind(self) -> str | None:
@@ -275,11 +354,18 @@ class BreatherProblem:
 
     @property
     def is_reversible(self) -> bool:
-        """True when ``t -> -t`` is a symmetry: ``h = 0`` and ``phi`` in {0, pi}."""
-        return self.params.h == 0 and self.modulation_phase_kind is not None
+        """True when ``t -> -t`` is a symmetry: ``h = 0``, ``phi`` in {0, pi}, and neither
+        damping (which breaks it) nor an additive drive."""
+        return (self.params.h == 0 and self.modulation_phase_kind is not None
+                and self.params.is_hamiltonian)
 
     def require_reversible(self) -> None:
         """Raise :class:`ProblemError` explaining why the symmetric solver cannot be used."""
+        if not self.params.is_hamiltonian:
+            raise ProblemError(
+                "the symmetric (reduced) solver needs a Hamiltonian lattice: damping breaks "
+                "time reversal and the additive drive fixes the phase, so a damped or driven "
+                "orbit has no reversor; use the full solver (form='full')")
         if self.params.h != 0:
             raise ProblemError(
                 f"the symmetric (reduced) solver needs h = 0: with h = {self.params.h} the "
@@ -341,15 +427,18 @@ class BreatherProblem:
         """A copy with problem fields (``wb``, ``ratio``, ``family``, ``coding``) or
         lattice fields (``kappa``, ``N``, ...) changed; ``Omega`` follows wb and ratio."""
         own: dict[str, Any] = {k: changes.pop(k) for k in ("wb", "ratio", "family", "coding",
-                                                           "first_site", "turning")
+                                                           "first_site", "turning", "branches")
                                if k in changes}
         if "mode" in changes:
             own["coding"] = parse_coding(changes.pop("mode"))
         params = self.params.with_(Omega=0.0, **changes)
         fields: dict[str, Any] = dict(params=params, wb=self.wb, ratio=self.ratio,
                                       family=self.family, coding=self.coding,
-                                      first_site=self.first_site, turning=self.turning)
-        if ("coding" in own or "N" in changes) and "first_site" not in own:
+                                      first_site=self.first_site, turning=self.turning,
+                                      branches=self.branches)
+        if "coding" in own and "branches" not in own:
+            fields["branches"] = None
+        if ("coding" in own or "branches" in own or "N" in changes) and "first_site" not in own:
             fields["first_site"] = None  # re-centre on the new lattice / coding
         fields.update(own)
         return BreatherProblem(**fields)
@@ -359,7 +448,8 @@ class BreatherProblem:
         return {"wb": self.wb, "ratio": str(self.ratio), "m_b": self.ratio.m_b,
                 "m_m": self.ratio.m_m, "family": self.family, "mode": self.mode,
                 "coding": list(self.coding), "first_site": self.first_site,
-                "turning": self.turning, "Omega": self.Omega, "period": self.period}
+                "turning": self.turning, "Omega": self.Omega, "period": self.period,
+                **({"branches": list(self.branches)} if self.branches is not None else {})}
 
     @classmethod
     def from_dict(cls, params: LatticeParams, data: dict[str, Any]) -> BreatherProblem:
@@ -368,8 +458,10 @@ class BreatherProblem:
             coding = parse_coding(coding)
         return cls(params, float(data["wb"]), FrequencyRatio.parse(str(data["ratio"])),
                    cast(Family, str(data["family"])), tuple(int(x) for x in coding),
-                   int(data["first_site"]), int(data.get("turning", 1)))
+                   int(data["first_site"]), int(data.get("turning", 1)),
+                   parse_branches(data.get("branches")))
 
 
-__all__ = ["FAMILIES", "MODES", "BreatherProblem", "ParameterError", "ProblemError", "Resonance",
-           "mode_name", "parse_coding", "phonon_resonances"]
+__all__ = ["BRANCHES", "FAMILIES", "MODES", "BreatherProblem", "ParameterError", "ProblemError",
+           "Resonance", "is_branch_coding", "mode_name", "parse_branches", "parse_coding",
+           "phonon_resonances"]

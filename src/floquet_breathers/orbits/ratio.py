@@ -11,6 +11,12 @@ with ``m_b, m_m`` coprime positive integers: ``"10"`` means ``Omega = wb/10``,
 ``"1/2"`` means ``Omega = 2 wb``.  ``T`` is the common period used by shooting,
 Floquet matrices and energy checks.
 
+With an additive drive ``A_n cos(omega_d t + psi_n)`` (docs/damped.rst) the ratio is read
+against ``omega_d`` when the parametric modulation is off (``wb / omega_d = m_b / m_m``,
+``T = m_m 2 pi / omega_d``); with both drives on it stays against ``Omega`` and the drive
+must be commensurate with ``T``: ``omega_d T / (2 pi)`` a whole number
+(:func:`drive_periods`).
+
 A period-``k`` orbit (born at a period-doubling bifurcation: ``k = 2``) repeats after
 ``k T``: the ratio is the same, with ``periods = k`` (written ``"1/2x2"``), so the problem's
 period is ``k m_b 2 pi / wb = k m_m 2 pi / Omega`` and ``Omega`` stays ``wb m_m / m_b``.
@@ -142,6 +148,28 @@ class FrequencyRatio:
     def __str__(self) -> str:
         base = _text(self.m_b, self.m_m)
         return base if self.periods == 1 else f"{base}x{self.periods}"
+
+
+#: Relative tolerance of "a whole number of drive periods in T".
+COMMENSURATE_TOL = 1e-9
+
+
+def drive_periods(omega_d: float, period: float) -> int:
+    """The number ``k = omega_d T / (2 pi)`` of additive-drive periods in ``T``.
+
+    Raises :class:`RatioError` with the reason when ``k`` is not a whole number (relative
+    tolerance :data:`COMMENSURATE_TOL`): the two drives are then incommensurate and the
+    response is not ``T``-periodic.
+    """
+    k = float(omega_d) * float(period) / (2.0 * math.pi)
+    whole = round(k)
+    if whole < 1 or abs(k - whole) > COMMENSURATE_TOL * max(1.0, k):
+        raise RatioError(
+            f"the additive drive omega_d = {omega_d:.10g} is incommensurate with the common "
+            f"period T = {period:.10g} of the parametric modulation: omega_d T / 2 pi = "
+            f"{k:.10g} is not a whole number; choose omega_d = k 2 pi / T (e.g. "
+            f"{max(1, whole) * 2 * math.pi / period:.10g}) or another ratio")
+    return int(whole)
 
 
 def _text(m_b: int, m_m: int) -> str:

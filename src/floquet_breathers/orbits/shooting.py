@@ -17,6 +17,12 @@ common period):
   ``x(t + T) = x(t)``.  Jacobian: the ``N x N`` block ``dp(T/2)/du0`` (resp.
   ``du(T/2)/dp0``) of the half-period tangent map.
 
+Damped and driven lattices (docs/damped.rst) take the full form only: damping breaks time
+reversal, and no phase condition is needed, because the drive (or damping with the
+parametric drive) fixes the phase, so ``M - I`` has no +1 direction to remove; the
+Jacobian is the damped tangent map.  The trivial state is not an orbit of a driven
+lattice, so it is not rejected there.
+
 The time grid has an even number ``n_steps`` of equal steps per period (``dt <= dt_max``,
 default 0.05 with the 6th-order ``srkn14a`` scheme), so ``T/2`` is a grid point and the
 orbit is an exact periodic orbit of the numerical map.  Once the residual is small the
@@ -266,7 +272,8 @@ def newton_shooting(problem: BreatherProblem, u0: np.ndarray, p0: np.ndarray,
     def evaluate(z: np.ndarray, jac: bool):
         return shooting_residual(problem, z, chosen, n_steps, jacobian=jac, scheme=options.scheme)
 
-    seed_size = float(np.max(np.abs(x)))
+    # u = p = 0 is an orbit unless a drive acts: only then is a converged zero state trivial
+    seed_size = None if problem.params.is_driven else float(np.max(np.abs(x)))
     newton = newton_solve(evaluate, x, options, refresh_at_solution=chosen == "full",
                           trivial_scale=seed_size)
     converged, sigma_min, dropped = newton.converged, newton.sigma_min, newton.dropped

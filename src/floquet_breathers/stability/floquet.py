@@ -44,6 +44,7 @@ from floquet_breathers.stability.classify import (
     group_multipliers,
     pairing_error,
 )
+from floquet_breathers.stability.dissipative import dissipative_verdict
 from floquet_breathers.stability.krein import krein_signatures
 from floquet_breathers.stability.krylov import choose_method, krylov_spectrum
 from floquet_breathers.stability.localization import localization, orbit_center
@@ -418,24 +419,27 @@ def floquet_spectrum(params: LatticeParams | SolvedBreather, u0: ArrayLike | Non
     else:
         verdict = direct
     pair_err = pairing_error(lam)
+    # a damped M pairs about exp(-gamma T / 2), not the unit circle (stability.dissipative)
+    dissipation = dissipative_verdict(lam, params.gamma, period) if params.is_damped else None
     scale = max(1.0, float(np.max(np.abs(u0))), float(np.max(np.abs(p0))))
     if residual > RESIDUAL_WARNING * scale:
         notes.append(f"warning: the state is not {'shift-' if shift else ''}T-periodic for "
                      f"this integrator (residual "
                      f"{residual:.3g}); the multipliers describe a non-periodic trajectory - "
                      "refine the orbit or use the same n_steps and scheme as its solver")
-    if pair_err > 1e-6:
+    if dissipation is None and pair_err > 1e-6:
         notes.append(f"warning: multipliers off their (lambda, 1/lambda, conj) sets by "
                      f"{pair_err:.3g}; M is ill-conditioned (strong instability or a long "
                      "period): the smallest multipliers are inaccurate; for a reversible orbit "
                      "pass symmetry=")
     resolution = unresolved_pair_bound(lam, thresholds, mu, mu_thresholds, unit_pair) \
-        if verdict.is_stable else 0.0
+        if verdict.is_stable and dissipation is None else 0.0
     if resolution:
         notes.insert(0, f"stable within resolution {resolution:.2g}: a multiplier pair sits at "
                         f"+-1 to that accuracy, so its |lambda| - 1 <= {resolution:.2g} is not "
                         "resolved either way")
-    message = "; ".join([verdict.message, *notes])
+    message = "; ".join([verdict.message if dissipation is None else dissipation.message,
+                         *notes])
     return FloquetSpectrum(
         params=params, period=float(period), t0=t0, n_steps=n_steps, scheme=str(scheme),
         extended=bool(extended), symmetry=symmetry, multipliers=lam, eigenvectors=vectors,
@@ -449,7 +453,7 @@ def floquet_spectrum(params: LatticeParams | SolvedBreather, u0: ArrayLike | Non
         mu_tolerance=float(mu_thresholds.max()) if mu.size else math.nan,
         most_localized=most_localized, center=-1 if center is None else int(center),
         extended_unit_distance=unit_distance, monodromy=matrix, message=message,
-        resolution=resolution, shift=int(shift))
+        resolution=resolution, shift=int(shift), dissipation=dissipation)
 
 
 def _breather_spectrum(breather: SolvedBreather, u0: ArrayLike | None, p0: ArrayLike | None,

@@ -13,6 +13,7 @@ from floquet_breathers._repr import html_table, number, short_repr, text_table
 from floquet_breathers.io import read_result, write_result
 from floquet_breathers.model.params import LatticeParams
 from floquet_breathers.stability.classify import multipliers_from_mu
+from floquet_breathers.stability.dissipative import DissipativeVerdict
 
 KIND = "FloquetSpectrum"
 
@@ -95,6 +96,10 @@ class FloquetSpectrum:
     shift : int
         Step ``s`` of a traveling orbit (the operator is ``S_s M`` over ``T_F``); 0 for a
         stationary one.
+    dissipation : DissipativeVerdict or None
+        For a damped lattice: attractor / unstable, ``max |lambda|``, the circle of radius
+        ``exp(-gamma T/2)`` and the pairing error ``|lambda lambda' - exp(-gamma T)|``
+        (:mod:`.dissipative`); None for the Hamiltonian lattice.
     """
 
     params: LatticeParams
@@ -132,6 +137,7 @@ class FloquetSpectrum:
     message: str
     resolution: float = 0.0
     shift: int = 0
+    dissipation: DissipativeVerdict | None = None
 
     # -- derived ----------------------------------------------------------------------------
     @property
@@ -219,6 +225,8 @@ class FloquetSpectrum:
         if self.symmetry is not None:
             out["mu"] = pairs(self.mu)
             out["mu_tolerance"] = float(self.mu_tolerance)
+        if self.dissipation is not None:
+            out["dissipation"] = self.dissipation.to_dict()
         if self.extended:
             out["extended_unit_distance"] = float(self.extended_unit_distance)
         return out
