@@ -9,6 +9,7 @@ and the refusals.
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
@@ -191,3 +192,53 @@ def test_bad_branch_names_and_undriven_branch_codings_are_refused():
     with pytest.raises(ProblemError, match="not driven"):
         BreatherProblem.create(1.3, "1", mode="H,L", params=hard_lattice(drive_amplitude=0.0,
                                                                          drive_frequency=0.0))
+
+
+# -- the command line ------------------------------------------------------------------------
+LATTICE_FLAGS = ("--N", "8", "--kappa", "0.01", "--potential", "phi4(beta=1.0)", "--d2", "0",
+                 "--damping", str(GAMMA), "--drive-amplitude", "0.1")
+
+
+def run(capsys, *argv: str) -> tuple[int, str, str]:
+    from floquet_breathers.cli.main import main
+
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_breather_command_reports_the_attractor_verdict(capsys, tmp_path):
+    out = tmp_path / "b.h5"
+    code, stdout, err = run(capsys, "breather", *LATTICE_FLAGS, "--drive-frequency", "1.3",
+                            "--code", "H,L,L", "--json", "--out", str(out))
+    assert code == 0, err
+    report = json.loads(stdout)
+    assert report["wb"] == 1.3 and report["ratio"] == "1" and report["form"] == "full"
+    assert report["branches"] == ["H", "L", "L"] and report["attractor"] is True
+    dissipation = report["dissipation"]
+    assert dissipation["verdict"] == "attractor" and dissipation["pairing_error"] < 1e-12
+    assert dissipation["radius"] == pytest.approx(math.exp(-GAMMA * report["period"] / 2))
+    assert out.exists()
+
+
+@pytest.mark.parametrize("flags, words", [
+    (("--drive-frequency", "1.0", "--code", "H,L,L"), "has only L"),
+    (("--drive-frequency", "1.3", "--code", "H,Q"), "one of L, M, H"),
+    (("--drive-frequency", "1.3", "--wb", "1.2", "--code", "H,L"),
+     "--drive-frequency 1.3: drive_frequency = 1.3 contradicts"),
+])
+def test_breather_command_refuses_bad_damped_input(capsys, tmp_path, flags, words):
+    out = tmp_path / "b.h5"
+    code, stdout, err = run(capsys, "breather", *LATTICE_FLAGS, *flags, "--out", str(out))
+    lines = err.strip().splitlines()
+    assert code == 2 and len(lines) == 1 and words in lines[0], err
+    assert "Traceback" not in err and not out.exists() and stdout == ""
+
+
+def test_breather_command_refuses_incommensurate_drives(capsys, tmp_path):
+    out = tmp_path / "b.h5"
+    code, stdout, err = run(capsys, "breather", "--N", "8", "--damping", "0.05",
+                            "--drive-amplitude", "0.01", "--drive-frequency", "1.4142",
+                            "--wb", "0.98", "--ratio", "1", "--out", str(out))
+    assert code == 2 and "--drive-frequency 1.4142" in err and "incommensurate" in err
+    assert len(err.strip().splitlines()) == 1 and not out.exists() and stdout == ""

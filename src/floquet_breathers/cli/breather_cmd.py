@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
+from floquet_breathers.cli import dissipation_flags
 from floquet_breathers.cli.common import (
     COUNT,
     POSITIVE,
@@ -38,7 +39,10 @@ from floquet_breathers.orbits import (
     FrequencyRatio,
     ShootingOptions,
 )
+from floquet_breathers.orbits.damped_seeds import damped_seed
 from floquet_breathers.orbits.harmonic_balance import default_harmonics
+from floquet_breathers.orbits.problem import ProblemError, is_branch_coding
+from floquet_breathers.orbits.seeds import SeedError
 
 #: Bytes per harmonic and squared site of the Fourier Newton solver (ring blocks).
 FOURIER_BYTES = 64
@@ -51,6 +55,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                     "(Omega follows from wb and the ratio) from the anticontinuous limit, "
                     "then its Floquet multipliers, Krein signatures and stability class.")
     add_model_arguments(parser, N=16, Omega=None)
+    dissipation_flags.add_arguments(parser)
     b = parser.add_argument_group("breather")
     add_breather_arguments(b, ratio="10", ratio_help="10 (Omega = wb/10), 1/2 (Omega = 2 wb), "
                            "10/3 (default 10)")
@@ -106,7 +111,10 @@ def add_breather_arguments(group, ratio: str, ratio_help: str, wb_flags=("--wb",
                        help="anticontinuous mode: st (Sievers-Takeno), page-in, page-anti "
                             "(default st)")
     which.add_argument("--code", default=None,
-                       help="coding of consecutive sites, entries in {-1, 0, 1}, e.g. 1,0,-1")
+                       help="coding of consecutive sites, entries in {-1, 0, 1}, e.g. 1,0,-1; "
+                            "on a damped driven lattice the branch of each site instead: "
+                            "L, M or H (low, middle, high response), e.g. H,L,L (the other "
+                            "sites low)")
 
 
 def load_seed(flag: str, path: Path) -> Breather:
@@ -125,8 +133,19 @@ def problem_from_args(args: argparse.Namespace, seed: Breather | None = None,
     value not given explicitly (lattice, wb, ratio, family, coding, phi) is the seed's."""
     params = params_from_args(args, base=seed.params if seed else None, source=source,
                               Omega=0.0)
+    if hasattr(args, "drive_amplitude"):  # the commands that declare the damping flags
+        params = dissipation_flags.apply(args, params, base=seed.params if seed else None)
     coding = args.code if args.code is not None else (args.mode or "st")
+    branches = None
+    if is_branch_coding(coding):
+        coding, branches = "st", coding
     wb, ratio, family, turning = args.wb, args.ratio, args.family, args.turning
+    if params.is_driven and not params.is_modulated and seed is None:
+        # the additive drive alone: the ratio is against omega_d (default 1: wb = omega_d)
+        if not given(args, "ratio"):
+            ratio = "1"
+        if not given(args, "wb"):
+            wb = params.drive_frequency * FrequencyRatio.parse(ratio).value
     if seed is not None:
         taken = []
         if not given(args, "wb"):
@@ -146,7 +165,15 @@ def problem_from_args(args: argparse.Namespace, seed: Breather | None = None,
             taken.append(f"turning {turning:+d}")
         if taken:
             notify(args, f"took {', '.join(taken)} from {source}")
-    return BreatherProblem(params, wb, ratio, family, coding, turning=turning)
+    try:
+        return BreatherProblem(params, wb, ratio, family, coding, turning=turning,
+                               branches=branches)
+    except ProblemError as exc:
+        if branches is not None and "branch" in str(exc):
+            raise CommandError(f"--code {branches}: {exc}") from None
+        if params.is_driven and "omega_d" in str(exc):
+            raise CommandError(f"--drive-frequency {params.drive_frequency:g}: {exc}") from None
+        raise
 
 
 def harmonics_count(text: str) -> int | str:
@@ -234,6 +261,11 @@ def run_breather(args: argparse.Namespace) -> int:
                           args.n_harmonics)
     options = ShootingOptions(dt_max=args.dt_max, steps_per_period=args.steps_per_period,
                               scheme=args.scheme)
+    if problem.branches is not None and seed is None:
+        try:  # the branches the single oscillator has, refused before the lattice solve
+            damped_seed(problem, options)
+        except SeedError as exc:
+            raise CommandError(f"--code: {exc}") from None
     breather = find_breather_in_family(problem, method=args.method, seed=seed, form=args.form,
                              options=options, continuation=args.continuation,
                              n_harmonics=args.n_harmonics)
@@ -292,6 +324,8 @@ def summary_dict(breather: Breather, spectrum, extended) -> dict[str, Any]:
         "family": breather.family, "phase": breather.family,
         "turning": breather.problem.turning, "modulation_phase": breather.params.phi,
         "mode": breather.mode, "coding": list(breather.problem.coding),
+        "branches": None if breather.problem.branches is None else list(
+            breather.problem.branches),
         "N": breather.params.N, "method": breather.method, "form": breather.form,
         "converged": breather.converged, "status": breather.status.to_dict(),
         "residual": nan_to_none(breather.residual), "iterations": breather.iterations,
@@ -318,6 +352,9 @@ def summary_dict(breather: Breather, spectrum, extended) -> dict[str, Any]:
             "symplecticity_error": float(spectrum.symplecticity_error),
             "spectrum_message": spectrum.message,
         })
+    if spectrum is not None and spectrum.dissipation is not None:
+        out["dissipation"] = spectrum.dissipation.to_dict()
+        out["attractor"] = spectrum.dissipation.is_attractor
     if extended is not None:
         out["extended"] = {
             "multipliers": _pairs(extended.multipliers),
@@ -339,6 +376,8 @@ def _text(breather: Breather, spectrum, extended, report: dict[str, Any]) -> str
             f"{spectrum.symplecticity_error:.1e}",
             f"  {spectrum.message}",
         ]
+    if spectrum is not None and spectrum.dissipation is not None:
+        lines.append(f"  damped: {spectrum.dissipation.message}")
     if extended is not None:
         lines.append(f"  extended system: {extended.stability}, max |lambda| = "
                      f"{extended.max_abs:.12g}, +1 pair within "
