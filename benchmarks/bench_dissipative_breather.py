@@ -1,0 +1,74 @@
+"""Time to converge and analyze one dissipative breather, against the Hamiltonian one.
+
+Case: N = 16, hard phi4 sites (beta = 1), kappa = 0.01, no parametric modulation.
+
+* ours: :func:`floquet_breathers.orbits.find_breather` of the damped driven lattice
+  (gamma = 0.05, uniform drive A = 0.1 at omega_d = wb = 1.3) with the branch coding
+  ``H,L,L`` (seeds from the single damped driven oscillator's responses, full-form Newton
+  shooting) followed by :func:`floquet_breathers.stability.floquet.floquet_spectrum` (dense,
+  attractor verdict and damped pairing).
+* baseline: the Sievers-Takeno breather of the same lattice without damping and drive at
+  the same wb and ratio (anticontinuous seed, reduced symmetric shooting) and its spectrum,
+  timed in the same run.
+
+Prints both times and their ratio (target: < 50 ms for the dissipative breather with its
+spectrum).  Run: ``.venv/bin/python benchmarks/bench_dissipative_breather.py [--json]
+[--repeat 5]`` (a few seconds).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+
+from floquet_breathers.model.params import LatticeParams
+from floquet_breathers.orbits import BreatherProblem, find_breather
+from floquet_breathers.stability.floquet import floquet_spectrum
+
+LATTICE = dict(N=16, kappa=0.01, potential="phi4(beta=1.0)", d2=0.0)
+DAMPED = dict(damping=0.05, drive_amplitude=0.1, drive_frequency=1.3)
+
+
+def solve_and_analyze(problem: BreatherProblem):
+    start = time.perf_counter()
+    breather = find_breather(problem)
+    spectrum = floquet_spectrum(breather)
+    return time.perf_counter() - start, breather, spectrum
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.add_argument("--repeat", type=int, default=5, help="timing repeats (min is kept)")
+    args = parser.parse_args()
+    damped = BreatherProblem.create(1.3, "1", mode="H,L,L",
+                                    params=LatticeParams(**LATTICE, **DAMPED))
+    hamiltonian = BreatherProblem.create(1.3, "1", mode="st", params=LatticeParams(**LATTICE))
+    rows = {}
+    for name, problem in (("dissipative", damped), ("hamiltonian_baseline", hamiltonian)):
+        solve_and_analyze(problem)  # compile / load numba kernels
+        best = min(solve_and_analyze(problem)[0] for _ in range(args.repeat))
+        _, breather, spectrum = solve_and_analyze(problem)
+        rows[name] = {"ms": 1e3 * best, "converged": breather.converged,
+                      "form": breather.form, "residual": breather.residual,
+                      "max_abs": float(spectrum.max_abs),
+                      "verdict": spectrum.verdict if spectrum.dissipation is None
+                      else spectrum.dissipation.verdict}
+        if spectrum.dissipation is not None:
+            rows[name]["dissipation"] = spectrum.dissipation.to_dict()
+    ratio = rows["dissipative"]["ms"] / rows["hamiltonian_baseline"]["ms"]
+    met = rows["dissipative"]["ms"] < 50 and rows["dissipative"]["converged"]
+    if args.json:
+        print(json.dumps({"benchmark": "dissipative_breather", "rows": rows,
+                          "ratio_to_hamiltonian": ratio, "target_met": met}, indent=2))
+        return
+    for name, row in rows.items():
+        print(f"{name:>22}: {row['ms']:7.1f} ms  {row['form']:>7} form, max |lambda| = "
+              f"{row['max_abs']:.9f}, {row['verdict']}")
+    print(f"dissipative / Hamiltonian: {ratio:.2f}x; target (< 50 ms):",
+          "met" if met else "NOT met")
+
+
+if __name__ == "__main__":
+    main()
