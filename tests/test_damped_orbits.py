@@ -242,3 +242,19 @@ def test_breather_command_refuses_incommensurate_drives(capsys, tmp_path):
                             "--wb", "0.98", "--ratio", "1", "--out", str(out))
     assert code == 2 and "--drive-frequency 1.4142" in err and "incommensurate" in err
     assert len(err.strip().splitlines()) == 1 and not out.exists() and stdout == ""
+
+
+def test_the_example_of_the_damped_guide_runs():
+    from pathlib import Path
+
+    text = (Path(__file__).parents[1] / "docs" / "damped.rst").read_text()
+    section = text.split("Steady states and dissipative breathers", 1)[1]
+    lines = section.split(".. code-block:: python", 1)[1].splitlines()[1:]
+    body = []
+    for line in lines:
+        if line.strip() and not line.startswith("    "):
+            break  # the first unindented line ends the block
+        body.append(line[4:])
+    code = "\n".join(body)
+    assert "find_breather(problem)" in code and "is_attractor" in code
+    exec(compile(code, "damped.rst", "exec"), {})  # its asserts check the verdict
