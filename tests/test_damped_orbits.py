@@ -143,6 +143,15 @@ def test_dissipative_breather_is_an_attractor_with_damped_pairing():
     assert "attractor" in spectrum.message and spectrum.to_dict()["dissipation"]["attractor"]
 
 
+def test_a_dissipative_breather_file_reads_back_with_its_branches(tmp_path):
+    from floquet_breathers.orbits import Breather
+
+    breather = find_breather(breather_problem())
+    back = Breather.load(breather.save(tmp_path / "b.h5"))
+    assert back.problem.branches == ("H", "L", "L") and back.problem == breather.problem
+    np.testing.assert_array_equal(back.u0, breather.u0)
+
+
 def test_a_long_run_started_near_the_breather_converges_to_it():
     problem = breather_problem()
     breather = find_breather(problem)

@@ -32,6 +32,7 @@ A breather frequency inside the phonon band or one of its replicas
 
 from __future__ import annotations
 
+import json
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -459,7 +460,14 @@ class BreatherProblem:
         return cls(params, float(data["wb"]), FrequencyRatio.parse(str(data["ratio"])),
                    cast(Family, str(data["family"])), tuple(int(x) for x in coding),
                    int(data["first_site"]), int(data.get("turning", 1)),
-                   parse_branches(data.get("branches")))
+                   parse_branches(_stored_list(data.get("branches"))))
+
+
+def _stored_list(value: Any) -> Any:
+    """A list of strings as a result file holds it (a JSON text) back as a list."""
+    if isinstance(value, str) and value.lstrip().startswith("["):
+        return json.loads(value)
+    return value
 
 
 __all__ = ["BRANCHES", "FAMILIES", "MODES", "BreatherProblem", "ParameterError", "ProblemError",
