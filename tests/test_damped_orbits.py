@@ -267,3 +267,15 @@ def test_the_example_of_the_damped_guide_runs():
     code = "\n".join(body)
     assert "find_breather(problem)" in code and "is_attractor" in code
     exec(compile(code, "damped.rst", "exec"), {})  # its asserts check the verdict
+
+
+def test_breather_command_continues_from_a_dissipative_breather_file(capsys, tmp_path):
+    first = tmp_path / "b.h5"
+    code, _, err = run(capsys, "breather", *LATTICE_FLAGS, "--drive-frequency", "1.3",
+                       "--code", "H,L,L", "--out", str(first), "--quiet")
+    assert code == 0, err
+    code, stdout, err = run(capsys, "breather", "--from", str(first), "--kappa", "0.02",
+                            "--json", "--quiet")
+    report = json.loads(stdout)
+    assert code == 0 and report["branches"] == ["H", "L", "L"] and report["attractor"]
+    assert report["params"]["kappa"] == 0.02 and report["params"]["damping"] == GAMMA

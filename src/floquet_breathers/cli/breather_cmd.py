@@ -41,7 +41,7 @@ from floquet_breathers.orbits import (
 )
 from floquet_breathers.orbits.damped_seeds import damped_seed
 from floquet_breathers.orbits.harmonic_balance import default_harmonics
-from floquet_breathers.orbits.problem import ProblemError, is_branch_coding
+from floquet_breathers.orbits.problem import ProblemError, is_branch_coding, parse_branches
 from floquet_breathers.orbits.seeds import SeedError
 
 #: Bytes per harmonic and squared site of the Fourier Newton solver (ring blocks).
@@ -157,7 +157,10 @@ def problem_from_args(args: argparse.Namespace, seed: Breather | None = None,
         if not given(args, "family"):
             family = seed.family
             taken.append(f"family {family}")
-        if not (given(args, "code") or given(args, "mode")):
+        if not (given(args, "code") or given(args, "mode")) and seed.problem.branches:
+            branches = ",".join(seed.problem.branches)
+            taken.append(f"code {branches}")
+        elif not (given(args, "code") or given(args, "mode")):
             coding = seed.problem.coding
             taken.append("coding " + ",".join(str(int(c)) for c in coding))
         if not given(args, "turning") and seed.problem.turning != turning:
@@ -167,7 +170,7 @@ def problem_from_args(args: argparse.Namespace, seed: Breather | None = None,
             notify(args, f"took {', '.join(taken)} from {source}")
     try:
         return BreatherProblem(params, wb, ratio, family, coding, turning=turning,
-                               branches=branches)
+                               branches=parse_branches(branches))
     except ProblemError as exc:
         if branches is not None and "branch" in str(exc):
             raise CommandError(f"--code {branches}: {exc}") from None
