@@ -235,6 +235,10 @@ def test_breather_command_reports_the_attractor_verdict(capsys, tmp_path):
     (("--drive-frequency", "1.3", "--code", "H,Q"), "one of L, M, H"),
     (("--drive-frequency", "1.3", "--wb", "1.2", "--code", "H,L"),
      "--drive-frequency 1.3: drive_frequency = 1.3 contradicts"),
+    (("--drive-frequency", "1.3", "--code", "H", "--form", "reduced"),
+     "--form reduced: damping breaks time reversal"),
+    (("--drive-frequency", "1.3", "--code", "H", "--method", "fourier"),
+     "--method fourier: harmonic balance of a damped"),
 ])
 def test_breather_command_refuses_bad_damped_input(capsys, tmp_path, flags, words):
     out = tmp_path / "b.h5"

@@ -260,6 +260,13 @@ def run_breather(args: argparse.Namespace) -> int:
         raise CommandError(f"--from {args.seed_file}: the file's breather has N = "
                            f"{seed.params.N} sites, this run N = {problem.params.N}; "
                            f"pass --N {seed.params.N}")
+    if not problem.params.is_hamiltonian and args.method == "fourier":
+        raise CommandError("--method fourier: harmonic balance of a damped or driven lattice "
+                           "is not available yet; use --method shooting (full form)")
+    if not problem.params.is_hamiltonian and args.form == "reduced":
+        raise CommandError("--form reduced: damping breaks time reversal and the drive fixes "
+                           "the phase, so a damped or driven orbit has no reduced symmetric "
+                           "form; use --form full or auto")
     check_breather_budget(args, problem.wb, str(problem.ratio), problem.params.N, args.method,
                           args.n_harmonics)
     options = ShootingOptions(dt_max=args.dt_max, steps_per_period=args.steps_per_period,

@@ -3,6 +3,9 @@
 * :class:`FrequencyRatio` - ``wb/Omega = m_b/m_m`` (``ratio.py``);
 * :class:`BreatherProblem` - lattice, wb, ratio, family ("in" / "quad"), coding (``problem.py``);
 * :func:`anticontinuous_seed`, :func:`single_oscillator_orbit` - kappa = 0 seeds (``seeds.py``);
+* :func:`oscillator_responses`, :func:`damped_seed` - the single damped driven oscillator's
+  coexisting responses and the branch-coded seeds of a damped driven lattice
+  (``damped_seeds.py``);
 * :func:`newton_shooting` - reduced symmetric or full Newton shooting (``shooting.py``);
 * :func:`continue_in_kappa` - natural continuation from kappa = 0 (``continuation_kappa.py``);
 * :func:`find_breather` -> :class:`Breather` - the entry function (``breather.py``);
@@ -18,6 +21,13 @@
 
 from floquet_breathers.orbits.breather import Background, Breather, find_breather
 from floquet_breathers.orbits.continuation_kappa import continue_in_kappa
+from floquet_breathers.orbits.damped_seeds import (
+    Response,
+    damped_seed,
+    frequency_response,
+    locate_fold,
+    oscillator_responses,
+)
 from floquet_breathers.orbits.files import load_orbit
 from floquet_breathers.orbits.newton import NewtonResult, newton_solve
 from floquet_breathers.orbits.problem import (
@@ -62,6 +72,11 @@ from floquet_breathers.orbits.traveling_seeds import (
 
 __all__ = [
     "CENTRE_CHOICES",
+    "Response",
+    "damped_seed",
+    "frequency_response",
+    "locate_fold",
+    "oscillator_responses",
     "CommensurateSet",
     "KickOptions",
     "NewtonResult",
