@@ -22,6 +22,7 @@ from floquet_breathers.model.params import LatticeParams
 from floquet_breathers.orbits.breather import find_breather
 from floquet_breathers.orbits.damped_seeds import (
     damped_seed,
+    frequency_response,
     locate_fold,
     oscillator_responses,
     single_site_params,
@@ -92,18 +93,35 @@ def test_linear_chain_uniform_drive_has_the_closed_form_amplitude(w):
     np.testing.assert_allclose(got, expected, rtol=1e-9)
 
 
-def test_hard_oscillator_hysteresis_two_stable_branches_and_one_unstable():
-    single = single_site_params(hard_lattice())
-    responses = oscillator_responses(single, 1.3)
+SOFT = dict(potential="phi4(beta=-0.5)", d2=0.0, damping=0.02, drive_amplitude=0.02)
+
+
+@pytest.mark.parametrize("fields, bistable, unique", [
+    (HARD, 1.3, (1.0, 1.7)),   # hard: bistable above the linear frequency
+    (SOFT, 0.9, (0.95, 1.0)),  # soft: below it
+], ids=["hard", "soft"])
+def test_hysteresis_two_stable_branches_and_one_unstable(fields, bistable, unique):
+    single = single_site_params(LatticeParams(N=3, kappa=0.0, drive_frequency=bistable,
+                                              **fields))
+    responses = oscillator_responses(single, bistable)
     assert [r.branch for r in responses] == ["L", "M", "H"]
     assert responses[0].amplitude < responses[1].amplitude < responses[2].amplitude
-    verdicts = {r.branch: site_spectrum(single, r, 1.3).dissipation for r in responses}
+    verdicts = {r.branch: site_spectrum(single, r, bistable).dissipation for r in responses}
     assert verdicts["L"].is_attractor and verdicts["H"].is_attractor
     assert verdicts["M"].verdict == "unstable" and verdicts["M"].kind == "real instability"
     assert verdicts["M"].max_abs > 1.0 > verdicts["H"].max_abs
-    # below the resonance (and far above the fold) the response is unique
-    assert [r.branch for r in oscillator_responses(single, 1.0)] == ["L"]
-    assert [r.branch for r in oscillator_responses(single, 1.7)] == ["L"]
+    # outside the bistable range the response is unique
+    for w in unique:
+        assert [r.branch for r in oscillator_responses(single, w)] == ["L"]
+
+
+def test_frequency_response_curve_of_the_hard_oscillator_folds_over():
+    curve = frequency_response(hard_lattice(), np.array([1.0, 1.2, 1.3, 1.4, 1.7]))
+    counts = [len(responses) for _, responses in curve]
+    assert counts == [1, 3, 3, 3, 1]
+    highs = [max(r.amplitude for r in responses) for _, responses in curve]
+    # the high branch grows along the bistable range (the resonance bends to the right)
+    assert highs[1] < highs[2] < highs[3] and highs[4] < highs[1]
 
 
 def test_fold_of_the_high_branch_has_a_multiplier_at_plus_one():
