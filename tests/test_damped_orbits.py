@@ -135,6 +135,11 @@ def test_fold_of_the_high_branch_has_a_multiplier_at_plus_one():
     distance = [float(np.min(np.abs(lam - 1.0))) for lam in near]
     # |lambda - 1| ~ sqrt(distance to the fold): far smaller 1e-6 from it than 1e-3
     assert distance[1] < 0.1 * distance[0] and distance[1] < 1e-2
+    # just before it the middle branch is there, close to the high one, and unstable
+    before = {r.branch: r for r in oscillator_responses(single, fold - 1e-4)}
+    assert list(before) == ["L", "M", "H"]
+    assert abs(before["H"].amplitude - before["M"].amplitude) < 0.05 * before["H"].amplitude
+    assert site_spectrum(single, before["M"], fold - 1e-4).dissipation.verdict == "unstable"
     # the fold does not move with the time step
     finer = locate_fold(lattice, 1.3, 1.7, tol=1e-9, options=ShootingOptions(dt_max=0.025))
     assert abs(finer - fold) < 1e-6

@@ -19,7 +19,9 @@ middle (``"M"``) one between them, unstable.  They are found in two steps:
        \\qquad \\tan\\theta = \\frac{\\gamma \\omega_d}{\\omega(a)^2 - \\omega_d^2},
 
    whose roots in ``a`` (and, near a fold the balance misses, both sides of its near
-   double roots) predict the responses ``u = a cos(omega_d t + psi - theta)``
+   double roots) predict the responses; when two responses are found (responses come in
+   odd numbers away from a fold) the amplitudes between them are scanned for the middle
+   one ``u = a cos(omega_d t + psi - theta)``
    (exact for the linear oscillator, where ``omega(a) = omega_0``);
 2. each root is refined by the package's full-form Newton shooting
    (:func:`.shooting.newton_shooting`) on a ring of three uncoupled sites, site 0 driven,
@@ -53,6 +55,8 @@ _SAME = 1e-6
 _GRID = 600
 #: Relative offset of the two seeds around a near-double root of the balance.
 _NEAR_FOLD = 0.05
+#: Seed amplitudes of the scan for a middle branch the balance missed.
+_MIDDLE_SCAN = 8
 #: Initial steps of the fold search between its inside and outside frequencies.
 _FOLD_STEPS = 40
 
@@ -135,18 +139,35 @@ def oscillator_responses(params: LatticeParams, omega_d: float,
     problem = _single_problem(params, omega_d)
     psi = float(params.drive_site_phases[0])
     found: list[tuple[float, float, float]] = []
-    for a, theta in balance_amplitudes(problem.params, omega_d):
+
+    def refine(a: float, theta: float) -> None:
+        """Newton from ``u = a cos(omega_d t + psi - theta)``; keep a new orbit."""
         u0 = np.zeros(3)
         p0 = np.zeros(3)
         u0[0] = a * math.cos(psi - theta)
         p0[0] = -a * omega_d * math.sin(psi - theta)
         result = newton_shooting(problem, u0, p0, form="full", options=options)
         if not result.status.converged:
-            continue
+            return
         state = (float(result.u0[0]), float(result.p0[0]), result.residual)
         scale = max(1.0, math.hypot(state[0], state[1]))
         if all(math.hypot(state[0] - f[0], state[1] - f[1]) > _SAME * scale for f in found):
             found.append(state)
+
+    for a, theta in balance_amplitudes(problem.params, omega_d):
+        refine(a, theta)
+    if len(found) == 2:
+        # responses come in odd numbers away from a fold: the balance mispredicted the
+        # middle one (near a fold it sits close to the outer branch it meets); scan
+        # amplitudes between the two with the balance's phase and a quarter-period lag
+        low, high = sorted(math.hypot(f[0], f[1] / omega_d) for f in found)
+        scan = np.geomspace(1.5 * low, 0.98 * high, _MIDDLE_SCAN)
+        stiffness = np.asarray(oscillator_frequency(problem.params, scan)) ** 2
+        for a, w2 in zip(scan, stiffness, strict=True):
+            for theta in (math.atan2(params.gamma[0] * omega_d, w2 - omega_d**2),
+                          0.5 * math.pi):
+                if len(found) < 3:
+                    refine(float(a), theta)
     if not found:
         raise SeedError(
             f"the single damped driven oscillator has no converged response at omega_d = "
