@@ -110,6 +110,8 @@ def test_hysteresis_two_stable_branches_and_one_unstable(fields, bistable, uniqu
     assert verdicts["L"].is_attractor and verdicts["H"].is_attractor
     assert verdicts["M"].verdict == "unstable" and verdicts["M"].kind == "real instability"
     assert verdicts["M"].max_abs > 1.0 > verdicts["H"].max_abs
+    # lambda lambda' = exp(-gamma T) on and off the circle, to round-off
+    assert max(v.pairing_error for v in verdicts.values()) < 1e-12
     # outside the bistable range the response is unique
     for w in unique:
         assert [r.branch for r in oscillator_responses(single, w)] == ["L"]
@@ -164,6 +166,14 @@ def test_dissipative_breather_is_an_attractor_with_damped_pairing():
     assert verdict.radius == pytest.approx(math.exp(-GAMMA * problem.period / 2), rel=1e-14)
     assert verdict.pairing_error < 1e-12
     assert "attractor" in spectrum.message and spectrum.to_dict()["dissipation"]["attractor"]
+
+
+def test_a_damped_spectrum_file_reads_back_with_its_verdict(tmp_path):
+    from floquet_breathers.stability.spectrum import FloquetSpectrum
+
+    spectrum = floquet_spectrum(find_breather(breather_problem()))
+    back = FloquetSpectrum.load(spectrum.save(tmp_path / "s.h5"))
+    assert back.dissipation == spectrum.dissipation
 
 
 def test_a_dissipative_breather_file_reads_back_with_its_branches(tmp_path):

@@ -13,7 +13,7 @@ from floquet_breathers._repr import html_table, number, short_repr, text_table
 from floquet_breathers.io import read_result, write_result
 from floquet_breathers.model.params import LatticeParams
 from floquet_breathers.stability.classify import multipliers_from_mu
-from floquet_breathers.stability.dissipative import DissipativeVerdict
+from floquet_breathers.stability.dissipative import DissipativeVerdict, dissipative_verdict
 
 KIND = "FloquetSpectrum"
 
@@ -261,8 +261,12 @@ class FloquetSpectrum:
             values[name] = str(values[name])
         values["extended"] = bool(values["extended"])
         symmetry = str(attrs.get("symmetry", ""))
-        return cls(params=LatticeParams.from_dict(parameters), symmetry=symmetry or None,
-                   shift=int(attrs.get("shift", 0)), **values)
+        params = LatticeParams.from_dict(parameters)
+        # the damped verdict is a function of the stored multipliers: recomputed, not stored
+        dissipation = dissipative_verdict(values["multipliers"], params.gamma,
+                                          values["period"]) if params.is_damped else None
+        return cls(params=params, symmetry=symmetry or None,
+                   shift=int(attrs.get("shift", 0)), dissipation=dissipation, **values)
 
     # -- display ----------------------------------------------------------------------------
     def _krein_counts(self) -> str:
