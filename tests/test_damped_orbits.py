@@ -166,6 +166,16 @@ def test_dissipative_breather_is_an_attractor_with_damped_pairing():
     assert verdict.radius == pytest.approx(math.exp(-GAMMA * problem.period / 2), rel=1e-14)
     assert verdict.pairing_error < 1e-12
     assert "attractor" in spectrum.message and spectrum.to_dict()["dissipation"]["attractor"]
+    # the classes every reader sees follow the damped verdict; M / r is the symplectic one
+    assert spectrum.stability == "stable" and spectrum.max_abs == verdict.max_abs
+    assert spectrum.symplecticity_error < 1e-12 and spectrum.pairing_error < 1e-12
+
+
+def test_a_breather_with_its_centre_on_the_middle_branch_is_unstable():
+    problem = BreatherProblem.create(1.3, "1", mode="M,L,L", params=hard_lattice(kappa=0.01))
+    spectrum = floquet_spectrum(find_breather(problem))
+    assert spectrum.dissipation.verdict == "unstable" and spectrum.max_abs > 1
+    assert spectrum.stability == spectrum.dissipation.kind == "real instability"
 
 
 def test_a_damped_spectrum_file_reads_back_with_its_verdict(tmp_path):

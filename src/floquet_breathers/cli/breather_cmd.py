@@ -380,14 +380,14 @@ def summary_dict(breather: Breather, spectrum, extended) -> dict[str, Any]:
 def _text(breather: Breather, spectrum, extended, report: dict[str, Any]) -> str:
     lines = [breather.summary()]
     if spectrum is not None:
+        verdict = spectrum.verdict if spectrum.dissipation is None else (
+            f"damped, {spectrum.dissipation.verdict}")
         lines += [
-            f"  Floquet: {spectrum.verdict}, max |lambda| = {spectrum.max_abs:.12g} "
+            f"  Floquet: {verdict}, max |lambda| = {spectrum.max_abs:.12g} "
             f"(resolution {spectrum.tolerance:.1e}), symplecticity error "
             f"{spectrum.symplecticity_error:.1e}",
             f"  {spectrum.message}",
         ]
-    if spectrum is not None and spectrum.dissipation is not None:
-        lines.append(f"  damped: {spectrum.dissipation.message}")
     if extended is not None:
         lines.append(f"  extended system: {extended.stability}, max |lambda| = "
                      f"{extended.max_abs:.12g}, +1 pair within "

@@ -23,7 +23,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from floquet_breathers.stability.classify import multiplier_kind
+from floquet_breathers.model.params import LatticeParams
+from floquet_breathers.stability.classify import STABLE, StabilityVerdict, multiplier_kind
 
 ATTRACTOR = "attractor"
 UNSTABLE = "unstable"
@@ -111,5 +112,26 @@ def dissipative_verdict(multipliers: ArrayLike, gamma: ArrayLike, period: float
     return DissipativeVerdict(verdict, max_abs, kind, math.sqrt(product), pairing, tolerance)
 
 
+def pairing_radius(params: LatticeParams, period: float) -> float:
+    """``exp(-gamma T / 2)`` (mean ``gamma`` with per-site damping; 1 undamped): ``M / r``
+    is symplectic for one ``gamma``, so its symplecticity error measures the accuracy of a
+    damped monodromy as ``M``'s does for the Hamiltonian one."""
+    return math.exp(-0.5 * float(np.mean(params.gamma)) * float(period))
+
+
+def as_stability_verdict(verdict: DissipativeVerdict, multipliers: ArrayLike
+                         ) -> StabilityVerdict:
+    """The verdict in the classes of :mod:`.classify` (``"stable"`` for an attractor or a
+    marginal orbit, else the class of the multiplier that left the unit circle), so that
+    every reader of ``FloquetSpectrum.stability`` sees the damped verdict."""
+    lam = np.asarray(multipliers, dtype=complex).reshape(-1)
+    if verdict.verdict == UNSTABLE:
+        outside = tuple(int(i) for i in np.flatnonzero(np.abs(lam) > 1.0 + verdict.tolerance))
+        return StabilityVerdict(verdict.kind, verdict.max_abs, (verdict.kind,), outside,
+                                verdict.tolerance, verdict.message)
+    return StabilityVerdict(STABLE, verdict.max_abs, (), (), verdict.tolerance,
+                            verdict.message)
+
+
 __all__ = ["ATTRACTOR", "MARGINAL", "UNSTABLE", "DissipativeVerdict", "damped_pairing_error",
-           "dissipative_verdict"]
+           "as_stability_verdict", "dissipative_verdict", "pairing_radius"]

@@ -44,7 +44,11 @@ from floquet_breathers.stability.classify import (
     group_multipliers,
     pairing_error,
 )
-from floquet_breathers.stability.dissipative import dissipative_verdict
+from floquet_breathers.stability.dissipative import (
+    as_stability_verdict,
+    dissipative_verdict,
+    pairing_radius,
+)
 from floquet_breathers.stability.krein import krein_signatures
 from floquet_breathers.stability.krylov import choose_method, krylov_spectrum
 from floquet_breathers.stability.localization import localization, orbit_center
@@ -387,7 +391,9 @@ def floquet_spectrum(params: LatticeParams | SolvedBreather, u0: ArrayLike | Non
     if half_map is not None:
         mu, mu_thresholds = _mu_spectrum(half_map)
 
-    sympl = symplecticity_error(matrix)
+    # damped: M / exp(-gamma T/2) is the symplectic one (stability.dissipative)
+    sympl = symplecticity_error(matrix / pairing_radius(params, period) if params.is_damped
+                                else matrix)
     decomposition = eigen_decomposition(matrix, matrix_error_estimate(matrix, sympl))
     lam = decomposition.values
     thresholds = decomposition.thresholds
@@ -412,6 +418,10 @@ def floquet_spectrum(params: LatticeParams | SolvedBreather, u0: ArrayLike | Non
     most_localized = _most_localized(centre_w, participation, unit_pair)
 
     direct = classify_multipliers(lam, thresholds)
+    # a damped M pairs about exp(-gamma T / 2): the verdict is on the unit circle
+    dissipation = dissipative_verdict(lam, params.gamma, period) if params.is_damped else None
+    if dissipation is not None:
+        direct = as_stability_verdict(dissipation, lam)
     if symmetry is not None:
         verdict = classify_mu(mu, mu_thresholds)
         notes.append(f"from mu ({symmetry} reversor); direct eigenvalues: {direct.stability}, "
@@ -419,8 +429,8 @@ def floquet_spectrum(params: LatticeParams | SolvedBreather, u0: ArrayLike | Non
     else:
         verdict = direct
     pair_err = pairing_error(lam)
-    # a damped M pairs about exp(-gamma T / 2), not the unit circle (stability.dissipative)
-    dissipation = dissipative_verdict(lam, params.gamma, period) if params.is_damped else None
+    if dissipation is not None and math.isfinite(dissipation.pairing_error):
+        pair_err = dissipation.pairing_error  # lambda lambda' = exp(-gamma T) instead
     scale = max(1.0, float(np.max(np.abs(u0))), float(np.max(np.abs(p0))))
     if residual > RESIDUAL_WARNING * scale:
         notes.append(f"warning: the state is not {'shift-' if shift else ''}T-periodic for "

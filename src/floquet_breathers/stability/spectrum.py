@@ -63,11 +63,13 @@ class FloquetSpectrum:
     tolerance : float
         Resolution of the verdict: on ``mu`` for symmetric orbits, else on ``|lambda| - 1``.
     symplecticity_error : float
-        ``max |M^T J M - J|`` of the monodromy.
+        ``max |M^T J M - J|`` of the monodromy (damped: of ``M / exp(-gamma T/2)``, the
+        symplectic one).
     matrix_error : float
         Estimated norm of the error of M used for the thresholds.
     pairing_error : float
-        How far the multipliers are from exact (lambda, 1/lambda, conj) sets.
+        How far the multipliers are from exact (lambda, 1/lambda, conj) sets (damped:
+        ``max |lambda lambda' - exp(-gamma T)|``, the pairing of :attr:`dissipation`).
     orbit_residual : float
         Periodicity defect of the given state (``max |x(T) - x(0)|``, or for symmetric
         orbits the distance of x(T/2) from the fixed set).
