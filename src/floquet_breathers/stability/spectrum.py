@@ -13,6 +13,7 @@ from floquet_breathers._repr import html_table, number, short_repr, text_table
 from floquet_breathers.io import read_result, write_result
 from floquet_breathers.model.params import LatticeParams
 from floquet_breathers.stability.classify import multipliers_from_mu
+from floquet_breathers.stability.dissipative import DissipativeVerdict, dissipative_verdict
 
 KIND = "FloquetSpectrum"
 
@@ -62,11 +63,13 @@ class FloquetSpectrum:
     tolerance : float
         Resolution of the verdict: on ``mu`` for symmetric orbits, else on ``|lambda| - 1``.
     symplecticity_error : float
-        ``max |M^T J M - J|`` of the monodromy.
+        ``max |M^T J M - J|`` of the monodromy (damped: of ``M / exp(-gamma T/2)``, the
+        symplectic one).
     matrix_error : float
         Estimated norm of the error of M used for the thresholds.
     pairing_error : float
-        How far the multipliers are from exact (lambda, 1/lambda, conj) sets.
+        How far the multipliers are from exact (lambda, 1/lambda, conj) sets (damped:
+        ``max |lambda lambda' - exp(-gamma T)|``, the pairing of :attr:`dissipation`).
     orbit_residual : float
         Periodicity defect of the given state (``max |x(T) - x(0)|``, or for symmetric
         orbits the distance of x(T/2) from the fixed set).
@@ -95,6 +98,10 @@ class FloquetSpectrum:
     shift : int
         Step ``s`` of a traveling orbit (the operator is ``S_s M`` over ``T_F``); 0 for a
         stationary one.
+    dissipation : DissipativeVerdict or None
+        For a damped lattice: attractor / unstable, ``max |lambda|``, the circle of radius
+        ``exp(-gamma T/2)`` and the pairing error ``|lambda lambda' - exp(-gamma T)|``
+        (:mod:`.dissipative`); None for the Hamiltonian lattice.
     """
 
     params: LatticeParams
@@ -132,6 +139,7 @@ class FloquetSpectrum:
     message: str
     resolution: float = 0.0
     shift: int = 0
+    dissipation: DissipativeVerdict | None = None
 
     # -- derived ----------------------------------------------------------------------------
     @property
@@ -219,6 +227,8 @@ class FloquetSpectrum:
         if self.symmetry is not None:
             out["mu"] = pairs(self.mu)
             out["mu_tolerance"] = float(self.mu_tolerance)
+        if self.dissipation is not None:
+            out["dissipation"] = self.dissipation.to_dict()
         if self.extended:
             out["extended_unit_distance"] = float(self.extended_unit_distance)
         return out
@@ -253,8 +263,12 @@ class FloquetSpectrum:
             values[name] = str(values[name])
         values["extended"] = bool(values["extended"])
         symmetry = str(attrs.get("symmetry", ""))
-        return cls(params=LatticeParams.from_dict(parameters), symmetry=symmetry or None,
-                   shift=int(attrs.get("shift", 0)), **values)
+        params = LatticeParams.from_dict(parameters)
+        # the damped verdict is a function of the stored multipliers: recomputed, not stored
+        dissipation = dissipative_verdict(values["multipliers"], params.gamma,
+                                          values["period"]) if params.is_damped else None
+        return cls(params=params, symmetry=symmetry or None,
+                   shift=int(attrs.get("shift", 0)), dissipation=dissipation, **values)
 
     # -- display ----------------------------------------------------------------------------
     def _krein_counts(self) -> str:
