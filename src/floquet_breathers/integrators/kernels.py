@@ -235,7 +235,7 @@ def _onsite_terms(kind, coef, un, cos_th, sin_th, a, c, b0, b1, user, need_curva
             -cos_th * (c * half_u2 + b1 * big_g))
 
 
-@njit(cache=True, inline="always")
+@njit(cache=KERNEL_CACHE, inline="always")
 def _drive_terms(force, un, drive_cos_n, drive_sin_n, c_d, s_d):
     """(force + D_n(t), u_n dD_n/dt / (-omega_d)) of the drive ``D_n = A_n cos(omega_d t +
     psi_n)`` at a site (``c_d, s_d = cos, sin(omega_d t)``): ``dV_d/dt = omega_d`` times the
@@ -244,7 +244,7 @@ def _drive_terms(force, un, drive_cos_n, drive_sin_n, c_d, s_d):
             un * (drive_cos_n * s_d + drive_sin_n * c_d))
 
 
-@njit(cache=True)
+@njit(cache=KERNEL_CACHE)
 def damping_flows(gamma, drift, dt):
     """The exact flow of ``u' = p, p' = -gamma_n p`` over every drift ``drift[i] dt``:
     ``(shift, decay, loss)`` (each ``stages x N``) with ``u += shift p``,
