@@ -52,6 +52,7 @@ from floquet_breathers.orbits import (
 )
 from floquet_breathers.orbits.breather import Follow
 from floquet_breathers.orbits.identity import PARTICIPATION_JUMP, amplitudes, participation
+from floquet_breathers.orbits.protocol import OrbitContext
 from floquet_breathers.orbits.shooting import (
     resolve_form,
     shooting_residual,
@@ -280,7 +281,9 @@ class BreatherFamily:
         status = result.status.reason + "".join(f"; {f}" for f in flags)
         point = _branch_point(result, value, step, status, breather.background().relative,
                               wb=problem.wb, Omega=problem.Omega, period=problem.period,
-                              in_band=problem.in_band, in_replica=problem.in_replica)
+                              in_band=problem.in_band, in_replica=problem.in_replica,
+                              context=OrbitContext(problem.params, options.shooting.scheme,
+                                                   symmetry, problem.center_site))
         if options.spectrum:
             point = _with_spectrum(point, point_spectrum(
                 problem, point.u0, point.p0, point.n_steps, symmetry, options.shooting.scheme,
@@ -415,7 +418,9 @@ class TravelingFamily:
                               wb=problem.omega_i, Omega=problem.Omega, period=problem.T_F,
                               core_amplitude=float(orbit.core_amplitude),
                               singular_values=np.asarray(sigma, float),
-                              null_vectors=np.asarray(orbit.null_vectors, float))
+                              null_vectors=np.asarray(orbit.null_vectors, float),
+                              context=OrbitContext(problem.params, options.shooting.scheme,
+                                                   None, orbit.center_site, problem.step))
         if options.spectrum:
             point = _with_spectrum(point, traveling_spectrum(orbit, options.shooting.scheme),
                                    problem, options)

@@ -14,10 +14,11 @@ from typing import Any
 import numpy as np
 
 from floquet_breathers._repr import Displayed, number
+from floquet_breathers.orbits.protocol import ContextMembers, OrbitContext
 
 
 @dataclass(frozen=True, eq=False, repr=False)
-class BranchPoint(Displayed):
+class BranchPoint(ContextMembers, Displayed):
     """One breather of a branch and its Floquet spectrum.
 
     Attributes
@@ -74,6 +75,15 @@ class BranchPoint(Displayed):
         Arguments in ``[0, pi]`` of the localized (internal) modes on the unit circle (with
         events on) and of the multipliers of the lattice at rest (the phonon band and its
         replicas; empty unless given: the event search computes them where it needs them).
+    context : OrbitContext, optional
+        The lattice at this point (the continuation parameter changes it along the
+        branch), scheme, reversor, centre and shift: with it the point is a
+        :class:`~floquet_breathers.orbits.protocol.PeriodicOrbit` (``params``,
+        ``scheme``, ``symmetry``, ``center``, ``shift`` read from it), so
+        ``floquet_spectrum(point)`` works.  The families set it on the points they build;
+        ``None`` for points read from a file (then the members raise ``AttributeError``
+        and the point is not a ``PeriodicOrbit``; give it one with
+        ``dataclasses.replace(point, context=OrbitContext(...))``).
 
     For a traveling breather ``wb`` holds ``omega_i``, ``period`` the fundamental time
     ``T_F`` and ``background`` the relative wing amplitude.
@@ -111,6 +121,7 @@ class BranchPoint(Displayed):
     internal_angles: np.ndarray = field(default_factory=lambda: np.zeros(0))
     band_angles: np.ndarray = field(default_factory=lambda: np.zeros(0))
     resolution: float = 0.0
+    context: OrbitContext | None = None
 
     @property
     def verdict(self) -> str:

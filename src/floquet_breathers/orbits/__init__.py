@@ -28,6 +28,7 @@ from floquet_breathers.orbits.problem import (
     parse_coding,
     phonon_resonances,
 )
+from floquet_breathers.orbits.protocol import OrbitContext, PeriodicOrbit, StateOrbit
 from floquet_breathers.orbits.ratio import FrequencyRatio, RatioError
 from floquet_breathers.orbits.seeds import (
     SeedError,
@@ -65,6 +66,9 @@ __all__ = [
     "CommensurateSet",
     "KickOptions",
     "NewtonResult",
+    "OrbitContext",
+    "PeriodicOrbit",
+    "StateOrbit",
     "SeedSearchError",
     "TravelingBreather",
     "TravelingProblem",

@@ -154,6 +154,22 @@ class Breather:
     def family(self) -> str:
         return self.problem.family
 
+    # -- the PeriodicOrbit protocol (orbits/protocol.py) -----------------------------------
+    @property
+    def symmetry(self) -> str | None:
+        """The family's reversor when the problem is reversible, else ``None``."""
+        return self.problem.family if self.problem.is_reversible else None
+
+    @property
+    def center(self) -> int:
+        """The problem's centre site."""
+        return self.problem.center_site
+
+    @property
+    def shift(self) -> int:
+        """0: a stationary orbit."""
+        return 0
+
     @property
     def mode(self) -> str:
         return self.problem.mode

@@ -241,6 +241,22 @@ class TravelingBreather(Displayed):
     def step(self) -> int:
         return self.problem.step
 
+    # -- the PeriodicOrbit protocol (orbits/protocol.py) -----------------------------------
+    @property
+    def shift(self) -> int:
+        """The step ``s``: ``u(n + s, T_F) = u(n, 0)``."""
+        return self.problem.step
+
+    @property
+    def symmetry(self) -> None:
+        """No half-period reduction for a traveling orbit."""
+        return None
+
+    @property
+    def center(self) -> int:
+        """:attr:`center_site`."""
+        return self.center_site
+
     @property
     def V_b(self) -> float:  # noqa: N802 - physics name
         return self.problem.V_b

@@ -1,6 +1,8 @@
 """Stability layer: monodromy, Floquet multipliers, Krein signatures, classification.
 
-Entry point: :func:`floquet_spectrum` returning a :class:`FloquetSpectrum`.
+Entry point: :func:`floquet_spectrum` of a
+:class:`~floquet_breathers.orbits.protocol.PeriodicOrbit` (or a raw state) returning a
+:class:`FloquetSpectrum`; ``method=`` :class:`Dense`, :class:`Krylov` or :class:`Given`.
 """
 
 from floquet_breathers.stability.classify import (
@@ -19,6 +21,7 @@ from floquet_breathers.stability.classify import (
 from floquet_breathers.stability.floquet import default_steps, floquet_spectrum
 from floquet_breathers.stability.krein import krein_signatures, krein_values
 from floquet_breathers.stability.localization import localization
+from floquet_breathers.stability.methods import Dense, Given, Krylov, SpectrumMethod
 from floquet_breathers.stability.reversible import (
     full_period_monodromy,
     mu_matrix,
@@ -33,7 +36,11 @@ __all__ = [
     "REAL",
     "STABILITY_CLASSES",
     "STABLE",
+    "Dense",
     "FloquetSpectrum",
+    "Given",
+    "Krylov",
+    "SpectrumMethod",
     "StabilityVerdict",
     "classify_mu",
     "classify_multipliers",

@@ -23,7 +23,7 @@ integrated and the verdict is made on ``mu`` (:mod:`floquet_breathers.stability.
 from __future__ import annotations
 
 import math
-from typing import Any, Protocol, runtime_checkable
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -38,6 +38,7 @@ from floquet_breathers.integrators import (
     symplecticity_error,
 )
 from floquet_breathers.model.params import LatticeParams, require_params
+from floquet_breathers.orbits.protocol import OrbitContext, PeriodicOrbit, StateOrbit
 from floquet_breathers.stability.classify import (
     classify_mu,
     classify_multipliers,
@@ -45,8 +46,15 @@ from floquet_breathers.stability.classify import (
     pairing_error,
 )
 from floquet_breathers.stability.krein import krein_signatures
-from floquet_breathers.stability.krylov import choose_method, krylov_spectrum
+from floquet_breathers.stability.krylov import krylov_spectrum
 from floquet_breathers.stability.localization import localization, orbit_center
+from floquet_breathers.stability.methods import (
+    Dense,
+    Given,
+    Krylov,
+    SpectrumMethod,
+    resolve_method,
+)
 from floquet_breathers.stability.precision import (
     SAFETY,
     eigen_decomposition,
@@ -60,33 +68,6 @@ from floquet_breathers.stability.reversible import (
     normalize_symmetry,
 )
 from floquet_breathers.stability.spectrum import FloquetSpectrum
-
-
-@runtime_checkable
-class SolvedBreather(Protocol):
-    """What :func:`floquet_spectrum` reads from a solved stationary breather.
-
-    :class:`floquet_breathers.orbits.Breather` has these attributes; the stability layer
-    sits above ``orbits`` and takes the orbit by what it has, never by a type test on a
-    class of the layer below (which would make the two modules import each other).
-    """
-
-    @property
-    def params(self) -> LatticeParams: ...
-    @property
-    def u0(self) -> Any: ...
-    @property
-    def p0(self) -> Any: ...
-    @property
-    def period(self) -> float: ...
-    @property
-    def n_steps(self) -> int: ...
-    @property
-    def family(self) -> str: ...
-    @property
-    def scheme(self) -> str: ...
-    @property
-    def problem(self) -> Any: ...
 
 #: Largest time step of the default step count.
 DEFAULT_MAX_DT = 0.05
@@ -265,63 +246,75 @@ def _most_localized(centre_weight: np.ndarray, participation: np.ndarray,
     return int(candidates[np.argmax(score)])
 
 
-def floquet_spectrum(params: LatticeParams | SolvedBreather, u0: ArrayLike | None = None,
+#: Keywords of the raw-state form: the members of a PeriodicOrbit besides the state.
+STATE_KEYWORDS = ("symmetry", "scheme", "center", "shift")
+#: Older keywords of the string methods (``Given(operator)``, ``Krylov(k)`` now).
+OLD_KEYWORDS = ("operator", "n_multipliers")
+
+
+def floquet_spectrum(params: PeriodicOrbit | LatticeParams, u0: ArrayLike | None = None,
                      p0: ArrayLike | None = None, t0: float = 0.0,
-                     period: float | None = None, n_steps: int | None = None,
-                     symmetry: str | None = None, extended: bool = False,
-                     scheme: str = DEFAULT_SCHEME, *, center: int | None = None,
-                     localization_radius: int = 2, shift: int = 0,
-                     operator: np.ndarray | None = None, method: str = "auto",
-                     n_multipliers: int = 20) -> FloquetSpectrum:
+                     period: float | None = None, n_steps: int | None = None, *,
+                     method: SpectrumMethod | str = "auto", extended: bool = False,
+                     localization_radius: int = 2, **state: Any) -> FloquetSpectrum:
     """Floquet multipliers, Krein signatures and stability of a T-periodic orbit.
 
-    ``floquet_spectrum(breather)`` takes a :class:`~floquet_breathers.orbits.Breather`
-    directly: its state at ``t = 0``, common period, the solver's time grid and scheme,
-    the reversor of its family when the problem is reversible, and its centre site
-    (``extended`` and ``localization_radius`` may still be given).
+    The monodromy ``M = d x(t0 + T) / d x(t0)`` (module docstring) or, for a traveling
+    orbit of step ``s``, the Floquet operator ``S_s M`` with ``(S_s y)_n = y_{n+s}``; its
+    eigenvalues are the multipliers.
+
+    ``floquet_spectrum(orbit)`` takes any
+    :class:`~floquet_breathers.orbits.protocol.PeriodicOrbit` (a
+    :class:`~floquet_breathers.orbits.Breather`, a
+    :class:`~floquet_breathers.orbits.TravelingBreather`, a
+    :class:`~floquet_breathers.continuation.BranchPoint`): its state at ``t = 0``,
+    period, time grid, scheme, reversor, centre and shift.  The raw-state form
+    ``floquet_spectrum(params, u0, p0, t0, period, n_steps, symmetry=..., scheme=...,
+    center=..., shift=...)`` gives them one by one.
 
     Parameters
     ----------
-    params : LatticeParams or Breather
+    params : PeriodicOrbit or LatticeParams
+        The orbit, or the lattice of the raw-state form (the name is the raw form's, kept
+        for callers passing it by keyword).
     u0, p0 : array of N floats
-        State of the periodic orbit at ``t0``.
+        Raw-state form: state of the periodic orbit at ``t0``.
     t0 : float
-        Initial time (the modulation phase there matters; 0 for the paper's families).
+        Raw-state form: initial time (the modulation phase there matters; 0 for the
+        paper's families and for every PeriodicOrbit).
     period : float
-        Common period T, a whole number of modulation periods.
+        Raw-state form: common period T, a whole number of modulation periods (for a
+        traveling orbit its fundamental time ``T_F``).
     n_steps : int, optional
-        Integration steps over T (default: even, dt <= 0.05; must be even with a symmetry).
-    symmetry : {"in", "quad"}, optional
-        Use the reversor of the in-phase (p(t0) = 0) or in-quadrature (u(t0) = 0)
-        family: half-period monodromy and the verdict on ``mu``.
+        Raw-state form: integration steps over T (default: even, dt <= 0.05; must be
+        even with a symmetry).
+    method : Dense(), Krylov(k), Given(operator) or {"auto", "dense", "krylov"}
+        How the operator is obtained (:mod:`.methods`): ``Dense()`` the whole monodromy
+        and all ``2N`` multipliers; ``Krylov(k)`` matrix-free (:mod:`.krylov`), the ``k``
+        of largest modulus, those nearest +1 and -1 and the localized modes, for large
+        lattices (the half-period reduction and the extended system are dense only);
+        ``Given(operator)`` the ``2N x 2N`` operator already known (e.g. the solver's
+        last Newton matrix): only the orbit is integrated (for its periodicity defect);
+        not with a symmetry or ``extended``.  The strings: ``"dense"`` is ``Dense()`` (or
+        ``Given(operator)`` with the older keyword ``operator=``), ``"krylov"`` is
+        ``Krylov(n_multipliers)``, ``"auto"`` is Krylov above
+        :data:`.krylov.AUTO_KRYLOV_SITES` sites unless ``extended`` or ``operator``.
     extended : bool
         Use the (2N+2)-dimensional extended autonomous system (paper Sec. 4.E).
-    scheme : str
-        Splitting scheme (``integrators.SCHEMES``).
-    center : int, optional
-        Breather centre for the localization measure (default: site of largest
-        ``u0^2 + p0^2``).
     localization_radius : int
         Sites on each side of the centre counted in the centre weight.
-    shift : int
-        Step ``s`` of a traveling orbit, ``u(n + s, t0 + T) = u(n, t0)`` (``period`` is then
-        its fundamental time ``T_F``): the Floquet operator is ``S_s M`` with
-        ``(S_s y)_n = y_{n+s}``, whose eigenvalues are the multipliers over one ``T_F``.
-        ``S_s`` is a permutation, so ``S_s M`` stays symplectic and everything else (Krein
-        signatures, classes, thresholds, localization) applies unchanged.  0: stationary.
-    operator : (2N, 2N) array, optional
-        The Floquet operator (``S_s M``, or ``M`` for ``shift = 0``) of this orbit on this
-        grid when it is already known, e.g. from the last Newton matrix of the solver; only
-        the orbit is integrated (for its periodicity defect), not the tangent map.  Not with
-        ``symmetry`` or ``extended``.
-    method : {"auto", "dense", "krylov"}
-        ``dense``: the whole monodromy and all ``2N`` multipliers; ``krylov``: matrix-free
-        (:mod:`.krylov`), the ``n_multipliers`` of largest modulus, those nearest +1 and -1
-        and the localized modes, for large lattices (the half-period reduction and the
-        extended system are dense only); ``auto``: Krylov above
-        :data:`.krylov.AUTO_KRYLOV_SITES` sites unless ``extended`` or ``operator``.
-    n_multipliers : int
-        Multipliers of largest modulus the Krylov method computes.
+    **state
+        Raw-state form only, the other members of the orbit: ``symmetry`` (``"in"`` or
+        ``"quad"``: the reversor of the in-phase, ``p(t0) = 0``, or in-quadrature,
+        ``u(t0) = 0``, family; half-period monodromy and the verdict on ``mu``),
+        ``scheme`` (``integrators.SCHEMES``, default :data:`DEFAULT_SCHEME`), ``center``
+        (breather centre of the localization measure; default the site of largest
+        ``u0^2 + p0^2``), ``shift`` (the step ``s`` of a traveling orbit,
+        ``u(n + s, t0 + T) = u(n, t0)``; ``S_s`` is a permutation, so ``S_s M`` stays
+        symplectic and everything else applies unchanged; 0: stationary).  Both forms
+        also take the older ``operator=`` and ``n_multipliers=`` (default 20) of the
+        string methods.  Keywords rather than parameters, so that the entry keeps ten
+        parameters: they describe the orbit, which a PeriodicOrbit carries itself.
 
     Returns
     -------
@@ -329,62 +322,103 @@ def floquet_spectrum(params: LatticeParams | SolvedBreather, u0: ArrayLike | Non
         ``message`` states the verdict, its resolution and any warning (e.g. an
         initial state that is not periodic).
     """
-    if not isinstance(params, LatticeParams) and isinstance(params, SolvedBreather):
-        return _breather_spectrum(params, u0, p0, period, n_steps, symmetry, extended,
-                                  center, localization_radius, method, n_multipliers)
-    if u0 is None or p0 is None or period is None:
-        raise TypeError("floquet_spectrum(params, u0, p0, t0, period, ...) needs u0, p0 and "
-                        "period (or pass a Breather alone)")
-    symmetry = normalize_symmetry(symmetry)
-    t0 = float(t0)
-    n_steps = _validate(params, t0, period, n_steps, symmetry, shift)
-    get_scheme(scheme)
-    u0 = np.asarray(u0, dtype=float).reshape(-1)
-    p0 = np.asarray(p0, dtype=float).reshape(-1)
-    if u0.shape != (params.N,) or p0.shape != (params.N,):
-        raise ValueError(f"u0 and p0 must have N = {params.N} entries, got {u0.size} and "
-                         f"{p0.size}")
+    unknown = sorted(set(state) - set(STATE_KEYWORDS) - set(OLD_KEYWORDS))
+    if unknown:
+        raise TypeError(f"floquet_spectrum() got unexpected keyword(s) {', '.join(unknown)}; "
+                        f"it takes {', '.join(STATE_KEYWORDS + OLD_KEYWORDS)} besides its "
+                        "parameters")
+    operator, n_multipliers = state.pop("operator", None), state.pop("n_multipliers", None)
+    orbit = params
+    if isinstance(orbit, LatticeParams):
+        if u0 is None or p0 is None or period is None:
+            raise TypeError("floquet_spectrum(params, u0, p0, t0, period, ...) needs u0, p0 "
+                            "and period (or pass a PeriodicOrbit alone)")
+        context = OrbitContext(orbit, state.get("scheme", DEFAULT_SCHEME),
+                               state.get("symmetry"), state.get("center"),
+                               state.get("shift", 0))
+        raw = StateOrbit(u0, p0, period, 0, context, t0)  # type: ignore[arg-type]
+    elif isinstance(orbit, PeriodicOrbit):
+        given = [name for name, value in (("u0", u0), ("p0", p0), ("period", period),
+                                          ("n_steps", n_steps)) if value is not None]
+        given += sorted(state) + (["t0"] if t0 != 0.0 else [])
+        if given:
+            raise TypeError(f"floquet_spectrum(orbit) takes the orbit from the breather (the "
+                            f"PeriodicOrbit it is given); do not pass {', '.join(given)} "
+                            "(call floquet_spectrum(params, u0, p0, t0, period, ...) for "
+                            "another orbit)")
+        raw, n_steps = StateOrbit.of(orbit), orbit.n_steps or None
+    else:
+        raise TypeError(f"floquet_spectrum takes a PeriodicOrbit (Breather, TravelingBreather, "
+                        f"BranchPoint) or LatticeParams, got {type(orbit).__name__}")
+    checked = _checked_orbit(raw, n_steps)
+    chosen = resolve_method(method, checked.params.N, extended, operator, n_multipliers)
+    if isinstance(chosen, Krylov):
+        if checked.symmetry is not None:
+            check_reversible(checked.params, checked.t0, checked.symmetry, checked.u0,
+                             checked.p0)
+        notes = [f"the {checked.symmetry} reversor's half-period reduction is dense only; "
+                 "verdict from the multipliers"] if checked.symmetry is not None else None
+        return krylov_spectrum(checked, chosen.k, localization_radius, notes=notes)
+    return _dense_spectrum(checked, chosen, extended, localization_radius)
+
+
+def _checked_orbit(orbit: StateOrbit, n_steps: int | None) -> StateOrbit:
+    """The orbit with its arguments checked: arrays of ``N`` floats, a valid period, grid,
+    scheme, reversor, centre and shift (``n_steps`` resolved to the default grid when
+    ``None``)."""
+    params = require_params(orbit.params)
+    t0 = float(orbit.t0)
+    symmetry = normalize_symmetry(orbit.symmetry)
+    steps = _validate(params, t0, orbit.period, n_steps, symmetry, orbit.shift)
+    get_scheme(orbit.scheme)
+    u0 = np.asarray(orbit.u0, dtype=float).reshape(-1)
+    p0 = np.asarray(orbit.p0, dtype=float).reshape(-1)
     n = params.N
-    chosen = choose_method(method, n)
-    if method == "auto" and (extended or operator is not None):
-        chosen = "dense"
-    if chosen == "krylov":
-        if extended or operator is not None:
-            raise ValueError("method='krylov' is matrix-free: the extended system and a given "
-                             "operator need method='dense'")
-        if symmetry is not None:
-            check_reversible(params, t0, symmetry, u0, p0)
-        centre = orbit_center(u0, p0) if center is None else int(center)
-        if centre is None:  # the lattice at rest: no centre, its modes are extended anyway
-            centre = 0
-        return krylov_spectrum(params, u0, p0, t0, period, n_steps, scheme, centre,
-                               localization_radius, int(shift), count=int(n_multipliers),
-                               notes=[f"the {symmetry} reversor's half-period reduction is "
-                                      "dense only; verdict from the multipliers"]
-                               if symmetry is not None else None, symmetry=symmetry)
-    notes: list[str] = []
+    if u0.shape != (n,) or p0.shape != (n,):
+        raise ValueError(f"u0 and p0 must have N = {n} entries, got {u0.size} and {p0.size}")
+    center = orbit.center
+    if center is None:
+        center = orbit_center(u0, p0)
+    elif not (isinstance(center, int | np.integer) and 0 <= center < n):
+        raise ValueError(f"center must be a site index 0..{n - 1}, got {center!r}")
+    context = OrbitContext(params, str(orbit.scheme), symmetry,
+                           None if center is None else int(center), int(orbit.shift))
+    return StateOrbit(u0, p0, float(orbit.period), steps, context, t0)
+
+
+def _given_operator(orbit: StateOrbit, operator: np.ndarray) -> tuple[np.ndarray, float]:
+    """A known Floquet operator checked against the orbit, and the orbit's
+    shift-periodicity residual ``max |S_s x(T) - x(0)|`` (integrating the orbit only)."""
+    n = orbit.params.N
+    if orbit.symmetry is not None:
+        raise ValueError("a given operator is the full (non-extended) Floquet operator: "
+                         "leave symmetry=None and extended=False")
+    matrix = np.asarray(operator, dtype=float)
+    if matrix.shape != (2 * n, 2 * n):
+        raise ValueError(f"operator must be 2N x 2N = {2 * n} x {2 * n}, got {matrix.shape}")
+    u_end, p_end, _ = evolve(orbit.params, orbit.u0, orbit.p0, orbit.t0, orbit.period,
+                             orbit.n_steps, orbit.scheme)
+    u_end, p_end = np.roll(u_end, -orbit.shift), np.roll(p_end, -orbit.shift)
+    residual = float(max(np.max(np.abs(u_end - orbit.u0)), np.max(np.abs(p_end - orbit.p0))))
+    return matrix, residual
+
+
+def _dense_spectrum(orbit: StateOrbit, method: Dense | Given, extended: bool,
+                    localization_radius: int) -> FloquetSpectrum:
+    """The spectrum of the whole operator (given or from the tangent map)."""
+    params, symmetry, shift = orbit.params, orbit.symmetry, orbit.shift
+    if symmetry is not None:
+        check_reversible(params, orbit.t0, symmetry, orbit.u0, orbit.p0)
     mu = np.zeros(0, dtype=complex)
     mu_thresholds = np.zeros(0)
-    if symmetry is not None:
-        check_reversible(params, t0, symmetry, u0, p0)
-    if operator is not None:
-        if symmetry is not None or extended:
-            raise ValueError("a given operator is the full (non-extended) Floquet operator: "
-                             "leave symmetry=None and extended=False")
-        matrix = np.asarray(operator, dtype=float)
-        if matrix.shape != (2 * n, 2 * n):
-            raise ValueError(f"operator must be 2N x 2N = {2 * n} x {2 * n}, got "
-                             f"{matrix.shape}")
-        u_end, p_end, _ = evolve(params, u0, p0, t0, period, n_steps, scheme)
-        u_end, p_end = np.roll(u_end, -shift), np.roll(p_end, -shift)
-        residual = float(max(np.max(np.abs(u_end - u0)), np.max(np.abs(p_end - p0))))
-        half_map = None
+    if isinstance(method, Given):
+        matrix, residual = _given_operator(orbit, method.operator)
     else:
-        matrix, half_map, residual = _monodromy_matrices(params, u0, p0, t0, period, n_steps,
-                                                         symmetry, extended, scheme,
-                                                         int(shift))
-    if half_map is not None:
-        mu, mu_thresholds = _mu_spectrum(half_map)
+        matrix, half_map, residual = _monodromy_matrices(
+            params, orbit.u0, orbit.p0, orbit.t0, orbit.period, orbit.n_steps, symmetry,
+            extended, orbit.scheme, shift)
+        if half_map is not None:
+            mu, mu_thresholds = _mu_spectrum(half_map)
 
     sympl = symplecticity_error(matrix)
     decomposition = eigen_decomposition(matrix, matrix_error_estimate(matrix, sympl))
@@ -402,44 +436,23 @@ def floquet_spectrum(params: LatticeParams | SolvedBreather, u0: ArrayLike | Non
     krein_tol = min(1e-3, max(1e-10, SAFETY * near_jordan))
     krein, krein_vals, vectors = krein_signatures(lam, decomposition.vectors, thresholds,
                                                   krein_tol, SAFETY * near_jordan)
-
-    if center is None:
-        center = orbit_center(u0, p0)
-    elif not (isinstance(center, int | np.integer) and 0 <= center < n):
-        raise ValueError(f"center must be a site index 0..{n - 1}, got {center!r}")
-    participation, centre_w, localized = localization(vectors, n, center, localization_radius)
-    most_localized = _most_localized(centre_w, participation, unit_pair)
-
+    center = orbit.center
+    participation, centre_w, localized = localization(vectors, params.N, center,
+                                                      localization_radius)
     direct = classify_multipliers(lam, thresholds)
-    if symmetry is not None:
-        verdict = classify_mu(mu, mu_thresholds)
-        notes.append(f"from mu ({symmetry} reversor); direct eigenvalues: {direct.stability}, "
-                     f"max |lambda| = {direct.max_abs:.15g}")
-    else:
-        verdict = direct
+    verdict = classify_mu(mu, mu_thresholds) if symmetry is not None else direct
     pair_err = pairing_error(lam)
-    scale = max(1.0, float(np.max(np.abs(u0))), float(np.max(np.abs(p0))))
-    if residual > RESIDUAL_WARNING * scale:
-        notes.append(f"warning: the state is not {'shift-' if shift else ''}T-periodic for "
-                     f"this integrator (residual "
-                     f"{residual:.3g}); the multipliers describe a non-periodic trajectory - "
-                     "refine the orbit or use the same n_steps and scheme as its solver")
-    if pair_err > 1e-6:
-        notes.append(f"warning: multipliers off their (lambda, 1/lambda, conj) sets by "
-                     f"{pair_err:.3g}; M is ill-conditioned (strong instability or a long "
-                     "period): the smallest multipliers are inaccurate; for a reversible orbit "
-                     "pass symmetry=")
+    notes = _notes(orbit, direct, residual, pair_err)
     resolution = unresolved_pair_bound(lam, thresholds, mu, mu_thresholds, unit_pair) \
         if verdict.is_stable else 0.0
     if resolution:
         notes.insert(0, f"stable within resolution {resolution:.2g}: a multiplier pair sits at "
                         f"+-1 to that accuracy, so its |lambda| - 1 <= {resolution:.2g} is not "
                         "resolved either way")
-    message = "; ".join([verdict.message, *notes])
     return FloquetSpectrum(
-        params=params, period=float(period), t0=t0, n_steps=n_steps, scheme=str(scheme),
-        extended=bool(extended), symmetry=symmetry, multipliers=lam, eigenvectors=vectors,
-        krein=krein, krein_values=krein_vals, thresholds=thresholds,
+        params=params, period=orbit.period, t0=orbit.t0, n_steps=orbit.n_steps,
+        scheme=orbit.scheme, extended=bool(extended), symmetry=symmetry, multipliers=lam,
+        eigenvectors=vectors, krein=krein, krein_values=krein_vals, thresholds=thresholds,
         participation=participation, center_weight=centre_w, localized=localized,
         group=group_multipliers(lam, thresholds), stability=verdict.stability,
         max_abs=verdict.max_abs, tolerance=verdict.tolerance, symplecticity_error=sympl,
@@ -447,28 +460,28 @@ def floquet_spectrum(params: LatticeParams | SolvedBreather, u0: ArrayLike | Non
         orbit_residual=residual, stability_direct=direct.stability,
         max_abs_direct=direct.max_abs, mu=mu, mu_thresholds=mu_thresholds,
         mu_tolerance=float(mu_thresholds.max()) if mu.size else math.nan,
-        most_localized=most_localized, center=-1 if center is None else int(center),
-        extended_unit_distance=unit_distance, monodromy=matrix, message=message,
-        resolution=resolution, shift=int(shift))
+        most_localized=_most_localized(centre_w, participation, unit_pair),
+        center=-1 if center is None else int(center), extended_unit_distance=unit_distance,
+        monodromy=matrix, message="; ".join([verdict.message, *notes]),
+        resolution=resolution, shift=shift)
 
 
-def _breather_spectrum(breather: SolvedBreather, u0: ArrayLike | None, p0: ArrayLike | None,
-                       period: float | None, n_steps: int | None, symmetry: str | None,
-                       extended: bool, center: int | None, localization_radius: int,
-                       method: str = "auto", n_multipliers: int = 20) -> FloquetSpectrum:
-    """:func:`floquet_spectrum` of a solved breather (its state, grid, family, centre)."""
-    given = [name for name, value in (("u0", u0), ("p0", p0), ("period", period),
-                                      ("n_steps", n_steps), ("symmetry", symmetry),
-                                      ("center", center)) if value is not None]
-    if given:
-        raise TypeError(f"floquet_spectrum(breather) takes the orbit from the breather; do not "
-                        f"pass {', '.join(given)} (call floquet_spectrum(params, u0, p0, t0, "
-                        "period, ...) for another orbit)")
-    problem = breather.problem
-    return floquet_spectrum(breather.params, breather.u0, breather.p0, 0.0, breather.period,
-                            breather.n_steps or None,
-                            symmetry=breather.family if problem.is_reversible else None,
-                            extended=extended, scheme=breather.scheme,
-                            center=problem.center_site,
-                            localization_radius=localization_radius, method=method,
-                            n_multipliers=n_multipliers)
+def _notes(orbit: StateOrbit, direct: Any, residual: float, pair_err: float) -> list[str]:
+    """The reduction used and the warnings of a dense spectrum (a non-periodic state, an
+    ill-conditioned operator)."""
+    notes: list[str] = []
+    if orbit.symmetry is not None:
+        notes.append(f"from mu ({orbit.symmetry} reversor); direct eigenvalues: "
+                     f"{direct.stability}, max |lambda| = {direct.max_abs:.15g}")
+    scale = max(1.0, float(np.max(np.abs(orbit.u0))), float(np.max(np.abs(orbit.p0))))
+    if residual > RESIDUAL_WARNING * scale:
+        notes.append(f"warning: the state is not {'shift-' if orbit.shift else ''}T-periodic "
+                     f"for this integrator (residual "
+                     f"{residual:.3g}); the multipliers describe a non-periodic trajectory - "
+                     "refine the orbit or use the same n_steps and scheme as its solver")
+    if pair_err > 1e-6:
+        notes.append(f"warning: multipliers off their (lambda, 1/lambda, conj) sets by "
+                     f"{pair_err:.3g}; M is ill-conditioned (strong instability or a long "
+                     "period): the smallest multipliers are inaccurate; for a reversible orbit "
+                     "pass symmetry=")
+    return notes

@@ -327,17 +327,17 @@ def choose_method(method: str, n_sites: int) -> str:
     return method
 
 
-def krylov_spectrum(params: LatticeParams, u0: np.ndarray, p0: np.ndarray, t0: float,
-                    period: float, n_steps: int, scheme: str, center: int,
-                    localization_radius: int = 2, shift: int = 0,
-                    count: int = DEFAULT_COUNT, near: int = DEFAULT_NEAR,
-                    threads: int | None = None, notes: list[str] | None = None,
-                    symmetry: str | None = None) -> Any:
+def krylov_spectrum(orbit: Any, count: int = DEFAULT_COUNT, localization_radius: int = 2,
+                    near: int = DEFAULT_NEAR, threads: int | None = None,
+                    notes: list[str] | None = None) -> Any:
     """A :class:`~floquet_breathers.stability.FloquetSpectrum` of the multipliers
-    :func:`krylov_eigen` finds (not all ``2N``): the verdict and ``max |lambda|`` from the
-    ``count`` of largest modulus, Krein signatures, localization and groups as for the
-    dense spectrum; ``symplecticity_error`` is measured on the subspace found,
-    ``max |(M X)^H J (M X) - X^H J X|``; ``monodromy`` is empty (never formed)."""
+    :func:`krylov_eigen` finds (not all ``2N``) of the checked orbit ``orbit`` (a
+    :class:`~floquet_breathers.orbits.protocol.StateOrbit`: state at ``t0``, period,
+    ``n_steps``, scheme, centre, shift; its reversor, if any, only shapes the search): the
+    verdict and ``max |lambda|`` from the ``count`` of largest modulus, Krein signatures,
+    localization and groups as for the dense spectrum; ``symplecticity_error`` is measured
+    on the subspace found, ``max |(M X)^H J (M X) - X^H J X|``; ``monodromy`` is empty
+    (never formed)."""
     from floquet_breathers.integrators import evolve
     from floquet_breathers.stability.classify import (
         classify_multipliers,
@@ -348,6 +348,11 @@ def krylov_spectrum(params: LatticeParams, u0: np.ndarray, p0: np.ndarray, t0: f
     from floquet_breathers.stability.localization import localization
     from floquet_breathers.stability.spectrum import FloquetSpectrum
 
+    params, u0, p0, t0 = orbit.params, orbit.u0, orbit.p0, orbit.t0
+    period, n_steps, scheme, shift = orbit.period, orbit.n_steps, orbit.scheme, orbit.shift
+    # the lattice at rest has no centre; its modes are extended anyway
+    center = 0 if orbit.center is None else int(orbit.center)
+    symmetry = orbit.symmetry
     n = params.N
     op = MonodromyOperator(params, u0, p0, t0, period, n_steps, scheme, shift, threads)
     found = krylov_eigen(op, count=count, near=near, center=center,
