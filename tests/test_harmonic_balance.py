@@ -330,3 +330,30 @@ def test_inputs_the_method_cannot_treat_raise_clear_errors():
     with pytest.raises(HarmonicBalanceError, match="GB"):
         solve_harmonic_balance_raw(params, period, "in", u0, n_harmonics=4000)
     assert grid_size(10) >= 44
+
+
+def test_fourier_options_are_the_loose_keywords():
+    """``options=FourierOptions(...)`` and the older keywords of the same names solve the
+    same orbit; bad options are refused before any computing."""
+    from dataclasses import replace
+
+    from floquet_breathers.orbits import FourierOptions
+
+    options = FourierOptions(n_harmonics=20, max_iter=2, linear_solver="sparse")
+    by_options = st_breather((1, 1), N=8, options=options)
+    by_keywords = st_breather((1, 1), N=8, n_harmonics=20, max_iter=2, linear_solver="sparse")
+    np.testing.assert_array_equal(by_options.coefficients, by_keywords.coefficients)
+    assert by_options.iterations == by_keywords.iterations <= 2
+    assert by_options.metadata["linear_solver"] == "sparse"
+    # a keyword replaces the field of the options object
+    more = st_breather((1, 1), N=8, options=options, max_iter=30)
+    assert more.converged and more.iterations > by_options.iterations
+    np.testing.assert_array_equal(
+        more.coefficients, st_breather((1, 1), N=8, options=replace(options, max_iter=30))
+        .coefficients)
+    with pytest.raises(HarmonicBalanceError, match="unknown keyword"):
+        st_breather((1, 1), N=8, max_iterations=3)
+    with pytest.raises(HarmonicBalanceError, match="linear_solver"):
+        FourierOptions(linear_solver="cholesky")
+    with pytest.raises(HarmonicBalanceError, match="tol > 0"):
+        FourierOptions(tol=0.0)

@@ -19,6 +19,7 @@
 from floquet_breathers.orbits.breather import Background, Breather, find_breather
 from floquet_breathers.orbits.continuation_kappa import continue_in_kappa
 from floquet_breathers.orbits.files import load_orbit
+from floquet_breathers.orbits.fourier_options import FourierOptions
 from floquet_breathers.orbits.newton import NewtonResult, newton_solve
 from floquet_breathers.orbits.problem import (
     FAMILIES,
@@ -84,6 +85,7 @@ __all__ = [
     "Background",
     "Breather",
     "BreatherProblem",
+    "FourierOptions",
     "FrequencyRatio",
     "ProblemError",
     "RatioError",

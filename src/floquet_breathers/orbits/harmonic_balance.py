@@ -58,24 +58,22 @@ from floquet_breathers.model.energy import force, phonon_frequency, reversibilit
 from floquet_breathers.model.params import LatticeParams
 from floquet_breathers.orbits import fourier_system as fsys
 from floquet_breathers.orbits.fourier_basis import FourierBasis, grid_size, normalize_family
+from floquet_breathers.orbits.fourier_options import (
+    DEFAULT_HARMONICS_OF_WB,
+    FourierOptions,
+    HarmonicBalanceError,
+)
 from floquet_breathers.orbits.status import SolverStatus
 
 Array = NDArray[np.float64]
 
 KIND = "HarmonicBalanceResult"
 
-#: Harmonics of wb kept by default (paper Sec. 4.C: k_m = 15).
-DEFAULT_HARMONICS_OF_WB = 15
-
 #: Largest integration step used to turn a time-domain seed into coefficients.
 SEED_MAX_DT = 0.05
 
 _PHASE_TOL = 1e-12
 _PERIOD_TOL = 1e-9
-
-
-class HarmonicBalanceError(ValueError):
-    """An input the harmonic-balance solver cannot treat; the message says what to do."""
 
 
 # -- problem checks ---------------------------------------------------------------------------
@@ -507,11 +505,12 @@ def _newton(params: LatticeParams, basis: FourierBasis, c: Array, tol: float, ma
 
 
 def _solve_fixed(params: LatticeParams, basis: FourierBasis, c0: Array, seed_scale: float,
-                 tol: float, max_iter: int, linear_solver: str | None, max_halvings: int,
-                 info: dict[str, Any]) -> HarmonicBalanceResult:
+                 options: FourierOptions, info: dict[str, Any]) -> HarmonicBalanceResult:
     start = _time.perf_counter()
-    c, history, status, iterations, record = _newton(params, basis, c0, tol, max_iter,
-                                                     linear_solver, max_halvings)
+    tol = options.tol
+    c, history, status, iterations, record = _newton(params, basis, c0, tol, options.max_iter,
+                                                     options.linear_solver,
+                                                     options.max_halvings)
     coeffs_full = basis.to_full(c)
     meta = {**info, "n_harmonics": basis.n_harmonics,
             "last_pivot_ratio": record["last_pivot_ratio"],
@@ -544,19 +543,24 @@ def _solve_fixed(params: LatticeParams, basis: FourierBasis, c0: Array, seed_sca
 def solve_harmonic_balance_raw(params: LatticeParams, period: float, family: str,
                                u0_seed: ArrayLike | None = None,
                                p0_seed: ArrayLike | None = None,
-                               n_harmonics: int | str | None = None, tol: float = 1e-13,
-                               max_iter: int = 30, *, coefficients: ArrayLike | None = None,
-                               wb: float | None = None, oversampling: float = 4.0,
-                               harmonics_of_wb: int = DEFAULT_HARMONICS_OF_WB,
-                               truncation_tol: float = 1e-13, max_harmonics: int = 1200,
-                               linear_solver: str | None = None,
-                               max_halvings: int = 12,
-                               max_memory_gb: float = 2.0) -> HarmonicBalanceResult:
+                               n_harmonics: int | str | None = None, *,
+                               coefficients: ArrayLike | None = None,
+                               wb: float | None = None, options: FourierOptions | None = None,
+                               **keywords: Any) -> HarmonicBalanceResult:
     """Find a T-periodic time-reversible orbit by Newton's method on its Fourier coefficients.
 
     Solves ``R_k = -(k w)^2 c_k - P_k[F(u(t), t)] = 0`` (module
     :mod:`~floquet_breathers.orbits.fourier_system`) for the cosine (``"in"``) or sine
     (``"quad"``) coefficients, ``w = 2 pi / T``.
+
+    Newton's steps are damped by a backtracking line search and solved with the
+    structured Jacobian (:func:`.fourier_system.solve_linear`: dense LU, block
+    elimination around the ring or sparse LU), not by the package's shooting driver
+    :func:`.newton.newton_solve`: that one takes pseudo-inverse steps from the SVD of a
+    dense Jacobian, ``O((N (K + 1))^3)`` flops and ``8 (N (K + 1))^2`` bytes per step
+    (2 GB at N = 16, K = 1000), where the block elimination needs ``O(N K^3)`` flops and
+    ``O(N K^2)`` memory; and the Fourier Jacobian has no near-null directions to drop
+    (the reversible families fix the time shift), so the SVD would buy nothing.
 
     Parameters
     ----------
@@ -570,28 +574,19 @@ def solve_harmonic_balance_raw(params: LatticeParams, period: float, family: str
         A time-domain initial state near the breather; it is symmetrized, integrated over
         T/2 and projected (:func:`seed_samples`).  Ignored when ``coefficients`` is given.
     n_harmonics : int, "auto" or None
-        K.  ``None``: ``harmonics_of_wb m_b + 2 m_m`` with ``m_b = wb T / 2 pi`` (from
-        ``wb``, else the dominant harmonic of the seed); ``harmonics_of_wb = 15`` as in
-        the paper.  ``"auto"``: start there and raise K by 35 % (re-solving from the
-        previous coefficients) until :attr:`HarmonicBalanceResult.truncation_estimate`
-        <= ``truncation_tol`` or K reaches ``max_harmonics``.
-    tol : float
-        Target for max |R| (the coefficient residual).
-    max_iter : int
-        Newton steps at most (per K).
+        K (:attr:`FourierOptions.n_harmonics`; overrides ``options.n_harmonics`` when
+        given).
     coefficients : (K' + 1, N) array, optional
         Seed coefficients (row 0 ignored for ``"quad"``), padded or cut to K + 1 rows.
     wb : float, optional
         Breather frequency, used only to choose K.
-    oversampling : float
-        AFT grid ``M >= oversampling (K + 1)`` samples (>= 3 avoids aliasing).
-    linear_solver : {"dense", "block", "sparse"}, optional
-        How Newton's linear systems are solved (:func:`fourier_system.solve_linear`);
-        default dense up to 800 unknowns, else block elimination around the ring.
-    max_halvings : int
-        Step halvings of the backtracking line search before giving up.
-    max_memory_gb : float
-        Refuse (HarmonicBalanceError) a K whose linear solve would need more memory.
+    options : FourierOptions, optional
+        The numerical options (default ``FourierOptions()``).
+    **keywords
+        The older loose keywords, each the :class:`FourierOptions` field of the same name
+        (``tol``, ``max_iter``, ``oversampling``, ``harmonics_of_wb``, ``truncation_tol``,
+        ``max_harmonics``, ``linear_solver``, ``max_halvings``, ``max_memory_gb``): they
+        replace that field of ``options``.
 
     Returns
     -------
@@ -602,19 +597,19 @@ def solve_harmonic_balance_raw(params: LatticeParams, period: float, family: str
     ------
     HarmonicBalanceError
         For inputs the method cannot treat (not reversible, T not a multiple of the
-        modulation period, bad shapes, a seed that blows up).
+        modulation period, bad shapes, a seed that blows up, an unknown keyword).
     """
     start = _time.perf_counter()
+    opts = _options(options, n_harmonics, keywords)
+    n_harmonics, tol, linear_solver = opts.n_harmonics, opts.tol, opts.linear_solver
     family = normalize_family(family)
     check_reversible(params)
     m_m = modulation_periods(params, period)
     period = float(period)
-    if not (tol > 0 and isinstance(max_iter, int) and max_iter >= 0):
-        raise HarmonicBalanceError(f"need tol > 0 and max_iter >= 0, got {tol!r}, {max_iter!r}")
     k_max, info = _resolve_harmonics(params, family, period, m_m, n_harmonics, coefficients, wb,
-                                     u0_seed, p0_seed, harmonics_of_wb)
-    _check_memory(params.N, k_max, linear_solver, max_memory_gb)
-    basis = FourierBasis(family, k_max, period, grid_size(k_max, oversampling))
+                                     u0_seed, p0_seed, opts.harmonics_of_wb)
+    _check_memory(params.N, k_max, linear_solver, opts.max_memory_gb)
+    basis = FourierBasis(family, k_max, period, grid_size(k_max, opts.oversampling))
     if coefficients is not None:
         given = np.asarray(coefficients, dtype=float)
         if given.ndim != 2 or given.shape[1] != params.N or not np.all(np.isfinite(given)):
@@ -629,26 +624,41 @@ def solve_harmonic_balance_raw(params: LatticeParams, period: float, family: str
         # the part of the seed that breaks the family's symmetry (set to zero)
         info["seed_symmetry_defect"] = (0.0 if dropped is None else
                                         _max_abs(np.asarray(dropped, dtype=float)))
-    info.update({"oversampling": float(oversampling), "tol": float(tol)})
+    info.update({"oversampling": float(opts.oversampling), "tol": float(tol)})
     seed_scale = _max_abs(c0)
-    result = _solve_fixed(params, basis, c0, seed_scale, tol, max_iter, linear_solver,
-                          max_halvings, info)
+    result = _solve_fixed(params, basis, c0, seed_scale, opts, info)
     if n_harmonics == "auto":
         stages = [(result.n_harmonics, result.iterations, result.truncation_estimate)]
         while (result.converged and result.status.code != "trivial"
-               and result.truncation_estimate > truncation_tol
-               and result.n_harmonics < max_harmonics):
-            k_next = min(max_harmonics, math.ceil(1.35 * result.n_harmonics))
-            if fsys.memory_estimate(params.N, k_next + 1, linear_solver) > max_memory_gb * 1e9:
+               and result.truncation_estimate > opts.truncation_tol
+               and result.n_harmonics < opts.max_harmonics):
+            k_next = min(opts.max_harmonics, math.ceil(1.35 * result.n_harmonics))
+            if (fsys.memory_estimate(params.N, k_next + 1, linear_solver)
+                    > opts.max_memory_gb * 1e9):
                 break
-            basis = FourierBasis(family, k_next, period, grid_size(k_next, oversampling))
+            basis = FourierBasis(family, k_next, period, grid_size(k_next, opts.oversampling))
             c0 = basis.from_full(_resize(result.coefficients, k_next))
-            result = _solve_fixed(params, basis, c0, seed_scale, tol, max_iter, linear_solver,
-                                  max_halvings, info)
+            result = _solve_fixed(params, basis, c0, seed_scale, opts, info)
             stages.append((result.n_harmonics, result.iterations, result.truncation_estimate))
-        result.metadata["harmonics_source"] = (f"auto: truncation <= {truncation_tol:.0e} "
+        result.metadata["harmonics_source"] = (f"auto: truncation <= {opts.truncation_tol:.0e} "
                                                f"(K, iterations, truncation) = {stages}")
     return replace(result, wall_time=_time.perf_counter() - start)
+
+
+def _options(options: FourierOptions | None, n_harmonics: int | str | None,
+             keywords: dict[str, Any]) -> FourierOptions:
+    """``options`` (default ``FourierOptions()``) with ``n_harmonics`` and the loose
+    keywords of the same names replacing its fields."""
+    if options is not None and not isinstance(options, FourierOptions):
+        raise HarmonicBalanceError(f"options must be a FourierOptions, got "
+                                   f"{type(options).__name__}")
+    unknown = sorted(set(keywords) - set(FourierOptions.names()))
+    if unknown:
+        raise HarmonicBalanceError(f"unknown keyword(s) {', '.join(unknown)}: the harmonic "
+                                   f"balance options are {', '.join(FourierOptions.names())}")
+    if n_harmonics is not None:
+        keywords = {**keywords, "n_harmonics": n_harmonics}
+    return replace(options or FourierOptions(), **keywords)
 
 
 def _check_memory(n_sites: int, k_max: int, linear_solver: str | None,
@@ -692,7 +702,7 @@ def solve_harmonic_balance(problem: Any, seed_u0: ArrayLike | None = None,
     return result
 
 
-__all__ = ["DEFAULT_HARMONICS_OF_WB", "HarmonicBalanceError", "HarmonicBalanceResult",
-           "HarmonicBalanceStatus", "check_reversible", "default_harmonics",
-           "harmonic_resonances", "modulation_periods", "seed_samples", "solve_harmonic_balance",
-           "solve_harmonic_balance_raw"]
+__all__ = ["DEFAULT_HARMONICS_OF_WB", "FourierOptions", "HarmonicBalanceError",
+           "HarmonicBalanceResult", "HarmonicBalanceStatus", "check_reversible",
+           "default_harmonics", "harmonic_resonances", "modulation_periods", "seed_samples",
+           "solve_harmonic_balance", "solve_harmonic_balance_raw"]
