@@ -462,6 +462,10 @@ def integrate(params: LatticeParams, u0, p0, t_final: float, dt: float,
     ``Trajectory.status`` says so).  A ``dt`` beyond the scheme's linear stability limit
     is refused (:func:`check_dt`); a run whose relative K error exceeds
     ``k_error_limit`` gets the status ``"inaccurate: ..."``.
+
+    Parameters beyond ten: the user-facing entry; after the state and the grid every
+    parameter is an independent run setting with a default (one per flag of
+    ``simulate``).
     """
     chosen = get_scheme(scheme)
     n_steps, dt_used, n_samples = _check_run(params, t_final, dt, t0, sample_every,
@@ -598,6 +602,9 @@ def integrate_stream(params: LatticeParams, u0, p0, t_final: float, dt: float,
     exactly the steps of an uninterrupted one.  A blow-up (non-finite state or energy)
     ends the run with that status, the samples before it written; a relative K error
     above ``k_error_limit`` gives the status ``"inaccurate: ..."``.
+
+    Parameters beyond ten: :func:`integrate`'s settings plus the sink, the block size
+    and the resume state of a streamed run.
     """
     chosen = get_scheme(scheme)
     n_steps, dt_used, n_samples = _check_run(params, t_final, dt, t0, sample_every,

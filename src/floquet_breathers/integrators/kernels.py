@@ -670,6 +670,9 @@ def evolve_tangent_blocks(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt
     Every block advances its own copy of the state with its columns (the state's work is
     repeated per block, a small price when each block holds many columns), so no thread
     waits for another; the copies are identical, and the first is the returned state.
+
+    Parameters beyond ten: a numba kernel takes flat arrays and scalars (the scheme's
+    tables, the model tuple), not option objects.
     """
     m = du.shape[1]
     n_blocks = max(1, min(n_blocks, m))
@@ -793,7 +796,11 @@ def record_curvatures(u, p, energy, t0, dt, n_steps, kick, drift, stage_time, fs
     kick), so that :func:`replay_tangent` can move tangent columns along the same orbit
     without recomputing it.  Only for unmodulated harmonic bonds (``eps = alpha3 = beta4
     = 0``) of the Hamiltonian lattice (no damping, no drive); returns the number of kicks
-    stored."""
+    stored.
+
+    Parameters beyond ten: a numba kernel takes flat arrays and scalars (the scheme's
+    tables, the model tuple), not option objects.
+    """
     (kind, coef, a, c, b0, b1, omega, cos_alpha, sin_alpha, kappa, eps, alpha3, beta4,
      boundary, cos_beta, sin_beta, user_value, user_slope, user_curvature, _, _, _, _) = model
     user = (user_value, user_slope, user_curvature)
@@ -834,7 +841,11 @@ def replay_tangent(curvatures, du, dp, dt, n_steps, kick, drift, fsal, kappa, bo
     curvatures :func:`record_curvatures` stored: the arithmetic of the tangent part of
     :func:`_evolve_tangent` for harmonic bonds.  The columns are split into ``n_blocks``
     contiguous blocks run on the threads; within a block every kick reads its row of
-    curvatures once for all the block's columns (the record is the large array)."""
+    curvatures once for all the block's columns (the record is the large array).
+
+    Parameters beyond ten: a numba kernel takes flat arrays and scalars (the scheme's
+    tables, the model tuple), not option objects.
+    """
     n_sites = du.shape[0]
     m = du.shape[1]
     n_blocks = max(1, min(n_blocks, m))

@@ -84,6 +84,8 @@ class TrajectoryWriter:
                  kind: str = KIND, static: Mapping[str, np.ndarray] | None = None,
                  extra_series: Mapping[str, Series] | None = None,
                  extra_attrs: Mapping[str, Any] | None = None):
+        """Parameters beyond ten: keyword-only file settings (resume, buffer, checkpoint
+        interval, kind and the extra series of other writers), each defaulted."""
         unknown = [s for s in save if s not in SAVE_CHOICES]
         if unknown:
             raise ValueError(f"save: {', '.join(unknown)} not among {', '.join(SAVE_CHOICES)}")

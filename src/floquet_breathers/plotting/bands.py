@@ -70,6 +70,9 @@ def plot_bands(exact: FloquetBlochBands | None = None,
     split_points : array, optional
         Wave numbers marked by dotted vertical lines (e.g. ``space_modulation.split_points``).
     title : str, optional
+
+    Parameters beyond ten: keyword-only drawing options (labels, colours, limits), each
+    independent and defaulted, as matplotlib's own.
     """
     if exact is None and first_order is None:
         raise ValueError("nothing to plot: pass exact bands, first-order bands or both")

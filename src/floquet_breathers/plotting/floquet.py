@@ -129,6 +129,9 @@ def draw_multipliers(ax: Axes, re: np.ndarray, im: np.ndarray, krein: np.ndarray
     ``limits = (x0, x1, y0, y1)`` zooms in (e.g. on +1); default: the whole circle.  The
     legend (with ``legend_title``) sits above the axes (``legend_loc="above"``), where it
     covers nothing, or at a matplotlib ``loc``.
+
+    Parameters beyond ten: keyword-only drawing options (labels, colours, limits), each
+    independent and defaulted, as matplotlib's own.
     """
     re, im = np.asarray(re, float), np.asarray(im, float)
     krein = np.asarray(krein, dtype=int)

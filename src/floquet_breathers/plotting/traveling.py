@@ -85,6 +85,9 @@ def draw_resonant_xtdft(ax: Axes, q: np.ndarray, w: np.ndarray, intensity: np.nd
     ``bands`` maps a label to curves on ``band_q`` (rows: curves); ``crossings`` has rows
     ``(q, w)`` of line-band crossings; ``wing_peak`` is the measured ``(q, w)`` of the wing.
     ``legend_loc=None`` leaves the legend to the caller (e.g. a figure legend).
+
+    Parameters beyond ten: keyword-only drawing options (labels, colours, limits), each
+    independent and defaulted, as matplotlib's own.
     """
     qc, ic = centred_q(q, intensity)
     w = np.asarray(w, float)

@@ -123,6 +123,9 @@ def line_band_crossings(V_b: float, omega_F: float, kappa: float, *,  # noqa: N8
     crossings with ``w`` in ``w_range`` (default ``w >= 0``, the kept half of the XTDFT)
     are listed, so each physical crossing appears once (the set of lines is invariant
     under ``(q, w) -> (-q, -w)``).
+
+    Parameters beyond ten: keyword-only lattice fields and line indices of the first-
+    order bands, each defaulted to the unmodulated lattice.
     """
     replicas = [int(m) for m in replicas]
     top_band = math.sqrt(omega0**2 + 4 * kappa)

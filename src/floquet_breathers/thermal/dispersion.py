@@ -178,6 +178,9 @@ def dispersion_experiment(params: LatticeParams, setup: ThermalSetup | None = No
     Defaults follow the paper: random positions in ``[-0.5, 0.5]``, ``t_therm = t_record
     = 5000``.  The agreement is :func:`band_agreement` with 2 bins over ``w_range``
     (default :func:`default_w_range`).
+
+    Parameters beyond ten: keyword-only settings of the thermal initial state and of the
+    theory compared with, each defaulted.
     """
     if theory not in THEORIES:
         raise ValueError(f"theory must be one of {THEORIES}, got {theory!r}")

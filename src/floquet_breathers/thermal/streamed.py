@@ -78,6 +78,8 @@ class StreamedThermalRun:
                  observables: Mapping[str, Callable[[np.ndarray], np.ndarray]] | None = None,
                  xtdft: XtdftAccumulator | None = None, resume: bool = False,
                  checkpoint_seconds: float = 60.0, metadata: Mapping[str, Any] | None = None):
+        """Parameters beyond ten: keyword-only settings of the streamed file (what is
+        saved, observables, resume, checkpoints, metadata), each defaulted."""
         self.params, self.setup, self.initial = params, setup, initial
         self.core = check_core(params.N, core)
         self.xtdft = xtdft

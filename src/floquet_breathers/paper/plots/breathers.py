@@ -211,7 +211,11 @@ def draw_spectrum(ax: Axes, w: np.ndarray, power: np.ndarray, *, label: str | No
     """Site-summed Fourier intensity (log scale, normalized to its peak in ``w_range``,
     times ``offset``) with vertical analytic lines and shaded phonon bands; intensities
     below ``floor`` are not shown.  ``headroom`` decades above the peak leave room for a
-    legend at the top.  ``legend`` may be a matplotlib ``loc`` string."""
+    legend at the top.  ``legend`` may be a matplotlib ``loc`` string.
+
+    Parameters beyond ten: keyword-only drawing options (labels, colours, limits), each
+    independent and defaulted, as matplotlib's own.
+    """
     w, power = np.asarray(w, float), np.asarray(power, float)
     if w_range is not None:
         keep = (w >= w_range[0]) & (w <= w_range[1])
@@ -238,7 +242,11 @@ def draw_xtdft(ax: Axes, q: np.ndarray, w: np.ndarray, intensity: np.ndarray, *,
                band_label: str = "phonon band and replicas",
                colorbar: bool = True, title: str | None = None,
                legend: bool | str = "upper right") -> None:
-    """XTDFT contour map (log levels) with horizontal analytic lines and band curves."""
+    """XTDFT contour map (log levels) with horizontal analytic lines and band curves.
+
+    Parameters beyond ten: keyword-only drawing options (labels, colours, limits), each
+    independent and defaulted, as matplotlib's own.
+    """
     contour_dispersion(ax, q, w, intensity, w_range=w_range, colorbar=colorbar)
     _mark_lines(ax, lines, False, w_range)
     if band_curves is not None:
