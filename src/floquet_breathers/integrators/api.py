@@ -1,4 +1,4 @@
-"""Entry points of the integrator layer.
+"""Entry points of the integrator layer (the sampled runs here, the rest re-exported).
 
 * :func:`evolve` - advance a state over an interval (no sampling), returns the end state.
 * :func:`propagate_tangent` - the same with tangent columns; :func:`monodromy` builds
@@ -11,6 +11,10 @@
 Phase-space ordering of matrices: ``(u_0..u_{N-1}, p_0..p_{N-1})``; extended:
 ``(u_0..u_{N-1}, t, p_0..p_{N-1}, E)``, i.e. coordinates first, then their momenta, so
 the symplectic form is ``J = [[0, I], [-I, 0]]`` in both cases.
+
+By job: the time grid in :mod:`.steps`, advancing a state in :mod:`.state`, the tangent
+maps in :mod:`.tangent`, the sampled runs (:func:`integrate`, :func:`integrate_stream`)
+here; this module re-exports the others' entry points for its callers.
 """
 
 from __future__ import annotations
@@ -24,329 +28,40 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from floquet_breathers.integrators import kernels
 from floquet_breathers.integrators.lattice_model import (
     energy_scale,
-    kernel_model,
     sampled_hamiltonian,
 )
 from floquet_breathers.integrators.schemes import DEFAULT_SCHEME, Scheme, get_scheme
+from floquet_breathers.integrators.state import (
+    Compiled,
+    IntegrationBlowUp,
+    blow_up_advice,
+    checked_state,
+    evolve,
+    run_state,
+)
+from floquet_breathers.integrators.steps import (
+    MAX_STEPS,
+    MIN_STEPS_PER_PERIOD,
+    check_dt,
+    highest_frequency,
+    max_stable_dt,
+    required_steps,
+    resolved_steps,
+)
+from floquet_breathers.integrators.tangent import (
+    MAX_RECORD_BYTES,
+    RecordedOrbit,
+    monodromy,
+    propagate_tangent,
+    record_orbit,
+    symplectic_form,
+    symplecticity_error,
+)
 from floquet_breathers.integrators.threads import ThreadChooser, threads_for
-from floquet_breathers.integrators.threads import apply as apply_threads
 from floquet_breathers.integrators.trajectory import Trajectory
 from floquet_breathers.model.params import LatticeParams, require_params
-
-
-class IntegrationBlowUp(RuntimeError):
-    """The state became non-finite; the message gives the time and what to try."""
-
-    def __init__(self, message: str, time: float):
-        super().__init__(message)
-        self.time = time
-
-
-@dataclass(frozen=True)
-class _Compiled:
-    """Arguments of the kernels for one (params, scheme) pair."""
-
-    kick: np.ndarray
-    drift: np.ndarray
-    stage_time: np.ndarray
-    fsal: bool
-    model: tuple
-
-    @classmethod
-    def build(cls, params: LatticeParams, scheme: Scheme) -> _Compiled:
-        kick, drift, stage_time = scheme.arrays()
-        return cls(kick, drift, stage_time, scheme.first_same_as_last, kernel_model(params))
-
-
-#: Fewest steps per modulation period and per period of the fastest linear mode.
-MIN_STEPS_PER_PERIOD = 20
-#: Most steps one computation may take before it is refused as too long.
-MAX_STEPS = 50_000_000
-
-
-def highest_frequency(params: LatticeParams) -> float:
-    """Upper bound of the lattice's linear frequencies (about u = 0, any time):
-    ``sqrt(max on-site stiffness + 4 kappa (1 + epsilon))``.
-
-    Nonlinear terms can raise the local frequencies of large amplitudes (hard potentials,
-    quartic bonds); the K error of a run catches what this bound misses.
-    """
-    a, c, b0, b1 = params.onsite_coefficients
-    onsite = a + abs(c) + (b0 + abs(b1)) * max(params.onsite.curvature_at_zero(), 0.0)
-    return math.sqrt(max(onsite, 0.0) + 4.0 * params.kappa * (1.0 + params.coupling_epsilon))
-
-
-def max_stable_dt(params: LatticeParams, scheme: str | Scheme = DEFAULT_SCHEME) -> float:
-    """Largest dt within the scheme's linear stability limit for the fastest mode."""
-    return get_scheme(scheme).stability_limit / highest_frequency(params)
-
-
-def check_dt(params: LatticeParams, dt: float, scheme: str | Scheme = DEFAULT_SCHEME) -> None:
-    """Refuse a step beyond the linear stability limit (ValueError naming the limit)."""
-    chosen = get_scheme(scheme)
-    limit = max_stable_dt(params, chosen)
-    if dt > limit:
-        raise ValueError(
-            f"dt = {dt:g} is beyond the stability limit of {chosen.name} for this lattice: "
-            f"dt < {chosen.stability_limit:.4g} / omega_max = {limit:.4g} (omega_max = "
-            f"{highest_frequency(params):.4g}, its fastest linear frequency); use a smaller dt")
-
-
-def required_steps(params: LatticeParams, duration: float, dt_max: float
-                   ) -> tuple[float, str]:
-    """``(steps, why)``: the steps over ``duration`` that ``dt <= dt_max`` and at least
-    :data:`MIN_STEPS_PER_PERIOD` per modulation period, per drive period and per period of
-    the fastest linear mode ask for, and which of these rules sets the number."""
-    needed, why = duration / dt_max, f"dt <= {dt_max:g}"
-    if params.Omega > 0 and params.is_modulated:
-        per_mod = MIN_STEPS_PER_PERIOD * duration / params.modulation_period
-        if per_mod > needed:
-            needed, why = per_mod, (f"{MIN_STEPS_PER_PERIOD} steps per modulation period "
-                                    f"2 pi/Omega = {params.modulation_period:.3g}")
-    if params.is_driven:
-        per_drive = MIN_STEPS_PER_PERIOD * duration * params.drive_frequency / (2 * math.pi)
-        if per_drive > needed:
-            needed, why = per_drive, (f"{MIN_STEPS_PER_PERIOD} steps per drive period "
-                                      f"2 pi/omega_d = {2 * math.pi / params.drive_frequency:.3g}")
-    fastest = 2 * math.pi / highest_frequency(params)
-    per_mode = MIN_STEPS_PER_PERIOD * duration / fastest
-    if per_mode > needed:
-        needed, why = per_mode, (f"{MIN_STEPS_PER_PERIOD} steps per period {fastest:.3g} of "
-                                 "the fastest linear mode")
-    return needed, why
-
-
-def resolved_steps(params: LatticeParams, duration: float, dt_max: float, even: bool = False,
-                   what: str = "the run") -> int:
-    """Steps over ``duration`` by the rules of :func:`required_steps`.
-
-    Raises ``ValueError`` with the estimate when more than :data:`MAX_STEPS` are needed
-    (e.g. a modulation a billion times faster than the breather).
-    """
-    if not (math.isfinite(duration) and duration > 0):
-        raise ValueError(f"the duration of {what} must be a positive finite number, got "
-                         f"{duration!r}")
-    needed, why = required_steps(params, duration, dt_max)
-    if needed > MAX_STEPS:
-        advice = ("the duration is too long for this step: choose a shorter period (a ratio "
-                  "with a smaller m_b) or a larger dt_max" if why.startswith("dt") else
-                  "the modulation or the lattice is too fast for this duration: choose a "
-                  "slower modulation (another ratio), a softer lattice or a shorter run")
-        raise ValueError(f"{what} over t = {duration:.4g} needs {needed:.3g} time steps ({why}), "
-                         f"more than the limit {MAX_STEPS:.0e}; {advice}")
-    n = max(1, math.ceil(needed - 1e-9))
-    if even:
-        n += n % 2
-    return n
-
-
-def _state(params: LatticeParams, u0: np.ndarray, p0: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    u = np.array(u0, dtype=np.float64, copy=True).reshape(-1)
-    p = np.array(p0, dtype=np.float64, copy=True).reshape(-1)
-    for name, x in (("u0", u), ("p0", p)):
-        if x.shape != (params.N,):
-            raise ValueError(f"{name} must have N = {params.N} entries, got {x.shape[0]}")
-        if not np.all(np.isfinite(x)):
-            bad = int(np.flatnonzero(~np.isfinite(x))[0])
-            raise ValueError(f"{name} has a non-finite value at site {bad}; pass finite numbers")
-    return u, p
-
-
-def _check_steps(duration: float, n_steps: int) -> None:
-    if not (isinstance(n_steps, int | np.integer) and n_steps >= 1):
-        raise ValueError(f"n_steps must be a positive integer, got {n_steps!r}")
-    if not math.isfinite(duration):
-        raise ValueError(f"duration must be finite, got {duration!r}")
-
-
-def _blow_up_advice(params: LatticeParams) -> str:
-    hint = "try a smaller dt"
-    if params.Omega > 0:
-        n = 2 * params.linear_frequency / params.Omega
-        hint += ("; Omega = 2 omega_lin / n with n near "
-                 f"{n:.2f} is a parametric resonance of the lattice (choose Omega away from it)")
-    return hint
-
-
-def evolve(params: LatticeParams, u0, p0, t0: float, duration: float, n_steps: int,
-           scheme: str | Scheme = DEFAULT_SCHEME, threads: int | None = None
-           ) -> tuple[np.ndarray, np.ndarray, float]:
-    """Advance (u, p) from ``t0`` by ``duration`` in ``n_steps`` equal steps.
-
-    Returns ``(u, p, E)`` at ``t0 + duration`` with ``E`` the accumulated
-    extended-phase-space momentum (``H(end) + E = H(start)`` up to the scheme's error).
-    ``threads``: see :mod:`.threads` (``None``: the process setting, one thread for
-    small lattices).
-    """
-    _check_steps(duration, n_steps)
-    u, p = _state(params, u0, p0)
-    c = _Compiled.build(params, get_scheme(scheme))
-    energy = np.zeros(1)
-    _run_state(u, p, energy, float(t0), duration / n_steps, int(n_steps), c,
-               threads_for(params.N, threads=threads))
-    return u, p, float(energy[0])
-
-
-def _run_state(u: np.ndarray, p: np.ndarray, energy: np.ndarray, t0: float, dt: float,
-               n_steps: int, c: _Compiled, used: int, steps_per_sample: int = 0,
-               u_out: np.ndarray = kernels.NO_SAMPLES, p_out: np.ndarray = kernels.NO_SAMPLES,
-               e_out: np.ndarray = kernels.NO_ENERGIES, first_step: int = 0) -> int:
-    """The state kernel (no tangent columns), on ``used`` threads; returns the samples
-    written (:func:`.kernels.evolve_tangent`; ``first_step`` steps of ``dt`` from ``t0``
-    already taken)."""
-    none = np.empty((u.shape[0], 0))
-    row = np.empty(0)
-    compiled = kernels.for_model(c.model)
-    kernel = compiled.evolve_tangent
-    if used > 1:
-        apply_threads(used)
-        kernel = compiled.evolve_tangent_threaded
-    return int(kernel(u, p, energy, none, none, row, row, False, t0, dt, n_steps, c.kick,
-                      c.drift, c.stage_time, c.fsal, c.model, steps_per_sample, u_out, p_out,
-                      e_out, int(first_step)))
-
-
-def propagate_tangent(params: LatticeParams, u0, p0, t0: float, duration: float, n_steps: int,
-                      tangent: np.ndarray | None = None, extended: bool = False,
-                      scheme: str | Scheme = DEFAULT_SCHEME, threads: int | None = None
-                      ) -> tuple[np.ndarray, np.ndarray, float, np.ndarray]:
-    """Advance the state and tangent columns; returns ``(u, p, E, tangent_end)``.
-
-    ``tangent`` has ``2N`` rows (``2N + 2`` when ``extended``) in the ordering of the
-    module docstring; ``None`` means the identity, so ``tangent_end`` is the monodromy.
-    With more than one thread (:mod:`.threads`) the columns are split into one block
-    per thread.
-    """
-    _check_steps(duration, n_steps)
-    u, p = _state(params, u0, p0)
-    n = params.N
-    dim = 2 * n + 2 if extended else 2 * n
-    if tangent is None:
-        tangent = np.eye(dim)
-    tangent = np.asarray(tangent, dtype=np.float64)
-    if tangent.ndim != 2 or tangent.shape[0] != dim:
-        raise ValueError(f"tangent must have {dim} rows, got shape {tangent.shape}")
-    m = tangent.shape[1]
-    if extended:
-        du = np.array(tangent[:n], order="C", copy=True)
-        dt_row = tangent[n].copy()
-        dp = np.array(tangent[n + 1:2 * n + 1], order="C", copy=True)
-        de_row = tangent[2 * n + 1].copy()
-    else:
-        du = np.array(tangent[:n], order="C", copy=True)
-        dp = np.array(tangent[n:], order="C", copy=True)
-        dt_row = np.zeros(m)
-        de_row = np.zeros(m)
-    c = _Compiled.build(params, get_scheme(scheme))
-    energy = np.zeros(1)
-    used = threads_for(n, m, threads)
-    compiled = kernels.for_model(c.model)
-    if used == 1:
-        compiled.evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, float(t0),
-                                duration / n_steps, int(n_steps), c.kick, c.drift,
-                                c.stage_time, c.fsal, c.model, 0, kernels.NO_SAMPLES,
-                                kernels.NO_SAMPLES, kernels.NO_ENERGIES, 0)
-    else:
-        apply_threads(used)
-        compiled.evolve_tangent_blocks(u, p, energy, du, dp, dt_row, de_row, extended,
-                                       float(t0), duration / n_steps, int(n_steps), c.kick,
-                                       c.drift, c.stage_time, c.fsal, c.model, used)
-    if extended:
-        out = np.vstack([du, dt_row[None, :], dp, de_row[None, :]])
-    else:
-        out = np.vstack([du, dp])
-    return u, p, float(energy[0]), out
-
-
-#: Most bytes :func:`record_orbit` stores (one curvature per site and kick).
-MAX_RECORD_BYTES = 2 * 2**30
-
-
-@dataclass(frozen=True)
-class RecordedOrbit:
-    """An orbit with the on-site curvature of every site at every kick stored
-    (:func:`record_orbit`): tangent columns then move along it without recomputing the
-    state, the same arithmetic as :func:`propagate_tangent` (for harmonic bonds), at a
-    fraction of its cost per column when the state is the expensive part."""
-
-    params: LatticeParams
-    scheme: Scheme
-    duration: float
-    n_steps: int
-    curvatures: np.ndarray
-    u: np.ndarray
-    p: np.ndarray
-    energy: float
-
-    def apply(self, tangent: np.ndarray, threads: int | None = None) -> np.ndarray:
-        """The tangent columns (``2N`` rows, ``(u, p)`` ordering) at the end."""
-        n = self.params.N
-        tangent = np.asarray(tangent, dtype=np.float64)
-        if tangent.ndim != 2 or tangent.shape[0] != 2 * n:
-            raise ValueError(f"tangent must have {2 * n} rows, got shape {tangent.shape}")
-        du = np.array(tangent[:n], order="C", copy=True)
-        dp = np.array(tangent[n:], order="C", copy=True)
-        kick, drift, _ = self.scheme.arrays()
-        used = threads_for(n, tangent.shape[1], threads)
-        apply_threads(used)
-        kernels.replay_tangent(self.curvatures, du, dp, self.duration / self.n_steps,
-                               int(self.n_steps), kick, drift, self.scheme.first_same_as_last,
-                               float(self.params.kappa),
-                               kernels.BOUNDARY_CODES[self.params.boundary], used)
-        return np.vstack([du, dp])
-
-
-def record_orbit(params: LatticeParams, u0, p0, t0: float, duration: float, n_steps: int,
-                 scheme: str | Scheme = DEFAULT_SCHEME) -> RecordedOrbit | None:
-    """Integrate the orbit once and store its kick curvatures (:class:`RecordedOrbit`);
-    ``None`` when the bonds are not harmonic and unmodulated, the lattice is damped or
-    driven, or the record would exceed :data:`MAX_RECORD_BYTES`."""
-    _check_steps(duration, n_steps)
-    if (params.coupling_epsilon or params.coupling_alpha or params.coupling_beta
-            or not params.is_hamiltonian):
-        return None
-    chosen = get_scheme(scheme)
-    c = _Compiled.build(params, chosen)
-    kicks_per_step = int(np.count_nonzero(c.kick)) - (1 if c.fsal and c.kick[0] else 0)
-    rows = kicks_per_step * n_steps + 1
-    if rows * params.N * 8 > MAX_RECORD_BYTES:
-        return None
-    u, p = _state(params, u0, p0)
-    energy = np.zeros(1)
-    curvatures = np.empty((rows, params.N))
-    used = kernels.for_model(c.model).record_curvatures(
-        u, p, energy, float(t0), duration / n_steps, int(n_steps), c.kick, c.drift,
-        c.stage_time, c.fsal, c.model, curvatures)
-    return RecordedOrbit(params, chosen, float(duration), int(n_steps), curvatures[:used], u, p,
-                         float(energy[0]))
-
-
-def monodromy(params: LatticeParams, u0, p0, t0: float, duration: float, n_steps: int,
-              extended: bool = False, scheme: str | Scheme = DEFAULT_SCHEME,
-              threads: int | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Jacobian of the numerical map over ``[t0, t0 + duration]``; returns ``(M, u, p)``."""
-    u, p, _, matrix = propagate_tangent(params, u0, p0, t0, duration, n_steps,
-                                        extended=extended, scheme=scheme, threads=threads)
-    return matrix, u, p
-
-
-def symplectic_form(dim: int) -> np.ndarray:
-    """J = [[0, I], [-I, 0]] of size ``dim`` (coordinates first, then momenta)."""
-    half = dim // 2
-    j = np.zeros((dim, dim))
-    j[:half, half:] = np.eye(half)
-    j[half:, :half] = -np.eye(half)
-    return j
-
-
-def symplecticity_error(matrix: np.ndarray) -> float:
-    """max |M^T J M - J|."""
-    j = symplectic_form(matrix.shape[0])
-    return float(np.max(np.abs(matrix.T @ j @ matrix - j)))
-
 
 #: Largest relative K error of a run whose status is "ok" (above it: "inaccurate").
 K_ERROR_LIMIT = 1e-6
@@ -405,12 +120,12 @@ def _sample_loop(params: LatticeParams, chosen: Scheme, u: np.ndarray, p: np.nda
     (:class:`.threads.ThreadChooser`, timing throwaway copies of the state); calls are
     cut at samples only, so the numbers do not depend on the choices.
     """
-    c = _Compiled.build(params, chosen)
+    c = Compiled.build(params, chosen)
     chooser = ThreadChooser(threads_for(params.N, threads=threads), params.N,
                             (n_samples - first) * sample_every)
 
     def probe(count: int, steps: int) -> None:
-        _run_state(u.copy(), p.copy(), energy.copy(), float(t0), dt_used, steps, c, count,
+        run_state(u.copy(), p.copy(), energy.copy(), float(t0), dt_used, steps, c, count,
                    first_step=done * sample_every)
 
     bar = _progress_bar(progress, n_samples, first)
@@ -426,7 +141,7 @@ def _sample_loop(params: LatticeParams, chosen: Scheme, u: np.ndarray, p: np.nda
                 todo = min(todo, -(-until // sample_every))
             u_rows, p_rows, e_rows = rows(done, todo)
             began = _time.perf_counter()
-            got = _run_state(u, p, energy, float(t0), dt_used, sample_every * todo, c, used,
+            got = run_state(u, p, energy, float(t0), dt_used, sample_every * todo, c, used,
                              sample_every, u_rows, p_rows, e_rows,
                              first_step=done * sample_every)
             chooser.record(used, sample_every * got, _time.perf_counter() - began)
@@ -470,7 +185,7 @@ def integrate(params: LatticeParams, u0, p0, t_final: float, dt: float,
     chosen = get_scheme(scheme)
     n_steps, dt_used, n_samples = _check_run(params, t_final, dt, t0, sample_every,
                                              k_error_limit, chosen)
-    u, p = _state(params, u0, p0)
+    u, p = checked_state(params, u0, p0)
     u_out = np.empty((n_samples + 1, params.N))
     p_out = np.empty((n_samples + 1, params.N))
     e_out = np.empty(n_samples + 1)
@@ -487,7 +202,7 @@ def integrate(params: LatticeParams, u0, p0, t_final: float, dt: float,
         written = start + got
         if not finite:
             t_bad = t0 + written * sample_every * dt_used
-            status = f"blow-up: non-finite state at t = {t_bad:.6g}; {_blow_up_advice(params)}"
+            status = f"blow-up: non-finite state at t = {t_bad:.6g}; {blow_up_advice(params)}"
             if stop_on_blow_up:
                 raise IntegrationBlowUp(status, t_bad)
     wall = _time.perf_counter() - wall
@@ -501,7 +216,7 @@ def integrate(params: LatticeParams, u0, p0, t_final: float, dt: float,
     if bad.size and status == "ok":
         t_bad = float(times[bad[0]])
         status = (f"blow-up: non-finite energy at t = {t_bad:.6g} (the state is too large for "
-                  f"double precision); {_blow_up_advice(params)}")
+                  f"double precision); {blow_up_advice(params)}")
         if stop_on_blow_up:
             raise IntegrationBlowUp(status, t_bad)
         keep = max(1, int(bad[0]))
@@ -619,7 +334,7 @@ def integrate_stream(params: LatticeParams, u0, p0, t_final: float, dt: float,
     e_buf = np.empty(rows + 1)
     energy = np.zeros(1)
     if resume is None:
-        u, p = _state(params, u0, p0)
+        u, p = checked_state(params, u0, p0)
         h0 = float(sampled_hamiltonian(params, t0, u, p))
         state = RunState(0, u.copy(), p.copy(), 0.0, h0)
         block = SampleBlock(0, np.array([float(t0)]), u[None, :], p[None, :], np.zeros(1),
@@ -629,7 +344,7 @@ def integrate_stream(params: LatticeParams, u0, p0, t_final: float, dt: float,
         if not 0 <= resume.sample <= n_samples:
             raise ValueError(f"the checkpoint is at sample {resume.sample}, outside the run's "
                              f"0..{n_samples}")
-        u, p = _state(params, resume.u, resume.p)
+        u, p = checked_state(params, resume.u, resume.p)
         energy[0] = resume.energy
         state = resume
     k0 = state.k_start
@@ -649,10 +364,10 @@ def integrate_stream(params: LatticeParams, u0, p0, t_final: float, dt: float,
         good = np.isfinite(h) & np.isfinite(e_buf[:got])
         if finite and not good.all():
             status = (f"blow-up: non-finite energy at t = {times[~good][0]:.6g} (the state is "
-                      f"too large for double precision); {_blow_up_advice(params)}")
+                      f"too large for double precision); {blow_up_advice(params)}")
         elif not finite:
             status = (f"blow-up: non-finite state at t = {times[-1]:.6g}; "
-                      f"{_blow_up_advice(params)}")
+                      f"{blow_up_advice(params)}")
         keep = got if status == "ok" else int(np.argmin(good))
         if keep:
             k = h[:keep] + e_buf[:keep]
@@ -674,3 +389,13 @@ def integrate_stream(params: LatticeParams, u0, p0, t_final: float, dt: float,
                          * dt_used, dt=dt_used, n_steps=state.sample * sample_every,
                          scheme=chosen.name, wall_time=wall, max_relative_k_error=k_error,
                          H_initial=k0, H_final=h_last, status=status, state=state)
+
+
+#: This module's entry points and those it re-exports from :mod:`.steps`, :mod:`.state`
+#: and :mod:`.tangent`.
+__all__ = ["K_ERROR_LIMIT", "MAX_RECORD_BYTES", "MAX_STEPS", "MIN_STEPS_PER_PERIOD",
+           "IntegrationBlowUp", "RecordedOrbit", "RunState", "SampleBlock", "SampleSink",
+           "StreamSummary", "check_dt", "evolve", "highest_frequency", "inaccurate_status",
+           "integrate", "integrate_stream", "max_stable_dt", "monodromy", "propagate_tangent",
+           "record_orbit", "required_steps", "resolved_steps", "symplectic_form",
+           "symplecticity_error"]
