@@ -188,12 +188,6 @@ def coupling_force(params: LatticeParams, u: ArrayLike, t: ArrayLike = 0.0) -> A
     return _to_sites(params, _bond_forces(params, u, t), -1.0, 1.0)
 
 
-def laplacian(u: ArrayLike) -> Array:
-    """Discrete Laplacian u_{n+1} + u_{n-1} - 2 u_n on the periodic ring (last axis)."""
-    u = np.asarray(u, dtype=float)
-    return np.roll(u, -1, axis=-1) + np.roll(u, 1, axis=-1) - 2 * u
-
-
 def onsite_potential(params: LatticeParams, u: ArrayLike, t: ArrayLike) -> Array:
     """V_n(u_n, t) for every site."""
     a, c, b0, b1 = params.onsite_coefficients

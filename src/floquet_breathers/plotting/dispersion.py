@@ -144,26 +144,6 @@ def plot_dispersion(q: np.ndarray, w: np.ndarray, intensity: np.ndarray, *,
     return fig
 
 
-def plot_site_spectrum(ax: Axes, w: np.ndarray, power: np.ndarray, *,
-                       w_range: tuple[float, float] | None = None,
-                       marks: Mapping[str, float] | None = None, log: bool = True) -> None:
-    """Site-summed spectrum S(w) (paper fig_O_wdiv20_fft, bottom) with labelled marks."""
-    w = np.asarray(w, dtype=float)
-    power = np.asarray(power, dtype=float)
-    if w_range is not None:
-        keep = (w >= w_range[0]) & (w <= w_range[1])
-        w, power = w[keep], power[keep]
-    (ax.semilogy if log else ax.plot)(w, power / power.max(), lw=0.7, color=OKABE_ITO["blue"])
-    for i, (name, value) in enumerate((marks or {}).items()):
-        ax.axvline(value, color=f"C{(i % 8) + 1}", lw=0.8, ls=":", label=name)
-    if marks:
-        ax.legend(loc="upper right")
-    ax.set_xlabel(r"frequency $\omega$")
-    ax.set_ylabel("intensity (arb. units)")
-    if w_range is not None:
-        ax.set_xlim(*w_range)
-
-
 def draw_dispersion_panel(ax: Axes, data: Mapping[str, object], prefix: str = "", *,
                           bands: bool = True, title: str = "", colorbar: bool = True,
                           exact_key: str | None = None, kappa: float | None = None,

@@ -57,15 +57,6 @@ def far_alternation(u0: np.ndarray, coded: np.ndarray) -> float:
     return float(np.mean(u0[pairs] * np.roll(u0, -1)[pairs] < 0)) if pairs.any() else 0.0
 
 
-def pi_text(q: float) -> str:
-    """``q`` as a multiple of pi for titles (``"$\\pi$"`` for q = pi)."""
-    ratio = q / math.pi
-    if abs(ratio - round(ratio)) < 1e-9:
-        k = int(round(ratio))
-        return {0: "0", 1: r"$\pi$"}.get(k, f"{k}$\\pi$")
-    return f"{q:.4f}"
-
-
 def compute(quick: bool) -> dict[str, Any]:
     breather = paper_breather(RATIO)
     spectrum = breather_spectrum(breather)
