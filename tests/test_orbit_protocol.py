@@ -81,6 +81,8 @@ def test_every_orbit_type_is_a_periodic_orbit(breather, branch):
     assert not isinstance(bare, PeriodicOrbit)
     with pytest.raises(AttributeError, match="no OrbitContext"):
         bare.params  # noqa: B018
+    with pytest.raises(TypeError, match="no OrbitContext"):
+        floquet_spectrum(bare)
 
 
 def test_a_breather_its_branch_point_and_the_raw_state_have_one_spectrum(breather, branch):

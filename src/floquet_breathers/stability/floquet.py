@@ -349,7 +349,9 @@ def floquet_spectrum(params: PeriodicOrbit | LatticeParams, u0: ArrayLike | None
         raw, n_steps = StateOrbit.of(orbit), orbit.n_steps or None
     else:
         raise TypeError(f"floquet_spectrum takes a PeriodicOrbit (Breather, TravelingBreather, "
-                        f"BranchPoint) or LatticeParams, got {type(orbit).__name__}")
+                        f"BranchPoint) or LatticeParams, got {type(orbit).__name__} (a "
+                        "BranchPoint read from a file has no OrbitContext: give it one with "
+                        "dataclasses.replace(point, context=OrbitContext(...)))")
     checked = _checked_orbit(raw, n_steps)
     chosen = resolve_method(method, checked.params.N, extended, operator, n_multipliers)
     if isinstance(chosen, Krylov):
