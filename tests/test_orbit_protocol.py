@@ -85,6 +85,19 @@ def test_every_orbit_type_is_a_periodic_orbit(breather, branch):
         floquet_spectrum(bare)
 
 
+def test_a_point_read_back_from_its_file_is_the_same_orbit(branch, tmp_path):
+    from floquet_breathers.continuation import Branch
+
+    path = tmp_path / "branch.h5"
+    branch.save(path)
+    loaded = Branch.load(path)
+    for before, after in zip(branch.points, loaded.points, strict=True):
+        assert isinstance(after, PeriodicOrbit)
+        assert after.context == before.context
+        np.testing.assert_array_equal(floquet_spectrum(after).multipliers,
+                                      floquet_spectrum(before).multipliers)
+
+
 def test_a_breather_its_branch_point_and_the_raw_state_have_one_spectrum(breather, branch):
     point = _point_at(branch, WB)
     of_breather, of_point = floquet_spectrum(breather), floquet_spectrum(point)

@@ -44,6 +44,7 @@ from floquet_breathers.continuation.point import BranchPoint
 from floquet_breathers.io import read_result, write_result
 from floquet_breathers.model.params import LatticeParams
 from floquet_breathers.orbits import Breather, TravelingBreather
+from floquet_breathers.orbits.protocol import OrbitContext
 from floquet_breathers.stability import STABILITY_CLASSES, FloquetSpectrum
 
 #: Free directions stored per point of a traveling branch (at most two near-null ones).
@@ -352,6 +353,14 @@ class Branch:
         return family_of(self.problem).orbit(self.problem_at(index), self.points[index],
                                              self.form, self.options.shooting.scheme)
 
+    def orbit_context(self, index: int) -> OrbitContext:
+        """The :class:`~floquet_breathers.orbits.protocol.OrbitContext` of point ``index``
+        (its lattice, the branch's scheme and reversor, the orbit's centre and shift): what
+        makes a point read from a file a ``PeriodicOrbit`` again."""
+        orbit = self.breather(index)
+        return OrbitContext(orbit.params, orbit.scheme, self.symmetry if orbit.shift == 0
+                            else None, orbit.center, orbit.shift)
+
     def spectrum(self, index: int) -> FloquetSpectrum:
         """A freshly computed Floquet spectrum of point ``index`` (with eigenvectors)."""
         return family_of(self.problem).spectrum(self.problem_at(index), self.points[index],
@@ -589,8 +598,11 @@ class Branch:
                                float(e["value"])) for e in json.loads(attrs["ends_json"]))
         targets = tuple(float(t) for t in json.loads(attrs["targets_json"]))
         events = events_from(json.loads(str(attrs.get("events_json", "[]"))), arrays)
-        return cls(problem, str(attrs["parameter"]), tuple(points), str(attrs["form"]), symmetry,
-                   options, float(attrs["origin"]), targets, ends, events)
+        branch = cls(problem, str(attrs["parameter"]), tuple(points), str(attrs["form"]),
+                     symmetry, options, float(attrs["origin"]), targets, ends, events)
+        # each point is a PeriodicOrbit again (its context is not stored in the file)
+        return replace(branch, points=tuple(replace(p, context=branch.orbit_context(i))
+                                            for i, p in enumerate(branch.points)))
 
 
     # -- display ------------------------------------------------------------------------------

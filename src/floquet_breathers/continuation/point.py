@@ -80,10 +80,11 @@ class BranchPoint(ContextMembers, Displayed):
         branch), scheme, reversor, centre and shift: with it the point is a
         :class:`~floquet_breathers.orbits.protocol.PeriodicOrbit` (``params``,
         ``scheme``, ``symmetry``, ``center``, ``shift`` read from it), so
-        ``floquet_spectrum(point)`` works.  The families set it on the points they build;
-        ``None`` for points read from a file (then the members raise ``AttributeError``
-        and the point is not a ``PeriodicOrbit``; give it one with
-        ``dataclasses.replace(point, context=OrbitContext(...))``).
+        ``floquet_spectrum(point)`` works.  The families set it on the points they build
+        and :meth:`.Branch.load` on the points it reads (it is not stored in the file).
+        Without one the members raise ``AttributeError`` and the point is not a
+        ``PeriodicOrbit``; give it one with
+        ``dataclasses.replace(point, context=OrbitContext(...))``.
 
     For a traveling breather ``wb`` holds ``omega_i``, ``period`` the fundamental time
     ``T_F`` and ``background`` the relative wing amplitude.
