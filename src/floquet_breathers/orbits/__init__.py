@@ -29,6 +29,7 @@ from floquet_breathers.orbits.damped_seeds import (
     oscillator_responses,
 )
 from floquet_breathers.orbits.files import load_orbit
+from floquet_breathers.orbits.fourier_options import FourierOptions
 from floquet_breathers.orbits.newton import NewtonResult, newton_solve
 from floquet_breathers.orbits.problem import (
     FAMILIES,
@@ -38,6 +39,7 @@ from floquet_breathers.orbits.problem import (
     parse_coding,
     phonon_resonances,
 )
+from floquet_breathers.orbits.protocol import OrbitContext, PeriodicOrbit, StateOrbit
 from floquet_breathers.orbits.ratio import FrequencyRatio, RatioError
 from floquet_breathers.orbits.seeds import (
     SeedError,
@@ -80,6 +82,9 @@ __all__ = [
     "CommensurateSet",
     "KickOptions",
     "NewtonResult",
+    "OrbitContext",
+    "PeriodicOrbit",
+    "StateOrbit",
     "SeedSearchError",
     "TravelingBreather",
     "TravelingProblem",
@@ -95,6 +100,7 @@ __all__ = [
     "Background",
     "Breather",
     "BreatherProblem",
+    "FourierOptions",
     "FrequencyRatio",
     "ProblemError",
     "RatioError",
