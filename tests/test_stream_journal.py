@@ -302,3 +302,20 @@ def test_a_full_disk_is_a_clean_error_and_the_journal_resumes(tmp_path, every):
     with h5py.File(out) as a, h5py.File(tmp_path / "full.h5") as b:
         for name in ("times", "u", "p", "local_energies", "H", "checkpoint/u"):
             assert np.array_equal(a[name][()], b[name][()]), name
+
+
+def test_simulate_resume_refuses_a_tolerance(tmp_path):
+    """The step of a streamed run is part of it: ``--tol`` with ``--resume`` is refused
+    (it was silently ignored), the file untouched."""
+    out = tmp_path / "r.h5"
+    code, _, err = run_in_process(["simulate", "--N", "16", "--t-final", "40", "--dt", "0.1",
+                                   "--out", str(out), "--quiet"])
+    assert code == 0, err
+    with h5py.File(out, "r+") as f:  # as if it had been stopped
+        f.attrs["run_status"] = "interrupted at t = 40"
+    before = out.read_bytes()
+    code, _, err = run_in_process(["simulate", "--out", str(out), "--resume", "--tol", "1e-8",
+                                   "--quiet"])
+    assert code == 2 and len(err.strip().splitlines()) == 1, err
+    assert err.startswith(f"error: --resume: {out} runs with the step dt = 0.1") and "--tol" in err
+    assert out.read_bytes() == before

@@ -307,6 +307,10 @@ def resumed_arguments(args: argparse.Namespace) -> Resumed:
     for dest in ("seed", "init", "amplitude"):
         if dest in meta:
             refuse_other_value(args, dest, meta[dest], args.out)
+    if given(args, "tol"):  # the step is part of the run: a resume keeps the file's
+        raise CommandError(f"--resume: {args.out} runs with the step dt = "
+                           f"{float(attrs['stream_dt']):g} it started with; leave --tol out, "
+                           "or start a new run")
     for dest, key, kind in (("scheme", "stream_scheme", str), ("dt", "stream_dt", float),
                             ("sample_every", "stream_sample_every", int)):
         refuse_other_value(args, dest, attrs[key], args.out)
