@@ -430,10 +430,6 @@ def _evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt, n_st
                             cos_beta[lo], sin_beta[lo], cos_beta[lo + one], sin_beta[lo + one],
                             c_om, s_om, simple_bonds, kind, coef, a, c, b0, b1, user, kappa, eps,
                             alpha3, beta4)
-                        if driven:
-                            force, dv_d = _drive_terms(force, u[lo], drive_cos[lo], drive_sin[lo],
-                                                       c_d, s_d)
-                            drive_sum += dv_d
                         p[lo] += wk * force
                         block_sum += dv
                         if simple_bonds:  # its own loop: no bond phases to load
@@ -442,10 +438,6 @@ def _evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt, n_st
                                     u[n], u[n - one], u[n + one], cos_alpha[n], sin_alpha[n], 1.0,
                                     0.0, 1.0, 0.0, c_om, s_om, True, kind, coef, a, c, b0, b1,
                                     user, kappa, eps, alpha3, beta4)
-                                if driven:
-                                    force, dv_d = _drive_terms(force, u[n], drive_cos[n],
-                                                               drive_sin[n], c_d, s_d)
-                                    drive_sum += dv_d
                                 p[n] += wk * force
                                 block_sum += dv
                         else:
@@ -455,10 +447,6 @@ def _evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt, n_st
                                     cos_beta[n], sin_beta[n], cos_beta[n + one],
                                     sin_beta[n + one], c_om, s_om, False, kind, coef, a, c, b0,
                                     b1, user, kappa, eps, alpha3, beta4)
-                                if driven:
-                                    force, dv_d = _drive_terms(force, u[n], drive_cos[n],
-                                                               drive_sin[n], c_d, s_d)
-                                    drive_sum += dv_d
                                 p[n] += wk * force
                                 block_sum += dv
                         if last > lo:
@@ -467,12 +455,17 @@ def _evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt, n_st
                                 sin_alpha[last], cos_beta[last], sin_beta[last], cos_beta[hi],
                                 sin_beta[hi], c_om, s_om, simple_bonds, kind, coef, a, c, b0, b1,
                                 user, kappa, eps, alpha3, beta4)
-                            if driven:
-                                force, dv_d = _drive_terms(force, u[last], drive_cos[last],
-                                                           drive_sin[last], c_d, s_d)
-                                drive_sum += dv_d
                             p[last] += wk * force
                             block_sum += dv
+                        if driven:
+                            # the drive's kick in a pass of its own, so that the loops
+                            # above stay those of a lattice without a drive (a test per
+                            # site there cost 5-10 % of the undriven kernel)
+                            for n in range(lo, hi):
+                                drive_force, dv_d = _drive_terms(0.0, u[n], drive_cos[n],
+                                                                 drive_sin[n], c_d, s_d)
+                                p[n] += wk * drive_force
+                                drive_sum += dv_d
                     if wd != 0.0:
                         if uniform:  # the exact damped drift (module docstring)
                             shift_i = shift[i, 0]
