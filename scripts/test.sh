@@ -26,9 +26,7 @@ stage() {
     threads) select=(-m threads); workers=0 ;;  # they start threads of their own
     browser)
       select=(-m browser); workers=0
-      if [ -n "${CI:-}" ]; then
-        bash scripts/setup-browser.sh  # headless Chromium for the report's browser test
-      fi ;;
+      bash scripts/setup-browser.sh ;;  # headless Chromium for the report's browser test
     *) echo "unknown stage '$name': use one of ${STAGES[*]}" >&2; return 2 ;;
   esac
   echo "== stage $name" >&2

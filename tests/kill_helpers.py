@@ -14,6 +14,7 @@ import contextlib
 import io
 import json
 import os
+import select
 import signal
 import subprocess
 import sys
@@ -87,6 +88,21 @@ def ended(pid: int) -> int | None:
     return os.waitstatus_to_exitcode(status) if done else None
 
 
+def await_exit(pids: list[int], seconds: float) -> None:
+    """Block until one of ``pids`` ends, at most ``seconds``: a wait on the processes'
+    own exit event (their pidfds), between two looks at what they write."""
+    fds = []
+    for pid in pids:
+        with contextlib.suppress(ProcessLookupError):
+            fds.append(os.pidfd_open(pid))
+    try:
+        if fds:
+            select.select(fds, [], [], seconds)
+    finally:
+        for fd in fds:
+            os.close(fd)
+
+
 def wait_for_segments(out: Path, pid: int, count: int) -> bool:
     """Wait until the journal of ``out`` lists ``count`` checkpoints (True) or the child
     ends first (False, reaped)."""
@@ -95,7 +111,7 @@ def wait_for_segments(out: Path, pid: int, count: int) -> bool:
         if ended(pid) is not None:
             return False
         assert time.monotonic() < deadline, f"no {count} checkpoints of {out}"
-        time.sleep(0.002)
+        await_exit([pid], 0.002)
     return True
 
 

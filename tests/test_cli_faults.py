@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from kill_helpers import datasets
+from kill_helpers import await_exit, datasets
 
 from floquet_breathers.continuation import Branch
 from floquet_breathers.sweeps import Panorama
@@ -45,9 +45,11 @@ def wait_until(condition: Callable[[], bool], proc: subprocess.Popen, timeout: f
     while time.monotonic() < end:
         if condition():
             return
-        if proc.poll() is not None:
-            pytest.fail(f"the command ended (code {proc.returncode}) before {what}")
-        time.sleep(0.02)
+        try:  # a wait on the command's own end, between two looks at the condition
+            proc.wait(timeout=0.02)
+        except subprocess.TimeoutExpired:
+            continue
+        pytest.fail(f"the command ended (code {proc.returncode}) before {what}")
     proc.kill()
     pytest.fail(f"timed out waiting for {what}")
 
@@ -70,8 +72,8 @@ def processes_mentioning(text: str) -> list[int]:
 
 def assert_no_process_left(text: str, within: float = 5.0) -> None:
     end = time.monotonic() + within
-    while processes_mentioning(text) and time.monotonic() < end:
-        time.sleep(0.1)
+    while (left := processes_mentioning(text)) and time.monotonic() < end:
+        await_exit(left, 0.1)
     assert processes_mentioning(text) == [], f"processes left: {processes_mentioning(text)}"
 
 

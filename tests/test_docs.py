@@ -17,7 +17,7 @@ ROOT = Path(__file__).resolve().parents[1]
 def test_docs_build_without_warnings(tmp_path):
     for module in ("sphinx", "numpydoc", "myst_parser"):
         if importlib.util.find_spec(module) is None:
-            pytest.skip(f"{module} not installed: pip install -e '.[docs]'")
+            pytest.fail(f"{module} not installed: pip install -e '.[docs]'")
     out = tmp_path / "html"
     result = subprocess.run([sys.executable, "-m", "sphinx", "-W", "--keep-going", "-q", "-b",
                              "html", str(ROOT / "docs"), str(out)], capture_output=True,

@@ -52,7 +52,7 @@ def test_example_runs(script, tmp_path):
 def test_sweep_example_on_a_local_dask_cluster():
     if importlib.util.find_spec("dask") is None or \
             importlib.util.find_spec("distributed") is None:
-        pytest.skip("dask.distributed not installed: pip install -e '.[cluster]'")
+        pytest.fail("dask.distributed not installed: pip install -e '.[cluster]'")
     assert "2 done" in run("sweeps_dask.py", "--dask", "--m-m", "10", "--wb-min", "0.975")
 
 
@@ -74,7 +74,7 @@ def test_first_hour_notebook(tmp_path):
     branch before wb = 0.972, and the branch file read back unchanged."""
     if importlib.util.find_spec("nbclient") is None or \
             importlib.util.find_spec("ipykernel") is None:
-        pytest.skip("nbclient/ipykernel not installed: pip install -e '.[dev]'")
+        pytest.fail("nbclient/ipykernel not installed: pip install -e '.[dev]'")
     import nbclient
     import nbformat
 

@@ -12,12 +12,12 @@ from __future__ import annotations
 import collections
 import os
 import shutil
-import time
 from pathlib import Path
 
 import numpy as np
 import pytest
 from kill_helpers import (
+    await_exit,
     committed_segments,
     datasets,
     ended,
@@ -55,9 +55,9 @@ def _writing(out: Path) -> bool:
         return False
 
 
-def _kill_once(args: list[str], out: Path, rng: np.random.Generator, span: float,
+def _kill_once(args: list[str], out: Path, rng: np.random.Generator, span: int,
                in_write: bool) -> str:
-    """Start, kill -9 (after a random delay past the first checkpoint, or the instant a
+    """Start, kill -9 (at a random committed checkpoint, or the instant a
     checkpoint is written), resume; the outcome."""
     pid = start_command([*args, "--out", str(out)])
     if not wait_for_segments(out, pid, 1):
@@ -67,12 +67,8 @@ def _kill_once(args: list[str], out: Path, rng: np.random.Generator, span: float
         while not (committed_segments(out) >= target and _writing(out)):
             if ended(pid) is not None:
                 return "ended"
-    else:
-        until = time.monotonic() + float(rng.uniform(0.0, span))
-        while time.monotonic() < until:
-            if ended(pid) is not None:
-                return "ended"
-            time.sleep(0.005)
+    elif not wait_for_segments(out, pid, 1 + int(rng.integers(0, span))):
+        return "ended"  # killed at a random committed checkpoint: an event, not a delay
     if ended(pid) is not None:
         return "ended"
     kill_9(pid)
@@ -94,13 +90,13 @@ def _campaign(args: list[str], folder: Path, kills: int, seed: int) -> collectio
     reference = folder / "reference.h5"
     code, _, err = run_in_process([*args, "--out", str(reference), "--quiet"])
     assert code == 0, err
-    # the span of the delays: a run as long as the reference, from its first checkpoint
+    # the kill points: any checkpoint a run as long as the reference commits
     pid = start_command([*args, "--out", str(folder / "timing.h5")])
     assert wait_for_segments(folder / "timing.h5", pid, 1)
-    first = time.perf_counter()
+    span = 1  # the checkpoints a whole run commits (most kills land inside the run)
     while ended(pid) is None:
-        time.sleep(0.005)
-    span = 0.8 * (time.perf_counter() - first)  # most kills inside the run
+        span = max(span, committed_segments(folder / "timing.h5"))
+        await_exit([pid], 0.005)
     expected = datasets(reference)
     rng = np.random.default_rng(seed)
     tally: collections.Counter = collections.Counter()
@@ -115,7 +111,7 @@ def _campaign(args: list[str], folder: Path, kills: int, seed: int) -> collectio
             out.unlink(missing_ok=True)
             continue
         killed += 1
-        kind = "inside a checkpoint write" if in_write else "at a random delay"
+        kind = "inside a checkpoint write" if in_write else "at a random checkpoint"
         if outcome == "refused" and not out.exists():
             tally[f"refused cleanly ({kind})"] += 1
         elif outcome == "refused":  # e.g. "already complete": the result is in place

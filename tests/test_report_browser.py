@@ -27,10 +27,9 @@ FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-
 @pytest.fixture()
 def browser():
     if CHROMIUM is None or DRIVER is None:
-        pytest.skip("headless Chromium not installed: run `bash scripts/setup-browser.sh` as "
-                    "root (apt-get install -y chromium chromium-driver)")
-    webdriver = pytest.importorskip(
-        "selenium.webdriver", reason="selenium missing: pip install -e '.[dev]'")
+        pytest.fail("headless Chromium not installed: `bash scripts/test.sh --stage browser` "
+                    "installs it (scripts/setup-browser.sh, apt-get as root)")
+    from selenium import webdriver
     from selenium.webdriver.chrome.service import Service
 
     profile = tempfile.mkdtemp(prefix="chromium-profile-")
