@@ -4,6 +4,7 @@
 #   bash scripts/test.sh               the unit and physics tests (the default stage)
 #   bash scripts/test.sh --all         every stage, one after the other
 #   bash scripts/test.sh --stage NAME  one stage: unit slow faults app threads docs browser
+#                                      auto
 #   bash scripts/test.sh --slow        the stages unit and slow
 # Further arguments go to pytest (e.g. -k, -x).  Kernels run on one thread per test worker
 # (tests/conftest.py), except in the threads stage.
@@ -11,7 +12,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup-env.sh
 
-STAGES=(unit slow faults app threads docs browser)
+STAGES=(unit slow faults app threads docs browser auto)
 
 # stage NAME [pytest arguments...]: run one stage; exit code 5 (no test collected) counts
 # as success only when the caller narrowed the selection (a -k, a path ...): every stage
@@ -27,6 +28,10 @@ stage() {
     browser)
       select=(-m browser); workers=0
       bash scripts/setup-browser.sh ;;  # headless Chromium for the report's browser test
+    auto)
+      select=(-m auto); workers=0
+      # gfortran and bifpy (AUTO-07p); when they cannot be installed the test says so
+      bash scripts/setup-auto.sh || true ;;
     *) echo "unknown stage '$name': use one of ${STAGES[*]}" >&2; return 2 ;;
   esac
   echo "== stage $name" >&2

@@ -8,7 +8,8 @@ are left out of the default run, ``bash scripts/test.sh --all`` runs every kind)
 * ``app`` - application runs (``reproduce``, the examples);
 * ``threads`` - thread scaling and the thread settings of the kernels;
 * ``docs`` - the Sphinx build and mypy;
-* ``browser`` - the report in headless Chromium.
+* ``browser`` - the report in headless Chromium;
+* ``auto`` - the dissipative branches against AUTO-07p (``scripts/setup-auto.sh``).
 
 A file whose tests are all of one kind is listed in :data:`KIND_OF_FILE` (its tests get
 the marker here); a file that mixes kinds marks its tests itself.
@@ -41,6 +42,7 @@ KIND_OF_FILE = {
     "test_docs.py": "docs",
     "test_examples.py": "app",
     "test_mypy.py": "docs",
+    "test_auto_peer.py": "auto",
     "test_report_browser.py": "browser",
     "test_threads.py": "threads",
 }

@@ -1,0 +1,303 @@
+"""The damped driven oscillator written as an AUTO-07p problem (the peer of the package's
+dissipative branches: ``tests/test_auto_peer.py``, ``benchmarks/bench_auto_ratio.py``).
+
+Not part of the package, which must not depend on AUTO-07p: it is reached through the
+PyPI package ``bifpy`` (``scripts/setup-auto.sh`` installs it and ``gfortran``).
+
+The problem is site 0 of the package's damped driven lattice at ``kappa = 0`` with its
+default (cantilever) on-site potential and no parametric modulation,
+
+.. math::
+
+    \\ddot u + \\gamma \\dot u + V'(u) = A \\cos(\\omega_d t), \\qquad
+    V'(u) = (\\omega_0^2 - d_1)\\, u + \\frac{u}{(u^2 + d_0^2)^{3/2}},
+
+made autonomous with AUTO's standard trick for forced systems (its demo ``frc``): the
+drive comes from the nonlinear oscillator
+
+.. math::
+
+    x' = x + \\omega_d y - x (x^2 + y^2), \\qquad
+    y' = -\\omega_d x + y - y (x^2 + y^2),
+
+whose attracting cycle is ``x = sin(omega_d t), y = cos(omega_d t)``, so the drive is
+``A y``.  AUTO continues the periodic orbits of ``(x, y, u, v)`` (problem type 2, period
+``PAR(11)`` free) in ``PAR(1) = omega_d``.  The Jacobian is block triangular, so the four
+multipliers are the forced oscillator's two and the drive cycle's ``1`` and
+``exp(-2 T)`` (its radial contraction rate is 2); :func:`forced_multipliers` drops the
+latter two.
+
+The model is traced by bifpy's ``transpile=True`` path into a compiled AUTO equation file
+(one gfortran build per run, a second or two), far faster than its Python callbacks.
+"""
+
+from __future__ import annotations
+
+import math
+import resource
+import shutil
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.integrate import solve_ivp
+from scipy.interpolate import CubicSpline
+
+from floquet_breathers.model.params import LatticeParams
+
+#: Harmonics of the starting orbit handed to AUTO (its Newton corrects the rest).
+START_HARMONICS = 12
+#: AUTO's index of the period (``PAR(11)``), 1-based.
+PERIOD_INDEX = 11
+#: Tolerance of the closure of the starting orbit's integration.
+_START_TOL = 1e-12
+
+
+def auto_missing() -> str | None:
+    """Why AUTO-07p cannot run here (None: ``bifpy`` imports and ``gfortran`` is found)."""
+    try:
+        import bifpy.auto  # noqa: F401
+    except ImportError:
+        return "bifpy (AUTO-07p) is not installed: run bash scripts/setup-auto.sh"
+    if shutil.which("gfortran") is None:
+        return "gfortran is not on PATH: run bash scripts/setup-auto.sh"
+    return None
+
+
+@dataclass(frozen=True)
+class ForcedCantilever:
+    """Site 0 of a damped driven cantilever lattice at ``kappa = 0`` (module docstring).
+
+    Attributes
+    ----------
+    gamma, amplitude : float
+        Damping ``gamma`` and drive amplitude ``A``.
+    stiffness : float
+        Harmonic part ``omega0^2 - d1`` of the on-site potential.
+    d0 : float
+        Magnet distance of the magnetic term ``1/d0 - 1/sqrt(u^2 + d0^2)``.
+    """
+
+    gamma: float
+    amplitude: float
+    stiffness: float
+    d0: float
+
+    @classmethod
+    def from_params(cls, params: LatticeParams) -> ForcedCantilever:
+        """Site 0 of ``params`` (cantilever potential, no modulation, drive phase 0)."""
+        if params.potential_name != "cantilever" or params.is_modulated:
+            raise ValueError("the AUTO problem is the unmodulated cantilever oscillator")
+        if params.drive_site_phases[0] != 0.0:
+            raise ValueError("the AUTO problem has the drive phase 0 at site 0")
+        return cls(float(params.gamma[0]), float(params.drive_amplitudes[0]),
+                   params.omega0**2 - params.d1, params.d0)
+
+    def force(self, u):
+        """``V'(u)`` (plain arithmetic: bifpy traces it)."""
+        return self.stiffness * u + u / (u * u + self.d0 * self.d0) ** 1.5
+
+    def rhs(self, state, par):
+        """AUTO's right-hand side of ``(x, y, u, v)`` with ``PAR(1..3) = (omega_d, gamma,
+        A)``."""
+        x, y, u, v = state[0], state[1], state[2], state[3]
+        omega, gamma, amplitude = par[0], par[1], par[2]
+        radius2 = x * x + y * y
+        return [x + omega * y - x * radius2, -omega * x + y - y * radius2, v,
+                -gamma * v - self.force(u) + amplitude * y]
+
+
+@dataclass(frozen=True)
+class AutoSettings:
+    """AUTO-07p constants of the continuation (names as in AUTO's manual).
+
+    Attributes
+    ----------
+    ntst, ncol : int
+        Mesh intervals and collocation points per interval.
+    ds, dsmin, dsmax : float
+        Initial, smallest and largest arclength step.
+    eps : float
+        ``EPSL = EPSU``, Newton's relative tolerances on parameters and state.
+    epss : float
+        Relative tolerance of the special-point (LP, UZ) location.
+    nmx : int
+        Largest number of steps.
+    """
+
+    ntst: int = 60
+    ncol: int = 4
+    ds: float = 0.002
+    dsmin: float = 1e-6
+    dsmax: float = 0.01
+    eps: float = 1e-10
+    epss: float = 1e-8
+    nmx: int = 1000
+
+    def as_dict(self, omega_start: float, omega_end: float) -> dict:
+        """bifpy's settings dict of a periodic-orbit run in ``omega_d`` between the two."""
+        from bifpy import auto
+
+        low, high = sorted((omega_start, omega_end))
+        return dict(ips=auto.IPS_PERIODIC_ORBIT, ndim=4, npar=PERIOD_INDEX, nmx=self.nmx,
+                    ntst=self.ntst, ncol=self.ncol, iad=3, ilp=1, isp=2, iads=1, itmx=9,
+                    itnw=7, nwtn=3, jac=0, npr=10 * self.nmx,
+                    ds=math.copysign(self.ds, omega_end - omega_start), dsmin=self.dsmin,
+                    dsmax=self.dsmax, rl0=low, rl1=high, a0=0.0, a1=1e3,
+                    epsl=self.eps, epsu=self.eps, epss=self.epss)
+
+
+@dataclass(frozen=True)
+class AutoPoint:
+    """One point of AUTO's branch.
+
+    Attributes
+    ----------
+    omega, period : float
+        ``PAR(1)`` and ``PAR(11)`` (as printed in fort.7: 11 significant digits).
+    max_u : float
+        ``max u(t)`` over the orbit.
+    kind : str
+        AUTO's label type: ``"LP"``, ``"UZ"``, ``"EP"`` or ``""`` (a regular point).
+    stable : bool
+        AUTO's verdict (every nontrivial multiplier inside the unit circle).
+    multipliers : tuple of complex
+        The forced oscillator's two multipliers (fort.9: 6 significant digits).
+    state0 : tuple of float or None
+        ``(u, u')`` at drive phase 0 (package time ``t = 0``) of a labeled point's orbit,
+        interpolated from AUTO's mesh; None at a regular point.
+    """
+
+    omega: float
+    period: float
+    max_u: float
+    kind: str
+    stable: bool
+    multipliers: tuple[complex, ...]
+    state0: tuple[float, float] | None = None
+
+
+@dataclass(frozen=True)
+class AutoBranch:
+    """AUTO's branch and the CPU seconds its run took (the AUTO subprocess's)."""
+
+    points: tuple[AutoPoint, ...]
+    cpu_seconds: float = field(default=0.0)
+
+    def of_kind(self, kind: str) -> list[AutoPoint]:
+        """The points labeled ``kind`` (``"LP"``, ``"UZ"`` ...), in branch order."""
+        return [p for p in self.points if p.kind == kind]
+
+    @property
+    def folds(self) -> list[float]:
+        """``omega_d`` of AUTO's LP labels (folds of the periodic orbits)."""
+        return [p.omega for p in self.of_kind("LP")]
+
+
+_KINDS = {"FOLD": "LP", "USER_SPECIFIED_VALUE": "UZ", "END_POINT": "EP",
+          "PERIOD_DOUBLING": "PD", "TORUS": "TR", "BRANCH_POINT": "BP"}
+
+
+def forced_multipliers(multipliers, period: float) -> tuple[complex, ...]:
+    """The forced oscillator's multipliers: AUTO's four less the drive cycle's ``1`` (its
+    phase) and ``exp(-2 T)`` (its radial contraction), sorted by (real, imaginary)."""
+    rest = [complex(m) for m in multipliers]
+    for trivial in (math.exp(-2.0 * period), 1.0):
+        rest.pop(int(np.argmin([abs(m - trivial) for m in rest])))
+    return tuple(sorted(rest, key=lambda m: (m.real, m.imag)))
+
+
+def start_series(model: ForcedCantilever, omega: float, u0: float, p0: float):
+    """Fourier coefficients (``START_HARMONICS`` complex ones of ``u`` and of ``u'``) of the
+    orbit through ``(u0, p0)`` at ``t = 0``, integrated over one drive period."""
+    period = 2 * math.pi / omega
+
+    def field_(t, z):
+        return [z[1], -model.gamma * z[1] - model.force(z[0]) + model.amplitude * math.cos(
+            omega * t)]
+
+    samples = 4 * START_HARMONICS + 16
+    times = np.arange(samples) * period / samples
+    solution = solve_ivp(field_, (0.0, period), [u0, p0], method="DOP853", t_eval=times,
+                         rtol=_START_TOL, atol=_START_TOL)
+    coeffs = [np.fft.rfft(row)[:START_HARMONICS] / samples for row in solution.y]
+    return [[complex(c) for c in row] for row in coeffs]
+
+
+def _series(coeffs: list[complex], theta):
+    """``sum_k c_k e^{i k theta}`` + conjugate of the real signal (traced arithmetic)."""
+    total = coeffs[0].real
+    for k in range(1, len(coeffs)):
+        total = total + 2 * (coeffs[k].real * math.cos(k * theta)
+                             - coeffs[k].imag * math.sin(k * theta))
+    return total
+
+
+def _state_at_drive_phase_zero(orbit) -> tuple[float, float]:
+    """``(u, v)`` where the drive cycle has ``x = 0, y = 1`` (package time 0)."""
+    tau = np.asarray(orbit.normalized_time, dtype=float)
+    states = np.asarray(orbit.state, dtype=float)
+    keep = np.concatenate([[True], np.diff(tau) > 0])  # mesh ends may repeat
+    tau, states = tau[keep], states[keep]
+    shift = (-math.atan2(states[0, 0], states[0, 1]) / (2 * math.pi)) % 1.0
+    values = []
+    for column in (2, 3):
+        ys = states[:, column].copy()
+        ys[-1] = ys[0]  # tau = 1 closes the orbit
+        values.append(float(CubicSpline(tau, ys, bc_type="periodic")(shift)))
+    return values[0], values[1]
+
+
+def continue_in_drive_frequency(model: ForcedCantilever, start: tuple[float, float],
+                                omega_start: float, omega_end: float,
+                                labels: tuple[float, ...] = (),
+                                settings: AutoSettings | None = None) -> AutoBranch:
+    """AUTO's branch of periodic responses from ``omega_start`` to ``omega_end``.
+
+    Parameters
+    ----------
+    model : ForcedCantilever
+        The oscillator.
+    start : (float, float)
+        ``(u0, u'0)`` at ``t = 0`` of a response at ``omega_start`` (e.g. the package's).
+    omega_start, omega_end : float
+        Where the continuation starts and the other end of its window.
+    labels : tuple of float
+        Drive frequencies AUTO labels (``UZ``) every time the branch passes them.
+    settings : AutoSettings, optional
+        AUTO's constants.
+
+    Returns
+    -------
+    AutoBranch
+        Every point with its multipliers; labeled points carry their state at ``t = 0``.
+    """
+    from bifpy import auto
+
+    settings = settings or AutoSettings()
+    coeff_u, coeff_v = start_series(model, omega_start, *start)
+    period = 2 * math.pi / omega_start
+
+    def stpnt(state, par, tau):
+        par[0], par[1], par[2] = omega_start, model.gamma, model.amplitude
+        par[PERIOD_INDEX - 1] = period
+        theta = 2 * math.pi * tau
+        state[0], state[1] = math.sin(theta), math.cos(theta)
+        state[2], state[3] = _series(coeff_u, theta), _series(coeff_v, theta)
+
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    result = auto.run(model.rhs, stpnt, settings.as_dict(omega_start, omega_end),
+                      icu=[1, PERIOD_INDEX], uzr={1: list(labels)} if labels else None,
+                      transpile=True)
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    points = []
+    for point in (p for branch in result.branches for p in branch.points):
+        omega, period_here = point.parameters[0], point.parameters[1]
+        orbit = point.periodic_orbit
+        points.append(AutoPoint(
+            omega=float(omega), period=float(period_here), max_u=float(point.state[2]),
+            kind=_KINDS.get(point.point_type.name, ""),
+            stable=point.stability == auto.Stability.STABLE,
+            multipliers=forced_multipliers(point.floquet_multipliers, period_here),
+            state0=_state_at_drive_phase_zero(orbit) if orbit is not None else None))
+    return AutoBranch(tuple(points), cpu)

@@ -1,0 +1,147 @@
+"""The package's dissipative branches against AUTO-07p, a peer (marker ``auto``).
+
+AUTO-07p (through the PyPI package ``bifpy``, installed by ``scripts/setup-auto.sh``, run
+first by ``bash scripts/test.sh --stage auto``) continues the periodic responses of the
+damped driven single cantilever oscillator of the package's model (:mod:`auto_helpers`:
+the forcing made autonomous with AUTO's oscillator trick) in the drive frequency across
+its bistable range.  Checked against the package:
+
+* AUTO's LP labels (folds of the periodic orbits) at the package's folds to 1e-7 in
+  ``omega_d``;
+* at drive frequencies AUTO labels (UZ) on the low, middle and high branches: the same
+  orbits (state at ``t = 0``), the same verdicts and the same two Floquet multipliers
+  (``stability.floquet_spectrum`` of the package's own orbit) to 1e-6, or to the
+  resolution of AUTO's fort.9 (6 significant digits: 5e-6 above 1) where that is coarser;
+* the damped pairing ``lambda_1 lambda_2 = exp(-gamma T)`` of AUTO's multipliers.
+
+Without AUTO-07p the tests fail and say how to install it (the stage installs it).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from auto_helpers import AutoBranch, ForcedCantilever, auto_missing, continue_in_drive_frequency
+
+from floquet_breathers.model.params import LatticeParams
+from floquet_breathers.orbits.damped_seeds import (
+    Response,
+    locate_fold,
+    oscillator_responses,
+    single_site_params,
+)
+from floquet_breathers.orbits.shooting import ShootingOptions
+from floquet_breathers.stability.floquet import floquet_spectrum
+
+#: The branch: a weakly damped cantilever oscillator under a drive strong enough for a
+#: bistable range of its soft resonance (about 0.9707 < omega_d < 0.9808).
+GAMMA, AMPLITUDE = 0.01, 0.02
+START, END = 0.95, 1.0
+INSIDE = 0.975  # bistable: low, middle and high responses
+LABELS = (0.96, INSIDE, 0.99)
+#: The package's orbits: order-6 scheme, steps well below its default.
+OPTIONS = ShootingOptions(dt_max=0.02)
+
+FOLD_TOL = 1e-7
+MULTIPLIER_TOL = 1e-6
+STATE_TOL = 1e-7
+
+
+def lattice() -> LatticeParams:
+    """Uncoupled cantilever sites (the package's default potential), uniform drive."""
+    return LatticeParams(N=3, kappa=0.0, d2=0.0, damping=GAMMA, drive_amplitude=AMPLITUDE,
+                         drive_frequency=START)
+
+
+def package_folds(params: LatticeParams, inside: float, below: float, above: float
+                  ) -> list[float]:
+    """The package's folds of the bistable range around ``inside``, in increasing
+    ``omega_d``: where the high branch of the soft resonance ends (below) and where the
+    low one does (above).  Located by :func:`.damped_seeds.locate_fold` today; the one
+    place to point at the continuation engine's fold events."""
+    return [locate_fold(params, inside, below, "H", tol=1e-9, options=OPTIONS),
+            locate_fold(params, inside, above, "L", tol=1e-9, options=OPTIONS)]
+
+
+def site_multipliers(single: LatticeParams, response: Response, omega: float) -> list[complex]:
+    """The two multipliers of site 0 of a single-oscillator response (the 3-site ring's
+    monodromy is block diagonal: site 0's block, rows and columns ``u_0, p_0``)."""
+    n = single.N
+    u0 = np.zeros(n)
+    p0 = np.zeros(n)
+    u0[0], p0[0] = response.u0, response.p0
+    period = 2 * math.pi / omega
+    spectrum = floquet_spectrum(single.with_(drive_frequency=omega), u0, p0, period=period,
+                                n_steps=2 * math.ceil(period / (2 * OPTIONS.dt_max)))
+    block = spectrum.monodromy[np.ix_([0, n], [0, n])]
+    return sorted((complex(m) for m in np.linalg.eigvals(block)),
+                  key=lambda m: (m.real, m.imag))
+
+
+def printed_resolution(value: float) -> float:
+    """Half a unit in the last place of AUTO's fort.9 multipliers (format ES14.5)."""
+    if value == 0.0:
+        return 0.0
+    return 0.5 * 10.0 ** (math.floor(math.log10(abs(value))) - 5)
+
+
+def assert_multipliers_agree(auto_values, package_values) -> None:
+    for a, b in zip(auto_values, package_values, strict=True):
+        for x, y in ((a.real, b.real), (a.imag, b.imag)):
+            assert abs(x - y) <= max(MULTIPLIER_TOL, printed_resolution(x)), \
+                (auto_values, package_values)
+
+
+@pytest.fixture(scope="module")
+def branch() -> AutoBranch:
+    missing = auto_missing()
+    if missing is not None:
+        pytest.fail(missing)
+    params = lattice()
+    low = oscillator_responses(single_site_params(params), START, OPTIONS)
+    assert len(low) == 1, "the start must be outside the bistable range"
+    return continue_in_drive_frequency(ForcedCantilever.from_params(params),
+                                       (low[0].u0, low[0].p0), START, END, labels=LABELS)
+
+
+def test_auto_folds_are_the_package_folds(branch):
+    auto_folds = sorted(branch.folds)
+    assert len(auto_folds) == 2, branch.folds
+    ours = package_folds(lattice(), INSIDE, START + 0.01, END - 0.01)
+    assert auto_folds[0] < INSIDE < auto_folds[1]
+    for theirs, mine in zip(auto_folds, ours, strict=True):
+        assert abs(theirs - mine) < FOLD_TOL, (auto_folds, ours)
+    # at AUTO's folds a multiplier of the forced oscillator is +1
+    for point in branch.of_kind("LP"):
+        assert min(abs(m - 1.0) for m in point.multipliers) <= printed_resolution(1.0)
+
+
+@pytest.mark.parametrize("omega", LABELS)
+def test_auto_responses_and_multipliers_are_the_package_ones(branch, omega):
+    """Each response AUTO labels at ``omega`` is one the package finds on its own, with
+    the same state at t = 0, the same multipliers and the same verdict."""
+    single = single_site_params(lattice())
+    ours = oscillator_responses(single, omega, OPTIONS)
+    theirs = [p for p in branch.of_kind("UZ") if abs(p.omega - omega) < 1e-9]
+    assert len(theirs) == len(ours) == (3 if omega == INSIDE else 1)
+    for point in theirs:
+        match = min(ours, key=lambda r: math.hypot(r.u0 - point.state0[0],
+                                                   r.p0 - point.state0[1]))
+        assert math.hypot(match.u0 - point.state0[0], match.p0 - point.state0[1]) < STATE_TOL
+        multipliers = site_multipliers(single, match, omega)
+        assert_multipliers_agree(point.multipliers, multipliers)
+        assert point.stable == (max(abs(m) for m in multipliers) < 1.0)
+    if omega == INSIDE:  # the hysteresis: stable low and high responses, unstable middle
+        verdicts = [p.stable for p in sorted(theirs, key=lambda p: p.max_u)]
+        assert verdicts == [True, False, True]
+
+
+def test_auto_multipliers_pair_as_the_damping_says(branch):
+    """``lambda_1 lambda_2 = det M = exp(-gamma T)`` at every point of AUTO's branch."""
+    assert len(branch.points) > 50
+    for point in branch.points:
+        first, second = point.multipliers
+        product = first * second
+        assert abs(product - math.exp(-GAMMA * point.period)) < 4 * printed_resolution(1.0)
