@@ -1,29 +1,36 @@
-"""The damped driven oscillator written as an AUTO-07p problem (the peer of the package's
+"""The damped driven oscillator written as AUTO-07p problems (the peer of the package's
 dissipative branches: ``tests/test_auto_peer.py``, ``benchmarks/bench_auto_ratio.py``).
 
 Not part of the package, which must not depend on AUTO-07p: it is reached through the
 PyPI package ``bifpy`` (``scripts/setup-auto.sh`` installs it and ``gfortran``).
 
-The problem is site 0 of the package's damped driven lattice at ``kappa = 0`` with its
-default (cantilever) on-site potential and no parametric modulation,
+The problems are site 0 of the package's damped lattice at ``kappa = 0`` with its default
+(cantilever) on-site potential ``V(u) = (omega0^2 - d1) u^2/2 + G(u)``,
+``G(u) = 1/d0 - 1/sqrt(u^2 + d0^2)``, under the additive drive (:class:`ForcedCantilever`)
 
 .. math::
 
-    \\ddot u + \\gamma \\dot u + V'(u) = A \\cos(\\omega_d t), \\qquad
-    V'(u) = (\\omega_0^2 - d_1)\\, u + \\frac{u}{(u^2 + d_0^2)^{3/2}},
+    \\ddot u + \\gamma \\dot u + V'(u) = A \\cos(\\omega_d t),
+
+or the parametric one, the paper's modulation of the magnetic force
+(:class:`ParametricCantilever`)
+
+.. math::
+
+    \\ddot u + \\gamma \\dot u + (\\omega_0^2 - d_1) u + (1 + d_2 \\cos\\Omega t)\\, G'(u) = 0,
 
 made autonomous with AUTO's standard trick for forced systems (its demo ``frc``): the
 drive comes from the nonlinear oscillator
 
 .. math::
 
-    x' = x + \\omega_d y - x (x^2 + y^2), \\qquad
-    y' = -\\omega_d x + y - y (x^2 + y^2),
+    x' = x + \\omega y - x (x^2 + y^2), \\qquad
+    y' = -\\omega x + y - y (x^2 + y^2),
 
-whose attracting cycle is ``x = sin(omega_d t), y = cos(omega_d t)``, so the drive is
-``A y``.  AUTO continues the periodic orbits of ``(x, y, u, v)`` (problem type 2, period
-``PAR(11)`` free) in ``PAR(1) = omega_d``.  The Jacobian is block triangular, so the four
-multipliers are the forced oscillator's two and the drive cycle's ``1`` and
+whose attracting cycle is ``x = sin(omega t), y = cos(omega t)``, so ``cos(omega t)`` is
+``y``.  AUTO continues the periodic orbits of ``(x, y, u, v)`` (problem type 2, period
+``PAR(11)`` free) in ``PAR(1) = omega``.  The Jacobian is block triangular, so the four
+multipliers are the driven oscillator's two and the drive cycle's ``1`` and
 ``exp(-2 T)`` (its radial contraction rate is 2); :func:`forced_multipliers` drops the
 latter two.
 
@@ -64,23 +71,49 @@ def auto_missing() -> str | None:
 
 
 @dataclass(frozen=True)
-class ForcedCantilever:
-    """Site 0 of a damped driven cantilever lattice at ``kappa = 0`` (module docstring).
+class CantileverSite:
+    """Site 0 of a damped cantilever lattice at ``kappa = 0`` under a drive of frequency
+    ``omega`` (``PAR(1)``) entering through ``c = cos(omega t)`` (module docstring).
 
     Attributes
     ----------
-    gamma, amplitude : float
-        Damping ``gamma`` and drive amplitude ``A``.
+    gamma : float
+        Damping ``gamma`` (``PAR(2)``).
+    strength : float
+        The drive's amplitude (``PAR(3)``): ``A`` of the additive drive, ``d2`` of the
+        parametric one.
     stiffness : float
         Harmonic part ``omega0^2 - d1`` of the on-site potential.
     d0 : float
-        Magnet distance of the magnetic term ``1/d0 - 1/sqrt(u^2 + d0^2)``.
+        Magnet distance of the magnetic term ``G(u) = 1/d0 - 1/sqrt(u^2 + d0^2)``.
     """
 
     gamma: float
-    amplitude: float
+    strength: float
     stiffness: float
     d0: float
+
+    def magnetic(self, u):
+        """``G'(u) = u / (u^2 + d0^2)^(3/2)`` (plain arithmetic: bifpy traces it)."""
+        return u / (u * u + self.d0 * self.d0) ** 1.5
+
+    def acceleration(self, u, v, c, gamma, strength):
+        """``u''`` at ``(u, u')`` with ``c = cos(omega t)`` (subclasses)."""
+        raise NotImplementedError
+
+    def rhs(self, state, par):
+        """AUTO's right-hand side of ``(x, y, u, v)`` with ``PAR(1..3) = (omega, gamma,
+        strength)``; the drive cycle's ``y`` is ``cos(omega t)``."""
+        x, y, u, v = state[0], state[1], state[2], state[3]
+        omega, gamma, strength = par[0], par[1], par[2]
+        radius2 = x * x + y * y
+        return [x + omega * y - x * radius2, -omega * x + y - y * radius2, v,
+                self.acceleration(u, v, y, gamma, strength)]
+
+
+@dataclass(frozen=True)
+class ForcedCantilever(CantileverSite):
+    """The additive drive: ``u'' + gamma u' + V'(u) = A cos(omega_d t)``."""
 
     @classmethod
     def from_params(cls, params: LatticeParams) -> ForcedCantilever:
@@ -92,18 +125,27 @@ class ForcedCantilever:
         return cls(float(params.gamma[0]), float(params.drive_amplitudes[0]),
                    params.omega0**2 - params.d1, params.d0)
 
-    def force(self, u):
-        """``V'(u)`` (plain arithmetic: bifpy traces it)."""
-        return self.stiffness * u + u / (u * u + self.d0 * self.d0) ** 1.5
+    def acceleration(self, u, v, c, gamma, strength):
+        """``-gamma u' - (omega0^2 - d1) u - G'(u) + A c``."""
+        return -gamma * v - self.stiffness * u - self.magnetic(u) + strength * c
 
-    def rhs(self, state, par):
-        """AUTO's right-hand side of ``(x, y, u, v)`` with ``PAR(1..3) = (omega_d, gamma,
-        A)``."""
-        x, y, u, v = state[0], state[1], state[2], state[3]
-        omega, gamma, amplitude = par[0], par[1], par[2]
-        radius2 = x * x + y * y
-        return [x + omega * y - x * radius2, -omega * x + y - y * radius2, v,
-                -gamma * v - self.force(u) + amplitude * y]
+
+@dataclass(frozen=True)
+class ParametricCantilever(CantileverSite):
+    """The parametric drive (the paper's AC modulation of the magnetic force):
+    ``u'' + gamma u' + (omega0^2 - d1) u + (1 + d2 cos(Omega t)) G'(u) = 0``."""
+
+    @classmethod
+    def from_params(cls, params: LatticeParams) -> ParametricCantilever:
+        """Site 0 of ``params`` (cantilever potential, ``phi = 0``, no additive drive)."""
+        if params.potential_name != "cantilever" or params.is_driven or params.phi != 0.0:
+            raise ValueError("the AUTO problem is the undriven cantilever oscillator, phi = 0")
+        return cls(float(params.gamma[0]), params.d2, params.omega0**2 - params.d1,
+                   params.d0)
+
+    def acceleration(self, u, v, c, gamma, strength):
+        """``-gamma u' - (omega0^2 - d1) u - (1 + d2 c) G'(u)``."""
+        return -gamma * v - self.stiffness * u - (1.0 + strength * c) * self.magnetic(u)
 
 
 @dataclass(frozen=True)
@@ -206,14 +248,14 @@ def forced_multipliers(multipliers, period: float) -> tuple[complex, ...]:
     return tuple(sorted(rest, key=lambda m: (m.real, m.imag)))
 
 
-def start_series(model: ForcedCantilever, omega: float, u0: float, p0: float):
+def start_series(model: CantileverSite, omega: float, u0: float, p0: float):
     """Fourier coefficients (``START_HARMONICS`` complex ones of ``u`` and of ``u'``) of the
     orbit through ``(u0, p0)`` at ``t = 0``, integrated over one drive period."""
     period = 2 * math.pi / omega
 
     def field_(t, z):
-        return [z[1], -model.gamma * z[1] - model.force(z[0]) + model.amplitude * math.cos(
-            omega * t)]
+        return [z[1], model.acceleration(z[0], z[1], math.cos(omega * t), model.gamma,
+                                         model.strength)]
 
     samples = 4 * START_HARMONICS + 16
     times = np.arange(samples) * period / samples
@@ -247,16 +289,16 @@ def _state_at_drive_phase_zero(orbit) -> tuple[float, float]:
     return values[0], values[1]
 
 
-def continue_in_drive_frequency(model: ForcedCantilever, start: tuple[float, float],
-                                omega_start: float, omega_end: float,
-                                labels: tuple[float, ...] = (),
-                                settings: AutoSettings | None = None) -> AutoBranch:
-    """AUTO's branch of periodic responses from ``omega_start`` to ``omega_end``.
+def continue_in_frequency(model: CantileverSite, start: tuple[float, float],
+                          omega_start: float, omega_end: float, labels: tuple[float, ...] = (),
+                          settings: AutoSettings | None = None) -> AutoBranch:
+    """AUTO's branch of periodic responses (period ``2 pi / omega``) in the drive frequency
+    ``omega``, from ``omega_start`` to ``omega_end``.
 
     Parameters
     ----------
-    model : ForcedCantilever
-        The oscillator.
+    model : CantileverSite
+        The oscillator and its drive.
     start : (float, float)
         ``(u0, u'0)`` at ``t = 0`` of a response at ``omega_start`` (e.g. the package's).
     omega_start, omega_end : float
@@ -278,7 +320,7 @@ def continue_in_drive_frequency(model: ForcedCantilever, start: tuple[float, flo
     period = 2 * math.pi / omega_start
 
     def stpnt(state, par, tau):
-        par[0], par[1], par[2] = omega_start, model.gamma, model.amplitude
+        par[0], par[1], par[2] = omega_start, model.gamma, model.strength
         par[PERIOD_INDEX - 1] = period
         theta = 2 * math.pi * tau
         state[0], state[1] = math.sin(theta), math.cos(theta)

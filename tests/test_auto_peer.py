@@ -12,7 +12,11 @@ its bistable range.  Checked against the package:
   orbits (state at ``t = 0``), the same verdicts and the same two Floquet multipliers
   (``stability.floquet_spectrum`` of the package's own orbit) to 1e-6, or to the
   resolution of AUTO's fort.9 (6 significant digits: 5e-6 above 1) where that is coarser;
-* the damped pairing ``lambda_1 lambda_2 = exp(-gamma T)`` of AUTO's multipliers.
+* the damped pairing ``lambda_1 lambda_2 = exp(-gamma T)`` of AUTO's multipliers;
+* period doubling: the zero state of the parametrically driven damped oscillator (the
+  paper's modulation of the magnetic force, depth ``d2``) continued in ``Omega`` across
+  its first instability tongue (``Omega`` near ``2 omega_0``): AUTO's PD labels at the
+  package's multiplier ``-1`` crossings to 1e-7, and the multipliers inside the tongue.
 
 Without AUTO-07p the tests fail and say how to install it (the stage installs it).
 """
@@ -23,7 +27,14 @@ import math
 
 import numpy as np
 import pytest
-from auto_helpers import AutoBranch, ForcedCantilever, auto_missing, continue_in_drive_frequency
+from auto_helpers import (
+    AutoBranch,
+    ForcedCantilever,
+    ParametricCantilever,
+    auto_missing,
+    continue_in_frequency,
+)
+from scipy.optimize import brentq
 
 from floquet_breathers.model.params import LatticeParams
 from floquet_breathers.orbits.damped_seeds import (
@@ -43,6 +54,12 @@ INSIDE = 0.975  # bistable: low, middle and high responses
 LABELS = (0.96, INSIDE, 0.99)
 #: The package's orbits: order-6 scheme, steps well below its default.
 OPTIONS = ShootingOptions(dt_max=0.02)
+
+#: The parametric case: the paper's modulation depth d2, its first tongue around 2 omega_0.
+PARAMETRIC_GAMMA = 0.01
+OMEGA_LOW, OMEGA_HIGH, OMEGA_INSIDE = 1.9, 2.1, 2.0
+#: Frequencies scanned for the package's -1 crossings before the root is refined.
+SCAN = 21
 
 FOLD_TOL = 1e-7
 MULTIPLIER_TOL = 1e-6
@@ -65,19 +82,53 @@ def package_folds(params: LatticeParams, inside: float, below: float, above: flo
             locate_fold(params, inside, above, "L", tol=1e-9, options=OPTIONS)]
 
 
-def site_multipliers(single: LatticeParams, response: Response, omega: float) -> list[complex]:
-    """The two multipliers of site 0 of a single-oscillator response (the 3-site ring's
-    monodromy is block diagonal: site 0's block, rows and columns ``u_0, p_0``)."""
-    n = single.N
-    u0 = np.zeros(n)
-    p0 = np.zeros(n)
-    u0[0], p0[0] = response.u0, response.p0
-    period = 2 * math.pi / omega
-    spectrum = floquet_spectrum(single.with_(drive_frequency=omega), u0, p0, period=period,
+def site_block(params: LatticeParams, u0: float, p0: float, period: float) -> np.ndarray:
+    """Site 0's 2 x 2 block (rows and columns ``u_0, p_0``) of the monodromy of the orbit
+    through ``(u0, p0)`` at site 0, the other sites at rest (uncoupled sites: the monodromy
+    is block diagonal)."""
+    n = params.N
+    u = np.zeros(n)
+    p = np.zeros(n)
+    u[0], p[0] = u0, p0
+    spectrum = floquet_spectrum(params, u, p, period=period,
                                 n_steps=2 * math.ceil(period / (2 * OPTIONS.dt_max)))
-    block = spectrum.monodromy[np.ix_([0, n], [0, n])]
+    return spectrum.monodromy[np.ix_([0, n], [0, n])]
+
+
+def eigenvalues(block: np.ndarray) -> list[complex]:
+    """Eigenvalues sorted by (real, imaginary), as :func:`auto_helpers.forced_multipliers`."""
     return sorted((complex(m) for m in np.linalg.eigvals(block)),
                   key=lambda m: (m.real, m.imag))
+
+
+def site_multipliers(single: LatticeParams, response: Response, omega: float) -> list[complex]:
+    """The two multipliers of site 0 of a single-oscillator response."""
+    return eigenvalues(site_block(single.with_(drive_frequency=omega), response.u0,
+                                  response.p0, 2 * math.pi / omega))
+
+
+def parametric_lattice(omega: float = OMEGA_LOW) -> LatticeParams:
+    """Uncoupled damped cantilever sites under the paper's modulation (depth d2), no drive."""
+    return LatticeParams(N=3, kappa=0.0, damping=PARAMETRIC_GAMMA, Omega=omega)
+
+
+def zero_state_multipliers(omega: float) -> np.ndarray:
+    """Site 0's monodromy block of the zero state at modulation frequency ``omega``."""
+    return site_block(parametric_lattice(omega), 0.0, 0.0, 2 * math.pi / omega)
+
+
+def package_period_doublings(low: float, high: float) -> list[float]:
+    """The package's period doublings of the zero state between ``low`` and ``high``: the
+    roots of ``det(I + M) = 0`` (a multiplier at -1) of its monodromy, bracketed on a scan
+    and refined by Brent's method.  The one place to point at the continuation engine's
+    period-doubling events."""
+    def crossing(omega: float) -> float:
+        return float(np.linalg.det(np.eye(2) + zero_state_multipliers(omega)))
+
+    grid = np.linspace(low, high, SCAN)
+    values = [crossing(w) for w in grid]
+    return [brentq(crossing, grid[i], grid[i + 1], xtol=1e-13)
+            for i in range(SCAN - 1) if values[i] * values[i + 1] < 0]
 
 
 def printed_resolution(value: float) -> float:
@@ -94,16 +145,20 @@ def assert_multipliers_agree(auto_values, package_values) -> None:
                 (auto_values, package_values)
 
 
-@pytest.fixture(scope="module")
-def branch() -> AutoBranch:
+def require_auto() -> None:
     missing = auto_missing()
     if missing is not None:
         pytest.fail(missing)
+
+
+@pytest.fixture(scope="module")
+def branch() -> AutoBranch:
+    require_auto()
     params = lattice()
     low = oscillator_responses(single_site_params(params), START, OPTIONS)
     assert len(low) == 1, "the start must be outside the bistable range"
-    return continue_in_drive_frequency(ForcedCantilever.from_params(params),
-                                       (low[0].u0, low[0].p0), START, END, labels=LABELS)
+    return continue_in_frequency(ForcedCantilever.from_params(params), (low[0].u0, low[0].p0),
+                                 START, END, labels=LABELS)
 
 
 def test_auto_folds_are_the_package_folds(branch):
@@ -145,3 +200,28 @@ def test_auto_multipliers_pair_as_the_damping_says(branch):
         first, second = point.multipliers
         product = first * second
         assert abs(product - math.exp(-GAMMA * point.period)) < 4 * printed_resolution(1.0)
+
+
+@pytest.fixture(scope="module")
+def zero_branch() -> AutoBranch:
+    require_auto()
+    model = ParametricCantilever.from_params(parametric_lattice())
+    return continue_in_frequency(model, (0.0, 0.0), OMEGA_LOW, OMEGA_HIGH,
+                                 labels=(OMEGA_INSIDE,))
+
+
+def test_auto_period_doublings_are_the_package_ones(zero_branch):
+    """The edges of the zero state's first parametric tongue: AUTO's PD labels where the
+    package's multiplier goes through -1; inside, the same unstable multipliers."""
+    auto_pd = sorted(p.omega for p in zero_branch.of_kind("PD"))
+    ours = package_period_doublings(OMEGA_LOW, OMEGA_HIGH)
+    assert len(auto_pd) == len(ours) == 2, (auto_pd, ours)
+    assert auto_pd[0] < OMEGA_INSIDE < auto_pd[1]
+    for theirs, mine in zip(auto_pd, ours, strict=True):
+        assert abs(theirs - mine) < FOLD_TOL, (auto_pd, ours)
+    for point in zero_branch.of_kind("PD"):
+        assert min(abs(m + 1.0) for m in point.multipliers) <= printed_resolution(1.0)
+    (inside,) = [p for p in zero_branch.of_kind("UZ") if abs(p.omega - OMEGA_INSIDE) < 1e-9]
+    multipliers = eigenvalues(zero_state_multipliers(OMEGA_INSIDE))
+    assert_multipliers_agree(inside.multipliers, multipliers)
+    assert not inside.stable and min(m.real for m in multipliers) < -1.0
