@@ -27,6 +27,18 @@ matrix has ``N size^2 + 2 N size`` non-zeros.  FPU or modulated bonds replace
 ``kappa I`` by the dense blocks ``B_b = P_k[W_b''(r_b(t), t) phi_j]`` of every bond
 (:func:`coupling_blocks`): ``-B_b`` between the bond's sites and ``+B_b`` on both their
 diagonal blocks.  Unknowns are ordered site by site: ``x[n * size + k] = c[k, n]``.
+
+A damped lattice (``u'' + gamma_n u' = F(u, t)``, the additive drive inside ``F``) needs the
+full cosine-and-sine basis (damping breaks time reversal); its residual and Jacobian gain
+the exact, linear damping term
+
+.. math::
+
+    R_{k,n} \\mathrel{+}= \\gamma_n (D c_n)_k, \\qquad
+    \\frac{\\partial R_{k,n}}{\\partial c_{j,m}} \\mathrel{+}= \\gamma_n D_{kj} \\delta_{nm},
+
+``D`` the derivative matrix of the basis (:meth:`.FourierBasis.derivative_matrix`:
+``(a_k, b_k) -> (k w b_k, -k w a_k)``).  The drive is a constant of the Jacobian.
 """
 
 from __future__ import annotations
@@ -75,12 +87,16 @@ def as_coefficients(vector: Array, basis: FourierBasis, n_sites: int) -> Array:
 
 
 def residual(params: LatticeParams, basis: FourierBasis, coeffs: Array) -> Array:
-    """R[k, n] = -(k w)^2 c[k, n] - P_k[F_n(u(t), t)] (module docstring), shape (size, N)."""
+    """R[k, n] = -(k w)^2 c[k, n] + gamma_n (D c)[k, n] - P_k[F_n(u(t), t)] (module
+    docstring), shape (size, N); the damping term only on a damped lattice."""
     c = np.asarray(coeffs, dtype=float)
     u = basis.synthesize(c)
     f = force(params, u, basis.times)
     k_w = (basis.harmonics * basis.omega)[:, None]
-    return -(k_w**2) * c - basis.project(f)
+    out = -(k_w**2) * c - basis.project(f)
+    if params.is_damped:
+        out += (basis.derivative_matrix() @ c) * params.gamma[None, :]
+    return out
 
 
 def simple_bonds(params: LatticeParams) -> bool:
@@ -113,10 +129,13 @@ def onsite_blocks(params: LatticeParams, basis: FourierBasis, coeffs: Array,
                   coupling: Array | None = None) -> Array:
     """Diagonal blocks dR_n/dc_n, shape (N, size, size), the bonds included: ``kappa``
     times the number of bonds of the site, or the site's bonds' ``coupling`` blocks
-    (:func:`coupling_blocks`)."""
+    (:func:`coupling_blocks`), and the damping ``gamma_n D`` of a damped lattice."""
     u = basis.synthesize(np.asarray(coeffs, dtype=float))
-    stiffness = force_jacobian_diagonal(params, u, basis.times)  # (M, N), even in t
+    # (M, N): even in t along a symmetric orbit, any in the full basis
+    stiffness = force_jacobian_diagonal(params, u, basis.times)
     blocks = -basis.product_blocks(stiffness)
+    if params.is_damped:
+        blocks += params.gamma[:, None, None] * basis.derivative_matrix()[None]
     k_w2 = (basis.harmonics * basis.omega) ** 2
     idx = np.arange(basis.size)
     if coupling is None:

@@ -13,6 +13,14 @@ The breather's own harmonics sit at ``k = j m_b``, the modulation sidebands at
 ``t = 0`` is a multiple of pi (``h = 0`` and ``phi`` in {0, pi}; or a static or absent
 modulation).  Otherwise :class:`HarmonicBalanceError` is raised: use the shooting solver.
 
+A damped lattice (``u'' + gamma_n u' = F(u, t)`` with the additive drive in ``F``) has no
+time reversal: its steady responses are sought in the full basis (``family="full"``),
+``u_n(t) = a_{0,n} + sum_{k=1}^{K} (a_{k,n} cos(k w t) + b_{k,n} sin(k w t))``, with the
+damping term ``gamma_n u'`` exact in the residual and the Jacobian
+(:mod:`~floquet_breathers.orbits.fourier_system`).  The drive (or the modulation) fixes
+the phase, so the full basis needs one: on an autonomous lattice its time shift would be a
+zero mode of the Jacobian, and it is refused there.
+
 The equations ``R(c) = 0`` are the Galerkin projection of ``u'' - F(u, t)`` computed by
 alternating frequency-time on ``M >= 4 (K + 1)`` samples (module
 :mod:`~floquet_breathers.orbits.fourier_system`) and solved by Newton's method with the
@@ -93,6 +101,38 @@ def check_reversible(params: LatticeParams) -> None:
             "harmonic balance with a cosine (in phase) or sine (in quadrature) series needs "
             f"equations symmetric under t -> -t: {why}. Use h = 0 and phi = 0 or pi, or the "
             "shooting solver for the general case")
+
+
+def check_basis(params: LatticeParams, family: str) -> None:
+    """Raise :class:`HarmonicBalanceError` unless ``family`` can hold the lattice's orbits.
+
+    The reversible families need equations even in ``t`` (:func:`check_reversible`), no
+    damping and, with an additive drive, the in-phase family and drive phases 0 or pi (the
+    drive ``cos(omega_d t + psi_n)`` even in ``t``); the full basis needs a time-dependent
+    force (a drive or a time-periodic modulation) to fix the phase of the orbit.
+    """
+    if normalize_family(family) == "full":
+        if not (params.is_driven or (params.is_modulated and params.Omega != 0)):
+            raise HarmonicBalanceError(
+                "the full (cosine and sine) basis needs a drive or a time-periodic modulation "
+                "to fix the orbit's phase: on this autonomous lattice every time shift of an "
+                "orbit is one too (a zero mode); use family 'in' or 'quad'")
+        return
+    if params.is_damped:
+        raise HarmonicBalanceError(
+            f"damping breaks time reversal, so a damped orbit has no {family!r} series: use "
+            "family 'full' (the cosine and sine series)")
+    if params.is_driven:
+        odd = float(np.max(np.abs(np.sin(params.drive_site_phases))))
+        if family == "quad" or odd > _PHASE_TOL:
+            why = ("the in-quadrature series needs a force odd in t, and the drive "
+                   "A cos(omega_d t) is even" if family == "quad" else
+                   f"the drive phases psi_n (max |sin psi_n| = {odd:.3g}) make the drive "
+                   "neither even nor odd in t")
+            raise HarmonicBalanceError(f"{why}: use family 'full' (the cosine and sine "
+                                       "series), or the in-phase family with drive phases 0 "
+                                       "or pi")
+    check_reversible(params)
 
 
 def modulation_periods(params: LatticeParams, period: float) -> int:
@@ -190,10 +230,11 @@ class HarmonicBalanceResult(Displayed):
     params : LatticeParams
     period : float
         Common period T.
-    family : {"in", "quad"}
-        Cosine (``p(0) = 0``) or sine (``u(0) = 0``) series.
-    coefficients : (K + 1, N) array
-        ``a[k, n]`` of ``cos(k w t)`` or ``b[k, n]`` of ``sin(k w t)`` (row 0 zero for sine).
+    family : {"in", "quad", "full"}
+        Cosine (``p(0) = 0``), sine (``u(0) = 0``) or cosine-and-sine series.
+    coefficients : (K + 1, N) or (2K + 1, N) array
+        ``a[k, n]`` of ``cos(k w t)`` or ``b[k, n]`` of ``sin(k w t)`` (row 0 zero for sine);
+        for the full basis ``a_0 .. a_K`` then ``b_1 .. b_K``.
     n_grid : int
         Number of AFT time samples M.
     status : HarmonicBalanceStatus
@@ -222,7 +263,8 @@ class HarmonicBalanceResult(Displayed):
     @property
     def n_harmonics(self) -> int:
         """K, the highest harmonic of w = 2 pi / T."""
-        return int(self.coefficients.shape[0] - 1)
+        rows = int(self.coefficients.shape[0])
+        return (rows - 1) // 2 if normalize_family(self.family) == "full" else rows - 1
 
     @property
     def basis(self) -> FourierBasis:
@@ -245,8 +287,9 @@ class HarmonicBalanceResult(Displayed):
 
     @property
     def coefficient_decay(self) -> Array:
-        """max_n |c[k, n]| / max |c| for k = 0..K (zeros for the trivial orbit)."""
-        amp = np.max(np.abs(self.coefficients), axis=1)
+        """max_n |c[k, n]| / max |c| for k = 0..K (zeros for the trivial orbit); the
+        amplitude ``hypot(a_k, b_k)`` of each harmonic in the full basis."""
+        amp = np.max(self.basis.amplitudes(self.coefficients), axis=1)
         top = amp.max()
         return amp / top if top > 0 else np.zeros_like(amp)
 
@@ -281,7 +324,7 @@ class HarmonicBalanceResult(Displayed):
         return self.p_of_t(0.0)
 
     def equation_residual(self, n_samples: int | None = None) -> float:
-        """max |u'' - F(u, t)| on a grid finer than the AFT grid (off-grid check).
+        """max |u'' + gamma u' - F(u, t)| on a grid finer than the AFT grid (off-grid check).
 
         Unlike :attr:`residual` this includes the truncation error of the series.
         """
@@ -290,6 +333,8 @@ class HarmonicBalanceResult(Displayed):
         basis = self.basis
         c = basis.from_full(self.coefficients)
         acc = basis.evaluate(c, t, derivative=2)
+        if self.params.is_damped:
+            acc = acc + self.params.gamma * basis.evaluate(c, t, derivative=1)
         return float(np.max(np.abs(acc - force(self.params, basis.evaluate(c, t), t))))
 
     def _display(self) -> tuple[list[tuple[str, Any]], list[tuple[str, Any]]]:
@@ -357,11 +402,14 @@ def seed_samples(params: LatticeParams, family: str, period: float, n_grid: int,
     The seed is first made symmetric (``p0 = 0`` for ``"in"``, ``u0 = 0`` for ``"quad"``);
     the trajectory is integrated over half a period and extended by the reversor,
     ``u(-t) = u(t)`` (in phase) or ``u(-t) = -u(t)`` (quadrature), which holds exactly
-    for a symmetric initial state.  Raises :class:`HarmonicBalanceError` if it blows up.
+    for a symmetric initial state.  The full basis takes the seed as it is and the
+    trajectory over the whole period.  Raises :class:`HarmonicBalanceError` if it blows up.
     """
     family = normalize_family(family)
     u_start = _state_vector(params, u0, "u0_seed")
     p_start = _state_vector(params, p0, "p0_seed")
+    if family == "full":
+        return _trajectory(params, u_start, p_start, period, n_grid, n_grid)[:n_grid]
     if family == "in":
         p_start = np.zeros(params.N)
     else:
@@ -369,17 +417,23 @@ def seed_samples(params: LatticeParams, family: str, period: float, n_grid: int,
     if not (np.any(u_start) or np.any(p_start)):
         return np.zeros((n_grid, params.N))
     half = n_grid // 2
+    u = _trajectory(params, u_start, p_start, period, n_grid, half)[:half + 1]
+    sign = 1.0 if family == "in" else -1.0
+    return np.concatenate([u, sign * u[half - 1:0:-1]], axis=0)
+
+
+def _trajectory(params: LatticeParams, u_start: Array, p_start: Array, period: float,
+                n_grid: int, samples: int) -> Array:
+    """u at ``t_i = i T / M``, ``i = 0..samples``, from ``(u_start, p_start)`` at ``t = 0``."""
     spacing = period / n_grid
     sub = max(1, math.ceil(spacing / SEED_MAX_DT))
     try:
-        traj = integrate(params, u_start, p_start, t_final=period / 2, dt=spacing / sub,
+        traj = integrate(params, u_start, p_start, t_final=samples * spacing, dt=spacing / sub,
                          sample_every=sub)
     except IntegrationBlowUp as exc:
         raise HarmonicBalanceError(f"the seed trajectory blew up ({exc}); give a smaller or "
                                    "better seed (e.g. from the anticontinuous limit)") from exc
-    u = traj.u[:half + 1]
-    sign = 1.0 if family == "in" else -1.0
-    return np.concatenate([u, sign * u[half - 1:0:-1]], axis=0)
+    return traj.u
 
 
 def _dominant_harmonic(params: LatticeParams, family: str, period: float,
@@ -387,7 +441,7 @@ def _dominant_harmonic(params: LatticeParams, family: str, period: float,
     """The harmonic k >= 1 of w carrying the largest amplitude of the seed trajectory."""
     basis = FourierBasis(normalize_family(family), 255, period, 512)
     coeffs = basis.project(seed_samples(params, family, period, basis.n_grid, u0, p0))
-    amp = np.max(np.abs(basis.to_full(coeffs)), axis=1)
+    amp = np.max(basis.amplitudes(basis.to_full(coeffs)), axis=1)
     amp[0] = 0.0
     if not amp.any():
         raise HarmonicBalanceError("the seed is zero; give a non-zero seed, or n_harmonics "
@@ -444,7 +498,7 @@ def _resolve_harmonics(params: LatticeParams, family: str, period: float, m_m: i
         info["harmonics_source"] = f"{harmonics_of_wb} m_b + 2 m_m"
     else:
         if coefficients is not None:
-            amp = np.max(np.abs(np.asarray(coefficients, dtype=float)), axis=1)
+            amp = np.max(_amplitudes(family, np.asarray(coefficients, dtype=float)), axis=1)
             amp[0] = 0.0
             info["m_b"] = int(np.argmax(amp)) if amp.any() else 1
         else:
@@ -452,6 +506,13 @@ def _resolve_harmonics(params: LatticeParams, family: str, period: float, m_m: i
         info["harmonics_source"] = (f"{harmonics_of_wb} m_b + 2 m_m, m_b = dominant harmonic "
                                     "of the seed")
     return default_harmonics(info["m_b"], m_m, harmonics_of_wb), info
+
+
+def _amplitudes(family: str, stored: Array) -> Array:
+    """:meth:`.FourierBasis.amplitudes` of stored coefficients of any K."""
+    rows = stored.shape[0]
+    k_max = max(1, (rows - 1) // 2 if family == "full" else rows - 1)
+    return FourierBasis(normalize_family(family), k_max, 1.0, 2 * k_max + 2).amplitudes(stored)
 
 
 def _newton(params: LatticeParams, basis: FourierBasis, c: Array, tol: float, max_iter: int,
@@ -568,8 +629,9 @@ def solve_harmonic_balance_raw(params: LatticeParams, period: float, family: str
         The lattice; must be symmetric under ``t -> -t`` (see :func:`check_reversible`).
     period : float
         Common period T, an integer number ``m_m`` of modulation periods.
-    family : {"in", "quad"}
-        In phase (cosine series, ``p(0) = 0``) or in quadrature (sine, ``u(0) = 0``).
+    family : {"in", "quad", "full"}
+        In phase (cosine series, ``p(0) = 0``), in quadrature (sine, ``u(0) = 0``) or the
+        full cosine-and-sine series of a damped or driven orbit (:func:`check_basis`).
     u0_seed, p0_seed : (N,) arrays, optional
         A time-domain initial state near the breather; it is symmetrized, integrated over
         T/2 and projected (:func:`seed_samples`).  Ignored when ``coefficients`` is given.
@@ -577,7 +639,8 @@ def solve_harmonic_balance_raw(params: LatticeParams, period: float, family: str
         K (:attr:`FourierOptions.n_harmonics`; overrides ``options.n_harmonics`` when
         given).
     coefficients : (K' + 1, N) array, optional
-        Seed coefficients (row 0 ignored for ``"quad"``), padded or cut to K + 1 rows.
+        Seed coefficients (row 0 ignored for ``"quad"``), padded or cut to K + 1 rows; for
+        ``"full"`` (2K' + 1, N), ``a_0 .. a_K'`` then ``b_1 .. b_K'``.
     wb : float, optional
         Breather frequency, used only to choose K.
     options : FourierOptions, optional
@@ -596,14 +659,15 @@ def solve_harmonic_balance_raw(params: LatticeParams, period: float, family: str
     Raises
     ------
     HarmonicBalanceError
-        For inputs the method cannot treat (not reversible, T not a multiple of the
+        For inputs the method cannot treat (a family that cannot hold the orbit, see
+        :func:`check_basis`; T not a multiple of the
         modulation period, bad shapes, a seed that blows up, an unknown keyword).
     """
     start = _time.perf_counter()
     opts = _options(options, n_harmonics, keywords)
     n_harmonics, tol, linear_solver = opts.n_harmonics, opts.tol, opts.linear_solver
     family = normalize_family(family)
-    check_reversible(params)
+    check_basis(params, family)
     m_m = modulation_periods(params, period)
     period = float(period)
     k_max, info = _resolve_harmonics(params, family, period, m_m, n_harmonics, coefficients, wb,
@@ -615,12 +679,12 @@ def solve_harmonic_balance_raw(params: LatticeParams, period: float, family: str
         if given.ndim != 2 or given.shape[1] != params.N or not np.all(np.isfinite(given)):
             raise HarmonicBalanceError(f"coefficients must be a finite (K + 1, N = {params.N}) "
                                        f"array, got shape {given.shape}")
-        c0 = basis.from_full(_resize(given, k_max))
+        c0 = basis.from_full(_resize(given, k_max, family))
         info["seed"] = "coefficients"
     else:
         c0 = basis.project(seed_samples(params, family, period, basis.n_grid, u0_seed, p0_seed))
         info["seed"] = "time-domain state"
-        dropped = p0_seed if family == "in" else u0_seed
+        dropped = {"in": p0_seed, "quad": u0_seed}.get(family)
         # the part of the seed that breaks the family's symmetry (set to zero)
         info["seed_symmetry_defect"] = (0.0 if dropped is None else
                                         _max_abs(np.asarray(dropped, dtype=float)))
@@ -637,7 +701,7 @@ def solve_harmonic_balance_raw(params: LatticeParams, period: float, family: str
                     > opts.max_memory_gb * 1e9):
                 break
             basis = FourierBasis(family, k_next, period, grid_size(k_next, opts.oversampling))
-            c0 = basis.from_full(_resize(result.coefficients, k_next))
+            c0 = basis.from_full(_resize(result.coefficients, k_next, family))
             result = _solve_fixed(params, basis, c0, seed_scale, opts, info)
             stages.append((result.n_harmonics, result.iterations, result.truncation_estimate))
         result.metadata["harmonics_source"] = (f"auto: truncation <= {opts.truncation_tol:.0e} "
@@ -671,8 +735,14 @@ def _check_memory(n_sites: int, k_max: int, linear_solver: str | None,
             "smaller N, or the shooting solver for long common periods")
 
 
-def _resize(coefficients: Array, k_max: int) -> Array:
-    """(K' + 1, N) coefficients zero-padded or cut to (k_max + 1, N)."""
+def _resize(coefficients: Array, k_max: int, family: str = "in") -> Array:
+    """(K' + 1, N) coefficients zero-padded or cut to (k_max + 1, N); for the full basis
+    (2K' + 1, N) to (2 k_max + 1, N), the cosine and sine parts each."""
+    if family == "full":
+        k_given = (coefficients.shape[0] - 1) // 2
+        cos_part = _resize(coefficients[:k_given + 1], k_max)
+        sin_part = _resize(coefficients[k_given + 1:], k_max - 1)
+        return np.concatenate([cos_part, sin_part], axis=0)
     out = np.zeros((k_max + 1, coefficients.shape[1]))
     rows = min(k_max + 1, coefficients.shape[0])
     out[:rows] = coefficients[:rows]
@@ -685,10 +755,10 @@ def solve_harmonic_balance(problem: Any, seed_u0: ArrayLike | None = None,
                            **kw: Any) -> HarmonicBalanceResult:
     """Harmonic balance for a :class:`~floquet_breathers.orbits.problem.BreatherProblem`.
 
-    Uses ``problem.params``, ``problem.period`` (T), ``problem.family`` and
-    ``problem.wb`` (so that K defaults to ``15 m_b + 2 m_m``).  The seed is a time-domain
-    state (a shooting result, ...) or ``coefficients=`` in ``kw``; without either, the
-    anticontinuous seed of the problem's coding
+    Uses ``problem.params``, ``problem.period`` (T), ``problem.family`` (the full basis
+    for a damped or driven lattice) and ``problem.wb`` (so that K defaults to ``15 m_b + 2 m_m``).
+    The seed is a time-domain state (a shooting result, ...) or ``coefficients=`` in
+    ``kw``; without either, the anticontinuous seed of the problem's coding
     (:func:`~floquet_breathers.orbits.seeds.anticontinuous_seed`) is used.  Further
     keywords go to :func:`solve_harmonic_balance_raw`.
     """
@@ -696,13 +766,15 @@ def solve_harmonic_balance(problem: Any, seed_u0: ArrayLike | None = None,
         from floquet_breathers.orbits.seeds import anticontinuous_seed
 
         seed_u0, seed_p0 = anticontinuous_seed(problem)
-    result = solve_harmonic_balance_raw(problem.params, problem.period, problem.family,
+    params = problem.params
+    family = "full" if params.is_damped or params.is_driven else problem.family
+    result = solve_harmonic_balance_raw(problem.params, problem.period, family,
                                         seed_u0, seed_p0, n_harmonics, wb=problem.wb, **kw)
     result.metadata.update({"wb": float(problem.wb), "ratio": str(problem.ratio)})
     return result
 
 
 __all__ = ["DEFAULT_HARMONICS_OF_WB", "FourierOptions", "HarmonicBalanceError",
-           "HarmonicBalanceResult", "HarmonicBalanceStatus", "check_reversible",
+           "HarmonicBalanceResult", "HarmonicBalanceStatus", "check_basis", "check_reversible",
            "default_harmonics", "harmonic_resonances", "modulation_periods", "seed_samples",
            "solve_harmonic_balance", "solve_harmonic_balance_raw"]
