@@ -72,8 +72,9 @@ def auto_missing() -> str | None:
 
 @dataclass(frozen=True)
 class CantileverSite:
-    """Site 0 of a damped cantilever lattice at ``kappa = 0`` under a drive of frequency
-    ``omega`` (``PAR(1)``) entering through ``c = cos(omega t)`` (module docstring).
+    """Site 0 of a damped cantilever lattice at ``kappa = 0`` (or a ring of ``sites`` of them
+    coupled by ``kappa``) under a drive of frequency ``omega`` (``PAR(1)``) entering
+    through ``c = cos(omega t)`` (module docstring).
 
     Attributes
     ----------
@@ -86,12 +87,23 @@ class CantileverSite:
         Harmonic part ``omega0^2 - d1`` of the on-site potential.
     d0 : float
         Magnet distance of the magnetic term ``G(u) = 1/d0 - 1/sqrt(u^2 + d0^2)``.
+    kappa : float
+        Harmonic coupling of the ring (``sites > 1``).
+    sites : int
+        Oscillators: 1, or the sites of a periodic ring, all driven alike.
     """
 
     gamma: float
     strength: float
     stiffness: float
     d0: float
+    kappa: float = 0.0
+    sites: int = 1
+
+    @property
+    def ndim(self) -> int:
+        """AUTO's NDIM: the drive cycle's ``x, y`` and every site's ``u, u'``."""
+        return 2 + 2 * self.sites
 
     def magnetic(self, u):
         """``G'(u) = u / (u^2 + d0^2)^(3/2)`` (plain arithmetic: bifpy traces it)."""
@@ -101,14 +113,27 @@ class CantileverSite:
         """``u''`` at ``(u, u')`` with ``c = cos(omega t)`` (subclasses)."""
         raise NotImplementedError
 
+    def accelerations(self, us, vs, c, gamma, strength) -> list:
+        """``u_n''`` of every site: :meth:`acceleration` plus the ring's harmonic bonds
+        ``kappa (u_{n+1} + u_{n-1} - 2 u_n)``."""
+        out = []
+        for n in range(self.sites):
+            value = self.acceleration(us[n], vs[n], c, gamma, strength)
+            if self.sites > 1:
+                value = value + self.kappa * (us[(n + 1) % self.sites] + us[n - 1] - 2 * us[n])
+            out.append(value)
+        return out
+
     def rhs(self, state, par):
-        """AUTO's right-hand side of ``(x, y, u, v)`` with ``PAR(1..3) = (omega, gamma,
-        strength)``; the drive cycle's ``y`` is ``cos(omega t)``."""
-        x, y, u, v = state[0], state[1], state[2], state[3]
+        """AUTO's right-hand side of ``(x, y, u_0.., v_0..)`` with ``PAR(1..3) = (omega,
+        gamma, strength)``; the drive cycle's ``y`` is ``cos(omega t)``."""
+        x, y = state[0], state[1]
+        us = [state[2 + n] for n in range(self.sites)]
+        vs = [state[2 + self.sites + n] for n in range(self.sites)]
         omega, gamma, strength = par[0], par[1], par[2]
         radius2 = x * x + y * y
-        return [x + omega * y - x * radius2, -omega * x + y - y * radius2, v,
-                self.acceleration(u, v, y, gamma, strength)]
+        return [x + omega * y - x * radius2, -omega * x + y - y * radius2, *vs,
+                *self.accelerations(us, vs, y, gamma, strength)]
 
 
 @dataclass(frozen=True)
@@ -116,14 +141,22 @@ class ForcedCantilever(CantileverSite):
     """The additive drive: ``u'' + gamma u' + V'(u) = A cos(omega_d t)``."""
 
     @classmethod
-    def from_params(cls, params: LatticeParams) -> ForcedCantilever:
-        """Site 0 of ``params`` (cantilever potential, no modulation, drive phase 0)."""
+    def from_params(cls, params: LatticeParams, ring: bool = False) -> ForcedCantilever:
+        """Site 0 of ``params``, or with ``ring`` the whole periodic ring (cantilever
+        potential, no modulation, harmonic bonds; the same damping, drive amplitude and
+        drive phase 0 at every site)."""
         if params.potential_name != "cantilever" or params.is_modulated:
             raise ValueError("the AUTO problem is the unmodulated cantilever oscillator")
-        if params.drive_site_phases[0] != 0.0:
-            raise ValueError("the AUTO problem has the drive phase 0 at site 0")
-        return cls(float(params.gamma[0]), float(params.drive_amplitudes[0]),
-                   params.omega0**2 - params.d1, params.d0)
+        sites = params.N if ring else 1
+        gammas, amplitudes = params.gamma[:sites], params.drive_amplitudes[:sites]
+        if (np.any(params.drive_site_phases[:sites] != 0.0) or np.ptp(gammas) > 0
+                or np.ptp(amplitudes) > 0):
+            raise ValueError("the AUTO problem drives every site alike, with phase 0")
+        if ring and not (params.is_periodic and params.coupling_alpha == 0
+                         and params.coupling_beta == 0 and params.coupling_epsilon == 0):
+            raise ValueError("the AUTO ring is periodic with harmonic bonds")
+        return cls(float(gammas[0]), float(amplitudes[0]), params.omega0**2 - params.d1,
+                   params.d0, params.kappa if ring else 0.0, sites)
 
     def acceleration(self, u, v, c, gamma, strength):
         """``-gamma u' - (omega0^2 - d1) u - G'(u) + A c``."""
@@ -175,12 +208,12 @@ class AutoSettings:
     epss: float = 1e-8
     nmx: int = 1000
 
-    def as_dict(self, omega_start: float, omega_end: float) -> dict:
+    def as_dict(self, omega_start: float, omega_end: float, ndim: int = 4) -> dict:
         """bifpy's settings dict of a periodic-orbit run in ``omega_d`` between the two."""
         from bifpy import auto
 
         low, high = sorted((omega_start, omega_end))
-        return dict(ips=auto.IPS_PERIODIC_ORBIT, ndim=4, npar=PERIOD_INDEX, nmx=self.nmx,
+        return dict(ips=auto.IPS_PERIODIC_ORBIT, ndim=ndim, npar=PERIOD_INDEX, nmx=self.nmx,
                     ntst=self.ntst, ncol=self.ncol, iad=3, ilp=1, isp=2, iads=1, itmx=9,
                     itnw=7, nwtn=3, jac=0, npr=10 * self.nmx,
                     ds=math.copysign(self.ds, omega_end - omega_start), dsmin=self.dsmin,
@@ -197,16 +230,16 @@ class AutoPoint:
     omega, period : float
         ``PAR(1)`` and ``PAR(11)`` (as printed in fort.7: 11 significant digits).
     max_u : float
-        ``max u(t)`` over the orbit.
+        ``max u_0(t)`` over the orbit.
     kind : str
         AUTO's label type: ``"LP"``, ``"UZ"``, ``"EP"`` or ``""`` (a regular point).
     stable : bool
         AUTO's verdict (every nontrivial multiplier inside the unit circle).
     multipliers : tuple of complex
-        The forced oscillator's two multipliers (fort.9: 6 significant digits).
+        The driven oscillators' ``2 sites`` multipliers (fort.9: 6 significant digits).
     state0 : tuple of float or None
-        ``(u, u')`` at drive phase 0 (package time ``t = 0``) of a labeled point's orbit,
-        interpolated from AUTO's mesh; None at a regular point.
+        ``(u_0.., u'_0..)`` at drive phase 0 (package time ``t = 0``) of a labeled point's
+        orbit, interpolated from AUTO's mesh; None at a regular point.
     """
 
     omega: float
@@ -215,7 +248,7 @@ class AutoPoint:
     kind: str
     stable: bool
     multipliers: tuple[complex, ...]
-    state0: tuple[float, float] | None = None
+    state0: tuple[float, ...] | None = None
 
 
 @dataclass(frozen=True)
@@ -240,26 +273,29 @@ _KINDS = {"FOLD": "LP", "USER_SPECIFIED_VALUE": "UZ", "END_POINT": "EP",
 
 
 def forced_multipliers(multipliers, period: float) -> tuple[complex, ...]:
-    """The forced oscillator's multipliers: AUTO's four less the drive cycle's ``1`` (its
-    phase) and ``exp(-2 T)`` (its radial contraction), sorted by (real, imaginary)."""
+    """The driven oscillators' multipliers: AUTO's less the drive cycle's ``1`` (its phase)
+    and ``exp(-2 T)`` (its radial contraction), sorted by (real, imaginary)."""
     rest = [complex(m) for m in multipliers]
     for trivial in (math.exp(-2.0 * period), 1.0):
         rest.pop(int(np.argmin([abs(m - trivial) for m in rest])))
     return tuple(sorted(rest, key=lambda m: (m.real, m.imag)))
 
 
-def start_series(model: CantileverSite, omega: float, u0: float, p0: float):
-    """Fourier coefficients (``START_HARMONICS`` complex ones of ``u`` and of ``u'``) of the
-    orbit through ``(u0, p0)`` at ``t = 0``, integrated over one drive period."""
+def start_series(model: CantileverSite, omega: float, u0, p0):
+    """Fourier coefficients (``START_HARMONICS`` complex ones of every ``u_n``, then of every
+    ``u_n'``) of the orbit through ``(u0, p0)`` at ``t = 0``, integrated over one drive
+    period."""
     period = 2 * math.pi / omega
+    sites = model.sites
 
     def field_(t, z):
-        return [z[1], model.acceleration(z[0], z[1], math.cos(omega * t), model.gamma,
-                                         model.strength)]
+        return [*z[sites:], *model.accelerations(z[:sites], z[sites:], math.cos(omega * t),
+                                                 model.gamma, model.strength)]
 
     samples = 4 * START_HARMONICS + 16
     times = np.arange(samples) * period / samples
-    solution = solve_ivp(field_, (0.0, period), [u0, p0], method="DOP853", t_eval=times,
+    start = np.concatenate([np.ravel(u0), np.ravel(p0)])
+    solution = solve_ivp(field_, (0.0, period), start, method="DOP853", t_eval=times,
                          rtol=_START_TOL, atol=_START_TOL)
     coeffs = [np.fft.rfft(row)[:START_HARMONICS] / samples for row in solution.y]
     return [[complex(c) for c in row] for row in coeffs]
@@ -274,22 +310,22 @@ def _series(coeffs: list[complex], theta):
     return total
 
 
-def _state_at_drive_phase_zero(orbit) -> tuple[float, float]:
-    """``(u, v)`` where the drive cycle has ``x = 0, y = 1`` (package time 0)."""
+def _state_at_drive_phase_zero(orbit) -> tuple[float, ...]:
+    """``(u_0.., v_0..)`` where the drive cycle has ``x = 0, y = 1`` (package time 0)."""
     tau = np.asarray(orbit.normalized_time, dtype=float)
     states = np.asarray(orbit.state, dtype=float)
     keep = np.concatenate([[True], np.diff(tau) > 0])  # mesh ends may repeat
     tau, states = tau[keep], states[keep]
     shift = (-math.atan2(states[0, 0], states[0, 1]) / (2 * math.pi)) % 1.0
     values = []
-    for column in (2, 3):
+    for column in range(2, states.shape[1]):
         ys = states[:, column].copy()
         ys[-1] = ys[0]  # tau = 1 closes the orbit
         values.append(float(CubicSpline(tau, ys, bc_type="periodic")(shift)))
-    return values[0], values[1]
+    return tuple(values)
 
 
-def continue_in_frequency(model: CantileverSite, start: tuple[float, float],
+def continue_in_frequency(model: CantileverSite, start: tuple,
                           omega_start: float, omega_end: float, labels: tuple[float, ...] = (),
                           settings: AutoSettings | None = None) -> AutoBranch:
     """AUTO's branch of periodic responses (period ``2 pi / omega``) in the drive frequency
@@ -299,8 +335,9 @@ def continue_in_frequency(model: CantileverSite, start: tuple[float, float],
     ----------
     model : CantileverSite
         The oscillator and its drive.
-    start : (float, float)
-        ``(u0, u'0)`` at ``t = 0`` of a response at ``omega_start`` (e.g. the package's).
+    start : (u0, p0)
+        ``(u_n(0), u_n'(0))`` (numbers, or arrays over the ring's sites) of a response at
+        ``omega_start`` (e.g. the package's).
     omega_start, omega_end : float
         Where the continuation starts and the other end of its window.
     labels : tuple of float
@@ -316,7 +353,7 @@ def continue_in_frequency(model: CantileverSite, start: tuple[float, float],
     from bifpy import auto
 
     settings = settings or AutoSettings()
-    coeff_u, coeff_v = start_series(model, omega_start, *start)
+    coeffs = start_series(model, omega_start, *start)
     period = 2 * math.pi / omega_start
 
     def stpnt(state, par, tau):
@@ -324,10 +361,11 @@ def continue_in_frequency(model: CantileverSite, start: tuple[float, float],
         par[PERIOD_INDEX - 1] = period
         theta = 2 * math.pi * tau
         state[0], state[1] = math.sin(theta), math.cos(theta)
-        state[2], state[3] = _series(coeff_u, theta), _series(coeff_v, theta)
+        for i, row in enumerate(coeffs):
+            state[2 + i] = _series(row, theta)
 
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    result = auto.run(model.rhs, stpnt, settings.as_dict(omega_start, omega_end),
+    result = auto.run(model.rhs, stpnt, settings.as_dict(omega_start, omega_end, model.ndim),
                       icu=[1, PERIOD_INDEX], uzr={1: list(labels)} if labels else None,
                       transpile=True)
     after = resource.getrusage(resource.RUSAGE_CHILDREN)

@@ -13,6 +13,11 @@ its bistable range.  Checked against the package:
   (``stability.floquet_spectrum`` of the package's own orbit) to 1e-6, or to the
   resolution of AUTO's fort.9 (6 significant digits: 5e-6 above 1) where that is coarser;
 * the damped pairing ``lambda_1 lambda_2 = exp(-gamma T)`` of AUTO's multipliers;
+* a dissipative breather of a coupled ring (three cantilevers, ``kappa = 0.005``, one site
+  high and two low) continued by AUTO from the package's orbit around its fold: at the UZ
+  labels (before and after the fold) the package's Newton shooting keeps AUTO's orbit and
+  the six multipliers agree as above; the package's monodromy of AUTO's fold orbit has
+  its multiplier at +1 to 1e-6;
 * period doubling: the zero state of the parametrically driven damped oscillator (the
   paper's modulation of the magnetic force, depth ``d2``) continued in ``Omega`` across
   its first instability tongue (``Omega`` near ``2 omega_0``): AUTO's PD labels at the
@@ -37,13 +42,15 @@ from auto_helpers import (
 from scipy.optimize import brentq
 
 from floquet_breathers.model.params import LatticeParams
+from floquet_breathers.orbits.breather import find_breather
 from floquet_breathers.orbits.damped_seeds import (
     Response,
     locate_fold,
     oscillator_responses,
     single_site_params,
 )
-from floquet_breathers.orbits.shooting import ShootingOptions
+from floquet_breathers.orbits.problem import BreatherProblem
+from floquet_breathers.orbits.shooting import ShootingOptions, newton_shooting
 from floquet_breathers.stability.floquet import floquet_spectrum
 
 #: The branch: a weakly damped cantilever oscillator under a drive strong enough for a
@@ -54,6 +61,12 @@ INSIDE = 0.975  # bistable: low, middle and high responses
 LABELS = (0.96, INSIDE, 0.99)
 #: The package's orbits: order-6 scheme, steps well below its default.
 OPTIONS = ShootingOptions(dt_max=0.02)
+
+#: The coupled ring: its breather H,L,L from INSIDE down past its fold (about 0.9713) and
+#: back on the unstable breather; 0.972 is labeled on both.
+RING_KAPPA = 0.005
+RING_END = 0.96
+RING_LABELS = (0.972,)
 
 #: The parametric case: the paper's modulation depth d2, its first tongue around 2 omega_0.
 PARAMETRIC_GAMMA = 0.01
@@ -225,3 +238,51 @@ def test_auto_period_doublings_are_the_package_ones(zero_branch):
     multipliers = eigenvalues(zero_state_multipliers(OMEGA_INSIDE))
     assert_multipliers_agree(inside.multipliers, multipliers)
     assert not inside.stable and min(m.real for m in multipliers) < -1.0
+
+
+def ring_lattice(omega: float = INSIDE) -> LatticeParams:
+    """Three coupled cantilevers under the uniform drive of :func:`lattice`."""
+    return lattice().with_(kappa=RING_KAPPA, drive_frequency=omega)
+
+
+def ring_multipliers(params: LatticeParams, u0: np.ndarray, p0: np.ndarray) -> list[complex]:
+    """All ``2N`` multipliers of the ring's orbit through ``(u0, p0)``."""
+    period = 2 * math.pi / params.drive_frequency
+    spectrum = floquet_spectrum(params, u0, p0, period=period,
+                                n_steps=2 * math.ceil(period / (2 * OPTIONS.dt_max)))
+    return sorted((complex(m) for m in spectrum.multipliers), key=lambda m: (m.real, m.imag))
+
+
+@pytest.fixture(scope="module")
+def ring_branch() -> AutoBranch:
+    require_auto()
+    problem = BreatherProblem.create(INSIDE, "1", mode="H,L,L", params=ring_lattice())
+    breather = find_breather(problem, options=OPTIONS)
+    assert breather.status.converged, breather.status.reason
+    model = ForcedCantilever.from_params(ring_lattice(), ring=True)
+    return continue_in_frequency(model, (breather.u0, breather.p0), INSIDE, RING_END,
+                                 labels=RING_LABELS)
+
+
+def test_auto_breather_branch_of_a_coupled_ring_is_the_packages(ring_branch):
+    labeled = ring_branch.of_kind("UZ")
+    (fold,) = ring_branch.of_kind("LP")
+    assert RING_END < fold.omega < INSIDE
+    # the first label before the fold (stable breather), the second after it (unstable)
+    assert [p.stable for p in labeled] == [True, False]
+    n = ring_lattice().N
+    for point in labeled:
+        params = ring_lattice(point.omega)
+        u0, p0 = np.array(point.state0[:n]), np.array(point.state0[n:])
+        problem = BreatherProblem(params, point.omega, "1", "in", (1, 0, 0), first_site=0)
+        ours = newton_shooting(problem, u0, p0, form="full", options=OPTIONS)
+        assert ours.status.converged, ours.status.reason
+        assert max(np.max(np.abs(ours.u0 - u0)), np.max(np.abs(ours.p0 - p0))) < STATE_TOL
+        multipliers = ring_multipliers(params, ours.u0, ours.p0)
+        assert_multipliers_agree(point.multipliers, multipliers)
+        assert point.stable == (max(abs(m) for m in multipliers) < 1.0)
+    # at AUTO's fold the package's monodromy of AUTO's orbit has a multiplier at +1
+    params = ring_lattice(fold.omega)
+    at_fold = ring_multipliers(params, np.array(fold.state0[:n]), np.array(fold.state0[n:]))
+    assert min(abs(m - 1.0) for m in at_fold) < MULTIPLIER_TOL
+    assert_multipliers_agree(fold.multipliers, at_fold)
