@@ -107,19 +107,32 @@ def test_analytic_jacobian_matches_finite_differences(changes):
                        GAMMA * basis.derivative_matrix(), atol=1e-14)
 
 
-def test_dissipative_breather_is_the_shooting_orbit():
-    """One site on the high branch, the others low (N = 8): harmonic balance from the
-    anticontinuous seed and Newton shooting reach the same orbit to 1e-10."""
-    problem = BreatherProblem.create(OMEGA_D, "1", mode="H,L,L", params=hard_lattice())
-    shot = find_breather(problem, options=ShootingOptions(dt_max=0.01))
-    assert shot.status.converged
-    result = solve_harmonic_balance(problem, *damped_seed(problem), n_harmonics="auto")
+@pytest.fixture(scope="module")
+def breather_problem() -> BreatherProblem:
+    """One site on the high branch, the others low (N = 8)."""
+    return BreatherProblem.create(OMEGA_D, "1", mode="H,L,L", params=hard_lattice())
+
+
+@pytest.fixture(scope="module")
+def shot(breather_problem):
+    result = find_breather(breather_problem, options=ShootingOptions(dt_max=0.01))
+    assert result.status.converged
+    return result
+
+
+@pytest.mark.parametrize("linear_solver", ["dense", "block", "sparse"])
+def test_dissipative_breather_is_the_shooting_orbit(breather_problem, shot, linear_solver):
+    """Harmonic balance from the anticontinuous seed and Newton shooting reach the same
+    orbit to 1e-10, whichever linear solver takes Newton's steps."""
+    result = solve_harmonic_balance(breather_problem, *damped_seed(breather_problem),
+                                    n_harmonics="auto", linear_solver=linear_solver)
     assert result.converged and result.family == "full", result.status.reason
+    assert result.metadata["linear_solver"] == linear_solver
     assert result.equation_residual() < 1e-10
     assert np.max(np.abs(result.u0 - shot.u0)) < 1e-10
     assert np.max(np.abs(result.p0 - shot.p0)) < 1e-10
     # a breather, not the uniform response: the high site stands out
-    assert np.argmax(np.abs(result.u0)) == problem.site_branches.index("H")
+    assert np.argmax(np.abs(result.u0)) == breather_problem.site_branches.index("H")
 
 
 def test_full_result_round_trips_through_its_file(tmp_path):
