@@ -3,7 +3,8 @@
 The counterpart of :class:`~floquet_breathers.orbits.shooting.ShootingOptions` for
 :func:`~floquet_breathers.orbits.harmonic_balance.solve_harmonic_balance_raw`, which
 solves ``R_k = -(k w)^2 c_k - P_k[F(u(t), t)] = 0`` for the Fourier coefficients of a
-time-reversible orbit, ``w = 2 pi / T``.
+time-reversible orbit, ``w = 2 pi / T`` (plus the damping ``gamma (D c)_k`` for a damped
+orbit in the full cosine-and-sine basis).
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Fourier (harmonic-balance) Newton for exact time-reversible breathers (paper Sec. 4.C).
+"""Fourier (harmonic-balance) Newton for exact breathers (paper Sec. 4.C) and damped orbits.
 
 The breather is sought as a truncated Fourier series in the base frequency
 ``w = 2 pi / T`` of the common period ``T = m_b T_b = m_m T_m`` (docs/conventions.rst,
