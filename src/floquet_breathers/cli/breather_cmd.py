@@ -8,16 +8,9 @@ from typing import Any
 
 from floquet_breathers.cli import dissipation_flags
 from floquet_breathers.cli.common import (
-    COUNT,
-    POSITIVE,
     REDUCED_SHOOTING_MATRICES,
     SHOOTING_MATRICES,
     CommandError,
-    add_lock_arguments,
-    add_model_arguments,
-    add_output_flag,
-    add_quiet_arguments,
-    add_spectrum_method_arguments,
     check_budget,
     check_memory,
     check_output_path,
@@ -30,10 +23,9 @@ from floquet_breathers.cli.common import (
     require_finite,
 )
 from floquet_breathers.continuation.kappa_path import find_breather_in_family
-from floquet_breathers.integrators import DEFAULT_SCHEME, SCHEMES, resolved_steps
+from floquet_breathers.integrators import resolved_steps
 from floquet_breathers.io import ResultFileError
 from floquet_breathers.orbits import (
-    MODES,
     Breather,
     BreatherProblem,
     FrequencyRatio,
@@ -46,75 +38,6 @@ from floquet_breathers.orbits.seeds import SeedError
 
 #: Bytes per harmonic and squared site of the Fourier Newton solver (ring blocks).
 FOURIER_BYTES = 64
-
-
-def register(subparsers: argparse._SubParsersAction) -> None:
-    parser = subparsers.add_parser(
-        "breather", help="exact breather by Newton shooting, with its Floquet spectrum",
-        description="Find a T-periodic breather of frequency wb with wb/Omega = m_b/m_m "
-                    "(Omega follows from wb and the ratio) from the anticontinuous limit, "
-                    "then its Floquet multipliers, Krein signatures and stability class.")
-    add_model_arguments(parser, N=16, Omega=None)
-    dissipation_flags.add_arguments(parser)
-    b = parser.add_argument_group("breather")
-    add_breather_arguments(b, ratio="10", ratio_help="10 (Omega = wb/10), 1/2 (Omega = 2 wb), "
-                           "10/3 (default 10)")
-    s = parser.add_argument_group("solver")
-    s.add_argument("--method", choices=["shooting", "fourier"], default="shooting")
-    s.add_argument("--form", choices=["auto", "reduced", "full"], default="auto",
-                   help="shooting form (auto: reduced symmetric form when h = 0)")
-    s.add_argument("--continuation", choices=["auto", "kappa", "none"], default="auto",
-                   help="auto (default): the direct solve when its family is proven, else "
-                        "path-follow in kappa from 0 (or the --from file); kappa: always "
-                        "path-follow; none: direct only, with a warning when its family is "
-                        "not proven")
-    s.add_argument("--dt-max", type=POSITIVE, default=0.05, help="largest time step (0.05)")
-    s.add_argument("--steps-per-period", type=COUNT, default=None,
-                   help="exact (even) number of steps per common period")
-    s.add_argument("--scheme", choices=sorted(SCHEMES), default=DEFAULT_SCHEME)
-    s.add_argument("--n-harmonics", type=harmonics_count, default=None,
-                   help="Fourier method: harmonics of 2 pi / T, or auto (raised until the "
-                        "last ones fall below 1e-13)")
-    s.add_argument("--from", dest="seed_file", type=Path, default=None,
-                   help="breather file (from --out) used as the seed; its lattice, wb, ratio, "
-                        "family, coding and modulation phase are used unless given")
-    o = parser.add_argument_group("output")
-    o.add_argument("--extended", action="store_true",
-                   help="also the multipliers of the extended autonomous system")
-    o.add_argument("--no-spectrum", action="store_true", help="skip the Floquet analysis")
-    add_spectrum_method_arguments(o)
-    o.add_argument("--json", action="store_true", help="print one JSON object")
-    add_output_flag(parser, o, "--out", "write the breather (HDF5); the spectrum goes to "
-                    "<stem>_spectrum.h5")
-    add_output_flag(parser, o, "--plot", "profile and multipliers (PNG)")
-    add_lock_arguments(parser)
-    add_quiet_arguments(parser, progress=False)
-    parser.set_defaults(func=run_breather)
-
-
-def add_breather_arguments(group, ratio: str, ratio_help: str, wb_flags=("--wb",)) -> None:
-    """--wb --ratio --family --turning --mode/--code: the breather of ``breather`` and
-    ``continue``."""
-    group.add_argument(*wb_flags, dest="wb", type=POSITIVE, default=0.98,
-                       help="breather frequency wb > 0 (default 0.98)")
-    group.add_argument("--ratio", default=ratio,
-                       help=f"wb/Omega = m_b/m_m as a reduced fraction: {ratio_help}")
-    group.add_argument("--family", choices=["in", "quad"], default="in",
-                       help="in phase (p(0) = 0) or in quadrature (u(0) = 0) with the "
-                            "modulation (default in)")
-    group.add_argument("--turning", type=int, choices=[1, -1], default=1,
-                       help="in phase, the side of the turning point where sites coded +1 "
-                            "start: 1 (u(0) > 0, default) or -1 (u(0) < 0); it matters for "
-                            "potentials that are not even (Morse, poly with odd terms)")
-    which = group.add_mutually_exclusive_group()
-    which.add_argument("--mode", default=None, choices=sorted(MODES),
-                       help="anticontinuous mode: st (Sievers-Takeno), page-in, page-anti "
-                            "(default st)")
-    which.add_argument("--code", default=None,
-                       help="coding of consecutive sites, entries in {-1, 0, 1}, e.g. 1,0,-1; "
-                            "on a damped driven lattice the branch of each site instead: "
-                            "L, M or H (low, middle, high response), e.g. H,L,L (the other "
-                            "sites low)")
 
 
 def load_seed(flag: str, path: Path) -> Breather:
@@ -177,16 +100,6 @@ def problem_from_args(args: argparse.Namespace, seed: Breather | None = None,
         if params.is_driven and "omega_d" in str(exc):
             raise CommandError(f"--drive-frequency {params.drive_frequency:g}: {exc}") from None
         raise
-
-
-def harmonics_count(text: str) -> int | str:
-    """``--n-harmonics``: a whole number >= 1, or ``auto``."""
-    if str(text).strip().lower() == "auto":
-        return "auto"
-    try:
-        return COUNT(text)
-    except argparse.ArgumentTypeError as exc:
-        raise argparse.ArgumentTypeError(f"{exc}, or auto") from None
 
 
 def check_breather_budget(args: argparse.Namespace, wb: float, ratio: str, N: int,

@@ -38,7 +38,6 @@ from floquet_breathers.cli.budgets import (
     memory_estimate,
 )
 from floquet_breathers.cli.json_out import (
-    add_spectrum_method_arguments,
     nan_to_none,
     not_computed_as_null,
     print_json,
@@ -103,7 +102,7 @@ __all__ = ["COUNT", "CommandError", "DEFAULT_MAX_MEMORY", "DEFAULT_MAX_STEPS", "
            "NumericalTrouble", "ONE_QUANTITY", "OutputSpec", "POSITIVE", "Parser", "REAL",
            "REDUCED_SHOOTING_MATRICES", "Runner", "SEED", "SHOOTING_MATRICES", "THREADS",
            "add_lock_arguments", "add_model_arguments", "add_output_flag", "add_phase_arguments",
-           "add_quiet_arguments", "add_spectrum_method_arguments", "add_threads_argument",
+           "add_quiet_arguments", "add_threads_argument",
            "apply_threads_argument", "check_budget", "check_distinct_outputs", "check_figure_path",
            "check_memory", "check_one_quantity", "check_output_path", "check_seed_state",
            "explicit_dests", "figure_formats", "flag_of", "given", "memory_estimate", "nan_to_none",

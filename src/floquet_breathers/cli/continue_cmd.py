@@ -10,22 +10,13 @@ from pathlib import Path
 from typing import Any
 
 from floquet_breathers.cli.breather_cmd import (
-    add_breather_arguments,
     check_breather_budget,
     load_seed,
     problem_from_args,
 )
 from floquet_breathers.cli.common import (
-    COUNT,
     MODEL_FLAGS,
-    POSITIVE,
-    REAL,
     CommandError,
-    add_lock_arguments,
-    add_model_arguments,
-    add_output_flag,
-    add_quiet_arguments,
-    add_spectrum_method_arguments,
     flag_of,
     given,
     not_computed_as_null,
@@ -35,9 +26,6 @@ from floquet_breathers.cli.common import (
     show_progress,
 )
 from floquet_breathers.continuation import (
-    BAND_STOPS,
-    PARAMETERS,
-    PREDICTORS,
     Branch,
     ContinuationOptions,
     continue_both_ways,
@@ -51,7 +39,6 @@ from floquet_breathers.continuation.event_kinds import (
     level,
 )
 from floquet_breathers.continuation.parameter import parameter_value
-from floquet_breathers.integrators import DEFAULT_SCHEME, SCHEMES
 from floquet_breathers.io import ResultFileError
 from floquet_breathers.orbits import ShootingOptions
 
@@ -79,84 +66,6 @@ def _stop_at(args: argparse.Namespace) -> Any:
 #: Flags that define the branch itself (refused with --resume).
 PROBLEM_FLAGS = (*MODEL_FLAGS.values(), "wb", "ratio", "family", "turning", "mode", "code", "vary",
                  "seed_file")
-
-
-def register(subparsers: argparse._SubParsersAction) -> None:
-    parser = subparsers.add_parser(
-        "continue", help="continue a breather in wb (fixed wb/Omega) or a lattice field, with "
-                         "Floquet stability along the branch",
-        description="Start from the breather at --wb-start (anticontinuous seed, or --from a "
-                    "breather file) and follow it to each --wb-stop (give two values, one on "
-                    "each side, for both directions).  Omega = wb m_m/m_b and the common "
-                    "period follow wb.  At every point: Floquet multipliers, Krein "
-                    "signatures, stability class and max |lambda|.  With --out the branch "
-                    "file is rewritten after every point and --resume extends it with the "
-                    "options stored in it (flags given explicitly override them).")
-    add_model_arguments(parser, N=16, Omega=None)
-    b = parser.add_argument_group("breather")
-    add_breather_arguments(b, ratio="1", wb_flags=("--wb-start", "--wb"),
-                           ratio_help="1 (equal period), 1/2 (period doubled, Omega = 2 wb), "
-                                      "2, 10/3 (default 1)")
-    b.add_argument("--from", dest="seed_file", type=Path, default=None,
-                   help="breather file (from `breather --out`) as the first point's seed; its "
-                        "lattice, wb, ratio, family, coding and modulation phase are used "
-                        "unless given")
-    c = parser.add_argument_group("continuation")
-    c.add_argument("--vary", default="wb", choices=PARAMETERS,
-                   help="continuation parameter (default wb at fixed ratio; a lattice field "
-                        "such as kappa or d2 is varied at fixed wb, from its --kappa/--d2 "
-                        "value)")
-    c.add_argument("--wb-stop", "--stop", dest="stops", type=REAL, action="append",
-                   default=None,
-                   help="end value of the varied parameter; repeat it with one value on each "
-                        "side of the start to continue both ways")
-    c.add_argument("--step", type=POSITIVE, default=0.0025, help="first step (default 0.0025)")
-    c.add_argument("--min-step", type=POSITIVE, default=None,
-                   help="smallest step before giving up (default step/64)")
-    c.add_argument("--max-step", type=POSITIVE, default=None,
-                   help="largest step after growth (default: --step)")
-    c.add_argument("--predictor", choices=PREDICTORS, default="secant",
-                   help="secant or natural steps in the parameter, or arclength "
-                        "(pseudo-arclength: goes round folds; --step is then an arclength "
-                        "step)")
-    c.add_argument("--no-events", action="store_true",
-                   help="do not locate events (folds, multipliers through +1/-1, Krein "
-                        "collisions, band entries, delocalization)")
-    c.add_argument("--stop-at", default=None, metavar="QUANTITY=VALUE",
-                   help="end the branch where QUANTITY (energy, amplitude, max_u or max_abs) "
-                        "reaches VALUE: a terminal event located like the built-in ones")
-    c.add_argument("--from-event", default=None, metavar="FILE:INDEX",
-                   help="branch switching: start the family born at event INDEX of the "
-                        "branch FILE (a period-doubling event: the period-2T family; a "
-                        "symmetry-breaking real event: the asymmetric family) and continue "
-                        "it by arclength to --wb-stop")
-    c.add_argument("--track-event", default=None, metavar="FILE:INDEX",
-                   help="two-parameter continuation: follow event INDEX of the branch FILE "
-                        "in the parameter --vary to --wb-stop (steps --step); --out gets the "
-                        "event curve")
-    c.add_argument("--stop-at-band", choices=BAND_STOPS, default="never",
-                   help="stop before wb enters the phonon band / a replica (default never)")
-    c.add_argument("--max-background", type=POSITIVE, default=0.3,
-                   help="far-site amplitude / core amplitude at which the orbit counts as "
-                        "delocalized (default 0.3)")
-    c.add_argument("--max-points", type=COUNT, default=2000)
-    c.add_argument("--no-spectrum", action="store_true", help="skip the Floquet analysis")
-    add_spectrum_method_arguments(c)
-    c.add_argument("--dt-max", type=POSITIVE, default=0.05, help="largest time step (0.05)")
-    c.add_argument("--scheme", choices=sorted(SCHEMES), default=DEFAULT_SCHEME)
-    o = parser.add_argument_group("output")
-    add_output_flag(parser, o, "--out", "branch file (HDF5), rewritten atomically after every "
-                    "point")
-    o.add_argument("--resume", action="store_true",
-                   help="extend the branch in --out from its end (to --wb-stop, or to the "
-                        "targets of an interrupted run) instead of starting anew")
-    add_output_flag(parser, o, "--plot", "|lambda| and arg lambda along the branch (PNG)")
-    o.add_argument("--json", action="store_true", help="print one JSON object")
-    o.add_argument("--states", action="store_true",
-                   help="with --json: include u0, p0, multipliers and Krein signs per point")
-    add_lock_arguments(parser)
-    add_quiet_arguments(parser)
-    parser.set_defaults(func=run_continue)
 
 
 def _options(args: argparse.Namespace, stored: ContinuationOptions | None = None

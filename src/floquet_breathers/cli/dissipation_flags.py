@@ -17,7 +17,8 @@ from typing import Any
 
 import numpy as np
 
-from floquet_breathers.cli.common import NONNEGATIVE, POSITIVE, REAL, CommandError, given
+from floquet_breathers.cli.numbers import NONNEGATIVE, POSITIVE, REAL
+from floquet_breathers.cli.parser import CommandError, given
 from floquet_breathers.model.params import LatticeParams, ParameterError, drive_site
 
 #: Flag destination -> LatticeParams field.

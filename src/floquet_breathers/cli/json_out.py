@@ -1,5 +1,5 @@
 """Finiteness and JSON output: :func:`print_json` prints one JSON object and refuses
-non-finite numbers; :func:`add_spectrum_method_arguments` declares the spectrum flags."""
+non-finite numbers."""
 
 from __future__ import annotations
 
@@ -11,9 +11,6 @@ from typing import Any
 
 import numpy as np
 
-from floquet_breathers.cli.numbers import (
-    COUNT,
-)
 from floquet_breathers.cli.parser import (
     NumericalTrouble,
 )
@@ -78,20 +75,5 @@ def not_computed_as_null(value: Any, keys: Iterable[str]) -> Any:
     return clean(value, False)
 
 
-def add_spectrum_method_arguments(group: Any) -> None:
-    """``--spectrum-method auto|dense|krylov`` and ``--multipliers`` (``breather``,
-    ``continue``): how Floquet spectra are computed."""
-    from floquet_breathers.stability.krylov import AUTO_KRYLOV_SITES
-
-    group.add_argument("--spectrum-method", choices=("auto", "dense", "krylov"), default="auto",
-                       help="dense: the whole monodromy, all 2N multipliers; krylov: "
-                            "matrix-free, the --multipliers of largest modulus, those nearest "
-                            "+1 and -1 and the localized modes; auto (default): krylov above "
-                            f"{AUTO_KRYLOV_SITES} sites")
-    group.add_argument("--multipliers", type=COUNT, default=20,
-                       help="multipliers of largest modulus the krylov method computes "
-                            "(default 20)")
-
-
-__all__ = ["add_spectrum_method_arguments", "nan_to_none", "not_computed_as_null", "print_json",
+__all__ = ["nan_to_none", "not_computed_as_null", "print_json",
            "require_finite", "to_jsonable"]

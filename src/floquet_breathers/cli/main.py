@@ -26,28 +26,28 @@ import traceback
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from floquet_breathers._version import __version__
-from floquet_breathers.cli.common import (
-    CommandError,
-    NumericalTrouble,
+from floquet_breathers.cli.model_flags import check_one_quantity
+from floquet_breathers.cli.numbers import add_threads_argument, apply_threads_argument
+from floquet_breathers.cli.outputs import (
     OutputSpec,
-    Parser,
-    add_threads_argument,
-    apply_threads_argument,
     check_distinct_outputs,
     check_figure_path,
-    check_one_quantity,
     check_output_path,
+)
+from floquet_breathers.cli.parser import (
+    CommandError,
+    NumericalTrouble,
+    Parser,
     explicit_dests,
     notify,
+    resolve_command,
 )
-from floquet_breathers.integrators import IntegrationBlowUp, numba_cache, threads
-from floquet_breathers.io.lock import LockBusy, OutputLock
 
-#: Subcommand modules of this package; each defines ``register(subparsers)`` which adds
-#: its parser and sets ``func`` (called with the parsed namespace, returns an exit code).
+#: Commands of this package; ``<name>_args.py`` defines ``register(subparsers)``, which
+#: adds the command's parser and sets ``func`` to ``"<name>_cmd:<runner>"``: the runner,
+#: imported only after parsing (:func:`~.parser.resolve_command`), is called with the
+#: parsed namespace and returns an exit code.
 COMMAND_MODULES = [
     "params",
     "simulate",
@@ -82,7 +82,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name in COMMAND_MODULES:
-        module = importlib.import_module(f"floquet_breathers.cli.{name}_cmd")
+        module = importlib.import_module(f"floquet_breathers.cli.{name}_args")
         module.register(subparsers)
     for sub in subparsers.choices.values():  # one --threads flag, the same in every command
         add_threads_argument(sub)
@@ -119,6 +119,8 @@ class _Outputs:
                 check_figure_path(spec.flag, getattr(self.args, spec.dest))
 
     def lock(self) -> None:
+        from floquet_breathers.io.lock import OutputLock
+
         wait = bool(getattr(self.args, "wait_lock", False))
         command = "floquet-breathers " + " ".join(getattr(self.args, "argv", []))
         seen = set()
@@ -165,6 +167,8 @@ def _numerical_failure(exc: Exception) -> str | None:
     """The message of a numerical failure raised by numpy / scipy themselves (a
     LinAlgError such as "SVD did not converge", a check for non-finite input), or None
     for the library's own messages (which name the input and the fix)."""
+    import numpy as np
+
     if not (isinstance(exc, np.linalg.LinAlgError) or str(exc) in _RAW_NUMERICAL):
         return None
     return (f"the linear algebra of the solve failed ({exc}): its matrices hold non-finite "
@@ -188,6 +192,11 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     args.argv = argv
     args.explicit = explicit_dests(args.commands[args.command], argv)
+    # the numerics load only now, after parsing: --help and --version stay fast
+    from floquet_breathers.integrators import IntegrationBlowUp, numba_cache, threads
+    from floquet_breathers.io.lock import LockBusy
+
+    run = resolve_command(args.func)
     if numba_cache.NOTE:  # a read-only install: where the compiled kernels are kept
         notify(args, numba_cache.NOTE)
     outputs = _Outputs(args)
@@ -201,7 +210,7 @@ def main(argv: list[str] | None = None) -> int:
         apply_threads_argument(args)
         outputs.check()
         outputs.lock()
-        return int(args.func(args) or 0)
+        return int(run(args) or 0)
     except (CommandError, NumericalTrouble, ValueError, LockBusy, IntegrationBlowUp) as exc:
         numerical = _numerical_failure(exc)
         if numerical is not None:

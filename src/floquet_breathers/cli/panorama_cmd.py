@@ -7,52 +7,16 @@ import argparse
 
 from floquet_breathers.cli.breather_cmd import check_breather_budget
 from floquet_breathers.cli.common import (
-    COUNT,
-    POSITIVE,
     CommandError,
-    add_model_arguments,
     params_from_args,
     require_breathers,
     require_finite,
     show_progress,
 )
-from floquet_breathers.cli.sweeps import add_sweep_arguments, check_scheduler, finish_sweep
-from floquet_breathers.continuation import BAND_STOPS, ContinuationOptions
-from floquet_breathers.orbits import MODES, ShootingOptions
+from floquet_breathers.cli.sweeps import check_scheduler, finish_sweep
+from floquet_breathers.continuation import ContinuationOptions
+from floquet_breathers.orbits import ShootingOptions
 from floquet_breathers.sweeps import PanoramaSpec, reduced_ratio, run_panorama
-from floquet_breathers.sweeps.panorama import SPEC_FILE
-
-
-def register(subparsers: argparse._SubParsersAction) -> None:
-    parser = subparsers.add_parser(
-        "panorama", help="stability panorama: breathers of wb/Omega = m_b/m_m for many m_m "
-                         "continued in wb",
-        description="For each m_m and family, find the breather at --wb-seed and continue it "
-                    "in wb down to --wb-min and up to --wb-max (or until it fails or "
-                    "delocalizes), with the Floquet stability of every point.  One branch "
-                    "file per (m_m, family) is written to --out as soon as it is done; "
-                    "running the command again skips the finished ones.")
-    add_model_arguments(parser, N=16, Omega=None)
-    s = parser.add_argument_group("panorama")
-    s.add_argument("--mb", type=COUNT, default=10, help="m_b of the ratios (default 10)")
-    s.add_argument("--mm", default="2:30",
-                   help="m_m values: a range a:b (inclusive) or a:b:step, a list 2,3,5, or both "
-                        "(default 2:30)")
-    s.add_argument("--family", default="in,quad",
-                   help="families, comma-separated: in, quad (default both)")
-    s.add_argument("--mode", default="st", choices=sorted(MODES))
-    s.add_argument("--wb-seed", type=POSITIVE, default=0.98,
-                   help="frequency of each branch's first breather (default 0.98)")
-    s.add_argument("--wb-min", type=POSITIVE, default=0.955, help="lower end in wb (0.955)")
-    s.add_argument("--wb-max", type=POSITIVE, default=1.03, help="upper end in wb (1.03)")
-    s.add_argument("--step", type=POSITIVE, default=0.0025, help="step in wb (0.0025)")
-    s.add_argument("--stop-at-band", choices=BAND_STOPS, default="never",
-                   help="stop each branch before wb enters the phonon band / a replica")
-    s.add_argument("--dt-max", type=POSITIVE, default=0.05, help="largest time step (0.05)")
-    add_sweep_arguments(parser, SPEC_FILE, "one branch file per job, panorama.json, "
-                        "panorama.h5", "jobs", "the panorama figure (PNG)")
-    parser.set_defaults(func=run_panorama_cmd)
-
 
 #: Most m_m values one panorama takes (one branch job per value and family).
 MAX_RATIOS = 10_000

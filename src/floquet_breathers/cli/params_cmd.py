@@ -10,57 +10,22 @@ import numpy as np
 
 from floquet_breathers.cli import dissipation_flags
 from floquet_breathers.cli.common import (
-    NONNEGATIVE,
-    POSITIVE,
-    REAL,
     CommandError,
-    add_quiet_arguments,
     print_json,
     warn,
 )
+from floquet_breathers.cli.params_args import LAB_HELP
 from floquet_breathers.model.lab import LabParameters, ScaledModel, compare_with_paper, scale
 
-#: Number type of each lab flag (chi0, chi1, I_DC: any sign; see LabParameters).
-_LAB_TYPES = {"omega_00": POSITIVE, "d0": POSITIVE, "chi0": REAL, "chi1": REAL,
-              "C": NONNEGATIVE, "I_DC": REAL, "I_AC": NONNEGATIVE}
-
-_LAB_HELP = {
-    "omega_00": "natural angular frequency of a cantilever [rad/s]",
-    "d0": "distance tip - electromagnet [m]",
-    "chi0": "chi0 [m^3 s^-2]",
-    "chi1": "chi1 [m^3 s^-2 A^-1]",
-    "C": "coupling constant [s^-2]",
-    "I_DC": "DC current [A]",
-    "I_AC": "AC current amplitude [A]",
-}
-
-
-def register(subparsers: argparse._SubParsersAction) -> None:
-    parser = subparsers.add_parser(
-        "params", help="scaled model from lab parameters (paper Sec. 2)",
-        description="Compute the scaled model (omega_phys, tau, sigma, d0bar, kappa, delta, d1, "
-                    "d2, phonon band edges) from the lab parameters; the paper's values are the "
-                    "defaults. The paper's quoted scaled numbers are printed beside ours.")
-    defaults = LabParameters()
-    for name, text in _LAB_HELP.items():
-        parser.add_argument(f"--{name.replace('_', '-')}", dest=name, type=_LAB_TYPES[name],
-                            default=getattr(defaults, name),
-                            help=f"{text} (default {getattr(defaults, name):.6g})")
-    dissipation_flags.add_arguments(parser, lab=True)
-    parser.add_argument("--json", action="store_true", help="print one JSON object")
-    add_quiet_arguments(parser, progress=False)
-    parser.set_defaults(func=run)
-
-
 #: Damping and drive flags (destinations) -> LabParameters fields.
-_LAB_DRIVE = {"Q": "Q", "damping": "damping", "drive_amplitude": "base_acceleration",
+LAB_DRIVE = {"Q": "Q", "damping": "damping", "drive_amplitude": "base_acceleration",
               "drive_frequency": "drive_frequency", "drive_phase": "drive_phase"}
 
 
 def run(args: argparse.Namespace) -> int:
     dissipation_flags.check(args)
-    lab = LabParameters(**{name: getattr(args, name) for name in _LAB_HELP},
-                        **{field: getattr(args, dest) for dest, field in _LAB_DRIVE.items()})
+    lab = LabParameters(**{name: getattr(args, name) for name in LAB_HELP},
+                        **{field: getattr(args, dest) for dest, field in LAB_DRIVE.items()})
     advice = "give lab values of physical size (SI units: --d0 in m, e.g. 3e-3)"
     try:
         with np.errstate(all="ignore"):

@@ -1,13 +1,38 @@
 """The command-line parser and its errors: :class:`Parser` (a bad flag ends in one
 line ``error: ...`` and exit code 2), :class:`CommandError`, :class:`NumericalTrouble`,
-the explicit-flag helpers and the quiet / progress flags."""
+the help formatter, the lazy command table, the explicit-flag helpers and the quiet /
+progress flags.
+
+How a command is built (every new command and flag follows it):
+
+* **Flags and implementation live apart.**  ``<name>_args.py`` declares the command's
+  flags in ``register(subparsers)`` and imports only the standard library and the other
+  flag modules (:mod:`.parser`, :mod:`.numbers`, :mod:`.outputs`, :mod:`.model_flags`,
+  :mod:`.dissipation_flags`, :mod:`.stream_flags`, :mod:`.sweep_flags`, :mod:`.choices`);
+  ``<name>_cmd.py`` holds what runs (and may import the numerics).  ``register`` names
+  its runner as text, ``parser.set_defaults(func="<name>_cmd:run_<name>")``, and
+  :func:`resolve_command` imports it only after the arguments were parsed, so that
+  ``--help`` and ``--version`` never load numba, scipy, h5py, matplotlib or xarray
+  (``tests/test_cli_help.py`` checks it for every command).
+* **Choices the library defines** (schemes, modes, ...) are named in :mod:`.choices`,
+  which imports nothing of the numerics; a test checks they equal the library's.
+* **Checks that need the numerics** happen in the runner, before any computing; flag
+  types (``type=``) may import a light library module inside the function.
+* **Every flag has help text, and it shows the default of its command**:
+  :class:`HelpFormatter` appends ``(default: VALUE)`` unless the text already says
+  ``default``; where the default depends on other flags, the text says so precisely
+  (``default: step/64``).  A command that changes a shared default
+  (``parser.set_defaults(kappa=0.1)``) shows its own value.  A flag spelled the same in
+  two commands means the same thing in both.
+"""
 
 from __future__ import annotations
 
 import argparse
+import importlib
 import re
 import sys
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from typing import Any
 
 
@@ -27,12 +52,65 @@ class NumericalTrouble(Exception):
 _NEGATIVE_VALUE = re.compile(r"^-(\d|\.\d|pi|π|\()")
 
 
+def shown_default(value: Any) -> str:
+    """A default as the help shows it: floats to 6 significant digits, sequences as a
+    comma list (``none`` when empty)."""
+    if isinstance(value, bool):
+        return str(value)
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    if isinstance(value, list | tuple):
+        return ",".join(shown_default(v) for v in value) or "none"
+    return str(value)
+
+
+def shows_default(action: argparse.Action) -> bool:
+    """True for the flags whose help must show a default: those that take a value, have
+    a default other than None, and are not hidden."""
+    return bool(action.option_strings) and action.nargs != 0 and action.help not in (
+        None, argparse.SUPPRESS) and action.default not in (None, argparse.SUPPRESS)
+
+
+class HelpFormatter(argparse.HelpFormatter):
+    """Help whose every value flag shows its default: ``(default: VALUE)`` is appended
+    unless the text already speaks of its default (e.g. ``default: step/64``)."""
+
+    def _get_help_string(self, action: argparse.Action) -> str:
+        text = action.help or ""
+        if shows_default(action) and "default" not in text:
+            text += " (default: %(default)s)"
+        return text
+
+    def _expand_help(self, action: argparse.Action) -> str:
+        # argparse's own expansion, with the default in its readable form
+        params = {k: v for k, v in vars(action).items() if v is not argparse.SUPPRESS}
+        params["prog"] = self._prog
+        for name, value in params.items():
+            if hasattr(value, "__name__"):
+                params[name] = value.__name__
+        if "default" in params:
+            params["default"] = shown_default(action.default)
+        if params.get("choices") is not None:
+            params["choices"] = ", ".join(str(c) for c in params["choices"])
+        return self._get_help_string(action) % params
+
+
+def resolve_command(target: str) -> Callable[[argparse.Namespace], int]:
+    """The runner ``"<module>:<function>"`` of this package (e.g.
+    ``"simulate_cmd:run_simulate"``), imported now: after parsing, so that ``--help``
+    never imports the numerics."""
+    module, _, name = target.partition(":")
+    return getattr(importlib.import_module(f"floquet_breathers.cli.{module}"), name)
+
+
 class Parser(argparse.ArgumentParser):
     """ArgumentParser whose errors are one line (``error: ...``, exit code 2), with no
-    abbreviated flags (so a flag given explicitly can be told from a default)."""
+    abbreviated flags (so a flag given explicitly can be told from a default) and with
+    every default shown in the help (:class:`HelpFormatter`)."""
 
     def __init__(self, *args: Any, **kwargs: Any) -> None:
         kwargs.setdefault("allow_abbrev", False)
+        kwargs.setdefault("formatter_class", HelpFormatter)
         super().__init__(*args, **kwargs)
         # values such as "--h -pi/6", "--orders -3:3", "--code -1,0,1" are values, not flags
         self._negative_number_matcher = _NEGATIVE_VALUE
@@ -89,5 +167,6 @@ def show_progress(args: argparse.Namespace) -> bool:
                 or getattr(args, "json", False))
 
 
-__all__ = ["CommandError", "NumericalTrouble", "Parser", "add_quiet_arguments", "explicit_dests",
-           "given", "notify", "show_progress", "warn"]
+__all__ = ["CommandError", "HelpFormatter", "NumericalTrouble", "Parser", "add_quiet_arguments",
+           "explicit_dests", "given", "notify", "resolve_command", "show_progress",
+           "shown_default", "shows_default", "warn"]

@@ -10,15 +10,8 @@ import numpy as np
 
 from floquet_breathers.cli import dissipation_flags
 from floquet_breathers.cli.common import (
-    NONNEGATIVE,
-    POSITIVE,
-    SEED,
     CommandError,
     NumericalTrouble,
-    add_lock_arguments,
-    add_model_arguments,
-    add_output_flag,
-    add_quiet_arguments,
     check_budget,
     check_memory,
     given,
@@ -29,10 +22,8 @@ from floquet_breathers.cli.common import (
     show_progress,
     warn,
 )
+from floquet_breathers.cli.simulate_args import INIT_CHOICES
 from floquet_breathers.cli.streaming import (
-    add_sampling_arguments,
-    add_step_arguments,
-    add_stream_arguments,
     check_stream_arguments,
     choose_dt,
     report_tolerance,
@@ -42,8 +33,6 @@ from floquet_breathers.cli.streaming import (
     stream_run,
 )
 from floquet_breathers.integrators import (
-    DEFAULT_SCHEME,
-    SCHEMES,
     Trajectory,
     check_dt,
     integrate,
@@ -53,47 +42,10 @@ from floquet_breathers.model.energy import hamiltonian
 from floquet_breathers.model.params import LatticeParams
 from floquet_breathers.thermal.initial import InitialStateError, load_breather_state
 
-INIT_CHOICES = ("random-positions", "random-velocities", "zero")
 #: Bytes per site and sample held by a run (u, p, local energies and their copies).
 BYTES_PER_SITE_SAMPLE = 8 * 6
 #: Bytes of samples a streamed run holds before it writes them (about).
 STREAM_BUFFER = 96 * 2**20
-
-
-def register(subparsers: argparse._SubParsersAction) -> None:
-    parser = subparsers.add_parser(
-        "simulate", help="integrate the lattice with a symplectic scheme",
-        description="Integrate the modulated lattice from an initial state and write a "
-                    "self-describing HDF5 file (times, u, p, local energies, H, K, parameters). "
-                    "A blow-up ends the run with exit code 2; the samples before it are kept "
-                    "in --out with the status.")
-    add_model_arguments(parser, N=128, Omega=0.0)
-    dissipation_flags.add_arguments(parser)
-    run = parser.add_argument_group("run")
-    run.add_argument("--init", default="random-positions",
-                     help=f"initial state: one of {', '.join(INIT_CHOICES)}, or an HDF5 / .npz "
-                          "file holding u0 and p0 (a breather or traveling-breather file, "
-                          "whose lattice parameters are used unless given) or u and p (a run, "
-                          "continued from its last sample and time)")
-    run.add_argument("--amplitude", type=NONNEGATIVE, default=0.5,
-                     help="random values uniform in [-amplitude, amplitude] (default 0.5)")
-    run.add_argument("--seed", type=SEED, default=0,
-                     help="seed (>= 0) of the random initial state")
-    run.add_argument("--t-final", type=POSITIVE, default=1000.0,
-                     help="length of the run (default 1000)")
-    add_step_arguments(run)
-    run.add_argument("--scheme", choices=sorted(SCHEMES), default=DEFAULT_SCHEME)
-    add_sampling_arguments(run)
-    out = parser.add_argument_group("output")
-    add_output_flag(parser, out, "--out", "HDF5 data file (chunked, compressed), streamed "
-                                          "as the run goes to its journal FILE.partial and "
-                                          "written when the run ends")
-    add_output_flag(parser, out, "--plot", "energy-density plot (PNG)")
-    out.add_argument("--json", action="store_true", help="print a JSON summary")
-    add_stream_arguments(out)
-    add_lock_arguments(parser)
-    add_quiet_arguments(parser)
-    parser.set_defaults(func=run_simulate)
 
 
 @dataclasses.dataclass(frozen=True)

@@ -9,14 +9,11 @@ import argparse
 import numpy as np
 
 from floquet_breathers.cli.breather_cmd import (
-    add_breather_arguments,
     check_breather_budget,
     problem_from_args,
 )
 from floquet_breathers.cli.common import (
-    POSITIVE,
     CommandError,
-    add_model_arguments,
     given,
     parse_number,
     require_breathers,
@@ -24,51 +21,17 @@ from floquet_breathers.cli.common import (
     short,
     show_progress,
 )
-from floquet_breathers.cli.sweeps import add_sweep_arguments, check_scheduler, finish_sweep
-from floquet_breathers.continuation import PARAMETERS, ContinuationError, ContinuationOptions
+from floquet_breathers.cli.sweeps import check_scheduler, finish_sweep
+from floquet_breathers.continuation import ContinuationError, ContinuationOptions
 from floquet_breathers.orbits import ProblemError, ShootingOptions
 from floquet_breathers.sweeps.jobs import SweepError
 from floquet_breathers.sweeps.stability_map import (
-    SPEC_FILE,
     StabilityMapSpec,
     run_stability_map,
 )
 
 #: Most grid values per axis.
 MAX_GRID = 1000
-
-
-def register(subparsers: argparse._SubParsersAction) -> None:
-    parser = subparsers.add_parser(
-        "stability-map", help="stability of a breather over a grid of two parameters, with "
-                              "the located events",
-        description="For each value of --second, find the breather at --wb (or the start "
-                    "value of --vary) and continue it over the grid of --vary with its "
-                    "Floquet spectrum and located events; the class of every grid point and "
-                    "the events of every row are collected into the map.  One branch file "
-                    "per row is written to --out as soon as it is done; running the command "
-                    "again skips the finished rows.")
-    add_model_arguments(parser, N=16, Omega=None)
-    b = parser.add_argument_group("breather")
-    add_breather_arguments(b, ratio="1/2", ratio_help="1/2 (default), 1, 10, 10/3")
-    g = parser.add_argument_group("grid")
-    g.add_argument("--vary", default="wb", choices=PARAMETERS,
-                   help="horizontal parameter, continued along each row (default wb)")
-    g.add_argument("--values", default="0.955:0.98:11", metavar="A:B:N",
-                   help="grid of --vary: N values from A to B (default 0.955:0.98:11)")
-    g.add_argument("--start", type=POSITIVE, default=None,
-                   help="start value of --vary in every row (default: the field's value; "
-                        "for wb, --wb if given, else the middle of the grid)")
-    g.add_argument("--second", default="d2", choices=PARAMETERS,
-                   help="vertical parameter, one row per value (default d2)")
-    g.add_argument("--second-values", default="0.3:0.7:5", metavar="A:B:N",
-                   help="grid of --second (default 0.3:0.7:5)")
-    g.add_argument("--step", type=POSITIVE, default=None,
-                   help="continuation step (default: the grid spacing of --vary)")
-    g.add_argument("--dt-max", type=POSITIVE, default=0.05, help="largest time step (0.05)")
-    add_sweep_arguments(parser, SPEC_FILE, f"one branch file per row, {SPEC_FILE}, "
-                        "stability_map.h5", "rows", "the map with the event curves (PNG)")
-    parser.set_defaults(func=run_stability_map_cmd)
 
 
 def parse_grid(flag: str, text: str) -> tuple[float, ...]:

@@ -1,6 +1,6 @@
-"""What the sweep commands (``panorama``, ``stability-map``) share: the running and output
-flags, and what they do with a finished sweep (the table file, the optional plot, the JSON
-or the text summary, the exit code)."""
+"""What the sweep commands (``panorama``, ``stability-map``) share (their flags are in
+:mod:`.sweep_flags`): the scheduler check and what they do with a finished sweep (the
+table file, the optional plot, the JSON or the text summary, the exit code)."""
 
 from __future__ import annotations
 
@@ -11,35 +11,8 @@ from typing import Any
 
 from floquet_breathers.cli.common import (
     CommandError,
-    Number,
-    add_lock_arguments,
-    add_output_flag,
-    add_quiet_arguments,
     print_json,
 )
-
-
-def add_sweep_arguments(parser: argparse.ArgumentParser, spec_file: str, files: str,
-                        jobs: str, plot: str) -> None:
-    """``--out`` (the folder holding ``files``, locked by ``spec_file``), ``--workers``,
-    ``--scheduler``, ``--no-retry`` (of the ``jobs``), ``--plot``, ``--json``, the lock
-    and message flags."""
-    r = parser.add_argument_group("running")
-    add_output_flag(parser, r, "--out", f"output folder: {files}", kind="folder",
-                    lock_name=spec_file, required=True)
-    r.add_argument("--workers", type=Number(0, integer=True), default=None,
-                   help="local worker processes (default: all cores; 0 = in this process)")
-    r.add_argument("--scheduler", default=None,
-                   help='Dask scheduler address, e.g. tcp://host:8786 (needs '
-                        'pip install "dask[distributed]")')
-    r.add_argument("--no-retry", action="store_true",
-                   help=f"skip {jobs} that failed in an earlier run instead of retrying them")
-    o = parser.add_argument_group("output")
-    add_output_flag(parser, o, "--plot", plot)
-    o.add_argument("--json", action="store_true", help="print one JSON object")
-    add_lock_arguments(parser)
-    add_quiet_arguments(parser)
-
 
 #: Seconds the reachability probe of ``--scheduler`` waits for a connection.
 SCHEDULER_PROBE_SECONDS = 10.0
@@ -108,4 +81,4 @@ def finish_sweep(args: argparse.Namespace, result: Any, report: Any, table_name:
     return 0 if report.ok else 1
 
 
-__all__ = ["add_sweep_arguments", "check_scheduler", "finish_sweep"]
+__all__ = ["check_scheduler", "finish_sweep"]

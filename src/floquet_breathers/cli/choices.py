@@ -1,0 +1,40 @@
+"""The names and numbers the command line offers that the library's upper layers define
+(schemes, modes, parameters ...), spelled here so that the flag modules can list them in
+``--help`` without importing those layers (their packages import numba and scipy when
+they load; the model layer, numpy only, is imported directly).
+
+Each name is the library's, mirrored: ``tests/test_cli_help.py`` checks every one
+against the module that defines it (named in the comment), so they cannot drift apart.
+"""
+
+from __future__ import annotations
+
+#: integrators.schemes: sorted(SCHEMES), DEFAULT_SCHEME.
+SCHEME_NAMES = ("forest-ruth", "leapfrog", "srkn14a", "srkn6b")
+DEFAULT_SCHEME = "srkn14a"
+#: integrators.tolerance.DEFAULT_TOL.
+DEFAULT_TOL = 1e-10
+#: integrators.stream.SAVE_CHOICES.
+SAVE_CHOICES = ("u", "p", "e", "H", "K")
+#: orbits.problem: sorted(MODES), FAMILIES.
+MODE_NAMES = ("page-anti", "page-in", "st")
+FAMILIES = ("in", "quad")
+#: orbits.traveling_seeds.CENTRE_CHOICES.
+CENTRE_CHOICES = ("max", "min")
+#: stability.krylov.AUTO_KRYLOV_SITES.
+AUTO_KRYLOV_SITES = 6000
+#: continuation.parameter.PARAMETERS, continuation.options: PREDICTORS, BAND_STOPS.
+PARAMETERS = ("wb", "kappa", "d0", "d2", "omega0", "h", "phi", "delta")
+PREDICTORS = ("secant", "natural", "arclength")
+BAND_STOPS = ("never", "band", "replica", "any")
+#: thermal.initial.INIT_KINDS, thermal.dispersion.THEORIES.
+INIT_KINDS = ("random-positions", "random-velocities")
+THERMAL_THEORIES = ("first-order", "exact", "none")
+#: sweeps.panorama.SPEC_FILE, sweeps.stability_map.SPEC_FILE.
+PANORAMA_SPEC_FILE = "panorama.json"
+STABILITY_MAP_SPEC_FILE = "stability_map.json"
+
+__all__ = ["AUTO_KRYLOV_SITES", "BAND_STOPS", "CENTRE_CHOICES", "DEFAULT_SCHEME", "DEFAULT_TOL",
+           "FAMILIES", "INIT_KINDS", "MODE_NAMES", "PANORAMA_SPEC_FILE", "PARAMETERS",
+           "PREDICTORS", "SAVE_CHOICES", "SCHEME_NAMES", "STABILITY_MAP_SPEC_FILE",
+           "THERMAL_THEORIES"]

@@ -1,0 +1,66 @@
+"""The flags of ``floquet-breathers simulate``: a flag module (:mod:`.parser`), it imports no
+numerics; the command runs in :mod:`.simulate_cmd`."""
+
+from __future__ import annotations
+
+import argparse
+
+from floquet_breathers.cli import dissipation_flags
+from floquet_breathers.cli.choices import (
+    DEFAULT_SCHEME,
+    SCHEME_NAMES,
+)
+from floquet_breathers.cli.model_flags import add_model_arguments
+from floquet_breathers.cli.numbers import (
+    NONNEGATIVE,
+    POSITIVE,
+    SEED,
+)
+from floquet_breathers.cli.outputs import add_lock_arguments, add_output_flag
+from floquet_breathers.cli.parser import add_quiet_arguments
+from floquet_breathers.cli.stream_flags import (
+    add_sampling_arguments,
+    add_step_arguments,
+    add_stream_arguments,
+)
+
+INIT_CHOICES = ("random-positions", "random-velocities", "zero")
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser(
+        "simulate", help="integrate the lattice with a symplectic scheme",
+        description="Integrate the modulated lattice from an initial state and write a "
+                    "self-describing HDF5 file (times, u, p, local energies, H, K, parameters). "
+                    "A blow-up ends the run with exit code 2; the samples before it are kept "
+                    "in --out with the status.")
+    add_model_arguments(parser, N=128, Omega=0.0)
+    dissipation_flags.add_arguments(parser)
+    run = parser.add_argument_group("run")
+    run.add_argument("--init", default="random-positions",
+                     help=f"initial state: one of {', '.join(INIT_CHOICES)}, or an HDF5 / .npz "
+                          "file holding u0 and p0 (a breather or traveling-breather file, "
+                          "whose lattice parameters are used unless given) or u and p (a run, "
+                          "continued from its last sample and time)")
+    run.add_argument("--amplitude", type=NONNEGATIVE, default=0.5,
+                     help="random values uniform in [-amplitude, amplitude] (default 0.5)")
+    run.add_argument("--seed", type=SEED, default=0,
+                     help="seed (>= 0) of the random initial state")
+    run.add_argument("--t-final", type=POSITIVE, default=1000.0,
+                     help="length of the run (default 1000)")
+    add_step_arguments(run)
+    run.add_argument("--scheme", choices=SCHEME_NAMES, default=DEFAULT_SCHEME)
+    add_sampling_arguments(run)
+    out = parser.add_argument_group("output")
+    add_output_flag(parser, out, "--out", "HDF5 data file (chunked, compressed), streamed "
+                                          "as the run goes to its journal FILE.partial and "
+                                          "written when the run ends")
+    add_output_flag(parser, out, "--plot", "energy-density plot (PNG)")
+    out.add_argument("--json", action="store_true", help="print a JSON summary")
+    add_stream_arguments(out)
+    add_lock_arguments(parser)
+    add_quiet_arguments(parser)
+    parser.set_defaults(func="simulate_cmd:run_simulate")
+
+
+__all__ = ["INIT_CHOICES", "register"]
