@@ -56,13 +56,15 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                     "an XTDFT map and the growth rate where a parametric tongue makes it "
                     "unstable.  Omega = 0 needs h = 2 pi j / L (static Bloch bands).")
     model = parser.add_argument_group("model (scaled units)")
-    model.add_argument("--kappa", type=NONNEGATIVE, default=PAPER_KAPPA, help="coupling >= 0")
+    model.add_argument("--kappa", type=NONNEGATIVE, default=PAPER_KAPPA,
+                       help="coupling kappa >= 0")
     model.add_argument("--delta", type=NONNEGATIVE, default=PAPER_D2 / PAPER_D0**3,
-                       help="modulation depth >= 0 (default: the paper's d1 d2)")
+                       help="modulation depth delta >= 0 (default: the paper's d1 d2 = "
+                            "%(default)s)")
     model.add_argument("--Omega", type=NONNEGATIVE, default=0.0,
                        help="modulation frequency >= 0")
     model.add_argument("--h", type=REAL, default=0.0,
-                       help="modulation wave number (accepts e.g. 2pi/3)")
+                       help="modulation wave number h (e.g. 0.5, 2pi/3)")
     model.add_argument("--omega0", type=POSITIVE, default=1.0, help="on-site frequency > 0")
     model.add_argument("--coupling-epsilon", type=Number(0.0, 1.0, high_open=True), default=0.0,
                        help="stiffness modulation of the bonds, kappa_b = kappa (1 + epsilon "
@@ -72,9 +74,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     grid.add_argument("--q", default=None, help="comma-separated wave numbers, e.g. 0,0.5,pi/2")
     grid.add_argument("--nq", type=Number(2, integer=True), default=101,
                       help="otherwise nq equally spaced q in [0, 2 pi] (default 101)")
-    grid.add_argument("--theory", choices=THEORIES, default="both")
-    grid.add_argument("--orders", type=parse_orders, default=list(range(-3, 4)),
-                      help="band labels m to report, e.g. -3:3 (default)")
+    grid.add_argument("--theory", choices=THEORIES, default="both",
+                      help="bands to compute: the first-order replicas, the exact "
+                           "Floquet-Bloch (Hill) bands, or both")
+    grid.add_argument("--orders", type=parse_orders, default="-3:3",
+                      help="band labels m to report: an inclusive range such as -3:3 or a "
+                           "list such as 0,1,-1")
     grid.add_argument("--harmonics", type=COUNT, default=None,
                       help="truncation M of the exact solver (default: chosen from delta, "
                            "Omega, kappa)")

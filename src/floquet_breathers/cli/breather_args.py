@@ -10,9 +10,7 @@ from typing import Any
 from floquet_breathers.cli import dissipation_flags
 from floquet_breathers.cli.choices import (
     AUTO_KRYLOV_SITES,
-    DEFAULT_SCHEME,
     MODE_NAMES,
-    SCHEME_NAMES,
 )
 from floquet_breathers.cli.model_flags import add_model_arguments
 from floquet_breathers.cli.numbers import (
@@ -21,6 +19,11 @@ from floquet_breathers.cli.numbers import (
 )
 from floquet_breathers.cli.outputs import add_lock_arguments, add_output_flag
 from floquet_breathers.cli.parser import add_quiet_arguments
+from floquet_breathers.cli.solver_flags import add_dt_max_argument, add_scheme_argument
+
+#: What ``--mode`` means (``breather``, ``continue``, ``stability-map``, ``panorama``).
+MODE_HELP = ("anticontinuous mode: st (Sievers-Takeno, one site), page-in (two sites in "
+             "phase), page-anti (two sites in anti-phase)")
 
 
 def add_breather_arguments(group, ratio: str, ratio_help: str, wb_flags=("--wb",)) -> None:
@@ -35,12 +38,11 @@ def add_breather_arguments(group, ratio: str, ratio_help: str, wb_flags=("--wb",
                             "modulation (default in)")
     group.add_argument("--turning", type=int, choices=[1, -1], default=1,
                        help="in phase, the side of the turning point where sites coded +1 "
-                            "start: 1 (u(0) > 0, default) or -1 (u(0) < 0); it matters for "
+                            "start: 1 (u(0) > 0) or -1 (u(0) < 0); it matters for "
                             "potentials that are not even (Morse, poly with odd terms)")
     which = group.add_mutually_exclusive_group()
     which.add_argument("--mode", default=None, choices=MODE_NAMES,
-                       help="anticontinuous mode: st (Sievers-Takeno), page-in, page-anti "
-                            "(default st)")
+                       help=f"{MODE_HELP} (default: st)")
     which.add_argument("--code", default=None,
                        help="coding of consecutive sites, entries in {-1, 0, 1}, e.g. 1,0,-1; "
                             "on a damped driven lattice the branch of each site instead: "
@@ -70,7 +72,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     add_breather_arguments(b, ratio="10", ratio_help="10 (Omega = wb/10), 1/2 (Omega = 2 wb), "
                            "10/3 (default 10)")
     s = parser.add_argument_group("solver")
-    s.add_argument("--method", choices=["shooting", "fourier"], default="shooting")
+    s.add_argument("--method", choices=["shooting", "fourier"], default="shooting",
+                   help="shooting: Newton on the period map of the integrated lattice; "
+                        "fourier: Newton on a truncated Fourier series in t (harmonic "
+                        "balance, see --n-harmonics)")
     s.add_argument("--form", choices=["auto", "reduced", "full"], default="auto",
                    help="shooting form (auto: reduced symmetric form when h = 0)")
     s.add_argument("--continuation", choices=["auto", "kappa", "none"], default="auto",
@@ -78,10 +83,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         "path-follow in kappa from 0 (or the --from file); kappa: always "
                         "path-follow; none: direct only, with a warning when its family is "
                         "not proven")
-    s.add_argument("--dt-max", type=POSITIVE, default=0.05, help="largest time step (0.05)")
+    add_dt_max_argument(s)
     s.add_argument("--steps-per-period", type=COUNT, default=None,
                    help="exact (even) number of steps per common period")
-    s.add_argument("--scheme", choices=SCHEME_NAMES, default=DEFAULT_SCHEME)
+    add_scheme_argument(s)
     s.add_argument("--n-harmonics", type=harmonics_count, default=None,
                    help="Fourier method: harmonics of 2 pi / T, or auto (raised until the "
                         "last ones fall below 1e-13)")
@@ -115,4 +120,5 @@ def add_spectrum_method_arguments(group: Any) -> None:
                             "(default 20)")
 
 
-__all__ = ["add_breather_arguments", "add_spectrum_method_arguments", "harmonics_count", "register"]
+__all__ = ["MODE_HELP", "add_breather_arguments", "add_spectrum_method_arguments",
+           "harmonics_count", "register"]

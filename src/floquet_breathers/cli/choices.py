@@ -9,8 +9,9 @@ against the module that defines it (named in the comment), so they cannot drift 
 
 from __future__ import annotations
 
-#: integrators.schemes: sorted(SCHEMES), DEFAULT_SCHEME.
-SCHEME_NAMES = ("forest-ruth", "leapfrog", "srkn14a", "srkn6b")
+#: integrators.schemes: the order of each of SCHEMES, DEFAULT_SCHEME.
+SCHEME_ORDERS = {"forest-ruth": 4, "leapfrog": 2, "srkn14a": 6, "srkn6b": 4}
+SCHEME_NAMES = tuple(sorted(SCHEME_ORDERS))
 DEFAULT_SCHEME = "srkn14a"
 #: integrators.tolerance.DEFAULT_TOL.
 DEFAULT_TOL = 1e-10
@@ -36,5 +37,5 @@ STABILITY_MAP_SPEC_FILE = "stability_map.json"
 
 __all__ = ["AUTO_KRYLOV_SITES", "BAND_STOPS", "CENTRE_CHOICES", "DEFAULT_SCHEME", "DEFAULT_TOL",
            "FAMILIES", "INIT_KINDS", "MODE_NAMES", "PANORAMA_SPEC_FILE", "PARAMETERS",
-           "PREDICTORS", "SAVE_CHOICES", "SCHEME_NAMES", "STABILITY_MAP_SPEC_FILE",
+           "PREDICTORS", "SAVE_CHOICES", "SCHEME_NAMES", "SCHEME_ORDERS", "STABILITY_MAP_SPEC_FILE",
            "THERMAL_THEORIES"]

@@ -12,10 +12,8 @@ from floquet_breathers.cli.breather_args import (
 )
 from floquet_breathers.cli.choices import (
     BAND_STOPS,
-    DEFAULT_SCHEME,
     PARAMETERS,
     PREDICTORS,
-    SCHEME_NAMES,
 )
 from floquet_breathers.cli.model_flags import add_model_arguments
 from floquet_breathers.cli.numbers import (
@@ -25,6 +23,7 @@ from floquet_breathers.cli.numbers import (
 )
 from floquet_breathers.cli.outputs import add_lock_arguments, add_output_flag
 from floquet_breathers.cli.parser import add_quiet_arguments
+from floquet_breathers.cli.solver_flags import add_dt_max_argument, add_scheme_argument
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -81,15 +80,17 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         "in the parameter --vary to --wb-stop (steps --step); --out gets the "
                         "event curve")
     c.add_argument("--stop-at-band", choices=BAND_STOPS, default="never",
-                   help="stop before wb enters the phonon band / a replica (default never)")
+                   help="stop each branch before wb enters the phonon band / a replica")
     c.add_argument("--max-background", type=POSITIVE, default=0.3,
                    help="far-site amplitude / core amplitude at which the orbit counts as "
                         "delocalized (default 0.3)")
-    c.add_argument("--max-points", type=COUNT, default=2000)
+    c.add_argument("--max-points", type=COUNT, default=2000,
+                   help="most points of the branch (a resumed branch counts its earlier "
+                        "points)")
     c.add_argument("--no-spectrum", action="store_true", help="skip the Floquet analysis")
     add_spectrum_method_arguments(c)
-    c.add_argument("--dt-max", type=POSITIVE, default=0.05, help="largest time step (0.05)")
-    c.add_argument("--scheme", choices=SCHEME_NAMES, default=DEFAULT_SCHEME)
+    add_dt_max_argument(c)
+    add_scheme_argument(c)
     o = parser.add_argument_group("output")
     add_output_flag(parser, o, "--out", "branch file (HDF5), rewritten atomically after every "
                     "point")

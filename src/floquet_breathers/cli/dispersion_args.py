@@ -6,9 +6,7 @@ from __future__ import annotations
 import argparse
 
 from floquet_breathers.cli.choices import (
-    DEFAULT_SCHEME,
     INIT_KINDS,
-    SCHEME_NAMES,
     THERMAL_THEORIES,
 )
 from floquet_breathers.cli.model_flags import add_model_arguments
@@ -21,6 +19,7 @@ from floquet_breathers.cli.numbers import (
 )
 from floquet_breathers.cli.outputs import add_lock_arguments, add_output_flag
 from floquet_breathers.cli.parser import add_quiet_arguments
+from floquet_breathers.cli.solver_flags import add_scheme_argument
 from floquet_breathers.cli.stream_flags import (
     add_stream_arguments,
 )
@@ -57,13 +56,14 @@ def add_run_arguments(parser: argparse.ArgumentParser, init: str, t_therm: float
                      help=f"recorded time (default {t_record:g})")
     run.add_argument("--sample-dt", type=POSITIVE, default=0.5,
                      help="sampling interval of the record (default 0.5)")
-    run.add_argument("--dt", type=POSITIVE, default=0.1, help="largest integration step")
-    run.add_argument("--scheme", choices=SCHEME_NAMES, default=DEFAULT_SCHEME)
+    run.add_argument("--dt", type=POSITIVE, default=0.1,
+                     help="largest integration step (the step used divides --sample-dt)")
+    add_scheme_argument(run)
 
 
 def add_thermal_outputs(parser: argparse.ArgumentParser, out) -> None:
     """--json, --wait-lock, --quiet, --no-progress of the thermal commands."""
-    out.add_argument("--json", action="store_true", help="print a JSON summary")
+    out.add_argument("--json", action="store_true", help="print one JSON object")
     add_lock_arguments(parser)
     add_quiet_arguments(parser)
 

@@ -62,15 +62,15 @@ def add_model_arguments(parser: argparse.ArgumentParser, N: int = 16,
     The single place where model flags are declared (:func:`params_from_args` reads
     them).  ``Omega=None`` leaves out ``--Omega`` (breathers: Omega follows wb).
     """
-    group = parser.add_argument_group("model (scaled units; paper defaults)")
+    group = parser.add_argument_group("model (scaled units)")
     group.add_argument("--N", type=Number(3, integer=True), default=N,
                        help=f"number of sites, >= 3 (default {N})")
-    group.add_argument("--kappa", type=NONNEGATIVE, default=PAPER_KAPPA, help="coupling >= 0")
+    group.add_argument("--kappa", type=NONNEGATIVE, default=PAPER_KAPPA, help="coupling kappa >= 0")
     group.add_argument("--d0", type=Number(1.0, low_open=True), default=PAPER_D0,
                        help="scaled distance d0 > 1 (d1 = 1/d0^3 < omega0^2 = 1, else u = 0 "
                             "is unstable)")
     group.add_argument("--d2", type=NONNEGATIVE, default=PAPER_D2,
-                       help="AC depth of the magnetic force, >= 0")
+                       help="AC depth d2 >= 0 of the magnetic force")
     if Omega is not None:
         group.add_argument("--Omega", type=NONNEGATIVE, default=Omega,
                            help="modulation frequency >= 0")
@@ -79,13 +79,14 @@ def add_model_arguments(parser: argparse.ArgumentParser, N: int = 16,
     add_phase_arguments(group)
     group.add_argument("--potential", type=potential_spec, default="cantilever",
                        metavar="SPEC",
-                       help="on-site potential: cantilever (default), linear, "
+                       help="on-site potential: cantilever (the paper's), linear, "
                             "'phi4(beta=-0.1)', 'morse(D=0.5, b=1)', sine-gordon, "
                             "'poly(c2=1, c3=-0.3, c4=0.2)'")
     group.add_argument("--delta", type=NONNEGATIVE, default=None,
                        help="depth of the on-site modulation of the linearized equation "
                             "u'' = -(omega_lin^2 + delta cos(h n - Omega t + phi)) u; with the "
-                            "cantilever potential it sets d2 = delta d0^3")
+                            "cantilever potential it sets d2 = delta d0^3 (not given: the depth "
+                            "follows from --d2)")
     group.add_argument("--modulation", choices=list(MODULATIONS), default="auto",
                        help="where the on-site modulation acts: auto (the cantilever's "
                             "magnetic term, the whole potential otherwise), whole, harmonic")

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 
+from floquet_breathers.cli.breather_args import MODE_HELP
 from floquet_breathers.cli.choices import (
     BAND_STOPS,
     MODE_NAMES,
@@ -15,6 +16,7 @@ from floquet_breathers.cli.numbers import (
     COUNT,
     POSITIVE,
 )
+from floquet_breathers.cli.solver_flags import add_dt_max_argument
 from floquet_breathers.cli.sweep_flags import add_sweep_arguments
 
 
@@ -34,16 +36,16 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="m_m values: a range a:b (inclusive) or a:b:step, a list 2,3,5, or both "
                         "(default 2:30)")
     s.add_argument("--family", default="in,quad",
-                   help="families, comma-separated: in, quad (default both)")
-    s.add_argument("--mode", default="st", choices=MODE_NAMES)
+                   help="families, comma-separated: in (in phase), quad (in quadrature)")
+    s.add_argument("--mode", default="st", choices=MODE_NAMES, help=MODE_HELP)
     s.add_argument("--wb-seed", type=POSITIVE, default=0.98,
                    help="frequency of each branch's first breather (default 0.98)")
-    s.add_argument("--wb-min", type=POSITIVE, default=0.955, help="lower end in wb (0.955)")
-    s.add_argument("--wb-max", type=POSITIVE, default=1.03, help="upper end in wb (1.03)")
-    s.add_argument("--step", type=POSITIVE, default=0.0025, help="step in wb (0.0025)")
+    s.add_argument("--wb-min", type=POSITIVE, default=0.955, help="lower end in wb")
+    s.add_argument("--wb-max", type=POSITIVE, default=1.03, help="upper end in wb")
+    s.add_argument("--step", type=POSITIVE, default=0.0025, help="step in wb")
     s.add_argument("--stop-at-band", choices=BAND_STOPS, default="never",
                    help="stop each branch before wb enters the phonon band / a replica")
-    s.add_argument("--dt-max", type=POSITIVE, default=0.05, help="largest time step (0.05)")
+    add_dt_max_argument(s)
     add_sweep_arguments(parser, PANORAMA_SPEC_FILE, "one branch file per job, panorama.json, "
                         "panorama.h5", "jobs", "the panorama figure (PNG)")
     parser.set_defaults(func="panorama_cmd:run_panorama_cmd")

@@ -6,10 +6,6 @@ from __future__ import annotations
 import argparse
 
 from floquet_breathers.cli import dissipation_flags
-from floquet_breathers.cli.choices import (
-    DEFAULT_SCHEME,
-    SCHEME_NAMES,
-)
 from floquet_breathers.cli.model_flags import add_model_arguments
 from floquet_breathers.cli.numbers import (
     NONNEGATIVE,
@@ -18,6 +14,7 @@ from floquet_breathers.cli.numbers import (
 )
 from floquet_breathers.cli.outputs import add_lock_arguments, add_output_flag
 from floquet_breathers.cli.parser import add_quiet_arguments
+from floquet_breathers.cli.solver_flags import add_scheme_argument
 from floquet_breathers.cli.stream_flags import (
     add_sampling_arguments,
     add_step_arguments,
@@ -45,18 +42,18 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     run.add_argument("--amplitude", type=NONNEGATIVE, default=0.5,
                      help="random values uniform in [-amplitude, amplitude] (default 0.5)")
     run.add_argument("--seed", type=SEED, default=0,
-                     help="seed (>= 0) of the random initial state")
+                     help="seed (>= 0) of the random initial state (recorded in the outputs)")
     run.add_argument("--t-final", type=POSITIVE, default=1000.0,
                      help="length of the run (default 1000)")
     add_step_arguments(run)
-    run.add_argument("--scheme", choices=SCHEME_NAMES, default=DEFAULT_SCHEME)
+    add_scheme_argument(run)
     add_sampling_arguments(run)
     out = parser.add_argument_group("output")
     add_output_flag(parser, out, "--out", "HDF5 data file (chunked, compressed), streamed "
                                           "as the run goes to its journal FILE.partial and "
                                           "written when the run ends")
     add_output_flag(parser, out, "--plot", "energy-density plot (PNG)")
-    out.add_argument("--json", action="store_true", help="print a JSON summary")
+    out.add_argument("--json", action="store_true", help="print one JSON object")
     add_stream_arguments(out)
     add_lock_arguments(parser)
     add_quiet_arguments(parser)

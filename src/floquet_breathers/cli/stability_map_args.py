@@ -14,6 +14,7 @@ from floquet_breathers.cli.model_flags import add_model_arguments
 from floquet_breathers.cli.numbers import (
     POSITIVE,
 )
+from floquet_breathers.cli.solver_flags import add_dt_max_argument
 from floquet_breathers.cli.sweep_flags import add_sweep_arguments
 
 
@@ -44,7 +45,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="grid of --second (default 0.3:0.7:5)")
     g.add_argument("--step", type=POSITIVE, default=None,
                    help="continuation step (default: the grid spacing of --vary)")
-    g.add_argument("--dt-max", type=POSITIVE, default=0.05, help="largest time step (0.05)")
+    add_dt_max_argument(g)
     add_sweep_arguments(parser, STABILITY_MAP_SPEC_FILE, "one branch file per row, "
                         f"{STABILITY_MAP_SPEC_FILE}, stability_map.h5", "rows",
                         "the map with the event curves (PNG)")

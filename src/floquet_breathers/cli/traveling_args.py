@@ -8,8 +8,6 @@ from pathlib import Path
 
 from floquet_breathers.cli.choices import (
     CENTRE_CHOICES,
-    DEFAULT_SCHEME,
-    SCHEME_NAMES,
 )
 from floquet_breathers.cli.model_flags import add_model_arguments
 from floquet_breathers.cli.numbers import (
@@ -21,6 +19,7 @@ from floquet_breathers.cli.numbers import (
 )
 from floquet_breathers.cli.outputs import add_lock_arguments, add_output_flag
 from floquet_breathers.cli.parser import add_quiet_arguments
+from floquet_breathers.cli.solver_flags import add_dt_max_argument, add_scheme_argument
 
 
 class _SeedIsRandom(argparse.Action):
@@ -65,14 +64,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     s.add_argument("--from", dest="seed_file", type=Path, default=None,
                    help="orbit file (traveling or stationary breather) used as the seed")
     s.add_argument("--seed-kappa", type=POSITIVE, default=0.1,
-                   help="coupling of the kicked seed when the target one fails (0.1)")
-    s.add_argument("--dt-max", type=POSITIVE, default=0.05, help="largest time step (0.05)")
-    s.add_argument("--scheme", choices=SCHEME_NAMES, default=DEFAULT_SCHEME)
+                   help="coupling of the kicked seed when the target one fails")
+    add_dt_max_argument(s)
+    add_scheme_argument(s)
     sets = parser.add_argument_group("commensurate sets (no solve)")
     sets.add_argument("--list-sets", action="store_true",
                       help="list (s, m_b, m_m, T_F) near --Vb and --omega-i (and --Omega)")
-    sets.add_argument("--max-step", type=COUNT, default=3, help="largest s listed (3)")
-    sets.add_argument("--count", type=COUNT, default=10, help="sets listed (10)")
+    sets.add_argument("--max-step", type=COUNT, default=3, help="largest s listed")
+    sets.add_argument("--count", type=COUNT, default=10, help="sets listed")
     o = parser.add_argument_group("output")
     o.add_argument("--no-spectrum", action="store_true", help="skip the Floquet analysis")
     o.add_argument("--json", action="store_true", help="print one JSON object")
