@@ -50,17 +50,34 @@ print(json.dumps(seen))
 
 def test_help_and_version_import_no_numerics():
     """``--help`` of the top level and of every command, and ``--version``, print their
-    text without importing numba, scipy, h5py, matplotlib or xarray (one fresh interpreter;
-    a module loaded by any of them stays in sys.modules and is seen by the later ones)."""
-    argvs = [["--help"], ["--version"]] + [[name, "--help"] for name in COMMANDS]
-    probe = _PROBE.format(heavy=HEAVY, argvs=argvs)
+    text without importing numba, scipy, h5py, matplotlib or xarray; ``--version`` and
+    every command but ``params`` (whose defaults are the model's lab parameters) not even
+    numpy.  One fresh interpreter runs them in turn, the ones that may load numpy last: a
+    module loaded by any of them stays in sys.modules and is seen by the later ones."""
+    light = [["--version"]] + [[name, "--help"] for name in COMMANDS if name != "params"]
+    argvs = light + [["params", "--help"], ["--help"]]
+    probe = _PROBE.format(heavy=(*HEAVY, "numpy"), argvs=argvs)
     done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
                           check=True)
     seen = json.loads(done.stdout.strip().splitlines()[-1])
-    for argv, result in seen.items():
+    for argv in argvs:
+        result = seen[" ".join(argv)]
+        allowed = [] if argv in light else ["numpy"]
         assert result["code"] == 0, (argv, result)
-        assert result["loaded"] == [], f"{argv} imported {result['loaded']}"
+        assert set(result["loaded"]) <= set(allowed), f"{argv} imported {result['loaded']}"
     assert all(seen[f"{name} --help"]["lines"] > 10 for name in COMMANDS)
+
+
+def test_a_command_alone_has_the_flags_it_has_among_all():
+    """The parser built for one named command (the others bare names) declares exactly
+    the flags, defaults and texts of that command in the whole parser."""
+    def flags(parser: argparse.ArgumentParser) -> list[tuple]:
+        return [(tuple(a.option_strings), a.dest, repr(a.default), a.help)
+                for a in parser._actions]
+
+    for name, whole in COMMANDS.items():
+        alone = build_parser(name).get_default("commands")[name]
+        assert flags(alone) == flags(whole), name
 
 
 def test_every_command_module_is_registered_with_a_lazy_runner():
@@ -163,6 +180,13 @@ def test_choices_are_the_libraries():
     from floquet_breathers.integrators.schemes import DEFAULT_SCHEME, SCHEMES
     from floquet_breathers.integrators.stream import SAVE_CHOICES
     from floquet_breathers.integrators.tolerance import DEFAULT_TOL
+    from floquet_breathers.model.params import (
+        BOUNDARIES,
+        MODULATIONS,
+        PAPER_D0,
+        PAPER_D2,
+        PAPER_KAPPA,
+    )
     from floquet_breathers.orbits.problem import FAMILIES, MODES
     from floquet_breathers.orbits.traveling_seeds import CENTRE_CHOICES
     from floquet_breathers.stability.krylov import AUTO_KRYLOV_SITES
@@ -171,6 +195,10 @@ def test_choices_are_the_libraries():
     from floquet_breathers.thermal.dispersion import THEORIES
     from floquet_breathers.thermal.initial import INIT_KINDS
 
+    assert (choices.PAPER_KAPPA, choices.PAPER_D0, choices.PAPER_D2) == (
+        PAPER_KAPPA, PAPER_D0, PAPER_D2)
+    assert choices.MODULATIONS == tuple(MODULATIONS)
+    assert choices.BOUNDARIES == tuple(BOUNDARIES)
     assert choices.SCHEME_ORDERS == {name: s.order for name, s in SCHEMES.items()}
     assert choices.SCHEME_NAMES == tuple(sorted(SCHEMES))
     assert choices.DEFAULT_SCHEME == DEFAULT_SCHEME

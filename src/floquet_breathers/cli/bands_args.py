@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 
+from floquet_breathers.cli.choices import PAPER_D0, PAPER_D2, PAPER_KAPPA
 from floquet_breathers.cli.numbers import (
     COUNT,
     NONNEGATIVE,
@@ -15,7 +16,6 @@ from floquet_breathers.cli.numbers import (
 )
 from floquet_breathers.cli.outputs import add_lock_arguments, add_output_flag
 from floquet_breathers.cli.parser import add_quiet_arguments
-from floquet_breathers.model.params import PAPER_D0, PAPER_D2, PAPER_KAPPA
 
 THEORIES = ("first-order", "exact", "both")
 

@@ -1,7 +1,7 @@
-"""The names and numbers the command line offers that the library's upper layers define
-(schemes, modes, parameters ...), spelled here so that the flag modules can list them in
-``--help`` without importing those layers (their packages import numba and scipy when
-they load; the model layer, numpy only, is imported directly).
+"""The names and numbers the command line offers that the library defines (the paper's
+lattice, schemes, modes, parameters ...), spelled here so that the flag modules can list
+them in ``--help`` without importing the numerics (the library's packages import numpy,
+numba and scipy when they load).
 
 Each name is the library's, mirrored: ``tests/test_cli_help.py`` checks every one
 against the module that defines it (named in the comment), so they cannot drift apart.
@@ -9,6 +9,12 @@ against the module that defines it (named in the comment), so they cannot drift 
 
 from __future__ import annotations
 
+#: model.params: the paper's lattice, MODULATIONS, BOUNDARIES.
+PAPER_KAPPA = 0.0052
+PAPER_D0 = 2.1087
+PAPER_D2 = 0.6996
+MODULATIONS = ("auto", "magnetic", "whole", "harmonic")
+BOUNDARIES = ("periodic", "free", "fixed")
 #: integrators.schemes: the order of each of SCHEMES, DEFAULT_SCHEME.
 SCHEME_ORDERS = {"forest-ruth": 4, "leapfrog": 2, "srkn14a": 6, "srkn6b": 4}
 SCHEME_NAMES = tuple(sorted(SCHEME_ORDERS))
@@ -35,7 +41,8 @@ THERMAL_THEORIES = ("first-order", "exact", "none")
 PANORAMA_SPEC_FILE = "panorama.json"
 STABILITY_MAP_SPEC_FILE = "stability_map.json"
 
-__all__ = ["AUTO_KRYLOV_SITES", "BAND_STOPS", "CENTRE_CHOICES", "DEFAULT_SCHEME", "DEFAULT_TOL",
-           "FAMILIES", "INIT_KINDS", "MODE_NAMES", "PANORAMA_SPEC_FILE", "PARAMETERS",
-           "PREDICTORS", "SAVE_CHOICES", "SCHEME_NAMES", "SCHEME_ORDERS", "STABILITY_MAP_SPEC_FILE",
+__all__ = ["AUTO_KRYLOV_SITES", "BAND_STOPS", "BOUNDARIES", "CENTRE_CHOICES", "DEFAULT_SCHEME",
+           "DEFAULT_TOL", "FAMILIES", "INIT_KINDS", "MODE_NAMES", "MODULATIONS",
+           "PANORAMA_SPEC_FILE", "PAPER_D0", "PAPER_D2", "PAPER_KAPPA", "PARAMETERS", "PREDICTORS",
+           "SAVE_CHOICES", "SCHEME_NAMES", "SCHEME_ORDERS", "STABILITY_MAP_SPEC_FILE",
            "THERMAL_THEORIES"]

@@ -6,20 +6,21 @@
 ``phi_n``: ``A_n = A w_n``, ``psi_n = psi + phi_n``) of the model
 ``u'' + gamma u' = F(u, t) + A_n cos(omega_d t + psi_n)``.  :func:`add_arguments`
 declares them, :func:`apply` puts them into a :class:`LatticeParams`, refusing an
-inconsistent set with one line that names the flag and the fix.
+inconsistent set with one line that names the flag and the fix.  A flag module
+(:mod:`.parser`): the model is imported only by the functions that need it.
 """
 
 from __future__ import annotations
 
 import argparse
 from pathlib import Path
-from typing import Any
-
-import numpy as np
+from typing import TYPE_CHECKING, Any
 
 from floquet_breathers.cli.numbers import NONNEGATIVE, POSITIVE, REAL
 from floquet_breathers.cli.parser import CommandError, given
-from floquet_breathers.model.params import LatticeParams, ParameterError, drive_site
+
+if TYPE_CHECKING:
+    from floquet_breathers.model.params import LatticeParams
 
 #: Flag destination -> LatticeParams field.
 FIELDS = {"damping": "damping", "Q": "quality_factor", "drive_amplitude": "drive_amplitude",
@@ -56,6 +57,8 @@ def add_arguments(parser: argparse.ArgumentParser, lab: bool = False) -> None:
 
 def check(args: argparse.Namespace) -> None:
     """Refuse what is inconsistent whatever the lattice (before any computing)."""
+    from floquet_breathers.model.params import ParameterError, drive_site
+
     if given(args, "damping") and given(args, "Q"):
         raise CommandError("--damping and --Q give the same quantity (gamma = omega_lin / Q); "
                            "give only one of them")
@@ -78,6 +81,8 @@ def check(args: argparse.Namespace) -> None:
 
 def read_profile(path: str, n_sites: int) -> tuple[tuple[float, ...], tuple[float, ...] | None]:
     """Weights ``w_n`` and phases ``phi_n`` (or None) of a ``--drive-profile`` FILE."""
+    import numpy as np
+
     try:
         table = np.loadtxt(path, ndmin=2, dtype=float)
     except (OSError, ValueError) as exc:
@@ -102,6 +107,8 @@ def apply(args: argparse.Namespace, params: LatticeParams,
     Raises :class:`CommandError` naming the flag and the fix when the set is inconsistent
     (also against the lattice: a ``site:K`` outside ``0..N-1``, a FILE of another length).
     """
+    from floquet_breathers.model.params import LatticeParams, ParameterError, drive_site
+
     check(args)
     source = base if base is not None else LatticeParams(N=params.N)
     fields: dict[str, Any] = {name: getattr(source, name) for name in (

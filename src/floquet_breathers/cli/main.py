@@ -74,7 +74,17 @@ class Terminated(KeyboardInterrupt):
     """SIGTERM, turned into an exception so that every ``finally`` runs."""
 
 
-def build_parser() -> argparse.ArgumentParser:
+def command_name(module: str) -> str:
+    """The command of a module of :data:`COMMAND_MODULES` (``stability_map``:
+    ``stability-map``)."""
+    return module.replace("_", "-")
+
+
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The parser of every command; with ``command``, the flags of that one only (the
+    others are bare names), so that parsing a command line imports the flag modules of
+    its own command alone (``params`` reads the lab defaults from the model, which loads
+    numpy); ``command=""`` declares no command's flags (for ``--version``)."""
     parser = Parser(
         prog="floquet-breathers",
         description="Floquet breathers in space-time modulated nonlinear lattices.",
@@ -82,12 +92,24 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name in COMMAND_MODULES:
-        module = importlib.import_module(f"floquet_breathers.cli.{name}_args")
-        module.register(subparsers)
+        if command is None or command_name(name) == command:
+            module = importlib.import_module(f"floquet_breathers.cli.{name}_args")
+            module.register(subparsers)
+        else:
+            subparsers.add_parser(command_name(name))
     for sub in subparsers.choices.values():  # one --threads flag, the same in every command
         add_threads_argument(sub)
     parser.set_defaults(commands=subparsers.choices)
     return parser
+
+
+def _named_command(argv: list[str]) -> str | None:
+    """The command whose flags parsing ``argv`` needs (:func:`build_parser`): the one it
+    names first, none for a bare ``--version``, every one otherwise (the top-level help
+    lists them all)."""
+    if argv and argv[0] in {command_name(name) for name in COMMAND_MODULES}:
+        return argv[0]
+    return "" if argv == ["--version"] else None
 
 
 def _missing_parents(path: Path) -> list[Path]:
@@ -182,7 +204,7 @@ def _on_sigterm(signum: int, frame: Any) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
-    parser = build_parser()
+    parser = build_parser(_named_command(argv))
     try:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # a bad flag (message printed) or --help / --version

@@ -1,16 +1,25 @@
 """Model flags: declared only by :func:`add_model_arguments` and turned into
 :class:`~floquet_breathers.model.LatticeParams` only by :func:`params_from_args` (which
 merges the parameters of a seed file; flags given explicitly win), and the checks of
-seeds and lattices that commands share."""
+seeds and lattices that commands share.
+
+A flag module (:mod:`.parser`): the model is imported only inside the functions that
+need it, so that ``--help`` loads no numerics.
+"""
 
 from __future__ import annotations
 
 import argparse
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import numpy as np
-
+from floquet_breathers.cli.choices import (
+    BOUNDARIES,
+    MODULATIONS,
+    PAPER_D0,
+    PAPER_D2,
+    PAPER_KAPPA,
+)
 from floquet_breathers.cli.numbers import (
     NONNEGATIVE,
     REAL,
@@ -22,15 +31,9 @@ from floquet_breathers.cli.parser import (
     given,
     notify,
 )
-from floquet_breathers.model.params import (
-    BOUNDARIES,
-    MODULATIONS,
-    PAPER_D0,
-    PAPER_D2,
-    PAPER_KAPPA,
-    LatticeParams,
-)
-from floquet_breathers.model.potentials import PotentialError, canonical_spec
+
+if TYPE_CHECKING:
+    from floquet_breathers.model.params import LatticeParams
 
 # -- model flags ------------------------------------------------------------------------------
 #: LatticeParams field -> argparse dest of its flag.
@@ -44,6 +47,8 @@ MODEL_FLAGS = {"N": "N", "kappa": "kappa", "d0": "d0", "d2": "d2", "Omega": "Ome
 def potential_spec(text: str) -> str:
     """argparse ``type=`` of ``--potential``: a named potential with its parameters, in
     canonical form (:func:`floquet_breathers.model.potentials.parse_potential`)."""
+    from floquet_breathers.model.potentials import PotentialError, canonical_spec
+
     try:
         return str(canonical_spec(text))
     except PotentialError as exc:
@@ -111,6 +116,8 @@ def params_from_args(args: argparse.Namespace, base: LatticeParams | None = None
     which flags overrode the file.  ``overrides`` are set last (fields the command
     fixes itself, e.g. ``Omega`` of a breather).
     """
+    from floquet_breathers.model.params import LatticeParams
+
     fields: dict[str, Any] = {}
     taken, overridden = [], []
     for name, dest in MODEL_FLAGS.items():
@@ -172,6 +179,8 @@ def require_breathers(params: LatticeParams) -> None:
 
 def check_seed_state(flag: str, u0: Any, p0: Any, converged: bool | None) -> None:
     """Refuse a seed file whose breather did not converge, is not finite or is zero."""
+    import numpy as np
+
     if converged is not None and not bool(converged):
         raise CommandError(f"{flag}: holds a breather that did not converge; pass a converged "
                            "breather file")
