@@ -85,10 +85,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         "not proven")
     add_dt_max_argument(s)
     s.add_argument("--steps-per-period", type=COUNT, default=None,
-                   help="exact (even) number of steps per common period")
+                   help="exact (even) number of steps per common period (default: the fewest "
+                        "that keep dt <= --dt-max)")
     add_scheme_argument(s)
     s.add_argument("--n-harmonics", type=harmonics_count, default=None,
-                   help="Fourier method: harmonics of 2 pi / T, or auto (raised until the "
+                   help="Fourier method: harmonics of 2 pi / T (default: chosen from m_b and "
+                        "m_m), or auto (raised until the "
                         "last ones fall below 1e-13)")
     s.add_argument("--from", dest="seed_file", type=Path, default=None,
                    help="breather file (from --out) used as the seed; its lattice, wb, ratio, "

@@ -40,7 +40,7 @@ def add_arguments(parser: argparse.ArgumentParser, lab: bool = False) -> None:
     group.add_argument("--Q", type=POSITIVE, default=None,
                        help="quality factor Q > 0 instead of --damping: gamma = "
                             + ("omega_00 / Q (the ringdown of an isolated cantilever)" if lab
-                               else "omega_lin / Q"))
+                               else "omega_lin / Q") + " (default: none, gamma is --damping)")
     group.add_argument("--drive-amplitude", type=REAL, default=0.0,
                        help=("amplitude of the support (base) acceleration [m/s^2]" if lab
                              else "additive drive amplitude A (default 0: no drive)"))

@@ -1,26 +1,32 @@
 """The command-line parser and its errors: :class:`Parser` (a bad flag ends in one
 line ``error: ...`` and exit code 2), :class:`CommandError`, :class:`NumericalTrouble`,
-the help formatter, the lazy command table, the explicit-flag helpers and the quiet /
+the help formatter, the lazy runner lookup, the explicit-flag helpers and the quiet /
 progress flags.
 
 How a command is built (every new command and flag follows it):
 
 * **Flags and implementation live apart.**  ``<name>_args.py`` declares the command's
   flags in ``register(subparsers)`` and imports only the standard library and the other
-  flag modules (:mod:`.parser`, :mod:`.numbers`, :mod:`.outputs`, :mod:`.model_flags`,
-  :mod:`.dissipation_flags`, :mod:`.stream_flags`, :mod:`.sweep_flags`, :mod:`.choices`);
-  ``<name>_cmd.py`` holds what runs (and may import the numerics).  ``register`` names
-  its runner as text, ``parser.set_defaults(func="<name>_cmd:run_<name>")``, and
-  :func:`resolve_command` imports it only after the arguments were parsed, so that
-  ``--help`` and ``--version`` never load numba, scipy, h5py, matplotlib or xarray
-  (``tests/test_cli_help.py`` checks it for every command).
-* **Choices the library defines** (schemes, modes, ...) are named in :mod:`.choices`,
-  which imports nothing of the numerics; a test checks they equal the library's.
-* **Checks that need the numerics** happen in the runner, before any computing; flag
-  types (``type=``) may import a light library module inside the function.
+  flag modules (:mod:`.parser`, :mod:`.numbers`, :mod:`.outputs`, :mod:`.choices`,
+  :mod:`.model_flags`, :mod:`.dissipation_flags`, :mod:`.solver_flags`,
+  :mod:`.stream_flags`, :mod:`.sweep_flags`, another command's ``_args``);
+  ``<name>_cmd.py`` holds what runs and may import the numerics.  ``register`` names its
+  runner as text, ``parser.set_defaults(func="<name>_cmd:run_<name>")``, and
+  :func:`resolve_command` imports it only after the arguments were parsed; a command line
+  that names a command declares that command's flags alone
+  (:func:`floquet_breathers.cli.main.build_parser`).  So ``COMMAND --help`` and
+  ``--version`` load no numba, scipy, h5py, matplotlib, xarray, nor numpy
+  (``tests/test_cli_help.py`` checks it for every command; ``params`` reads its defaults
+  from the model and may load numpy).  The command's name goes into
+  :data:`floquet_breathers.cli.main.COMMAND_MODULES`.
+* **Choices the library defines** (schemes, modes, the paper's lattice ...) are spelled
+  in :mod:`.choices`, which imports nothing; a test checks them against the library.
+* **Checks that need the numerics** happen in the runner, before any computing; a flag
+  type (``type=``) may import a light library module inside the function (it runs while
+  parsing a real command line, never for ``--help``).
 * **Every flag has help text, and it shows the default of its command**:
-  :class:`HelpFormatter` appends ``(default: VALUE)`` unless the text already says
-  ``default``; where the default depends on other flags, the text says so precisely
+  :class:`HelpFormatter` appends ``(default: VALUE)`` unless the text already speaks of
+  its default; where the default depends on other flags, the text says so precisely
   (``default: step/64``).  A command that changes a shared default
   (``parser.set_defaults(kappa=0.1)``) shows its own value.  A flag spelled the same in
   two commands means the same thing in both.
