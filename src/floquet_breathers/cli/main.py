@@ -26,28 +26,28 @@ import traceback
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from floquet_breathers._version import __version__
-from floquet_breathers.cli.common import (
-    CommandError,
-    NumericalTrouble,
+from floquet_breathers.cli.model_flags import check_one_quantity
+from floquet_breathers.cli.numbers import add_threads_argument, apply_threads_argument
+from floquet_breathers.cli.outputs import (
     OutputSpec,
-    Parser,
-    add_threads_argument,
-    apply_threads_argument,
     check_distinct_outputs,
     check_figure_path,
-    check_one_quantity,
     check_output_path,
+)
+from floquet_breathers.cli.parser import (
+    CommandError,
+    NumericalTrouble,
+    Parser,
     explicit_dests,
     notify,
+    resolve_command,
 )
-from floquet_breathers.integrators import IntegrationBlowUp, numba_cache, threads
-from floquet_breathers.io.lock import LockBusy, OutputLock
 
-#: Subcommand modules of this package; each defines ``register(subparsers)`` which adds
-#: its parser and sets ``func`` (called with the parsed namespace, returns an exit code).
+#: Commands of this package; ``<name>_args.py`` defines ``register(subparsers)``, which
+#: adds the command's parser and sets ``func`` to ``"<name>_cmd:<runner>"``: the runner,
+#: imported only after parsing (:func:`~.parser.resolve_command`), is called with the
+#: parsed namespace and returns an exit code.
 COMMAND_MODULES = [
     "params",
     "simulate",
@@ -74,7 +74,17 @@ class Terminated(KeyboardInterrupt):
     """SIGTERM, turned into an exception so that every ``finally`` runs."""
 
 
-def build_parser() -> argparse.ArgumentParser:
+def command_name(module: str) -> str:
+    """The command of a module of :data:`COMMAND_MODULES` (``stability_map``:
+    ``stability-map``)."""
+    return module.replace("_", "-")
+
+
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The parser of every command; with ``command``, the flags of that one only (the
+    others are bare names), so that parsing a command line imports the flag modules of
+    its own command alone (``params`` reads the lab defaults from the model, which loads
+    numpy); ``command=""`` declares no command's flags (for ``--version``)."""
     parser = Parser(
         prog="floquet-breathers",
         description="Floquet breathers in space-time modulated nonlinear lattices.",
@@ -82,12 +92,24 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name in COMMAND_MODULES:
-        module = importlib.import_module(f"floquet_breathers.cli.{name}_cmd")
-        module.register(subparsers)
+        if command is None or command_name(name) == command:
+            module = importlib.import_module(f"floquet_breathers.cli.{name}_args")
+            module.register(subparsers)
+        else:
+            subparsers.add_parser(command_name(name))
     for sub in subparsers.choices.values():  # one --threads flag, the same in every command
         add_threads_argument(sub)
     parser.set_defaults(commands=subparsers.choices)
     return parser
+
+
+def _named_command(argv: list[str]) -> str | None:
+    """The command whose flags parsing ``argv`` needs (:func:`build_parser`): the one it
+    names first, none for a bare ``--version``, every one otherwise (the top-level help
+    lists them all)."""
+    if argv and argv[0] in {command_name(name) for name in COMMAND_MODULES}:
+        return argv[0]
+    return "" if argv == ["--version"] else None
 
 
 def _missing_parents(path: Path) -> list[Path]:
@@ -119,6 +141,8 @@ class _Outputs:
                 check_figure_path(spec.flag, getattr(self.args, spec.dest))
 
     def lock(self) -> None:
+        from floquet_breathers.io.lock import OutputLock
+
         wait = bool(getattr(self.args, "wait_lock", False))
         command = "floquet-breathers " + " ".join(getattr(self.args, "argv", []))
         seen = set()
@@ -165,6 +189,8 @@ def _numerical_failure(exc: Exception) -> str | None:
     """The message of a numerical failure raised by numpy / scipy themselves (a
     LinAlgError such as "SVD did not converge", a check for non-finite input), or None
     for the library's own messages (which name the input and the fix)."""
+    import numpy as np
+
     if not (isinstance(exc, np.linalg.LinAlgError) or str(exc) in _RAW_NUMERICAL):
         return None
     return (f"the linear algebra of the solve failed ({exc}): its matrices hold non-finite "
@@ -178,7 +204,7 @@ def _on_sigterm(signum: int, frame: Any) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
-    parser = build_parser()
+    parser = build_parser(_named_command(argv))
     try:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # a bad flag (message printed) or --help / --version
@@ -188,6 +214,11 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     args.argv = argv
     args.explicit = explicit_dests(args.commands[args.command], argv)
+    # the numerics load only now, after parsing: --help and --version stay fast
+    from floquet_breathers.integrators import IntegrationBlowUp, numba_cache, threads
+    from floquet_breathers.io.lock import LockBusy
+
+    run = resolve_command(args.func)
     if numba_cache.NOTE:  # a read-only install: where the compiled kernels are kept
         notify(args, numba_cache.NOTE)
     outputs = _Outputs(args)
@@ -201,7 +232,7 @@ def main(argv: list[str] | None = None) -> int:
         apply_threads_argument(args)
         outputs.check()
         outputs.lock()
-        return int(args.func(args) or 0)
+        return int(run(args) or 0)
     except (CommandError, NumericalTrouble, ValueError, LockBusy, IntegrationBlowUp) as exc:
         numerical = _numerical_failure(exc)
         if numerical is not None:

@@ -1,16 +1,25 @@
 """Model flags: declared only by :func:`add_model_arguments` and turned into
 :class:`~floquet_breathers.model.LatticeParams` only by :func:`params_from_args` (which
 merges the parameters of a seed file; flags given explicitly win), and the checks of
-seeds and lattices that commands share."""
+seeds and lattices that commands share.
+
+A flag module (:mod:`.parser`): the model is imported only inside the functions that
+need it, so that ``--help`` loads no numerics.
+"""
 
 from __future__ import annotations
 
 import argparse
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import numpy as np
-
+from floquet_breathers.cli.choices import (
+    BOUNDARIES,
+    MODULATIONS,
+    PAPER_D0,
+    PAPER_D2,
+    PAPER_KAPPA,
+)
 from floquet_breathers.cli.numbers import (
     NONNEGATIVE,
     REAL,
@@ -22,15 +31,9 @@ from floquet_breathers.cli.parser import (
     given,
     notify,
 )
-from floquet_breathers.model.params import (
-    BOUNDARIES,
-    MODULATIONS,
-    PAPER_D0,
-    PAPER_D2,
-    PAPER_KAPPA,
-    LatticeParams,
-)
-from floquet_breathers.model.potentials import PotentialError, canonical_spec
+
+if TYPE_CHECKING:
+    from floquet_breathers.model.params import LatticeParams
 
 # -- model flags ------------------------------------------------------------------------------
 #: LatticeParams field -> argparse dest of its flag.
@@ -44,6 +47,8 @@ MODEL_FLAGS = {"N": "N", "kappa": "kappa", "d0": "d0", "d2": "d2", "Omega": "Ome
 def potential_spec(text: str) -> str:
     """argparse ``type=`` of ``--potential``: a named potential with its parameters, in
     canonical form (:func:`floquet_breathers.model.potentials.parse_potential`)."""
+    from floquet_breathers.model.potentials import PotentialError, canonical_spec
+
     try:
         return str(canonical_spec(text))
     except PotentialError as exc:
@@ -62,15 +67,15 @@ def add_model_arguments(parser: argparse.ArgumentParser, N: int = 16,
     The single place where model flags are declared (:func:`params_from_args` reads
     them).  ``Omega=None`` leaves out ``--Omega`` (breathers: Omega follows wb).
     """
-    group = parser.add_argument_group("model (scaled units; paper defaults)")
+    group = parser.add_argument_group("model (scaled units)")
     group.add_argument("--N", type=Number(3, integer=True), default=N,
                        help=f"number of sites, >= 3 (default {N})")
-    group.add_argument("--kappa", type=NONNEGATIVE, default=PAPER_KAPPA, help="coupling >= 0")
+    group.add_argument("--kappa", type=NONNEGATIVE, default=PAPER_KAPPA, help="coupling kappa >= 0")
     group.add_argument("--d0", type=Number(1.0, low_open=True), default=PAPER_D0,
                        help="scaled distance d0 > 1 (d1 = 1/d0^3 < omega0^2 = 1, else u = 0 "
                             "is unstable)")
     group.add_argument("--d2", type=NONNEGATIVE, default=PAPER_D2,
-                       help="AC depth of the magnetic force, >= 0")
+                       help="AC depth d2 >= 0 of the magnetic force")
     if Omega is not None:
         group.add_argument("--Omega", type=NONNEGATIVE, default=Omega,
                            help="modulation frequency >= 0")
@@ -79,13 +84,14 @@ def add_model_arguments(parser: argparse.ArgumentParser, N: int = 16,
     add_phase_arguments(group)
     group.add_argument("--potential", type=potential_spec, default="cantilever",
                        metavar="SPEC",
-                       help="on-site potential: cantilever (default), linear, "
+                       help="on-site potential: cantilever (the paper's), linear, "
                             "'phi4(beta=-0.1)', 'morse(D=0.5, b=1)', sine-gordon, "
                             "'poly(c2=1, c3=-0.3, c4=0.2)'")
     group.add_argument("--delta", type=NONNEGATIVE, default=None,
                        help="depth of the on-site modulation of the linearized equation "
                             "u'' = -(omega_lin^2 + delta cos(h n - Omega t + phi)) u; with the "
-                            "cantilever potential it sets d2 = delta d0^3")
+                            "cantilever potential it sets d2 = delta d0^3 (not given: the depth "
+                            "follows from --d2)")
     group.add_argument("--modulation", choices=list(MODULATIONS), default="auto",
                        help="where the on-site modulation acts: auto (the cantilever's "
                             "magnetic term, the whole potential otherwise), whole, harmonic")
@@ -110,6 +116,8 @@ def params_from_args(args: argparse.Namespace, base: LatticeParams | None = None
     which flags overrode the file.  ``overrides`` are set last (fields the command
     fixes itself, e.g. ``Omega`` of a breather).
     """
+    from floquet_breathers.model.params import LatticeParams
+
     fields: dict[str, Any] = {}
     taken, overridden = [], []
     for name, dest in MODEL_FLAGS.items():
@@ -171,6 +179,8 @@ def require_breathers(params: LatticeParams) -> None:
 
 def check_seed_state(flag: str, u0: Any, p0: Any, converged: bool | None) -> None:
     """Refuse a seed file whose breather did not converge, is not finite or is zero."""
+    import numpy as np
+
     if converged is not None and not bool(converged):
         raise CommandError(f"{flag}: holds a breather that did not converge; pass a converged "
                            "breather file")
