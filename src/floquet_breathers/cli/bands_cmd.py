@@ -25,8 +25,16 @@ from floquet_breathers.cli.common import (
     print_json,
     require_finite,
 )
-from floquet_breathers.model.params import PAPER_D0, PAPER_D2, PAPER_KAPPA
+from floquet_breathers.cli.dissipation_flags import add_damping_arguments, damping_of
+from floquet_breathers.model.params import (
+    PAPER_D0,
+    PAPER_D2,
+    PAPER_KAPPA,
+    LatticeParams,
+    ParameterError,
+)
 from floquet_breathers.spectral.bands import first_order_bands
+from floquet_breathers.spectral.damped_tongues import DampedTongues, damped_tongues
 from floquet_breathers.spectral.hill import (
     FloquetBlochBands,
     floquet_bloch_bands,
@@ -73,7 +81,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                     "replicas w = -m Omega + sqrt(w0^2 + 2 kappa (1 - cos(q + m h))) and the "
                     "exact Floquet-Bloch (Hill) bands with the weight |A_0|^2 each band has in "
                     "an XTDFT map and the growth rate where a parametric tongue makes it "
-                    "unstable.  Omega = 0 needs h = 2 pi j / L (static Bloch bands).")
+                    "unstable.  Omega = 0 needs h = 2 pi j / L (static Bloch bands).  With "
+                    "--damping (or --Q) the exact growth rates are |Im w| - gamma/2 "
+                    "(u = exp(-gamma t/2) v maps the damped chain to an undamped one with "
+                    "stiffness w0^2 - gamma^2/4) and, for h = 0, the tongues' damping "
+                    "thresholds are printed.")
     model = parser.add_argument_group("model (scaled units)")
     model.add_argument("--kappa", type=NONNEGATIVE, default=PAPER_KAPPA, help="coupling >= 0")
     model.add_argument("--delta", type=NONNEGATIVE, default=PAPER_D2 / PAPER_D0**3,
@@ -87,6 +99,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                        help="stiffness modulation of the bonds, kappa_b = kappa (1 + epsilon "
                             "cos(h (b + 1/2) - Omega t + phi)), 0 <= epsilon < 1 (exact bands)")
     add_phase_arguments(model)
+    add_damping_arguments(model)
+    model.add_argument("--tongues", type=Number(1, 20, integer=True), default=3,
+                       metavar="N", help="with damping: thresholds of tongues 1..N "
+                                         "(default 3)")
     grid = parser.add_argument_group("wave numbers and bands")
     grid.add_argument("--q", default=None, help="comma-separated wave numbers, e.g. 0,0.5,pi/2")
     grid.add_argument("--nq", type=Number(2, integer=True), default=101,
@@ -176,7 +192,36 @@ def band_records(q: np.ndarray, first_order: dict[int, dict[int, np.ndarray]] | 
     return records
 
 
+def _damping(args: argparse.Namespace) -> float:
+    """gamma of --damping / --Q, refused before any computing when out of range."""
+    gamma = damping_of(args, args.omega0)
+    flag = "--Q" if args.Q is not None else "--damping"
+    if gamma >= 2 * args.omega0:
+        raise CommandError(f"{flag}: gamma = {gamma:g} must be < 2 omega0 = {2 * args.omega0:g}"
+                           " (underdamped modes); give a smaller --damping or a larger --Q")
+    if gamma > 0 and args.theory == "first-order":
+        raise CommandError(f"{flag} needs the exact bands (the first-order replicas carry no "
+                           "damping): use --theory exact or both")
+    return gamma
+
+
+def _tongues(args: argparse.Namespace, q: np.ndarray, gamma: float) -> DampedTongues | None:
+    """Damping thresholds of tongues 1..--tongues on the q grid (h = 0 only)."""
+    if gamma == 0 or abs(math.remainder(args.h, 2 * math.pi)) > 1e-12:
+        return None
+    params = LatticeParams(N=3, kappa=args.kappa, omega0=args.omega0, potential="linear",
+                           delta=args.delta, coupling_epsilon=args.coupling_epsilon)
+    try:
+        return damped_tongues(params, orders=range(1, args.tongues + 1), gamma=gamma, q=q,
+                              depth_max=min(0.99 * args.omega0**2,
+                                            max(2 * args.delta, 8 * gamma * args.omega0,
+                                                0.05 * args.omega0**2)))
+    except ParameterError as exc:
+        raise CommandError(f"--damping: {exc}") from None
+
+
 def run_bands(args: argparse.Namespace) -> int:
+    gamma = _damping(args)
     if args.out is not None and args.theory == "first-order":
         raise CommandError("--out writes the exact bands: use --theory exact or both")
     q = _wavenumbers(args)
@@ -190,13 +235,15 @@ def run_bands(args: argparse.Namespace) -> int:
     if args.theory in ("exact", "both"):
         exact = floquet_bloch_bands(q, args.kappa, args.delta, args.Omega, args.h,
                                     n_harmonics=args.harmonics, omega0=args.omega0,
-                                    phi=args.phi, epsilon=args.coupling_epsilon)
+                                    phi=args.phi, epsilon=args.coupling_epsilon,
+                                    damping=gamma)
         require_finite("the exact bands", {"w": exact.quasi_frequencies,
                                            "weight": exact.visibility,
                                            "growth": exact.growth_rates},
                        "give --harmonics explicitly or a smaller --delta")
         if args.out is not None:
             exact.save(args.out)
+    tongues = _tongues(args, q, gamma) if exact is not None else None
     records = band_records(q, first, exact, args.orders, branches)
     files = {}
     if args.out is not None:
@@ -207,7 +254,8 @@ def run_bands(args: argparse.Namespace) -> int:
     if args.json:
         print_json({"parameters": _parameters(args), "exact": None if exact is None else {
             "method": exact.method, "n_harmonics": exact.n_harmonics, "status": exact.status,
-            "max_growth_rate": exact.max_growth_rate, "growth_tol": exact.growth_tol},
+            "max_growth_rate": exact.max_growth_rate, "growth_tol": exact.growth_tol,
+            "damping": exact.damping}, "tongues": _tongue_records(tongues),
             "records": records, "files": files})
         return 0
     if args.plot is None or args.table:
@@ -216,21 +264,51 @@ def run_bands(args: argparse.Namespace) -> int:
         _print_header(args, exact)
         notify(args, f"{len(records)} band records not printed (with --plot); add --table or "
                      "--json to see them")
+    _print_tongues(args, gamma, tongues)
     for name, path in files.items():
         print(f"  wrote {name}: {path}")
     return 0
 
 
+def _tongue_records(tongues: DampedTongues | None) -> list[dict[str, Any]] | None:
+    if tongues is None:
+        return None
+    return [{"order": int(n), "threshold_delta": None if math.isnan(d) else float(d),
+             "Omega": None if math.isnan(w) else float(w), "status": tongues.status}
+            for n, d, w in zip(tongues.orders, tongues.thresholds, tongues.threshold_Omega,
+                               strict=True)]
+
+
+def _print_tongues(args: argparse.Namespace, gamma: float, tongues: DampedTongues | None
+                   ) -> None:
+    if gamma == 0 or args.theory == "first-order":
+        return
+    if tongues is None:
+        print(f"# damped tongues: thresholds not computed for h = {args.h:g} (only a "
+              "modulation uniform in space decouples the modes; the growth rates above "
+              "include the damping)")
+        return
+    print(f"# damped tongues (gamma = {gamma:g}, status: {tongues.status}): the zero state "
+          "is unstable for delta above")
+    for n, d, w in zip(tongues.orders, tongues.thresholds, tongues.threshold_Omega,
+                       strict=True):
+        where = (f"delta_c = {d:.10g} at Omega = {w:.10g}" if math.isfinite(d) else
+                 f"none below delta = {tongues.depth_max:g}")
+        print(f"#   tongue {int(n)}: {where}")
+
+
 def _parameters(args: argparse.Namespace) -> dict[str, Any]:
     return {"kappa": args.kappa, "delta": args.delta, "Omega": args.Omega, "h": args.h,
             "omega0": args.omega0, "phi": args.phi, "epsilon": args.coupling_epsilon,
+            "damping": damping_of(args, args.omega0),
             "theory": args.theory,
             "orders": list(args.orders), "negative": args.negative}
 
 
 def _print_header(args: argparse.Namespace, exact: FloquetBlochBands | None) -> None:
     print(f"# bands: kappa={args.kappa:g} delta={args.delta:g} Omega={args.Omega:g} "
-          f"h={args.h:g} omega0={args.omega0:g} phi={args.phi:g}")
+          f"h={args.h:g} omega0={args.omega0:g} phi={args.phi:g}"
+          + (f" damping={exact.damping:g}" if exact is not None and exact.damping else ""))
     if exact is not None:
         print(f"# exact: {exact.method}, M={exact.n_harmonics}, status: {exact.status}; "
               f"max growth rate {exact.max_growth_rate:.3e} (resolution {exact.growth_tol:g})")
@@ -244,7 +322,7 @@ def _print_table(args: argparse.Namespace, exact: FloquetBlochBands | None,
     print(f"{'theory':<12}{'branch':>7}{'m':>4}{'q':>12}{'w':>16}{'weight':>12}{'growth':>12}")
     for r in records:
         weight = "-" if r["weight"] is None else f"{r['weight']:.3e}"
-        growth = f"{r['growth_rate']:.3e}" if r["growth_rate"] > 0 else "-"
+        growth = f"{r['growth_rate']:.3e}" if r["growth_rate"] != 0 else "-"
         print(f"{r['theory']:<12}{r['branch']:>+7d}{r['m']:>4d}{r['q']:>12.6f}"
               f"{r['w']:>16.10f}{weight:>12}{growth:>12}")
 

@@ -32,13 +32,7 @@ def add_arguments(parser: argparse.ArgumentParser, lab: bool = False) -> None:
     group = parser.add_argument_group(
         "damping and drive (u'' + gamma u' = F + A_n cos(omega_d t + psi_n))"
         + (" in lab units" if lab else ""))
-    rate = "[1/s] " if lab else ""
-    group.add_argument("--damping", type=NONNEGATIVE, default=0.0,
-                       help=f"viscous damping gamma >= 0 {rate}(default 0; not with --Q)")
-    group.add_argument("--Q", type=POSITIVE, default=None,
-                       help="quality factor Q > 0 instead of --damping: gamma = "
-                            + ("omega_00 / Q (the ringdown of an isolated cantilever)" if lab
-                               else "omega_lin / Q"))
+    add_damping_arguments(group, lab)
     group.add_argument("--drive-amplitude", type=REAL, default=0.0,
                        help=("amplitude of the support (base) acceleration [m/s^2]" if lab
                              else "additive drive amplitude A (default 0: no drive)"))
@@ -53,11 +47,28 @@ def add_arguments(parser: argparse.ArgumentParser, lab: bool = False) -> None:
                             "optionally phase phi_n (A_n = A w_n, psi_n = psi + phi_n)")
 
 
-def check(args: argparse.Namespace) -> None:
-    """Refuse what is inconsistent whatever the lattice (before any computing)."""
+def add_damping_arguments(group: Any, lab: bool = False) -> None:
+    """Declare ``--damping`` and ``--Q`` alone (commands without an additive drive)."""
+    rate = "[1/s] " if lab else ""
+    group.add_argument("--damping", type=NONNEGATIVE, default=0.0,
+                       help=f"viscous damping gamma >= 0 {rate}(default 0; not with --Q)")
+    group.add_argument("--Q", type=POSITIVE, default=None,
+                       help="quality factor Q > 0 instead of --damping: gamma = "
+                            + ("omega_00 / Q (the ringdown of an isolated cantilever)" if lab
+                               else "omega_lin / Q") + " (default: none)")
+
+
+def damping_of(args: argparse.Namespace, omega_lin: float) -> float:
+    """gamma of ``--damping`` or ``--Q`` (``omega_lin / Q``); refuses both at once."""
     if given(args, "damping") and given(args, "Q"):
         raise CommandError("--damping and --Q give the same quantity (gamma = omega_lin / Q); "
                            "give only one of them")
+    return omega_lin / args.Q if args.Q is not None else float(args.damping)
+
+
+def check(args: argparse.Namespace) -> None:
+    """Refuse what is inconsistent whatever the lattice (before any computing)."""
+    damping_of(args, 1.0)
     if args.drive_amplitude != 0 and args.drive_frequency == 0 and (
             given(args, "drive_amplitude") or given(args, "drive_frequency")):
         raise CommandError(f"--drive-frequency must be > 0 with --drive-amplitude "

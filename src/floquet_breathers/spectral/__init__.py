@@ -6,7 +6,10 @@
 * :mod:`.hill` - exact Floquet-Bloch bands of the Hill problem
   ``(w + m Omega)^2 A_m = [omega0^2 + 2 kappa (1 - cos(q + m h))] A_m
   + (delta/2)(A_{m+1} + A_{m-1})`` with visibilities ``|A_0|^2`` and parametric growth
-  rates (:func:`floquet_bloch_bands`, :class:`FloquetBlochBands`);
+  rates (:func:`floquet_bloch_bands`, :class:`FloquetBlochBands`), with a uniform damping
+  too (``u = exp(-gamma t/2) v``);
+* :mod:`.damped_tongues` - the damped zero state's tongue boundaries ``delta_c(Omega)``
+  and damping thresholds (:func:`~.damped_tongues.damped_tongues`);
 * :mod:`.space_modulation` - the static ``L``-band Bloch problem (``Omega = 0``,
   ``h = 2 pi j / L``) and the paper's degenerate perturbation theory (split points,
   ``a``, ``b(q)``);

@@ -56,6 +56,23 @@ is ``Re w mod Omega`` in ``[0, Omega)``.  The two modes labelled ``m = 0`` at ``
 per branch) are the ones a ring mode of wave number ``q`` contributes to the monodromy
 matrix (:meth:`FloquetBlochBands.floquet_multipliers`).
 
+Damping.  With a uniform viscous damping ``u'' + gamma u' = ...`` the substitution
+``u = exp(-gamma t / 2) v`` removes the first derivative exactly,
+
+.. math::
+
+    \\ddot v_n = -(\\omega_0^2 - \\gamma^2/4 + \\delta\\cos(h n - \\Omega t + \\phi)) v_n
+        + \\kappa \\,\\mathrm{Lap}\\, v_n ,
+
+the undamped problem with the on-site stiffness lowered by ``gamma^2/4`` (``D``, ``c`` and
+the bonds unchanged).  So the damped lattice's exponents are ``w - i gamma/2`` with ``w``
+the quasi-frequencies of that undamped problem (stored in ``frequencies``, labelled and
+weighted as above), its growth rates are ``|Im w| - gamma/2`` and its multipliers
+``exp(-i w T - gamma T/2)``.  This holds exactly for one damping at every site (a
+per-site damping does not factor out) and needs ``gamma < 2 omega0`` (every unmodulated
+mode underdamped, so the equivalent stiffness stays positive).  The tongue thresholds
+(the depth at which ``|Im w| = gamma/2``) are :mod:`floquet_breathers.spectral.damped_tongues`.
+
 ``Omega = 0``.  Harmonics ``m`` and ``m + L`` then coincide on the lattice
 (``h = 2 pi j / L``), the truncated Hill matrix would be degenerate, and the problem is
 the static ``L``-band Bloch problem of :mod:`floquet_breathers.spectral.space_modulation`,
@@ -134,6 +151,24 @@ def suggest_harmonics(delta: float, Omega: float, omega0: float = 1.0, kappa: fl
     return base + k
 
 
+def equivalent_frequency(omega0: float, damping: float) -> float:
+    """``sqrt(omega0^2 - gamma^2/4)``: the on-site frequency of the undamped problem that
+    ``u = exp(-gamma t/2) v`` maps the damped one to (module docstring).
+
+    Raises :class:`ParameterError` unless ``0 <= gamma < 2 omega0`` (underdamped).
+    """
+    if damping < 0:
+        raise ParameterError(f"damping must be >= 0 (gamma of u'' + gamma u'), got {damping}")
+    if damping >= 2 * omega0:
+        raise ParameterError(
+            f"damping = {damping:g} must be < 2 omega0 = {2 * omega0:g} (underdamped on-site "
+            "modes, where u = exp(-gamma t/2) v maps the damped lattice to an undamped one); "
+            "use a smaller damping")
+    if damping == 0:  # keep the undamped problem bit for bit
+        return omega0
+    return math.sqrt(omega0**2 - 0.25 * damping**2)
+
+
 def coupling_elements(k: np.ndarray, h: float, delta: float, kappa: float, epsilon: float
                       ) -> np.ndarray:
     """``c_{m, m+1} = delta/2 + 2 kappa epsilon sin(k/2) sin((k + h)/2)`` for wave numbers
@@ -202,6 +237,12 @@ class FloquetBlochBands(Displayed):
         ``"ok"`` or what is doubtful and what to try.
     phi : float
         Modulation phase (only the static solver depends on it).
+    epsilon : float
+        Stiffness modulation of the bonds.
+    damping : float
+        Uniform viscous damping ``gamma``; ``frequencies`` are those of the undamped
+        problem with stiffness ``omega0^2 - gamma^2/4`` (module docstring), the damped
+        exponents are :attr:`exponents`.
     """
 
     q: np.ndarray
@@ -219,6 +260,7 @@ class FloquetBlochBands(Displayed):
     status: str = "ok"
     phi: float = 0.0
     epsilon: float = 0.0
+    damping: float = 0.0
 
     def _display(self) -> tuple[list[tuple[str, Any]], list[tuple[str, Any]]]:
         fields: list[tuple[str, Any]] = [
@@ -226,9 +268,9 @@ class FloquetBlochBands(Displayed):
             ("kappa", number(self.kappa)), ("delta", number(self.delta)),
             ("Omega", number(self.Omega)), ("h", number(self.h)),
             ("max_growth", number(self.max_growth_rate, 3)), ("status", repr(self.status))]
-        rows = [("method", self.method), ("omega0, phi, epsilon",
+        rows = [("method", self.method), ("omega0, phi, epsilon, damping",
                                           f"{number(self.omega0)}, {number(self.phi)}, "
-                                          f"{number(self.epsilon)}"),
+                                          f"{number(self.epsilon)}, {number(self.damping)}"),
                 ("unstable (q, band) pairs", int(np.count_nonzero(self.unstable)))]
         return fields, rows
 
@@ -271,11 +313,23 @@ class FloquetBlochBands(Displayed):
         return np.mod(self.frequencies.real, self.Omega)
 
     @property
+    def exponents(self) -> np.ndarray:
+        """(nq, 2K) complex exponents ``w - i gamma/2`` of the damped lattice,
+        ``u ~ exp(-i (w - i gamma/2) t)`` (equal to ``frequencies`` without damping)."""
+        return self.frequencies - 0.5j * self.damping
+
+    @property
     def growth_rates(self) -> np.ndarray:
-        """(nq, 2K) ``|Im w|`` where above the resolution, else 0."""
+        """(nq, 2K) ``|Im w| - gamma/2``: ``|Im w|`` where above the resolution (else 0),
+        shifted by the damping (module docstring); > 0 means the mode grows.
+
+        Without damping a stable mode has rate 0; with damping every mode outside a
+        tongue decays at ``gamma/2``, and a tongue's pair grows at ``|Im w| - gamma/2``
+        (the rate of its faster member, as for both members without damping).
+        """
         im = np.abs(self.frequencies.imag)
         resolved = im > self.growth_tol * np.maximum(1.0, np.abs(self.frequencies))
-        return np.where(resolved, im, 0.0)
+        return np.where(resolved, im, 0.0) - 0.5 * self.damping
 
     @property
     def central(self) -> np.ndarray:
@@ -296,7 +350,8 @@ class FloquetBlochBands(Displayed):
 
     @property
     def max_growth_rate(self) -> float:
-        """Largest growth rate ``|Im w|`` of the central bands (0 when stable)."""
+        """Largest growth rate ``|Im w| - gamma/2`` of the central bands (``-gamma/2``
+        when no tongue is open; 0 without damping)."""
         return float(self.growth_rates[:, self.central].max())
 
     @property
@@ -331,7 +386,8 @@ class FloquetBlochBands(Displayed):
         return math.inf if self.Omega == 0 else 2 * math.pi / self.Omega
 
     def floquet_multipliers(self, period: float | None = None) -> np.ndarray:
-        """(nq, 2) ``exp(-i w T)`` of the two ``m = 0`` modes (branch +, branch -) at each q.
+        """(nq, 2) ``exp(-i w T - gamma T/2)`` of the two ``m = 0`` modes (branch +, branch -)
+        at each q.
 
         For a ring of ``N`` sites with ``h = 2 pi j / N`` and ``q = 2 pi k / N`` these are
         the eigenvalues of the monodromy matrix over ``T = 2 pi / Omega`` (default).
@@ -342,13 +398,13 @@ class FloquetBlochBands(Displayed):
             period = self.period
         period = real_number("period", period)
         w = np.stack([self.band(0, 1), self.band(0, -1)], axis=1)
-        return np.exp(-1j * w * period)
+        return np.exp(-1j * w * period - 0.5 * self.damping * period)
 
     # -- files -------------------------------------------------------------------------------
     def parameters(self) -> dict[str, Any]:
         return dict(kappa=self.kappa, delta=self.delta, Omega=self.Omega, h=self.h,
                     omega0=self.omega0, n_harmonics=self.n_harmonics, phi=self.phi,
-                    epsilon=self.epsilon)
+                    epsilon=self.epsilon, damping=self.damping)
 
     def save(self, path: str | os.PathLike[str]) -> Path:
         """Write to an HDF5 result file (kind ``FloquetBlochBands``)."""
@@ -368,7 +424,8 @@ class FloquetBlochBands(Displayed):
                    omega0=float(params["omega0"]), n_harmonics=int(params["n_harmonics"]),
                    method=str(attrs["method"]), growth_tol=float(attrs["growth_tol"]),
                    status=str(attrs["status"]), phi=float(params.get("phi", 0.0)),
-                   epsilon=float(params.get("epsilon", 0.0)))
+                   epsilon=float(params.get("epsilon", 0.0)),
+                   damping=float(params.get("damping", 0.0)))
 
 
 def _split_and_label(w: np.ndarray, amplitudes: np.ndarray, shift: np.ndarray,
@@ -406,7 +463,8 @@ def _split_and_label(w: np.ndarray, amplitudes: np.ndarray, shift: np.ndarray,
 def floquet_bloch_bands(q: ArrayLike, kappa: float, delta: float, Omega: float, h: float,
                         n_harmonics: int | None = None, omega0: float = 1.0,
                         growth_tol: float = DEFAULT_GROWTH_TOL,
-                        phi: float = 0.0, epsilon: float = 0.0) -> FloquetBlochBands:
+                        phi: float = 0.0, epsilon: float = 0.0, damping: float = 0.0
+                        ) -> FloquetBlochBands:
     """Exact Floquet-Bloch bands ``w(q)`` of the modulated linear chain (module docstring).
 
     Parameters
@@ -433,6 +491,9 @@ def floquet_bloch_bands(q: ArrayLike, kappa: float, delta: float, Omega: float, 
         the sites sit on a static modulating wave for ``Omega = 0``.
     epsilon : float
         Stiffness modulation of the bonds, ``0 <= epsilon < 1``.
+    damping : float
+        Uniform viscous damping ``0 <= gamma < 2 omega0`` of ``u'' + gamma u'``; solved
+        exactly through ``u = exp(-gamma t/2) v`` (module docstring).
 
     Returns
     -------
@@ -447,6 +508,8 @@ def floquet_bloch_bands(q: ArrayLike, kappa: float, delta: float, Omega: float, 
     epsilon = real_number("epsilon", epsilon)
     if not 0 <= epsilon < 1:
         raise ParameterError(f"epsilon must be in [0, 1) so the bonds stay stiff, got {epsilon}")
+    damping = real_number("damping", damping)
+    stiffness0 = equivalent_frequency(omega0, damping)
     if n_harmonics is not None:
         if isinstance(n_harmonics, bool) or not float(n_harmonics).is_integer() \
                 or n_harmonics < 1:
@@ -454,17 +517,25 @@ def floquet_bloch_bands(q: ArrayLike, kappa: float, delta: float, Omega: float, 
                 f"n_harmonics must be an integer M >= 1 (harmonics |m| <= M), got {n_harmonics!r}")
         n_harmonics = int(n_harmonics)
     if Omega == 0:
-        return _static_bands(q, kappa, delta, h, omega0, growth_tol, phi, epsilon)
+        if damping > 0 and delta >= stiffness0**2:
+            raise ParameterError(
+                f"Omega = 0 with damping {damping:g}: delta = {delta:g} must be < omega0^2 - "
+                f"gamma^2/4 = {stiffness0**2:.6g} (an overdamped static well); use a smaller "
+                "delta or damping")
+        result = _static_bands(q, kappa, delta, h, stiffness0, growth_tol, phi, epsilon)
+        return FloquetBlochBands(**{**result.__dict__, "omega0": omega0, "damping": damping})
     if n_harmonics is None:
-        n_harmonics = suggest_harmonics(delta, Omega, omega0, kappa, epsilon=epsilon)
-    stiffness, shift = hill_matrices(q, kappa, delta, Omega, h, n_harmonics, omega0, epsilon)
+        n_harmonics = suggest_harmonics(delta, Omega, stiffness0, kappa, epsilon=epsilon)
+    stiffness, shift = hill_matrices(q, kappa, delta, Omega, h, n_harmonics, stiffness0,
+                                     epsilon)
     w, vectors = np.linalg.eig(companion_matrix(stiffness, shift))
     size = shift.size
     w_sorted, weights, clean = _split_and_label(w, vectors[:, :size, :], shift, growth_tol)
     result = FloquetBlochBands(q=q, harmonics=np.arange(-n_harmonics, n_harmonics + 1),
                                frequencies=w_sorted, weights=weights, kappa=kappa, delta=delta,
                                Omega=Omega, h=h, omega0=omega0, n_harmonics=n_harmonics,
-                               method="hill", growth_tol=growth_tol, phi=phi, epsilon=epsilon)
+                               method="hill", growth_tol=growth_tol, phi=phi, epsilon=epsilon,
+                               damping=damping)
     return _with_status(result, clean)
 
 
