@@ -3,9 +3,11 @@
 Site-steps per second of :func:`floquet_breathers.integrators.evolve` on the paper's
 lattice (modulated cantilever chain) at each N, for the Hamiltonian lattice (the
 baseline), the damped one (``gamma = 0.01``: the exact damping flow in every drift) and
-the damped, driven one (``+ A cos(omega_d t)`` in every kick).  The machine may be loaded
-by other work, so the three are timed interleaved, several repeats each, and the median of
-the per-repeat ratios is reported (target: damped >= 0.9 of the Hamiltonian kernel).
+the damped, driven one (``+ A cos(omega_d t)`` in every kick) and the damped, chirped one
+(the drive's phase the integral of a swept ``omega(t)``, ``simulate --chirp``).  The
+machine may be loaded by other work, so the four are timed interleaved, several repeats
+each, and the median of the per-repeat ratios is reported (target: damped >= 0.9 of the
+Hamiltonian kernel).
 
 Run: ``.venv/bin/python benchmarks/bench_damped.py [--json] [--repeats R]``
 (about half a minute).
@@ -31,7 +33,10 @@ def lattices(n: int) -> dict[str, LatticeParams]:
     return {"hamiltonian": LatticeParams(**base),
             "damped": LatticeParams(**base, damping=0.01),
             "damped_driven": LatticeParams(**base, damping=0.01, drive_amplitude=0.01,
-                                           drive_frequency=0.95)}
+                                           drive_frequency=0.95),
+            "damped_chirped": LatticeParams(**base, damping=0.01, drive_amplitude=0.01,
+                                            drive_frequency=0.95,
+                                            drive_chirp=(0.95, 1.05, 1e-4, 0.0, 1.0))}
 
 
 def timed(params: LatticeParams, u0: np.ndarray, steps: int) -> float:
@@ -54,7 +59,7 @@ def measure(n: int, repeats: int) -> dict:
             rates[name].append(timed(params, u0, steps))
     base = np.array(rates["hamiltonian"])
     out = {"N": n, "hamiltonian_site_steps_per_s": float(np.median(base))}
-    for name in ("damped", "damped_driven"):
+    for name in ("damped", "damped_driven", "damped_chirped"):
         out[f"{name}_ratio"] = float(np.median(np.array(rates[name]) / base))
     return out
 
@@ -68,10 +73,12 @@ def main() -> None:
     if args.json:
         print(json.dumps(rows, indent=2))
         return
-    print(f"{'N':>6s} {'Hamiltonian [site-steps/s]':>28s} {'damped':>8s} {'+ drive':>8s}")
+    print(f"{'N':>6s} {'Hamiltonian [site-steps/s]':>28s} {'damped':>8s} {'+ drive':>8s} "
+          f"{'+ chirp':>8s}")
     for row in rows:
         print(f"{row['N']:6d} {row['hamiltonian_site_steps_per_s']:28.3g} "
-              f"{row['damped_ratio']:8.3f} {row['damped_driven_ratio']:8.3f}")
+              f"{row['damped_ratio']:8.3f} {row['damped_driven_ratio']:8.3f} "
+              f"{row['damped_chirped_ratio']:8.3f}")
     print("(median of per-repeat ratios to the Hamiltonian kernel; target damped >= 0.9)")
 
 

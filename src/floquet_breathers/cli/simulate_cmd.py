@@ -12,6 +12,7 @@ from floquet_breathers.cli import dissipation_flags
 from floquet_breathers.cli.common import (
     NONNEGATIVE,
     POSITIVE,
+    REAL,
     SEED,
     CommandError,
     NumericalTrouble,
@@ -49,8 +50,9 @@ from floquet_breathers.integrators import (
     integrate,
 )
 from floquet_breathers.io import ResultFileError, read_result
+from floquet_breathers.model.chirp import sweep_duration
 from floquet_breathers.model.energy import hamiltonian
-from floquet_breathers.model.params import LatticeParams
+from floquet_breathers.model.params import LatticeParams, ParameterError
 from floquet_breathers.thermal.initial import InitialStateError, load_breather_state
 
 INIT_CHOICES = ("random-positions", "random-velocities", "zero")
@@ -69,6 +71,16 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                     "in --out with the status.")
     add_model_arguments(parser, N=128, Omega=0.0)
     dissipation_flags.add_arguments(parser)
+    chirp = parser.add_argument_group(
+        "chirped drive (a linear sweep of omega_d; the phase is the exact integral of "
+        "omega(t))")
+    chirp.add_argument("--chirp", type=parse_chirp, default=None, metavar="START:END:RATE",
+                       help="sweep the drive frequency from START to END at |d omega/dt| = "
+                            "RATE from the run's start, then hold END (default: none; needs "
+                            "--drive-amplitude, replaces --drive-frequency)")
+    chirp.add_argument("--sweep", choices=SWEEPS, default="once",
+                       help="once: START -> END; return: START -> END -> START at the same "
+                            "rate, the up and down sweep of a hysteresis loop (default once)")
     run = parser.add_argument_group("run")
     run.add_argument("--init", default="random-positions",
                      help=f"initial state: one of {', '.join(INIT_CHOICES)}, or an HDF5 / .npz "
@@ -94,6 +106,49 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     add_lock_arguments(parser)
     add_quiet_arguments(parser)
     parser.set_defaults(func=run_simulate)
+
+
+#: Shapes of a chirp: one sweep, or there and back.
+SWEEPS = ("once", "return")
+
+
+def parse_chirp(text: str) -> tuple[float, float, float]:
+    """``START:END:RATE`` of ``--chirp``: frequencies > 0 that differ and a rate > 0."""
+    fix = ("--chirp: give START:END:RATE with frequencies START != END > 0 and a sweep rate "
+           "RATE > 0, e.g. 0.9:1.1:1e-4")
+    parts = text.split(":")
+    try:
+        start, end, rate = (REAL(x) for x in parts) if len(parts) == 3 else (0, 0, 0)
+    except argparse.ArgumentTypeError:
+        raise argparse.ArgumentTypeError(f"{text!r}: {fix}") from None
+    if not (start > 0 and end > 0 and start != end and rate > 0):
+        raise argparse.ArgumentTypeError(f"{text!r}: {fix}")
+    return float(start), float(end), float(rate)
+
+
+def apply_chirp(args: argparse.Namespace, params: LatticeParams, base: LatticeParams | None,
+                t_start: float) -> LatticeParams:
+    """``params`` with the chirp of ``--chirp``/``--sweep`` starting at ``t_start`` (the
+    run's start); without ``--chirp`` the chirp of ``base`` (a resumed run or an ``--init``
+    run file) is kept.  Refuses an inconsistent set before any computing."""
+    if args.chirp is None:
+        if given(args, "sweep"):
+            raise CommandError("--sweep shapes a --chirp: give --chirp START:END:RATE too")
+        chirp = base.drive_chirp if base is not None else None
+        if chirp is None or not params.is_driven:
+            return params.with_(drive_chirp=None) if params.drive_chirp else params
+        return params.with_(drive_frequency=chirp[0], drive_chirp=chirp)
+    if params.drive_amplitude == 0:
+        raise CommandError("--chirp sweeps the additive drive: give --drive-amplitude A != 0")
+    start, end, rate = args.chirp
+    back = 1.0 if args.sweep == "return" else 0.0
+    if base is not None and base.drive_chirp is not None and base.drive_chirp[:3] == (
+            start, end, rate) and base.drive_chirp[4] == back:
+        t_start = base.drive_chirp[3]  # the same chirp resumed: keep its start
+    try:
+        return params.with_(drive_frequency=start, drive_chirp=(start, end, rate, t_start, back))
+    except ParameterError as exc:
+        raise CommandError(f"--chirp: {exc}") from None
 
 
 @dataclasses.dataclass(frozen=True)
@@ -199,6 +254,11 @@ def cut_at_blow_up(run: Trajectory) -> Trajectory:
 
 
 def run_simulate(args: argparse.Namespace) -> int:
+    if args.chirp is not None:  # before the drive flags are checked: START is omega_d
+        if given(args, "drive_frequency"):
+            raise CommandError("--chirp START:END:RATE sets the drive frequency (START before "
+                               "the sweep); drop --drive-frequency")
+        args.drive_frequency = args.chirp[0]
     checkpoint = resumed_arguments(args) if args.resume else None
     state = None
     if checkpoint is None and args.init not in INIT_CHOICES:
@@ -207,6 +267,7 @@ def run_simulate(args: argparse.Namespace) -> int:
     if checkpoint is not None:
         params = params_from_args(args, base=checkpoint.params, source=f"--resume {args.out}")
         params = dissipation_flags.apply(args, params, base=checkpoint.params)
+        params = apply_chirp(args, params, checkpoint.params, checkpoint.t0)
         if params != checkpoint.params:
             raise CommandError(f"--resume: {args.out} holds another lattice than the flags give "
                                "(N, kappa, ...); resume with the same model flags or none")
@@ -214,6 +275,15 @@ def run_simulate(args: argparse.Namespace) -> int:
         base = state.params if state else None
         params = dissipation_flags.apply(args, params_from_args(args, base=base, source=source),
                                          base=base)
+        params = apply_chirp(args, params, base, state.t0 if state is not None else 0.0)
+    if params.is_chirped:
+        ends = params.drive_chirp[3] + sweep_duration(*params.drive_chirp[:3],
+                                                      params.drive_chirp[4])
+        t_end = (checkpoint.t0 if checkpoint is not None else
+                 state.t0 if state is not None else 0.0) + args.t_final
+        if t_end < ends:
+            warn(f"--t-final {args.t_final:g}: the run ends at t = {t_end:g}, before the "
+                 f"sweep does (t = {ends:g}); give a longer --t-final for the whole sweep")
     if state is not None and given(args, "amplitude"):
         warn("--amplitude has no effect with a state read from --init")
     check_stream_arguments(args, params)
@@ -326,12 +396,22 @@ def _plot(args: argparse.Namespace, params: LatticeParams, times: np.ndarray,
           energies: np.ndarray) -> None:
     import matplotlib.pyplot as plt
 
+    from floquet_breathers.plotting.chirp import plot_chirp_run
     from floquet_breathers.plotting.thermal import plot_energy_density
 
-    fig, ax = plt.subplots(figsize=(6.4, 4.2), constrained_layout=True)
-    plot_energy_density(ax, times, energies)
-    ax.set_title(f"N={params.N}, kappa={params.kappa:g}, delta={params.modulation_depth:.4g}, "
-                 f"Omega={params.Omega:g}, h={params.h:g} ({params.potential})", fontsize=9)
+    title = (f"N={params.N}, kappa={params.kappa:g}, delta={params.modulation_depth:.4g}, "
+             f"Omega={params.Omega:g}, h={params.h:g} ({params.potential})")
+    if params.is_chirped:  # the drive frequency above the energy density
+        start, end, rate, _, back = params.drive_chirp
+        fig = plot_chirp_run(times, energies, params.drive_phase_at(times)[1],
+                             title=f"{title}\nchirp {start:g} -> {end:g}"
+                                   f"{f' -> {start:g}' if back else ''} at rate {rate:g}, "
+                                   f"A={params.drive_amplitude:g}, "
+                                   f"gamma={float(params.gamma.max()):g}")
+    else:
+        fig, ax = plt.subplots(figsize=(6.4, 4.2), constrained_layout=True)
+        plot_energy_density(ax, times, energies)
+        ax.set_title(title, fontsize=9)
     args.plot.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(args.plot, dpi=120)
     plt.close(fig)

@@ -13,7 +13,11 @@ The lattice (:mod:`floquet_breathers.model.params`) is data for one set of kerne
 * ends: ``boundary`` 0 periodic, 1 free, 2 fixed (module constants below);
 * damping ``gamma_n`` (``gamma``, empty for none) and the additive drive
   ``A_n cos(omega_d t + psi_n)`` (``drive_cos = A_n cos psi_n``,
-  ``drive_sin = A_n sin psi_n``, empty for none; ``omega_d``).
+  ``drive_sin = A_n sin psi_n``, empty for none; ``omega_d``), with an optional linear
+  sweep of its frequency (``chirp``, empty for none; the phase ``theta(t)`` of
+  :func:`floquet_breathers.model.chirp.chirp_phase` replaces ``omega_d t`` and
+  ``omega(t)`` the ``omega_d`` of ``dV_d/dt``; state kernels only: a chirped drive has no
+  period, so no tangent map is asked of it).
 
 The damped, driven lattice ``u'' + gamma u' = F(u, t) + D(t)`` splits into a kick by
 ``F + D`` (the drive is the potential ``V_d = -D(t) . u``, so the kick stays exact and
@@ -59,6 +63,7 @@ from numba.core.dispatcher import Dispatcher
 from numba.core.errors import NumbaExperimentalFeatureWarning
 
 from floquet_breathers.integrators import numba_cache
+from floquet_breathers.model.chirp import chirp_phase
 from floquet_breathers.model.potentials import (
     KIND_CANTILEVER,
     KIND_MORSE,
@@ -84,7 +89,19 @@ BOUNDARY_CODES = {"periodic": PERIODIC, "free": FREE, "fixed": FIXED}
 MODEL_FIELDS = ("kind", "coef", "a", "c", "b0", "b1", "omega", "cos_alpha", "sin_alpha",
                 "kappa", "eps", "alpha3", "beta4", "boundary", "cos_beta", "sin_beta",
                 "user_value", "user_slope", "user_curvature", "gamma", "drive_cos", "drive_sin",
-                "omega_d")
+                "omega_d", "chirp")
+
+
+#: The chirp's phase integral, inlined into the kernels (one implementation with the model's).
+_chirp_phase = njit(cache=KERNEL_CACHE, inline="always")(chirp_phase)
+
+
+@njit(cache=KERNEL_CACHE, inline="always")
+def drive_phase(t, omega_d, chirp):
+    """``(theta(t), omega(t))`` of the drive: ``(omega_d t, omega_d)`` or the chirp's."""
+    if chirp.shape[0] == 0:
+        return omega_d * t, omega_d
+    return _chirp_phase(t, chirp[0], chirp[1], chirp[2], chirp[3], chirp[4])
 
 
 @cfunc("float64(float64)", cache=KERNEL_CACHE)
@@ -340,7 +357,7 @@ def _evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt, n_st
     """
     (kind, coef, a, c, b0, b1, omega, cos_alpha, sin_alpha, kappa, eps, alpha3, beta4,
      boundary, cos_beta, sin_beta, user_value, user_slope, user_curvature, gamma, drive_cos,
-     drive_sin, omega_d) = model
+     drive_sin, omega_d, chirp) = model
     user = (user_value, user_slope, user_curvature)
     n_sites = u.shape[0]
     m = du.shape[1]
@@ -383,13 +400,15 @@ def _evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt, n_st
             s_om = 0.0
             c_d = 1.0
             s_d = 0.0
+            omega_now = omega_d
             if w != 0.0:
                 t = t0 + (first_step + k + stage_time[i]) * dt
                 c_om = math.cos(omega * t)
                 s_om = math.sin(omega * t)
                 if driven:
-                    c_d = math.cos(omega_d * t)
-                    s_d = math.sin(omega_d * t)
+                    theta_d, omega_now = drive_phase(t, omega_d, chirp)
+                    c_d = math.cos(theta_d)
+                    s_d = math.sin(theta_d)
             wk = w * dt
             wd = drift[i] * dt
             if m == 0 and (w != 0.0 or wd != 0.0):  # the state alone, block by block
@@ -510,7 +529,7 @@ def _evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt, n_st
                         drive_total = 0.0
                         for b in range(n_blocks):
                             drive_total += block_drive[b]
-                        energy[0] -= wk * omega_d * drive_total
+                        energy[0] -= wk * omega_now * drive_total
                 if wd != 0.0 and damped:
                     loss_total = 0.0
                     for b in range(n_blocks):
@@ -722,7 +741,7 @@ def _sample_energies(u, p, times, model, local, want_local):
     """
     (kind, coef, a, c, b0, b1, omega, cos_alpha, sin_alpha, kappa, eps, alpha3, beta4,
      boundary, cos_beta, sin_beta, user_value, user_slope, user_curvature, gamma, drive_cos,
-     drive_sin, omega_d) = model
+     drive_sin, omega_d, chirp) = model
     driven = drive_cos.shape[0] > 0
     n_samples = u.shape[0]
     n_sites = u.shape[1]
@@ -730,8 +749,9 @@ def _sample_energies(u, p, times, model, local, want_local):
     for s in prange(n_samples):
         c_om = math.cos(omega * times[s])
         s_om = math.sin(omega * times[s])
-        c_d = math.cos(omega_d * times[s]) if driven else 1.0
-        s_d = math.sin(omega_d * times[s]) if driven else 0.0
+        theta_d = drive_phase(times[s], omega_d, chirp)[0] if driven else 0.0
+        c_d = math.cos(theta_d) if driven else 1.0
+        s_d = math.sin(theta_d) if driven else 0.0
         row = u[s]
         acc = 0.0
         lost = 0.0
@@ -795,7 +815,7 @@ def record_curvatures(u, p, energy, t0, dt, n_steps, kick, drift, stage_time, fs
     tables, the model tuple), not option objects.
     """
     (kind, coef, a, c, b0, b1, omega, cos_alpha, sin_alpha, kappa, eps, alpha3, beta4,
-     boundary, cos_beta, sin_beta, user_value, user_slope, user_curvature, _, _, _, _) = model
+     boundary, cos_beta, sin_beta, user_value, user_slope, user_curvature, _, _, _, _, _) = model
     user = (user_value, user_slope, user_curvature)
     n_sites = u.shape[0]
     row = 0

@@ -48,15 +48,18 @@ def kernel_model(params: LatticeParams) -> tuple:
 
 
 def dissipation_fields(params: LatticeParams) -> tuple:
-    """``(gamma, drive_cos, drive_sin, omega_d)`` of the ``model`` tuple: the damping per
-    site and ``A_n cos psi_n``, ``A_n sin psi_n`` of the drive, empty arrays for an
-    undamped or undriven lattice (the kernels then skip the terms)."""
+    """``(gamma, drive_cos, drive_sin, omega_d, chirp)`` of the ``model`` tuple: the damping
+    per site, ``A_n cos psi_n``, ``A_n sin psi_n`` of the drive and its chirp
+    (:mod:`floquet_breathers.model.chirp`), empty arrays for an undamped, undriven or
+    unchirped lattice (the kernels then skip the terms)."""
     empty = np.empty(0)
     gamma = params.gamma if params.is_damped else empty
     if not params.is_driven:
-        return gamma, empty, empty, 0.0
+        return gamma, empty, empty, 0.0, empty
     amplitude, psi = params.drive_amplitudes, params.drive_site_phases
-    return gamma, amplitude * np.cos(psi), amplitude * np.sin(psi), float(params.drive_frequency)
+    chirp = np.asarray(params.drive_chirp, dtype=np.float64) if params.is_chirped else empty
+    return (gamma, amplitude * np.cos(psi), amplitude * np.sin(psi),
+            float(params.drive_frequency), chirp)
 
 
 def energy_scale(params: LatticeParams, k0: float, hamiltonian, energy_momentum) -> float:

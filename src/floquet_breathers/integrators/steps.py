@@ -64,10 +64,11 @@ def required_steps(params: LatticeParams, duration: float, dt_max: float
             needed, why = per_mod, (f"{MIN_STEPS_PER_PERIOD} steps per modulation period "
                                     f"2 pi/Omega = {params.modulation_period:.3g}")
     if params.is_driven:
-        per_drive = MIN_STEPS_PER_PERIOD * duration * params.drive_frequency / (2 * math.pi)
+        fastest_drive = params.max_drive_frequency  # a chirp's larger end
+        per_drive = MIN_STEPS_PER_PERIOD * duration * fastest_drive / (2 * math.pi)
         if per_drive > needed:
             needed, why = per_drive, (f"{MIN_STEPS_PER_PERIOD} steps per drive period "
-                                      f"2 pi/omega_d = {2 * math.pi / params.drive_frequency:.3g}")
+                                      f"2 pi/omega_d = {2 * math.pi / fastest_drive:.3g}")
     fastest = 2 * math.pi / highest_frequency(params)
     per_mode = MIN_STEPS_PER_PERIOD * duration / fastest
     if per_mode > needed:

@@ -108,6 +108,8 @@ class TrajectoryWriter:
             series[DATASETS[key]] = (Series((width,), ("site",)) if key in ("u", "p", "e")
                                      else Series())
         series.update({name: Series() for name in self.observables})
+        if params.is_chirped:  # the swept drive frequency omega(t) at every sample
+            series["drive_frequency"] = Series()
         series.update(extra_series or {})
         self.series = series
         self.kind = kind
@@ -199,6 +201,8 @@ class TrajectoryWriter:
         for name, function in self.observables.items():
             assert energies is not None
             rows[name] = np.asarray(function(energies), dtype=float)
+        if self.params.is_chirped:
+            rows["drive_frequency"] = self.params.drive_phase_at(block.times)[1]
         self.writer.append(rows)
         self.state = state
         self.last_time = float(block.times[-1])

@@ -19,7 +19,7 @@ from floquet_breathers.integrators.state import Compiled, checked_state
 from floquet_breathers.integrators.steps import check_steps
 from floquet_breathers.integrators.threads import apply as apply_threads
 from floquet_breathers.integrators.threads import threads_for
-from floquet_breathers.model.params import LatticeParams
+from floquet_breathers.model.params import LatticeParams, ParameterError
 
 
 def propagate_tangent(params: LatticeParams, u0, p0, t0: float, duration: float, n_steps: int,
@@ -34,6 +34,9 @@ def propagate_tangent(params: LatticeParams, u0, p0, t0: float, duration: float,
     per thread.
     """
     check_steps(duration, n_steps)
+    if params.is_chirped:
+        raise ParameterError("a chirped drive (drive_chirp) has no period and no tangent map "
+                             "here; it is for time integration (simulate) only")
     u, p = checked_state(params, u0, p0)
     n = params.N
     dim = 2 * n + 2 if extended else 2 * n

@@ -73,6 +73,13 @@ class Trajectory(Displayed):
         scale = energy_scale(self.params, k[0], self.hamiltonian, self.energy_momentum)
         return float(np.max(np.abs(k - k[0])) / scale)
 
+    def drive_frequency(self) -> np.ndarray:
+        """(S,) the drive frequency ``omega(t)`` at the samples (a chirp's sweep; constant
+        otherwise, 0 without a drive)."""
+        if not self.params.is_driven:
+            return np.zeros(self.times.shape)
+        return self.params.drive_phase_at(self.times)[1]
+
     def local_energies(self) -> np.ndarray:
         """e_n(t) at the samples, shape (S, N)."""
         return sampled_local_energies(self.params, self.times, self.u, self.p)[0]
@@ -100,7 +107,9 @@ class Trajectory(Displayed):
             path, KIND,
             arrays={"times": self.times, "u": self.u, "p": self.p,
                     "local_energies": self.local_energies(), "H": self.hamiltonian,
-                    "K": self.conserved, "E": self.energy_momentum},
+                    "K": self.conserved, "E": self.energy_momentum,
+                    **({"drive_frequency": self.drive_frequency()}
+                       if self.params.is_chirped else {})},
             parameters=self.params.to_dict(),
             extra_attrs={**{f"run_{k}": v for k, v in run.items()},
                          **{f"meta_{k}": v for k, v in self.metadata.items()}},

@@ -265,10 +265,11 @@ def hamiltonian_time_derivative(params: LatticeParams, u: ArrayLike, t: ArrayLik
     its ``-u_n dD_n/dt``)."""
     if params.is_driven:
         u = np.asarray(u, dtype=float)
-        t_sites = np.asarray(t, dtype=float)[..., None]
-        drive_rate = (params.drive_frequency * params.drive_amplitudes * u * np.sin(
-            params.drive_frequency * t_sites + params.drive_site_phases)).sum(axis=-1)
-        return hamiltonian_time_derivative(params.with_(drive_amplitude=0.0), u, t) + drive_rate
+        theta, omega_d = params.drive_phase_at(t)  # omega_d t, or a chirp's phase
+        drive_rate = (omega_d[..., None] * params.drive_amplitudes * u * np.sin(
+            theta[..., None] + params.drive_site_phases)).sum(axis=-1)
+        undriven = params.with_(drive_amplitude=0.0, drive_chirp=None)
+        return hamiltonian_time_derivative(undriven, u, t) + drive_rate
     _, c, _, b1 = params.onsite_coefficients
     u = np.asarray(u, dtype=float)
     sin_theta = np.sin(modulation_phase(params, t))

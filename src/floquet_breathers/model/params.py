@@ -62,6 +62,7 @@ from typing import Any
 
 import numpy as np
 
+from floquet_breathers.model.chirp import CHIRP_FIELDS, chirp_phase
 from floquet_breathers.model.potentials import (
     Potential,
     PotentialError,
@@ -199,6 +200,10 @@ class LatticeParams:
         ``psi_n = psi + phi_n`` from ``drive_weights`` and ``drive_phases``).
     drive_weights, drive_phases : tuple of float or None
         Per-site ``w_n`` and ``phi_n`` of the custom profile (None: 1 and 0).
+    drive_chirp : tuple of float or None
+        A linear sweep of the drive frequency ``(omega_start, omega_end, rate, t_start,
+        back)`` (:mod:`floquet_breathers.model.chirp`); ``drive_frequency`` must equal
+        ``omega_start``.  A chirped drive has no period: only for time integration.
     """
 
     N: int = 16
@@ -224,6 +229,7 @@ class LatticeParams:
     drive_profile: str = "uniform"
     drive_weights: tuple[float, ...] | None = None
     drive_phases: tuple[float, ...] | None = None
+    drive_chirp: tuple[float, ...] | None = None
 
     def __post_init__(self) -> None:
         # any integer type (numpy's too: N read back from a file is np.int64)
@@ -318,6 +324,30 @@ class LatticeParams:
                          f"{name} belongs to drive_profile='custom', not "
                          f"{self.drive_profile!r}")
                 object.__setattr__(self, name, _finite_sites(name, values, self.N))
+        if self.drive_chirp is not None:
+            self._check_chirp()
+
+    def _check_chirp(self) -> None:
+        try:
+            values = tuple(_finite("drive_chirp", v) for v in self.drive_chirp)
+        except TypeError as exc:
+            raise ParameterError(f"drive_chirp must be {len(CHIRP_FIELDS)} numbers "
+                                 f"{CHIRP_FIELDS}, got {self.drive_chirp!r}") from exc
+        _require(len(values) == len(CHIRP_FIELDS),
+                 f"drive_chirp must be {len(CHIRP_FIELDS)} numbers {CHIRP_FIELDS}, got "
+                 f"{len(values)}")
+        start, end, rate, _, back = values
+        _require(start > 0 and end > 0 and start != end,
+                 f"drive_chirp: omega_start and omega_end must be > 0 and differ, got {start:g}"
+                 f" and {end:g}")
+        _require(rate > 0, f"drive_chirp: rate |d omega/dt| must be > 0, got {rate:g}")
+        _require(back in (0.0, 1.0), f"drive_chirp: back must be 0 or 1, got {back:g}")
+        _require(self.drive_amplitude != 0, "drive_chirp sweeps the additive drive: give a "
+                                            "drive_amplitude != 0")
+        _require(self.drive_frequency == start,
+                 f"drive_frequency = {self.drive_frequency:g} must equal the chirp's "
+                 f"omega_start = {start:g} (the frequency before the sweep)")
+        object.__setattr__(self, "drive_chirp", values)
 
     # -- the model --------------------------------------------------------------------------
     @property
@@ -453,11 +483,34 @@ class LatticeParams:
             psi += np.asarray(self.drive_phases)
         return psi
 
+    @property
+    def is_chirped(self) -> bool:
+        """The drive frequency is swept (``drive_chirp``)."""
+        return self.drive_chirp is not None and self.is_driven
+
+    @property
+    def max_drive_frequency(self) -> float:
+        """The largest drive frequency of the run (a chirp's larger end)."""
+        if self.drive_chirp is None:
+            return self.drive_frequency
+        return max(self.drive_chirp[0], self.drive_chirp[1])
+
+    def drive_phase_at(self, t: Any) -> tuple[np.ndarray, np.ndarray]:
+        """``(theta(t), omega(t))`` of the drive at the times ``t``: ``omega_d t`` and
+        ``omega_d``, or the chirp's exact phase integral (:mod:`.chirp`)."""
+        t = np.asarray(t, dtype=np.float64)
+        if self.drive_chirp is None:
+            return self.drive_frequency * t, np.full(t.shape, self.drive_frequency)
+        pairs = [chirp_phase(float(x), *self.drive_chirp) for x in t.ravel()]
+        theta = np.array([a for a, _ in pairs]).reshape(t.shape)
+        omega = np.array([b for _, b in pairs]).reshape(t.shape)
+        return theta, omega
+
     def drive_force(self, t: Any) -> np.ndarray:
-        """``A_n cos(omega_d t + psi_n)`` at the times ``t`` (shape ``t.shape + (N,)``)."""
-        t = np.asarray(t, dtype=np.float64)[..., None]
-        return self.drive_amplitudes * np.cos(self.drive_frequency * t
-                                              + self.drive_site_phases)
+        """``A_n cos(theta(t) + psi_n)`` at the times ``t`` (shape ``t.shape + (N,)``),
+        ``theta = omega_d t`` unless chirped (:meth:`drive_phase_at`)."""
+        theta = self.drive_phase_at(t)[0][..., None]
+        return self.drive_amplitudes * np.cos(theta + self.drive_site_phases)
 
     def with_(self, **changes: Any) -> LatticeParams:
         """A copy with some fields changed (validated again)."""
@@ -468,7 +521,7 @@ class LatticeParams:
         out = {name: getattr(self, name) for name in self.__dataclass_fields__}
         if not isinstance(self.potential, str):
             out["potential"] = self.potential.spec
-        for name in ("damping", "drive_weights", "drive_phases"):
+        for name in ("damping", "drive_weights", "drive_phases", "drive_chirp"):
             if isinstance(out[name], tuple):
                 out[name] = list(out[name])
         return out
@@ -478,12 +531,12 @@ class LatticeParams:
                   ) -> LatticeParams:
         """Inverse of :meth:`to_dict`; ``potential`` supplies a user potential by object."""
         known = {k: data[k] for k in cls.__dataclass_fields__ if k in data}
-        for name in ("delta", "quality_factor", "drive_weights", "drive_phases"):
+        for name in ("delta", "quality_factor", "drive_weights", "drive_phases", "drive_chirp"):
             value = known.get(name)
             if value is not None and (str(value) == "None" or (
                     np.ndim(value) == 0 and isinstance(value, float) and math.isnan(value))):
                 known[name] = None  # (files before: None stored as a string or NaN)
-        for name in ("damping", "drive_weights", "drive_phases"):
+        for name in ("damping", "drive_weights", "drive_phases", "drive_chirp"):
             if known.get(name) is not None and np.ndim(known[name]) > 0:
                 known[name] = tuple(float(v) for v in np.asarray(known[name]).ravel())
         if isinstance(known.get("drive_profile"), bytes):

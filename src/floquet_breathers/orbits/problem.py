@@ -234,6 +234,9 @@ class BreatherProblem:
             object.__setattr__(self, "coding", (1,) * len(branches))
         object.__setattr__(self, "coding", parse_coding(self.coding))
         require_params(self.params)
+        if self.params.is_chirped:
+            raise ProblemError("a chirped drive (drive_chirp) sweeps its frequency and has no "
+                               "periodic orbits; remove the chirp (it is for simulate)")
         if branches is not None and not self.params.is_driven:
             raise ProblemError(
                 f"branch coding {','.join(branches)} names responses to an additive drive, "

@@ -10,7 +10,8 @@
 * :mod:`.dispersion` - XTDFT contour maps with band overlays (broken at gaps), the q
   convention note and its mirror, site spectra;
 * :mod:`.bands` - first-order and exact Floquet-Bloch bands with visibility shading;
-* :mod:`.thermal` - P(t), local-energy histograms, energy density.
+* :mod:`.thermal` - P(t), local-energy histograms, energy density;
+* :mod:`.chirp` - a chirped-drive run: drive frequency over the energy density.
 
 The panels specific to the paper's figures are in :mod:`floquet_breathers.paper.plots`.
 
