@@ -24,7 +24,8 @@ from floquet_breathers.thermal import ThermalSetup
 from floquet_breathers.thermal.initial import InitialRecord
 
 #: Run-time flags of the thermal commands and the ThermalSetup fields they set.
-SETUP_FLAGS = ("t_therm", "t_record", "sample_dt", "dt", "scheme", "therm_sample_dt")
+SETUP_FLAGS = ("t_therm", "t_record", "sample_dt", "dt", "scheme", "therm_sample_dt",
+               "thermostat", "temperature", "friction")
 #: Observables every thermal file keeps (not given by --observables).
 ALWAYS_KEPT = ("P", "P_outside")
 

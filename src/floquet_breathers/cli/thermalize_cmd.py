@@ -29,6 +29,7 @@ from floquet_breathers.cli.dispersion_cmd import (
 )
 from floquet_breathers.cli.streaming import add_stream_arguments, check_stream_arguments
 from floquet_breathers.cli.thermal_resume import resumed_thermal_run
+from floquet_breathers.model.params import ParameterError
 from floquet_breathers.thermal import (
     ThermalRun,
     load_breather_state,
@@ -37,9 +38,13 @@ from floquet_breathers.thermal import (
     run_from_state,
 )
 from floquet_breathers.thermal.initial import InitialStateError
+from floquet_breathers.thermal.run import THERMOSTATS
 
 #: What a streamed thermalize file keeps of the record by default.
 SAVE = ("u", "p", "H", "K")
+
+#: Friction of the Langevin bath when none is given.
+DEFAULT_FRICTION = 0.1
 
 #: Mean kinetic energy per site of the noise around a breather when none is given.
 DEFAULT_NOISE_KINETIC_ENERGY = 0.002
@@ -61,6 +66,17 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     run = parser.add_argument_group("thermalization path")
     run.add_argument("--therm-sample-dt", type=POSITIVE, default=1.0,
                      help="sampling interval of P(t) during thermalization (default 1)")
+    bath = parser.add_argument_group(
+        "heat bath (Langevin: p' = F - gamma p + sqrt(2 gamma T) xi, BAOAB splitting)")
+    bath.add_argument("--thermostat", choices=THERMOSTATS, default="none",
+                      help="none: microcanonical run (default); langevin: in contact with a "
+                           "heat bath at --temperature, noise seeded by --seed")
+    bath.add_argument("--temperature", type=POSITIVE, default=None,
+                      help="bath temperature T > 0 (needed with --thermostat langevin; "
+                           "default none)")
+    bath.add_argument("--friction", type=POSITIVE, default=DEFAULT_FRICTION,
+                      help=f"bath friction gamma > 0 (default {DEFAULT_FRICTION:g}; the "
+                           "relaxation time is about 1/gamma)")
     noisy = parser.add_argument_group("noisy system (breather + noise)")
     noisy.add_argument("--breather", type=Path, default=None,
                        help="breather file (e.g. from `floquet-breathers breather --out`); its "
@@ -126,9 +142,26 @@ def embedding_lattice(state, embed_n: int):
     return params.with_(N=embed_n, phi=params.phi - params.h * moved)
 
 
+def _bath_fields(args: argparse.Namespace) -> dict:
+    """The heat-bath fields of the run's ThermalSetup, refused before any computing when
+    inconsistent."""
+    if args.thermostat == "none":
+        for dest in ("temperature", "friction"):
+            if given(args, dest):
+                flag = "--" + dest
+                raise CommandError(f"{flag} belongs to a heat bath: add --thermostat langevin "
+                                   f"or drop {flag}")
+        return {}
+    if args.temperature is None:
+        raise CommandError("--thermostat langevin needs --temperature T > 0 (the bath's "
+                           "temperature)")
+    return {"thermostat": "langevin", "temperature": args.temperature,
+            "friction": args.friction, "noise_seed": args.seed}
+
+
 def run_thermalize(args: argparse.Namespace) -> int:
     resumed = resumed_thermal_run(args, args.out) if args.resume else None
-    setup = setup_from_args(args, therm_sample_dt=args.therm_sample_dt)
+    setup = setup_from_args(args, therm_sample_dt=args.therm_sample_dt, **_bath_fields(args))
     progress = show_progress(args)
     core = None
     if resumed is not None:
@@ -146,6 +179,12 @@ def run_thermalize(args: argparse.Namespace) -> int:
             raise CommandError("--kinetic-energy applies to random velocities; use --amplitude "
                                "with --init random-positions")
         params = params_from_args(args)
+    bath = setup.bath(0)
+    if bath is not None:
+        try:
+            bath.check_lattice(params)
+        except ParameterError as exc:
+            raise CommandError(f"--thermostat langevin: {exc}") from None
     check_stream_arguments(args, params, plot_energies=False)
     if args.out is not None and not {"u", "p"} <= set(args.save):
         raise CommandError(f"--save {','.join(args.save) or 'none'}: thermalize analyses the "
@@ -190,6 +229,10 @@ def run_thermalize(args: argparse.Namespace) -> int:
     print(f"thermal run N = {run.params.N} ({run.initial.kind}, seed {run.initial.seed}), "
           f"t_therm = {setup.t_therm:g}, t_record = {setup.t_record:g}, "
           f"{run.wall_time:.2f} s")
+    if run.setup.thermostat != "none":
+        print(f"  Langevin bath T = {run.setup.temperature:g}, gamma = {run.setup.friction:g}: "
+              f"mean energy per site {summary['mean_energy_per_site']:.5g} "
+              f"(harmonic equipartition: T)")
     print(f"  {where}: mean P = {summary['mean_participation']:.4g} vs N/2 = "
           f"{summary['equilibrium_participation']:g} "
           f"({100 * summary['participation_relative_deviation']:+.1f} %), mu = "

@@ -28,6 +28,8 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from floquet_breathers.integrators.langevin import SCHEME_NAME as LANGEVIN_SCHEME
+from floquet_breathers.integrators.langevin import Thermostat
 from floquet_breathers.integrators.lattice_model import (
     energy_scale,
     sampled_hamiltonian,
@@ -106,7 +108,8 @@ def _sample_loop(params: LatticeParams, chosen: Scheme, u: np.ndarray, p: np.nda
                  energy: np.ndarray, t0: float, dt_used: float, sample_every: int, first: int,
                  n_samples: int, chunk: int, threads: int | None,
                  rows: Callable[[int, int], tuple[np.ndarray, np.ndarray, np.ndarray]],
-                 progress: bool | Callable[[float], None] = False
+                 progress: bool | Callable[[float], None] = False,
+                 thermostat: Thermostat | None = None
                  ) -> Iterator[tuple[int, int, bool]]:
     """The one sampling loop of :func:`integrate` and :func:`integrate_stream`.
 
@@ -120,7 +123,7 @@ def _sample_loop(params: LatticeParams, chosen: Scheme, u: np.ndarray, p: np.nda
     (:class:`.threads.ThreadChooser`, timing throwaway copies of the state); calls are
     cut at samples only, so the numbers do not depend on the choices.
     """
-    c = Compiled.build(params, chosen)
+    c = Compiled.build(params, chosen, thermostat)
     chooser = ThreadChooser(threads_for(params.N, threads=threads), params.N,
                             (n_samples - first) * sample_every)
 
@@ -306,7 +309,8 @@ def integrate_stream(params: LatticeParams, u0, p0, t_final: float, dt: float,
                      progress: bool | Callable[[float], None] = False,
                      k_error_limit: float = K_ERROR_LIMIT, threads: int | None = None,
                      block_rows: int | None = None, resume: RunState | None = None,
-                     block_bytes: int = 32 * 2**20) -> StreamSummary:
+                     block_bytes: int = 32 * 2**20, thermostat: Thermostat | None = None
+                     ) -> StreamSummary:
     """:func:`integrate` with the samples handed to ``sink`` block by block, so memory
     stays bounded whatever the run length (at most ``block_rows`` samples, by default as
     many as fit in ``block_bytes``).
@@ -318,10 +322,14 @@ def integrate_stream(params: LatticeParams, u0, p0, t_final: float, dt: float,
     ends the run with that status, the samples before it written; a relative K error
     above ``k_error_limit`` gives the status ``"inaccurate: ..."``.
 
-    Parameters beyond ten: :func:`integrate`'s settings plus the sink, the block size
-    and the resume state of a streamed run.
+    With a ``thermostat`` (:class:`.langevin.Thermostat`) the steps are the Langevin
+    BAOAB splitting instead of ``scheme`` (whose stability limit it shares with the
+    leapfrog's, checked as such); ``K = H + E`` then books the bath's heat in ``E``.
+
+    Parameters beyond ten: :func:`integrate`'s settings plus the sink, the block size,
+    the resume state and the heat bath of a streamed run.
     """
-    chosen = get_scheme(scheme)
+    chosen = get_scheme("leapfrog" if thermostat is not None else scheme)
     n_steps, dt_used, n_samples = _check_run(params, t_final, dt, t0, sample_every,
                                              k_error_limit, chosen)
     n = params.N
@@ -349,16 +357,17 @@ def integrate_stream(params: LatticeParams, u0, p0, t_final: float, dt: float,
         state = resume
     k0 = state.k_start
     # a damped or driven run: the largest |H| and |E| seen (from the resumed state on)
+    bath = thermostat is not None
     scale = energy_scale(params, k0, [] if resume is None else [
         float(sampled_hamiltonian(params, t0 + state.sample * sample_every * dt_used, u, p))],
-        [state.energy])
+        [state.energy], bath)
     deviation = state.k_deviation
     h_last = k0 if resume is None else math.nan
     wall = _time.perf_counter()
     status = "ok"
     for start, got, finite in _sample_loop(
             params, chosen, u, p, energy, t0, dt_used, sample_every, state.sample, n_samples,
-            rows, threads, lambda a, k: (u_buf, p_buf, e_buf), progress):
+            rows, threads, lambda a, k: (u_buf, p_buf, e_buf), progress, thermostat):
         times = t0 + np.arange(start + 1, start + got + 1) * sample_every * dt_used
         h = sampled_hamiltonian(params, times, u_buf[:got], p_buf[:got], threads=threads)
         good = np.isfinite(h) & np.isfinite(e_buf[:got])
@@ -372,7 +381,7 @@ def integrate_stream(params: LatticeParams, u0, p0, t_final: float, dt: float,
         if keep:
             k = h[:keep] + e_buf[:keep]
             deviation = max(deviation, float(np.max(np.abs(k - k0))))
-            scale = max(scale, energy_scale(params, k0, h[:keep], e_buf[:keep]))
+            scale = max(scale, energy_scale(params, k0, h[:keep], e_buf[:keep], bath))
             h_last = float(h[keep - 1])
             index = start + keep
             state = RunState(index, u_buf[keep - 1].copy(), p_buf[keep - 1].copy(),
@@ -387,7 +396,8 @@ def integrate_stream(params: LatticeParams, u0, p0, t_final: float, dt: float,
         status = inaccurate_status(k_error, k_error_limit, dt_used)
     return StreamSummary(samples=state.sample + 1, t_final=t0 + state.sample * sample_every
                          * dt_used, dt=dt_used, n_steps=state.sample * sample_every,
-                         scheme=chosen.name, wall_time=wall, max_relative_k_error=k_error,
+                         scheme=LANGEVIN_SCHEME if thermostat is not None else chosen.name,
+                         wall_time=wall, max_relative_k_error=k_error,
                          H_initial=k0, H_final=h_last, status=status, state=state)
 
 

@@ -62,13 +62,15 @@ def dissipation_fields(params: LatticeParams) -> tuple:
             float(params.drive_frequency), chirp)
 
 
-def energy_scale(params: LatticeParams, k0: float, hamiltonian, energy_momentum) -> float:
+def energy_scale(params: LatticeParams, k0: float, hamiltonian, energy_momentum,
+                 open_system: bool = False) -> float:
     """The scale of the relative K error: ``|K(0)|`` (at least the smallest normal float);
-    for a damped or driven lattice the largest of ``|K(0)|``, ``|H|`` and ``|E|`` at the
-    samples given, since the energy balance ``K = H + E`` of a run from rest starts at 0
-    while the drive and the damping move energy through the lattice."""
+    for a damped or driven lattice (or an ``open_system``: in contact with a heat bath) the
+    largest of ``|K(0)|``, ``|H|`` and ``|E|`` at the samples given, since the energy
+    balance ``K = H + E`` of a run from rest starts at 0 while the drive, the damping or
+    the bath move energy through the lattice."""
     scale = max(abs(float(k0)), np.finfo(float).tiny)
-    if not params.is_hamiltonian:
+    if open_system or not params.is_hamiltonian:
         for values in (hamiltonian, energy_momentum):
             values = np.abs(np.asarray(values, dtype=float))
             if values.size and np.all(np.isfinite(values)):

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from floquet_breathers.integrators import kernels
+from floquet_breathers.integrators.langevin import Thermostat, baoab
 from floquet_breathers.integrators.lattice_model import kernel_model
 from floquet_breathers.integrators.schemes import DEFAULT_SCHEME, Scheme, get_scheme
 from floquet_breathers.integrators.steps import check_steps
@@ -32,18 +33,24 @@ class IntegrationBlowUp(RuntimeError):
 
 @dataclass(frozen=True)
 class Compiled:
-    """Arguments of the kernels for one (params, scheme) pair."""
+    """Arguments of the kernels for one (params, scheme) pair; with a ``thermostat``
+    (:class:`.langevin.Thermostat`) the BAOAB kernel runs instead of the scheme."""
 
     kick: np.ndarray
     drift: np.ndarray
     stage_time: np.ndarray
     fsal: bool
     model: tuple
+    thermostat: Thermostat | None = None
 
     @classmethod
-    def build(cls, params: LatticeParams, scheme: Scheme) -> Compiled:
+    def build(cls, params: LatticeParams, scheme: Scheme,
+              thermostat: Thermostat | None = None) -> Compiled:
         kick, drift, stage_time = scheme.arrays()
-        return cls(kick, drift, stage_time, scheme.first_same_as_last, kernel_model(params))
+        if thermostat is not None:
+            thermostat.check_lattice(params)
+        return cls(kick, drift, stage_time, scheme.first_same_as_last, kernel_model(params),
+                   thermostat)
 
 
 def checked_state(params: LatticeParams, u0: np.ndarray, p0: np.ndarray
@@ -99,6 +106,11 @@ def run_state(u: np.ndarray, p: np.ndarray, energy: np.ndarray, t0: float, dt: f
     Parameters beyond ten: the in-place state arrays and sample buffers of the numba
     kernel, which takes flat arrays, passed straight through.
     """
+    if c.thermostat is not None:  # serial: the noise loop is cheap next to the forces
+        bath = c.thermostat
+        return int(baoab(u, p, energy, t0, dt, n_steps, c.model, bath.friction,
+                         bath.temperature, bath.seed, bath.stream, steps_per_sample, u_out,
+                         p_out, e_out, int(first_step)))
     none = np.empty((u.shape[0], 0))
     row = np.empty(0)
     compiled = kernels.for_model(c.model)

@@ -23,14 +23,16 @@ import numpy as np
 from floquet_breathers._repr import Displayed, number
 from floquet_breathers.integrators import (
     DEFAULT_SCHEME,
+    K_ERROR_LIMIT,
     IntegrationBlowUp,
     get_scheme,
     integrate_stream,
 )
+from floquet_breathers.integrators.langevin import Thermostat
 from floquet_breathers.integrators.lattice_model import sampled_local_energies
 from floquet_breathers.io import ResultFileError, read_result, write_result
 from floquet_breathers.io.hdf5 import StoredRows, iterate_rows
-from floquet_breathers.model.params import LatticeParams
+from floquet_breathers.model.params import LatticeParams, ParameterError
 from floquet_breathers.spectral.xtdft import (
     DispersionMap,
     XtdftAccumulator,
@@ -64,6 +66,15 @@ LAG_WINDOW_BYTES = 16 * 2**20
 MAX_TEST_SAMPLES = 2**22
 
 
+#: Kinds of thermal run: microcanonical, or in contact with a Langevin heat bath.
+THERMOSTATS = ("none", "langevin")
+#: Relative K error of a Langevin run above which it is "inaccurate".  The energy balance
+#: of the second-order BAOAB splitting (the bath's heat booked in E) errs by about
+#: (omega dt)^2 / 8 of the energy exchanged, the order of the splitting's bias of the
+#: energy averages; 1e-3 keeps that bias below the resolution of the local-energy tests.
+LANGEVIN_K_ERROR_LIMIT = 1e-3
+
+
 class ThermalSetupError(ValueError):
     """Inconsistent run times or steps; the message names the field and the fix."""
 
@@ -85,7 +96,15 @@ class ThermalSetup:
     therm_sample_dt : float
         Sampling interval of P(t) during thermalization.
     scheme : str
-        Integrator scheme (see :mod:`floquet_breathers.integrators.schemes`).
+        Integrator scheme (see :mod:`floquet_breathers.integrators.schemes`); a Langevin
+        run uses the BAOAB splitting instead.
+    thermostat : {"none", "langevin"}
+        ``"none"``: a microcanonical run; ``"langevin"``: in contact with a heat bath
+        (:mod:`floquet_breathers.integrators.langevin`).
+    temperature, friction : float
+        The bath's ``T > 0`` and ``gamma > 0`` (Langevin only; 0 otherwise).
+    noise_seed : int
+        Seed of the bath's noise (counter based: reproducible, resumable).
     """
 
     t_therm: float = 5000.0
@@ -94,8 +113,13 @@ class ThermalSetup:
     dt: float = 0.1
     therm_sample_dt: float = 1.0
     scheme: str = DEFAULT_SCHEME
+    thermostat: str = "none"
+    temperature: float = 0.0
+    friction: float = 0.0
+    noise_seed: int = 0
 
     def __post_init__(self) -> None:
+        self._check_bath()
         for name in ("t_therm", "t_record", "sample_dt", "dt", "therm_sample_dt"):
             value = getattr(self, name)
             if not (isinstance(value, int | float | np.floating) and math.isfinite(value)):
@@ -110,6 +134,35 @@ class ThermalSetup:
             raise ThermalSetupError(f"t_record = {self.t_record} holds fewer than 2 samples "
                                     f"of sample_dt = {self.sample_dt}; record longer")
         get_scheme(self.scheme)
+
+    def _check_bath(self) -> None:
+        if self.thermostat not in THERMOSTATS:
+            raise ThermalSetupError(f"thermostat must be one of {', '.join(THERMOSTATS)}, got "
+                                    f"{self.thermostat!r}")
+        if self.thermostat == "none":
+            if self.temperature or self.friction:
+                raise ThermalSetupError("temperature and friction belong to a heat bath: give "
+                                        "thermostat='langevin' (or leave them 0)")
+            return
+        try:
+            bath = Thermostat(self.temperature, self.friction, self.noise_seed)
+        except ParameterError as exc:
+            raise ThermalSetupError(str(exc)) from None
+        for name in ("temperature", "friction", "noise_seed"):
+            object.__setattr__(self, name, getattr(bath, name if name != "noise_seed"
+                                                   else "seed"))
+
+    def bath(self, stream: int) -> Thermostat | None:
+        """The heat bath of phase ``stream`` (0 thermalization, 1 record), or None."""
+        if self.thermostat == "none":
+            return None
+        return Thermostat(self.temperature, self.friction, self.noise_seed, stream)
+
+    @property
+    def k_error_limit(self) -> float:
+        """The relative K error above which a phase is "inaccurate": the Hamiltonian
+        limit, or :data:`LANGEVIN_K_ERROR_LIMIT` for the second-order BAOAB splitting."""
+        return K_ERROR_LIMIT if self.thermostat == "none" else LANGEVIN_K_ERROR_LIMIT
 
     @property
     def n_record(self) -> int:
@@ -261,6 +314,18 @@ class ThermalRun(Displayed):
             self._memo[key] = self._mean_square_momentum(outside_core)
         return self._memo[key]
 
+    def mean_energy_per_site(self, outside_core: bool = False) -> float:
+        """``<e_n>`` over the record and the sites (outside the core when asked); with a
+        heat bath at temperature ``T`` the harmonic limit's equipartition gives ``T``."""
+        key = ("mean_energy", bool(outside_core))
+        if key not in self._memo:
+            total, count = 0.0, 0
+            for _, e in self._energy_chunks(outside_core):
+                total += float(np.sum(e))
+                count += e.size
+            self._memo[key] = total / max(count, 1)
+        return self._memo[key]
+
     def _mean_square_momentum(self, outside_core: bool) -> float:
         select = self._select(outside_core)
         if self.times.size <= self._rows_per_chunk():  # one chunk: numpy's mean
@@ -380,6 +445,10 @@ class ThermalRun(Displayed):
                 "seed": self.initial.seed, "init": self.initial.kind,
                 "t_therm": self.setup.t_therm, "t_record": self.setup.t_record,
                 "sample_dt": self.setup.sample_dt, "mu": self.mu(self.has_core),
+                "mean_energy_per_site": self.mean_energy_per_site(self.has_core),
+                "thermostat": self.setup.thermostat,
+                **({"temperature": self.setup.temperature, "friction": self.setup.friction}
+                   if self.setup.thermostat != "none" else {}),
                 "wall_time_s": self.wall_time, **diagnosis.summary()}
 
     # -- files -------------------------------------------------------------------------------
@@ -580,7 +649,8 @@ def run_phases(params: LatticeParams, u0: np.ndarray, p0: np.ndarray, setup: The
         first = integrate_stream(params, u0, p0, therm.t_end, therm.dt, therm_sink,
                                  scheme=setup.scheme, sample_every=therm.every,
                                  progress=progress,
-                                 resume=resume[1] if resume is not None else None)
+                                 resume=resume[1] if resume is not None else None,
+                                 thermostat=setup.bath(0), k_error_limit=setup.k_error_limit)
         if first.status.startswith("blow-up"):
             return first, None
         start_u, start_p = first.state.u, first.state.p
@@ -588,7 +658,8 @@ def run_phases(params: LatticeParams, u0: np.ndarray, p0: np.ndarray, setup: The
                               scheme=setup.scheme, sample_every=record.every, t0=record.t0,
                               progress=progress,
                               resume=resume[1] if resume is not None and resume[0] == "record"
-                              else None)
+                              else None, thermostat=setup.bath(1),
+                              k_error_limit=setup.k_error_limit)
     return first, second
 
 
