@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 import pytest
+from refusal import assert_refused
 from scipy.integrate import solve_ivp
 
 from floquet_breathers.cli.main import main
@@ -147,10 +148,7 @@ def test_simulate_plots_the_chirp_figure(tmp_path):
 def test_simulate_refuses_a_bad_chirp(capsys, tmp_path, extra, words):
     out = tmp_path / "run.h5"
     code = main(["simulate", "--N", "4", "--t-final", "1", "--out", str(out), *extra])
-    assert code == 2
-    err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and words in err[0]
-    assert not out.exists() and not (tmp_path / "run.h5.partial").exists()
+    assert_refused(capsys, code, words, out, tmp_path / "run.h5.partial")
 
 
 def test_a_chirped_drive_has_no_periodic_orbits_or_monodromy():

@@ -17,6 +17,7 @@ import math
 
 import numpy as np
 import pytest
+from refusal import assert_refused
 from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 from scipy.optimize import brentq, linear_sum_assignment
@@ -212,7 +213,4 @@ def test_bands_cli_prints_damped_rates_and_thresholds(capsys):
 def test_bands_cli_refuses_bad_damping(capsys, tmp_path, extra, flag):
     out = tmp_path / "b.h5"
     code = main(["bands", "--Omega", "2", "--nq", "3", "--out", str(out), *extra])
-    assert code == 2
-    err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and flag in err[0]
-    assert not out.exists()
+    assert_refused(capsys, code, flag, out)

@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 import pytest
+from refusal import assert_refused
 
 from floquet_breathers.cli.main import main
 from floquet_breathers.integrators import RunState, integrate_stream
@@ -149,7 +150,4 @@ def test_thermalize_refuses_an_inconsistent_bath(capsys, tmp_path, extra, words)
     out = tmp_path / "bath.h5"
     code = main(["thermalize", "--N", "8", "--t-therm", "1", "--t-record", "2",
                  "--out", str(out), *extra])
-    assert code == 2
-    err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and words in err[0]
-    assert not out.exists()
+    assert_refused(capsys, code, words, out, tmp_path / "bath.h5.partial")
