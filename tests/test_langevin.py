@@ -151,3 +151,39 @@ def test_thermalize_refuses_an_inconsistent_bath(capsys, tmp_path, extra, words)
     code = main(["thermalize", "--N", "8", "--t-therm", "1", "--t-record", "2",
                  "--out", str(out), *extra])
     assert_refused(capsys, code, words, out, tmp_path / "bath.h5.partial")
+
+
+@pytest.mark.slow
+def test_thermalize_langevin_interrupted_then_resumed_equals_the_whole_run(
+        tmp_path, capsys, monkeypatch):
+    """Ctrl-C in the record, then ``thermalize --resume``: the file's bath (T, gamma, seed)
+    is taken again and the record equals an uninterrupted run's bit for bit."""
+    import h5py
+
+    from floquet_breathers.thermal.streamed import StreamedThermalRun
+
+    monkeypatch.chdir(tmp_path)
+    argv = ["thermalize", "--N", "512", "--kappa", "0.01", "--thermostat", "langevin",
+            "--temperature", "0.1", "--friction", "0.5", "--t-therm", "20", "--t-record",
+            "400", "--dt", "0.05", "--seed", "9", "--json", "--no-progress", "--threads", "1"]
+    assert main([*argv, "--out", "full.h5"]) == 0
+    capsys.readouterr()
+    calls = {"n": 0}
+    write = StreamedThermalRun.write
+
+    def interrupted(self, block, state):
+        calls["n"] += 1
+        if calls["n"] == 3:  # the initial sample, one block of the record, then Ctrl-C
+            raise KeyboardInterrupt
+        return write(self, block, state)
+
+    with monkeypatch.context() as patch:
+        patch.setattr(StreamedThermalRun, "write", interrupted)
+        assert main([*argv, "--out", "cut.h5"]) == 130
+    capsys.readouterr()
+    assert main(["thermalize", "--out", "cut.h5", "--resume", "--json", "--no-progress",
+                 "--threads", "1"]) == 0
+    with h5py.File("full.h5") as a, h5py.File("cut.h5") as b:
+        for name in ("times", "u", "p", "E"):
+            assert np.array_equal(a[name][()], b[name][()]), name
+        assert b.attrs["setup_thermostat"] == "langevin"

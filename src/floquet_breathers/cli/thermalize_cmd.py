@@ -142,9 +142,9 @@ def embedding_lattice(state, embed_n: int):
     return params.with_(N=embed_n, phi=params.phi - params.h * moved)
 
 
-def _bath_fields(args: argparse.Namespace) -> dict:
-    """The heat-bath fields of the run's ThermalSetup, refused before any computing when
-    inconsistent."""
+def _bath_fields(args: argparse.Namespace, seed: int) -> dict:
+    """The heat-bath fields of the run's ThermalSetup (noise ``seed``), refused before any
+    computing when inconsistent."""
     if args.thermostat == "none":
         for dest in ("temperature", "friction"):
             if given(args, dest):
@@ -156,12 +156,15 @@ def _bath_fields(args: argparse.Namespace) -> dict:
         raise CommandError("--thermostat langevin needs --temperature T > 0 (the bath's "
                            "temperature)")
     return {"thermostat": "langevin", "temperature": args.temperature,
-            "friction": args.friction, "noise_seed": args.seed}
+            "friction": args.friction, "noise_seed": seed}
 
 
 def run_thermalize(args: argparse.Namespace) -> int:
     resumed = resumed_thermal_run(args, args.out) if args.resume else None
-    setup = setup_from_args(args, therm_sample_dt=args.therm_sample_dt, **_bath_fields(args))
+    # a resumed run's noise seed is its file's (--seed not given keeps it)
+    seed = resumed.setup.noise_seed if resumed is not None else args.seed
+    setup = setup_from_args(args, therm_sample_dt=args.therm_sample_dt,
+                            **_bath_fields(args, seed))
     progress = show_progress(args)
     core = None
     if resumed is not None:
