@@ -165,3 +165,36 @@ def test_a_chirped_drive_has_no_periodic_orbits_or_monodromy():
 def test_bad_chirp_parameters_are_refused(chirp, words):
     with pytest.raises(ParameterError, match=words):
         LatticeParams(N=3, drive_amplitude=0.1, drive_frequency=0.9, drive_chirp=chirp)
+
+
+@pytest.mark.slow
+def test_a_chirped_run_interrupted_then_resumed_equals_the_whole_run(tmp_path, monkeypatch):
+    """Ctrl-C after two blocks, then ``simulate --resume`` with no other flag: the file's
+    chirp (its start time too) is taken again and the samples equal the whole run's."""
+    import h5py
+
+    from floquet_breathers.integrators.stream import TrajectoryWriter
+
+    monkeypatch.chdir(tmp_path)
+    argv = ["simulate", "--N", "1024", "--kappa", "0.01", "--potential", "phi4(beta=1.0)",
+            "--d2", "0", "--damping", "0.05", "--drive-amplitude", "0.05", "--chirp",
+            "0.9:1.2:0.002", "--t-final", "300", "--init", "zero", "--dt", "0.05",
+            "--no-progress", "--threads", "1", "--quiet"]
+    assert main([*argv, "--out", "full.h5"]) == 0
+    calls = {"n": 0}
+    write = TrajectoryWriter.write
+
+    def interrupted(self, block, state):
+        calls["n"] += 1
+        if calls["n"] == 3:
+            raise KeyboardInterrupt
+        return write(self, block, state)
+
+    with monkeypatch.context() as patch:
+        patch.setattr(TrajectoryWriter, "write", interrupted)
+        assert main([*argv, "--out", "cut.h5"]) == 130
+    assert main(["simulate", "--out", "cut.h5", "--resume", "--no-progress", "--threads", "1",
+                 "--quiet"]) == 0
+    with h5py.File("full.h5") as a, h5py.File("cut.h5") as b:
+        for name in ("times", "u", "p", "E", "drive_frequency"):
+            assert np.array_equal(a[name][()], b[name][()]), name
