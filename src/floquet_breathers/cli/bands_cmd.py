@@ -212,10 +212,7 @@ def _tongues(args: argparse.Namespace, q: np.ndarray, gamma: float) -> DampedTon
     params = LatticeParams(N=3, kappa=args.kappa, omega0=args.omega0, potential="linear",
                            delta=args.delta, coupling_epsilon=args.coupling_epsilon)
     try:
-        return damped_tongues(params, orders=range(1, args.tongues + 1), gamma=gamma, q=q,
-                              depth_max=min(0.99 * args.omega0**2,
-                                            max(2 * args.delta, 8 * gamma * args.omega0,
-                                                0.05 * args.omega0**2)))
+        return damped_tongues(params, orders=range(1, args.tongues + 1), gamma=gamma, q=q)
     except ParameterError as exc:
         raise CommandError(f"--damping: {exc}") from None
 

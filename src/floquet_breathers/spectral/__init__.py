@@ -22,8 +22,10 @@ documentation's conventions page.
 """
 
 from floquet_breathers.spectral.bands import first_order_bands, unmodulated_band
+from floquet_breathers.spectral.damped_tongues import DampedTongues, damped_tongues
 from floquet_breathers.spectral.hill import FloquetBlochBands, floquet_bloch_bands
 from floquet_breathers.spectral.xtdft import DispersionMap, band_agreement, xtdft
 
-__all__ = ["DispersionMap", "FloquetBlochBands", "band_agreement", "first_order_bands",
-           "floquet_bloch_bands", "unmodulated_band", "xtdft"]
+__all__ = ["DampedTongues", "DispersionMap", "FloquetBlochBands", "band_agreement",
+           "damped_tongues", "first_order_bands", "floquet_bloch_bands", "unmodulated_band",
+           "xtdft"]

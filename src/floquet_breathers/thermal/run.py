@@ -445,9 +445,10 @@ class ThermalRun(Displayed):
                 "seed": self.initial.seed, "init": self.initial.kind,
                 "t_therm": self.setup.t_therm, "t_record": self.setup.t_record,
                 "sample_dt": self.setup.sample_dt, "mu": self.mu(self.has_core),
-                "mean_energy_per_site": self.mean_energy_per_site(self.has_core),
                 "thermostat": self.setup.thermostat,
-                **({"temperature": self.setup.temperature, "friction": self.setup.friction}
+                # a heat bath's check (another pass over the record: Langevin runs only)
+                **({"temperature": self.setup.temperature, "friction": self.setup.friction,
+                    "mean_energy_per_site": self.mean_energy_per_site(self.has_core)}
                    if self.setup.thermostat != "none" else {}),
                 "wall_time_s": self.wall_time, **diagnosis.summary()}
 
