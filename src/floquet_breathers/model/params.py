@@ -325,14 +325,14 @@ class LatticeParams:
                          f"{self.drive_profile!r}")
                 object.__setattr__(self, name, _finite_sites(name, values, self.N))
         if self.drive_chirp is not None:
-            self._check_chirp()
+            self._check_chirp(self.drive_chirp)
 
-    def _check_chirp(self) -> None:
+    def _check_chirp(self, chirp: Any) -> None:
         try:
-            values = tuple(_finite("drive_chirp", v) for v in self.drive_chirp)
+            values = tuple(_finite("drive_chirp", v) for v in chirp)
         except TypeError as exc:
             raise ParameterError(f"drive_chirp must be {len(CHIRP_FIELDS)} numbers "
-                                 f"{CHIRP_FIELDS}, got {self.drive_chirp!r}") from exc
+                                 f"{CHIRP_FIELDS}, got {chirp!r}") from exc
         _require(len(values) == len(CHIRP_FIELDS),
                  f"drive_chirp must be {len(CHIRP_FIELDS)} numbers {CHIRP_FIELDS}, got "
                  f"{len(values)}")
