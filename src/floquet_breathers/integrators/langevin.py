@@ -102,27 +102,40 @@ def _unit(x):
 
 
 @njit(cache=KERNEL_CACHE, inline="always")
-def _normal(key, n):
-    """Standard normal number of site ``n`` under the step's ``key`` (Box-Muller)."""
-    site = np.uint64(2) * np.uint64(n)
-    u1 = _unit(_splitmix(key ^ site))
-    u2 = _unit(_splitmix(key ^ (site + np.uint64(1))))
-    return math.sqrt(-2.0 * math.log(u1)) * math.cos(2.0 * math.pi * u2)
+def _normal_pair(key, m):
+    """Two independent standard normal numbers, of sites ``2m`` and ``2m + 1``, under the
+    step's ``key`` (Box-Muller: one logarithm and one square root for the two)."""
+    pair = np.uint64(2) * np.uint64(m)
+    u1 = _unit(_splitmix(key ^ pair))
+    u2 = _unit(_splitmix(key ^ (pair + np.uint64(1))))
+    radius = math.sqrt(-2.0 * math.log(u1))
+    angle = 2.0 * math.pi * u2
+    return radius * math.cos(angle), radius * math.sin(angle)
+
+
+@njit(cache=KERNEL_CACHE, inline="always")
+def _step_key(base, step):
+    return _splitmix(base ^ np.uint64(step))
+
+
+@njit(cache=KERNEL_CACHE, inline="always")
+def _stream_key(seed, stream):
+    return _splitmix(np.uint64(seed) * _MIX1 + np.uint64(stream))
 
 
 @njit(cache=KERNEL_CACHE)
 def gaussian_noise(seed, stream, step, n_sites):
     """The ``n_sites`` normal numbers of one step (what :func:`baoab` draws; for tests)."""
-    key = _splitmix(_splitmix(np.uint64(seed) * _MIX1 + np.uint64(stream)) ^ np.uint64(step))
-    out = np.empty(n_sites)
-    for n in range(n_sites):
-        out[n] = _normal(key, n)
-    return out
+    key = _step_key(_stream_key(seed, stream), step)
+    out = np.empty(n_sites + 1)
+    for m in range((n_sites + 1) // 2):
+        out[2 * m], out[2 * m + 1] = _normal_pair(key, m)
+    return out[:n_sites].copy()
 
 
 @njit(cache=KERNEL_CACHE, inline="always")
-def _half_kick(u, p, wk, t, model, n_sites):
-    """``p += wk F(u, t)``; returns ``sum_n dV_n/dt / Omega`` (the E update's factor)."""
+def _forces(u, t, model, n_sites, force):
+    """``force = F(u, t)``; returns ``sum_n dV_n/dt / Omega`` (the E update's factor)."""
     (kind, coef, a, c, b0, b1, omega, cos_alpha, sin_alpha, kappa, eps, alpha3, beta4,
      boundary, cos_beta, sin_beta, user_value, user_slope, user_curvature, _, _, _, _,
      _) = model
@@ -135,16 +148,26 @@ def _half_kick(u, p, wk, t, model, n_sites):
         _, _, ks_wall, _ = _bond_terms(u[0], kappa, eps, alpha3, beta4, cos_beta[0],
                                        sin_beta[0], c_om, s_om)
         dvdt += ks_wall * 0.5 * u[0] * u[0]
-    # forces from the positions before the kick (p only changes)
     for n in range(n_sites):
         left, right = _neighbours(u, n, n_sites, boundary)
-        force, dv = _site_force(u[n], left, right, cos_alpha[n], sin_alpha[n], cos_beta[n],
-                                sin_beta[n], cos_beta[n + 1], sin_beta[n + 1], c_om, s_om,
-                                simple, kind, coef, a, c, b0, b1, user, kappa, eps, alpha3,
-                                beta4)
-        p[n] += wk * force
+        f, dv = _site_force(u[n], left, right, cos_alpha[n], sin_alpha[n], cos_beta[n],
+                            sin_beta[n], cos_beta[n + 1], sin_beta[n + 1], c_om, s_om, simple,
+                            kind, coef, a, c, b0, b1, user, kappa, eps, alpha3, beta4)
+        force[n] = f
         dvdt += dv
     return dvdt
+
+
+@njit(cache=KERNEL_CACHE, inline="always")
+def _drift_bath_drift(u, p, n, z, half, decay, spread):
+    """A O A at site ``n`` with the normal number ``z``; returns the kinetic energy the
+    bath gave."""
+    old = p[n]
+    u[n] += half * old
+    new = decay * old + spread * z
+    p[n] = new
+    u[n] += half * new
+    return 0.5 * (new * new - old * old)
 
 
 @njit(cache=KERNEL_CACHE)
@@ -166,23 +189,30 @@ def baoab(u, p, energy, t0, dt, n_steps, model, friction, temperature, seed, str
     decay = math.exp(-friction * dt)
     spread = math.sqrt((1.0 - decay * decay) * temperature)
     half = 0.5 * dt
-    base = _splitmix(np.uint64(seed) * _MIX1 + np.uint64(stream))
+    base = _stream_key(seed, stream)
     written = 0
+    force = np.empty(n_sites)
+    # the closing B of a step and the opening B of the next take the same F(u, t): one
+    # force evaluation per step
+    dvdt = _forces(u, t0 + first_step * dt, model, n_sites, force)
     for k in range(n_steps):
         step = first_step + k
         t = t0 + step * dt
-        energy[0] -= half * omega * _half_kick(u, p, half, t, model, n_sites)
-        key = _splitmix(base ^ np.uint64(step))
-        heat = 0.0
         for n in range(n_sites):
-            u[n] += half * p[n]
-            old = p[n]
-            new = decay * old + spread * _normal(key, n)
-            heat += 0.5 * (new * new - old * old)
-            p[n] = new
-            u[n] += half * new
+            p[n] += half * force[n]
+        energy[0] -= half * omega * dvdt
+        key = _step_key(base, step)
+        heat = 0.0
+        for m in range((n_sites + 1) // 2):  # A O A on the sites 2m, 2m + 1
+            z0, z1 = _normal_pair(key, m)
+            heat += _drift_bath_drift(u, p, 2 * m, z0, half, decay, spread)
+            if 2 * m + 1 < n_sites:
+                heat += _drift_bath_drift(u, p, 2 * m + 1, z1, half, decay, spread)
         energy[0] -= heat  # the bath's share, so that K = H + E balances
-        energy[0] -= half * omega * _half_kick(u, p, half, t + dt, model, n_sites)
+        dvdt = _forces(u, t + dt, model, n_sites, force)
+        for n in range(n_sites):
+            p[n] += half * force[n]
+        energy[0] -= half * omega * dvdt
         if steps_per_sample > 0 and (k + 1) % steps_per_sample == 0:
             finite = math.isfinite(energy[0])
             for n in range(n_sites):
