@@ -14,6 +14,7 @@ from floquet_breathers.cli.main import main
 from floquet_breathers.integrators import integrate, monodromy
 from floquet_breathers.io import read_result
 from floquet_breathers.model.params import LatticeParams, ParameterError
+from floquet_breathers.orbits.damped_seeds import oscillator_responses, single_site_params
 from floquet_breathers.orbits.problem import BreatherProblem, ProblemError
 
 
@@ -107,6 +108,34 @@ def test_slow_sweep_follows_the_steady_response_to_first_adiabatic_order():
     coarse, fine = _adiabatic_error(5e-4), _adiabatic_error(2.5e-4)
     assert coarse < 0.05  # rate 5e-4 << gamma^2 = 0.04: a few per cent
     assert coarse / fine == pytest.approx(2.0, rel=0.1)
+
+
+def test_an_up_and_down_sweep_shows_the_hysteresis_of_a_hard_resonance():
+    # a hard oscillator at omega_d = 1.15 has a low and a high response (L, H); a slow
+    # sweep 0.9 -> 1.25 -> 0.9 passes 1.15 on H going up and on L coming down
+    base = LatticeParams(N=3, kappa=0.0, potential="phi4(beta=1.0)", d2=0.0, damping=0.05,
+                         drive_amplitude=0.05, drive_frequency=1.15)
+    single = single_site_params(base)
+    period = 2 * math.pi / 1.15
+    peak = {}
+    for response in oscillator_responses(single, 1.15):
+        orbit = integrate(single, [response.u0, 0, 0], [response.p0, 0, 0], period,
+                          period / 400)
+        peak[response.branch] = np.abs(orbit.u[:, 0]).max()
+    rate = 2e-4
+    sweep = 0.35 / rate
+    chirped = base.with_(drive_frequency=0.9, drive_chirp=(0.9, 1.25, rate, 0.0, 1.0))
+    run = integrate(chirped, np.zeros(3), np.zeros(3), 2 * sweep, 0.05, sample_every=2)
+    omega, t = run.drive_frequency(), run.times
+    up = t[np.argmin(np.abs(np.where(t < sweep, omega, 9.0) - 1.15))]
+    down = t[np.argmin(np.abs(np.where(t > sweep, omega, 9.0) - 1.15))]
+
+    def reached(when):
+        return np.abs(run.u[np.abs(t - when) < period, 0]).max()
+
+    assert peak["H"] > 3 * peak["L"]
+    assert reached(up) == pytest.approx(peak["H"], rel=0.02)
+    assert reached(down) == pytest.approx(peak["L"], rel=0.02)
 
 
 def test_energy_balance_closes_to_the_tolerance(capsys, tmp_path):
