@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 import pytest
+from interrupt import interrupted_at
 from refusal import assert_refused
 from scipy.integrate import solve_ivp
 
@@ -210,17 +211,8 @@ def test_a_chirped_run_interrupted_then_resumed_equals_the_whole_run(tmp_path, m
             "0.9:1.2:0.002", "--t-final", "300", "--init", "zero", "--dt", "0.05",
             "--no-progress", "--threads", "1", "--quiet"]
     assert main([*argv, "--out", "full.h5"]) == 0
-    calls = {"n": 0}
-    write = TrajectoryWriter.write
-
-    def interrupted(self, block, state):
-        calls["n"] += 1
-        if calls["n"] == 3:
-            raise KeyboardInterrupt
-        return write(self, block, state)
-
     with monkeypatch.context() as patch:
-        patch.setattr(TrajectoryWriter, "write", interrupted)
+        patch.setattr(TrajectoryWriter, "write", interrupted_at(TrajectoryWriter.write, 3))
         assert main([*argv, "--out", "cut.h5"]) == 130
     assert main(["simulate", "--out", "cut.h5", "--resume", "--no-progress", "--threads", "1",
                  "--quiet"]) == 0

@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 import pytest
+from interrupt import interrupted_at
 from refusal import assert_refused
 
 from floquet_breathers.cli.main import main
@@ -168,17 +169,10 @@ def test_thermalize_langevin_interrupted_then_resumed_equals_the_whole_run(
             "400", "--dt", "0.05", "--seed", "9", "--json", "--no-progress", "--threads", "1"]
     assert main([*argv, "--out", "full.h5"]) == 0
     capsys.readouterr()
-    calls = {"n": 0}
-    write = StreamedThermalRun.write
-
-    def interrupted(self, block, state):
-        calls["n"] += 1
-        if calls["n"] == 3:  # the initial sample, one block of the record, then Ctrl-C
-            raise KeyboardInterrupt
-        return write(self, block, state)
-
+    # Ctrl-C at the third block: the initial sample, one block of the record, then this
     with monkeypatch.context() as patch:
-        patch.setattr(StreamedThermalRun, "write", interrupted)
+        patch.setattr(StreamedThermalRun, "write",
+                      interrupted_at(StreamedThermalRun.write, 3))
         assert main([*argv, "--out", "cut.h5"]) == 130
     capsys.readouterr()
     assert main(["thermalize", "--out", "cut.h5", "--resume", "--json", "--no-progress",
