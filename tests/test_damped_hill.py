@@ -209,7 +209,8 @@ def test_bands_cli_prints_damped_rates_and_thresholds(capsys):
 @pytest.mark.parametrize(("extra", "flag"), [
     (["--damping", "0.1", "--Q", "10"], "--damping and --Q"),
     (["--damping", "3"], "--damping"), (["--Q", "0.4"], "--Q"),
-    (["--damping", "0.1", "--theory", "first-order"], "--damping")])
+    (["--damping", "0.1", "--theory", "first-order"], "--damping"),
+    (["--damping", "1", "--Omega", "0", "--h", "2pi/3", "--delta", "0.9"], "--delta")])
 def test_bands_cli_refuses_bad_damping(capsys, tmp_path, extra, flag):
     out = tmp_path / "b.h5"
     code = main(["bands", "--Omega", "2", "--nq", "3", "--out", str(out), *extra])

@@ -199,6 +199,11 @@ def _damping(args: argparse.Namespace) -> float:
     if gamma >= 2 * args.omega0:
         raise CommandError(f"{flag}: gamma = {gamma:g} must be < 2 omega0 = {2 * args.omega0:g}"
                            " (underdamped modes); give a smaller --damping or a larger --Q")
+    if gamma > 0 and args.Omega == 0 and args.delta >= args.omega0**2 - gamma**2 / 4:
+        raise CommandError(f"--delta {args.delta:g} with {flag} (gamma = {gamma:g}) at --Omega 0: "
+                           f"the static well needs delta < omega0^2 - gamma^2/4 = "
+                           f"{args.omega0**2 - gamma**2 / 4:.6g}; give a smaller --delta or "
+                           "damping")
     if gamma > 0 and args.theory == "first-order":
         raise CommandError(f"{flag} needs the exact bands (the first-order replicas carry no "
                            "damping): use --theory exact or both")
