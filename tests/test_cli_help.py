@@ -194,6 +194,7 @@ def test_choices_are_the_libraries():
     from floquet_breathers.sweeps.stability_map import SPEC_FILE as MAP_SPEC_FILE
     from floquet_breathers.thermal.dispersion import THEORIES
     from floquet_breathers.thermal.initial import INIT_KINDS
+    from floquet_breathers.thermal.run import THERMOSTATS
 
     assert (choices.PAPER_KAPPA, choices.PAPER_D0, choices.PAPER_D2) == (
         PAPER_KAPPA, PAPER_D0, PAPER_D2)
@@ -213,6 +214,7 @@ def test_choices_are_the_libraries():
     assert choices.BAND_STOPS == tuple(BAND_STOPS)
     assert choices.INIT_KINDS == tuple(INIT_KINDS)
     assert choices.THERMAL_THEORIES == tuple(THEORIES)
+    assert choices.THERMOSTATS == tuple(THERMOSTATS)
     assert choices.PANORAMA_SPEC_FILE == PANORAMA_SPEC_FILE
     assert choices.STABILITY_MAP_SPEC_FILE == MAP_SPEC_FILE
 

@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 
 from floquet_breathers.cli.choices import PAPER_D0, PAPER_D2, PAPER_KAPPA
+from floquet_breathers.cli.dissipation_flags import add_damping_arguments
 from floquet_breathers.cli.numbers import (
     COUNT,
     NONNEGATIVE,
@@ -54,7 +55,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                     "replicas w = -m Omega + sqrt(w0^2 + 2 kappa (1 - cos(q + m h))) and the "
                     "exact Floquet-Bloch (Hill) bands with the weight |A_0|^2 each band has in "
                     "an XTDFT map and the growth rate where a parametric tongue makes it "
-                    "unstable.  Omega = 0 needs h = 2 pi j / L (static Bloch bands).")
+                    "unstable.  Omega = 0 needs h = 2 pi j / L (static Bloch bands).  With "
+                    "--damping (or --Q) the exact growth rates are |Im w| - gamma/2 "
+                    "(u = exp(-gamma t/2) v maps the damped chain to an undamped one with "
+                    "stiffness w0^2 - gamma^2/4) and, for h = 0, the tongues' damping "
+                    "thresholds are printed.")
     model = parser.add_argument_group("model (scaled units)")
     model.add_argument("--kappa", type=NONNEGATIVE, default=PAPER_KAPPA,
                        help="coupling kappa >= 0")
@@ -70,6 +75,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                        help="stiffness modulation of the bonds, kappa_b = kappa (1 + epsilon "
                             "cos(h (b + 1/2) - Omega t + phi)), 0 <= epsilon < 1 (exact bands)")
     add_phase_arguments(model)
+    add_damping_arguments(model)
+    model.add_argument("--tongues", type=Number(1, 20, integer=True), default=3,
+                       metavar="N", help="with damping: thresholds of tongues 1..N "
+                                         "(default 3)")
     grid = parser.add_argument_group("wave numbers and bands")
     grid.add_argument("--q", default=None, help="comma-separated wave numbers, e.g. 0,0.5,pi/2")
     grid.add_argument("--nq", type=Number(2, integer=True), default=101,

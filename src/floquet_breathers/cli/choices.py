@@ -37,6 +37,8 @@ BAND_STOPS = ("never", "band", "replica", "any")
 #: thermal.initial.INIT_KINDS, thermal.dispersion.THEORIES.
 INIT_KINDS = ("random-positions", "random-velocities")
 THERMAL_THEORIES = ("first-order", "exact", "none")
+#: Thermostats of ``thermalize`` (thermal.run.THERMOSTATS).
+THERMOSTATS = ("none", "langevin")
 #: sweeps.panorama.SPEC_FILE, sweeps.stability_map.SPEC_FILE.
 PANORAMA_SPEC_FILE = "panorama.json"
 STABILITY_MAP_SPEC_FILE = "stability_map.json"

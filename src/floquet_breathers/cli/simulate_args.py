@@ -10,6 +10,7 @@ from floquet_breathers.cli.model_flags import add_model_arguments
 from floquet_breathers.cli.numbers import (
     NONNEGATIVE,
     POSITIVE,
+    REAL,
     SEED,
 )
 from floquet_breathers.cli.outputs import add_lock_arguments, add_output_flag
@@ -22,6 +23,22 @@ from floquet_breathers.cli.stream_flags import (
 )
 
 INIT_CHOICES = ("random-positions", "random-velocities", "zero")
+#: Shapes of a chirp: one sweep, or there and back.
+SWEEPS = ("once", "return")
+
+
+def parse_chirp(text: str) -> tuple[float, float, float]:
+    """``START:END:RATE`` of ``--chirp``: frequencies > 0 that differ and a rate > 0."""
+    fix = ("--chirp: give START:END:RATE with frequencies START != END > 0 and a sweep rate "
+           "RATE > 0, e.g. 0.9:1.1:1e-4")
+    parts = text.split(":")
+    try:
+        start, end, rate = (REAL(x) for x in parts) if len(parts) == 3 else (0, 0, 0)
+    except argparse.ArgumentTypeError:
+        raise argparse.ArgumentTypeError(f"{text!r}: {fix}") from None
+    if not (start > 0 and end > 0 and start != end and rate > 0):
+        raise argparse.ArgumentTypeError(f"{text!r}: {fix}")
+    return float(start), float(end), float(rate)
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -33,6 +50,16 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                     "in --out with the status.")
     add_model_arguments(parser, N=128, Omega=0.0)
     dissipation_flags.add_arguments(parser)
+    chirp = parser.add_argument_group(
+        "chirped drive (a linear sweep of omega_d; the phase is the exact integral of "
+        "omega(t))")
+    chirp.add_argument("--chirp", type=parse_chirp, default=None, metavar="START:END:RATE",
+                       help="sweep the drive frequency from START to END at |d omega/dt| = "
+                            "RATE from the run's start, then hold END (default: none; needs "
+                            "--drive-amplitude, replaces --drive-frequency)")
+    chirp.add_argument("--sweep", choices=SWEEPS, default="once",
+                       help="once: START -> END; return: START -> END -> START at the same "
+                            "rate, the up and down sweep of a hysteresis loop (default once)")
     run = parser.add_argument_group("run")
     run.add_argument("--init", default="random-positions",
                      help=f"initial state: one of {', '.join(INIT_CHOICES)}, or an HDF5 / .npz "

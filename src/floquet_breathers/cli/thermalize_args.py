@@ -7,6 +7,7 @@ import argparse
 import math
 from pathlib import Path
 
+from floquet_breathers.cli.choices import THERMOSTATS
 from floquet_breathers.cli.dispersion_args import add_run_arguments, add_thermal_outputs
 from floquet_breathers.cli.model_flags import add_model_arguments
 from floquet_breathers.cli.numbers import (
@@ -20,6 +21,9 @@ from floquet_breathers.cli.stream_flags import (
 
 #: What a streamed thermalize file keeps of the record by default.
 SAVE = ("u", "p", "H", "K")
+
+#: Friction of the Langevin bath when none is given.
+DEFAULT_FRICTION = 0.1
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -38,6 +42,17 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     run = parser.add_argument_group("thermalization path")
     run.add_argument("--therm-sample-dt", type=POSITIVE, default=1.0,
                      help="sampling interval of P(t) during thermalization (default 1)")
+    bath = parser.add_argument_group(
+        "heat bath (Langevin: p' = F - gamma p + sqrt(2 gamma T) xi, BAOAB splitting)")
+    bath.add_argument("--thermostat", choices=THERMOSTATS, default="none",
+                      help="none: a microcanonical run; langevin: in contact with a heat bath at "
+                           "--temperature, noise seeded by --seed (default: none)")
+    bath.add_argument("--temperature", type=POSITIVE, default=None,
+                      help="bath temperature T > 0 (needed with --thermostat langevin; "
+                           "default none)")
+    bath.add_argument("--friction", type=POSITIVE, default=DEFAULT_FRICTION,
+                      help=f"bath friction gamma > 0 (default {DEFAULT_FRICTION:g}; the "
+                           "relaxation time is about 1/gamma)")
     noisy = parser.add_argument_group("noisy system (breather + noise)")
     noisy.add_argument("--breather", type=Path, default=None,
                        help="breather file (e.g. from `floquet-breathers breather --out`); its "
@@ -64,4 +79,4 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.set_defaults(func="thermalize_cmd:run_thermalize")
 
 
-__all__ = ["SAVE", "register"]
+__all__ = ["DEFAULT_FRICTION", "SAVE", "register"]

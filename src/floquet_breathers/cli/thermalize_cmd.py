@@ -22,6 +22,7 @@ from floquet_breathers.cli.dispersion_cmd import (
 )
 from floquet_breathers.cli.streaming import check_stream_arguments
 from floquet_breathers.cli.thermal_resume import resumed_thermal_run
+from floquet_breathers.model.params import ParameterError
 from floquet_breathers.thermal import (
     ThermalRun,
     load_breather_state,
@@ -74,9 +75,29 @@ def embedding_lattice(state, embed_n: int):
     return params.with_(N=embed_n, phi=params.phi - params.h * moved)
 
 
+def _bath_fields(args: argparse.Namespace, seed: int) -> dict:
+    """The heat-bath fields of the run's ThermalSetup (noise ``seed``), refused before any
+    computing when inconsistent."""
+    if args.thermostat == "none":
+        for dest in ("temperature", "friction"):
+            if given(args, dest):
+                flag = "--" + dest
+                raise CommandError(f"{flag} belongs to a heat bath: add --thermostat langevin "
+                                   f"or drop {flag}")
+        return {}
+    if args.temperature is None:
+        raise CommandError("--thermostat langevin needs --temperature T > 0 (the bath's "
+                           "temperature)")
+    return {"thermostat": "langevin", "temperature": args.temperature,
+            "friction": args.friction, "noise_seed": seed}
+
+
 def run_thermalize(args: argparse.Namespace) -> int:
     resumed = resumed_thermal_run(args, args.out) if args.resume else None
-    setup = setup_from_args(args, therm_sample_dt=args.therm_sample_dt)
+    # a resumed run's noise seed is its file's (--seed not given keeps it)
+    seed = resumed.setup.noise_seed if resumed is not None else args.seed
+    setup = setup_from_args(args, therm_sample_dt=args.therm_sample_dt,
+                            **_bath_fields(args, seed))
     progress = show_progress(args)
     core = None
     if resumed is not None:
@@ -94,6 +115,12 @@ def run_thermalize(args: argparse.Namespace) -> int:
             raise CommandError("--kinetic-energy applies to random velocities; use --amplitude "
                                "with --init random-positions")
         params = params_from_args(args)
+    bath = setup.bath(0)
+    if bath is not None:
+        try:
+            bath.check_lattice(params)
+        except ParameterError as exc:
+            raise CommandError(f"--thermostat langevin: {exc}") from None
     check_stream_arguments(args, params, plot_energies=False)
     if args.out is not None and not {"u", "p"} <= set(args.save):
         raise CommandError(f"--save {','.join(args.save) or 'none'}: thermalize analyses the "
@@ -138,6 +165,10 @@ def run_thermalize(args: argparse.Namespace) -> int:
     print(f"thermal run N = {run.params.N} ({run.initial.kind}, seed {run.initial.seed}), "
           f"t_therm = {setup.t_therm:g}, t_record = {setup.t_record:g}, "
           f"{run.wall_time:.2f} s")
+    if run.setup.thermostat != "none":
+        print(f"  Langevin bath T = {run.setup.temperature:g}, gamma = {run.setup.friction:g}: "
+              f"mean energy per site {summary['mean_energy_per_site']:.5g} "
+              f"(harmonic equipartition: T)")
     print(f"  {where}: mean P = {summary['mean_participation']:.4g} vs N/2 = "
           f"{summary['equilibrium_participation']:g} "
           f"({100 * summary['participation_relative_deviation']:+.1f} %), mu = "

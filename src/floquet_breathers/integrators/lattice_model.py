@@ -48,24 +48,29 @@ def kernel_model(params: LatticeParams) -> tuple:
 
 
 def dissipation_fields(params: LatticeParams) -> tuple:
-    """``(gamma, drive_cos, drive_sin, omega_d)`` of the ``model`` tuple: the damping per
-    site and ``A_n cos psi_n``, ``A_n sin psi_n`` of the drive, empty arrays for an
-    undamped or undriven lattice (the kernels then skip the terms)."""
+    """``(gamma, drive_cos, drive_sin, omega_d, chirp)`` of the ``model`` tuple: the damping
+    per site, ``A_n cos psi_n``, ``A_n sin psi_n`` of the drive and its chirp
+    (:mod:`floquet_breathers.model.chirp`), empty arrays for an undamped, undriven or
+    unchirped lattice (the kernels then skip the terms)."""
     empty = np.empty(0)
     gamma = params.gamma if params.is_damped else empty
     if not params.is_driven:
-        return gamma, empty, empty, 0.0
+        return gamma, empty, empty, 0.0, empty
     amplitude, psi = params.drive_amplitudes, params.drive_site_phases
-    return gamma, amplitude * np.cos(psi), amplitude * np.sin(psi), float(params.drive_frequency)
+    chirp = np.asarray(params.drive_chirp, dtype=np.float64) if params.is_chirped else empty
+    return (gamma, amplitude * np.cos(psi), amplitude * np.sin(psi),
+            float(params.drive_frequency), chirp)
 
 
-def energy_scale(params: LatticeParams, k0: float, hamiltonian, energy_momentum) -> float:
+def energy_scale(params: LatticeParams, k0: float, hamiltonian, energy_momentum,
+                 open_system: bool = False) -> float:
     """The scale of the relative K error: ``|K(0)|`` (at least the smallest normal float);
-    for a damped or driven lattice the largest of ``|K(0)|``, ``|H|`` and ``|E|`` at the
-    samples given, since the energy balance ``K = H + E`` of a run from rest starts at 0
-    while the drive and the damping move energy through the lattice."""
+    for a damped or driven lattice (or an ``open_system``: in contact with a heat bath) the
+    largest of ``|K(0)|``, ``|H|`` and ``|E|`` at the samples given, since the energy
+    balance ``K = H + E`` of a run from rest starts at 0 while the drive, the damping or
+    the bath move energy through the lattice."""
     scale = max(abs(float(k0)), np.finfo(float).tiny)
-    if not params.is_hamiltonian:
+    if open_system or not params.is_hamiltonian:
         for values in (hamiltonian, energy_momentum):
             values = np.abs(np.asarray(values, dtype=float))
             if values.size and np.all(np.isfinite(values)):
