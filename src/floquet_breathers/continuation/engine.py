@@ -71,6 +71,7 @@ from floquet_breathers.continuation.family import family_of
 from floquet_breathers.continuation.options import ContinuationError, ContinuationOptions
 from floquet_breathers.continuation.parameter import (
     Problem,
+    canonical_parameter,
     check_parameter,
     parameter_value,
     problem_at,
@@ -246,7 +247,9 @@ def continue_in_parameter(problem: Problem, parameter: str, stop: float,
     parameter : str
         ``"wb"`` (fixed ratio; Omega and T follow wb) or a lattice field such as
         ``"kappa"``, ``"d2"`` (fixed wb); for a traveling breather ``"T_F"``, ``"V_b"`` or a
-        lattice field; see :mod:`.parameter`.
+        lattice field; for a damped or driven problem also ``"drive_frequency"``
+        (``"omega_d"``: the period follows the drive), ``"drive_amplitude"`` (``"A"``),
+        ``"damping"`` (``"gamma"``) and ``"Omega"``; see :mod:`.parameter`.
     stop : float
         End value; the direction is the sign of ``stop - start``.
     options : ContinuationOptions, optional
@@ -268,6 +271,7 @@ def continue_in_parameter(problem: Problem, parameter: str, stop: float,
         breather is found at the start the branch is empty with a ``"failed"`` end.
     """
     options = options or ContinuationOptions()
+    parameter = canonical_parameter(parameter)
     stop = validate_target(problem, parameter, stop)
     branch, failure = _start(problem, parameter, options, seed)
     if failure:
@@ -301,6 +305,7 @@ def continue_both_ways(problem: Problem, lower: float, upper: float,
     """Continue from ``problem`` down to ``lower`` and then up to ``upper`` (one branch,
     both ends recorded); ``lower <= start <= upper`` is required."""
     options = options or ContinuationOptions()
+    parameter = canonical_parameter(parameter)
     lower = validate_target(problem, parameter, lower)
     upper = validate_target(problem, parameter, upper)
     origin = parameter_value(problem, parameter)

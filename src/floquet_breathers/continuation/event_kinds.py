@@ -17,8 +17,10 @@ past the event, with the stop code ``"event"`` and a reason naming it).  It is o
 
 The built-in kinds of :mod:`.events` are registered instances (:data:`BUILTIN_NAMES`;
 ``fold``, ``real``, ``period-doubling``, ``krein`` - Krein collisions and
-restabilizations -, ``band`` - band entries and exits -, ``delocalized``; each event type
-name is an alias of its kind).  :func:`level` makes the common user event "a quantity
+restabilizations -, ``band`` - band entries and exits -, ``delocalized``, and for damped
+orbits ``neimark-sacker`` and ``attractor``, with ``real`` and ``period-doubling`` read
+against the unit circle (:mod:`.dissipative_census`); each event type name is an alias of
+its kind).  :func:`level` makes the common user event "a quantity
 of the orbit reaches a value" (the energy ``H(0)``, the centre amplitude, ``max |u0|``
 or ``max |lambda|``), e.g.::
 
@@ -37,12 +39,14 @@ from dataclasses import dataclass
 from typing import Any, Protocol, runtime_checkable
 
 #: The built-in kinds, in the order they are looked for between two points.
-BUILTIN_NAMES = ("fold", "real", "period-doubling", "krein", "band", "delocalized")
+BUILTIN_NAMES = ("fold", "real", "period-doubling", "krein", "band", "delocalized",
+                 "neimark-sacker", "attractor")
 #: Event type names that select the built-in kind producing them.
 ALIASES = {"krein-collision": "krein", "restabilization": "krein", "band-entry": "band",
            "band-exit": "band"}
 #: Built-in kinds that read the Floquet spectrum.
-SPECTRAL_BUILTINS = frozenset({"real", "period-doubling", "krein", "band"})
+SPECTRAL_BUILTINS = frozenset({"real", "period-doubling", "krein", "band", "neimark-sacker",
+                               "attractor"})
 #: Quantities :func:`level` knows, and whether each needs the Floquet spectrum.
 LEVEL_QUANTITIES = {"energy": False, "amplitude": False, "max_u": False, "max_abs": True}
 

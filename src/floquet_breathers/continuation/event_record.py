@@ -5,7 +5,9 @@ An event is a place along a branch where the family turns back in its parameter
 (``period-doubling``), a collision of opposite Krein signatures leaving the unit circle
 (``krein-collision``) or its reverse (``restabilization``), a localized mode entering
 (``band-entry``) or leaving (``band-exit``) the phonon band and its replicas, and the
-orbit delocalizing (``delocalized``).  :mod:`.events` finds and locates them; this module
+orbit delocalizing (``delocalized``); on a damped branch (:mod:`.dissipative_census`) a
+complex pair through the unit circle (``neimark-sacker``) and the orbit's attractor
+verdict changing (``attractor``).  :mod:`.events` finds and locates them; this module
 only holds the record and its file layout (datasets ``event_u0``, ``event_p0``
 (k, N), ``event_vectors`` (k, 2, 2N) complex; the rest in the ``events_json``
 attribute), so old branch files without events load with none.
@@ -23,11 +25,11 @@ from floquet_breathers._repr import Displayed, number
 
 #: Event types, in the order they are described in the module docstring.
 EVENT_TYPES = ("fold", "real", "period-doubling", "krein-collision", "restabilization",
-               "band-entry", "band-exit", "delocalized")
+               "band-entry", "band-exit", "delocalized", "neimark-sacker", "attractor")
 #: The event types that start or end each unstable class (a stability interval's boundary
 #: is the event of its own mechanism, not a band entry between the same two points).
 CAUSES = {"real instability": ("real",), "period-doubling instability": ("period-doubling",),
-          "oscillatory instability": ("krein-collision", "restabilization")}
+          "oscillatory instability": ("krein-collision", "restabilization", "neimark-sacker")}
 #: Eigenvectors stored per event (a collision involves two).
 MAX_VECTORS = 2
 

@@ -57,6 +57,13 @@ import scipy.optimize
 
 from floquet_breathers.continuation.angles import internal_angles
 from floquet_breathers.continuation.bordered import PathSystem, point_z, solve_on_plane, tangent
+from floquet_breathers.continuation.dissipative_census import (
+    attractor_count,
+    beyond,
+    count_beyond,
+    is_dissipative_point,
+    nearest_involved,
+)
 from floquet_breathers.continuation.event_kinds import (
     BUILTIN_NAMES,
     CountEvent,
@@ -402,6 +409,68 @@ def _track_real(segment: Segment, target: float, kind: str, count_a: int,
     return _merge(found, segment.options.event_tol)
 
 
+def _track_beyond(segment: Segment, statistic: str, count_a: int, count_b: int
+                  ) -> list[BranchEvent]:
+    """A damped orbit's multipliers through the unit circle (:mod:`.dissipative_census`:
+    real ones through +1 / -1, complex pairs), one event per change of the count, the
+    test of the crossing from ``k`` to ``k + 1`` the ``(k + 1)``-th largest distance
+    beyond the circle."""
+    a, b = segment.a, segment.b
+    found = []
+    low, high = sorted((count_a, count_b))
+    for level in range(low, high):
+        def test(probe: Probe, level: int = level) -> float | None:
+            d = beyond(segment.spectrum(probe).multipliers, statistic)
+            return float(d[level]) if d.size > level else None
+
+        d_a, d_b = beyond(a.multipliers, statistic), beyond(b.multipliers, statistic)
+        if d_a.size <= level or d_b.size <= level:
+            continue
+        g_a, g_b = float(d_a[level]), float(d_b[level])
+        if g_a * g_b >= 0:
+            continue
+        segment.evaluations = 0
+        probe, g = find_root(segment, test, g_a, g_b, segment.options.event_tol)
+        if probe is None:
+            continue
+        spec = segment.spectrum(probe)
+        k = nearest_involved(spec.multipliers, statistic, g)
+        picked = [k]
+        if statistic == "neimark-sacker":  # the pair: lambda and its conjugate
+            picked.append(int(np.argmin(np.abs(spec.multipliers - np.conj(
+                spec.multipliers[k])) + (np.arange(spec.multipliers.size) == k))))
+        lam = spec.multipliers[picked]
+        vec = spec.eigenvectors[:, picked]
+        detail = ("onset" if (count_b > count_a) == (b.value >= a.value) else "end") + (
+            f"; {statistic} test of the damped multipliers against the unit circle")
+        found.append(_make(segment, statistic, probe, g, detail, lam, vec,
+                           np.zeros(len(picked), int)))
+    return _merge(found, segment.options.event_tol)
+
+
+def _track_attractor(segment: Segment, count_a: int, count_b: int) -> list[BranchEvent]:
+    """Where the orbit stops (or starts) being an attractor: ``max |lambda| = 1``."""
+    a, b = segment.a, segment.b
+
+    def test(probe: Probe) -> float:
+        return 1.0 - float(np.max(np.abs(segment.spectrum(probe).multipliers)))
+
+    g_a = 1.0 - float(np.max(np.abs(a.multipliers)))
+    g_b = 1.0 - float(np.max(np.abs(b.multipliers)))
+    if g_a * g_b >= 0:
+        return []
+    probe, g = find_root(segment, test, g_a, g_b, segment.options.event_tol)
+    if probe is None:
+        return []
+    spec = segment.spectrum(probe)
+    k = int(np.argmax(np.abs(spec.multipliers)))
+    gained = (count_b > count_a) == (b.value >= a.value)
+    detail = ("attractor above, unstable below" if gained else
+              "attractor below, unstable above") + " (max |lambda| = 1)"
+    return [_make(segment, "attractor", probe, g, detail, spec.multipliers[k:k + 1],
+                  spec.eigenvectors[:, k:k + 1], np.zeros(1, int))]
+
+
 def _merge(events: list[BranchEvent], tol: float) -> list[BranchEvent]:
     """One event for coincident ones of a type (a degenerate pair crossing together)."""
     out: list[BranchEvent] = []
@@ -617,14 +686,6 @@ def _search_fold(segment: Segment, count_a: int, count_b: int) -> list[BranchEve
     return [] if event is None else [event]
 
 
-def _search_real(segment: Segment, count_a: int, count_b: int) -> list[BranchEvent]:
-    return _track_real(segment, 0.0, "real", count_a, count_b)
-
-
-def _search_doubling(segment: Segment, count_a: int, count_b: int) -> list[BranchEvent]:
-    return _track_real(segment, -2.0, "period-doubling", count_a, count_b)
-
-
 def _not_between(point: Any) -> None:
     return None
 
@@ -633,18 +694,65 @@ def _search_none(segment: Segment, count_a: int, count_b: int) -> list[BranchEve
     return []
 
 
-#: The built-in kinds by name (:data:`.event_kinds.BUILTIN_NAMES`).
+def _hamiltonian_count(census: Callable[[Any], int]) -> Callable[[Any], int | None]:
+    """A census of the Hamiltonian spectrum (``mu`` pairs), None for a damped point."""
+    def count(point: Any) -> int | None:
+        return None if is_dissipative_point(point) else census(point)
+
+    return count
+
+
+def _either(census: Callable[[Any], int], statistic: str) -> Callable[[Any], int | None]:
+    """The Hamiltonian census, or for a damped point the count of ``statistic``
+    (:mod:`.dissipative_census`)."""
+    def count(point: Any) -> int | None:
+        if is_dissipative_point(point):
+            return count_beyond(point, statistic, resolution(point))
+        return census(point)
+
+    return count
+
+
+def _search_real(segment: Segment, count_a: int, count_b: int) -> list[BranchEvent]:
+    if is_dissipative_point(segment.a):
+        return _track_beyond(segment, "real", count_a, count_b)
+    return _track_real(segment, 0.0, "real", count_a, count_b)
+
+
+def _search_doubling(segment: Segment, count_a: int, count_b: int) -> list[BranchEvent]:
+    if is_dissipative_point(segment.a):
+        return _track_beyond(segment, "period-doubling", count_a, count_b)
+    return _track_real(segment, -2.0, "period-doubling", count_a, count_b)
+
+
+def _search_neimark_sacker(segment: Segment, count_a: int, count_b: int
+                           ) -> list[BranchEvent]:
+    return _track_beyond(segment, "neimark-sacker", count_a, count_b)
+
+
+#: The built-in kinds by name (:data:`.event_kinds.BUILTIN_NAMES`).  The spectral ones
+#: read the ``mu`` pairs of a Hamiltonian orbit or the multipliers of a damped one
+#: against the unit circle (:mod:`.dissipative_census`); ``krein`` and ``band`` are
+#: Hamiltonian only, ``neimark-sacker`` and ``attractor`` dissipative only (their count is
+#: None elsewhere, so they are never looked for there).
 BUILTIN_KINDS: dict[str, EventKind] = {k.name: k for k in (
     CountEvent("fold", ("fold",), _tangent_sign, _search_fold),
-    CountEvent("real", ("real",), lambda p: Census.of(p).real, _search_real, True),
-    CountEvent("period-doubling", ("period-doubling",), lambda p: Census.of(p).doubling,
+    CountEvent("real", ("real",), _either(lambda p: Census.of(p).real, "real"),
+               _search_real, True),
+    CountEvent("period-doubling", ("period-doubling",),
+               _either(lambda p: Census.of(p).doubling, "period-doubling"),
                _search_doubling, True),
     CountEvent("krein", ("krein-collision", "restabilization"),
-               lambda p: Census.of(p).complex, _track_collision, True),
-    CountEvent("band", ("band-entry", "band-exit"), lambda p: Census.of(p).internal,
-               _track_band, True),
+               _hamiltonian_count(lambda p: Census.of(p).complex), _track_collision, True),
+    CountEvent("band", ("band-entry", "band-exit"),
+               _hamiltonian_count(lambda p: Census.of(p).internal), _track_band, True),
     # looked for only where the branch ends delocalized (:func:`locate_delocalization`)
     CountEvent("delocalized", ("delocalized",), _not_between, _search_none),
+    CountEvent("neimark-sacker", ("neimark-sacker",),
+               lambda p: count_beyond(p, "neimark-sacker", resolution(p)),
+               _search_neimark_sacker, True),
+    CountEvent("attractor", ("attractor",), lambda p: attractor_count(p, resolution(p)),
+               lambda segment, a, b: _track_attractor(segment, a, b), True),
 )}
 assert tuple(BUILTIN_KINDS) == BUILTIN_NAMES
 

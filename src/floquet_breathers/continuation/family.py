@@ -182,6 +182,55 @@ def register_first_point_follower(follow: Follow) -> None:
     FIRST_POINT_FOLLOWER["kappa"] = follow
 
 
+def dissipative_refusal(problem: BreatherProblem, previous: Any, result: ShootingResult,
+                        options: ContinuationOptions) -> tuple[str, str] | None:
+    """The acceptance checks of a damped or driven orbit.
+
+    The drive fixes the phase, which turns by up to ``pi`` through a resonance, so the
+    coded sites' signs are not checked, and the far sites carry the low response, not a
+    phonon tail, so the background is not either; what is kept: a finite converged orbit
+    (not the zero state of an undriven one), the largest amplitude on a site of the
+    coding's highest branch when the coding is not uniform, no jump of the coded
+    amplitudes by more than ``max_jump`` and no jump of the participation number.
+    """
+    before = amplitudes(problem, previous.u0, previous.p0)
+    after = amplitudes(problem, result.u0, result.p0)
+    if not np.all(np.isfinite(after)):
+        return "failed", "the orbit blew up (non-finite state)"
+    scale = float(np.max(before))
+    if not problem.params.is_driven and float(np.max(after)) < 1e-6 * scale:
+        return "vanished", (f"Newton went to the zero state (max amplitude "
+                            f"{float(np.max(after)):.1e}): the response has died out")
+    if not result.status.converged:
+        return "failed", f"Newton failed: {result.status.reason}"
+    coded = problem.coded_sites
+    top = _top_sites(problem)
+    if top is not None and int(np.argmax(after)) not in top:
+        return "coding", (f"the largest amplitude moved to site {int(np.argmax(after))}, "
+                          f"off the sites {sorted(top)} of the coding's highest branch")
+    jump = float(np.max(np.abs(after[coded] - before[coded]))) / max(scale, 1e-300)
+    if jump > options.max_jump:
+        return "coding", (f"the coded amplitudes changed by {jump:.2f} of their size in one "
+                          f"step (limit {options.max_jump}): Newton jumped to another orbit")
+    p_before, p_after = participation(before), participation(after)
+    if p_after > (1.0 + PARTICIPATION_JUMP) * p_before:
+        return "coding", (f"the participation number jumped from {p_before:.3g} to "
+                          f"{p_after:.3g} in one step: Newton jumped to a wider orbit")
+    return None
+
+
+def _top_sites(problem: BreatherProblem) -> set[int] | None:
+    """Sites that must keep the largest amplitude (None: a uniform coding, any site)."""
+    if problem.branches is None:
+        signs = problem.site_signs
+        return None if np.all(signs != 0) else set(problem.coded_sites.tolist())
+    branches = problem.site_branches
+    if len(set(branches)) == 1:
+        return None
+    highest = max(branches, key="LMH".index)
+    return {i for i, b in enumerate(branches) if b == highest}
+
+
 class BreatherFamily:
     """Stationary breathers: Newton shooting (reduced symmetric or full form)."""
 
@@ -189,7 +238,8 @@ class BreatherFamily:
 
     def start(self, problem: BreatherProblem, parameter: str, options: ContinuationOptions,
               seed: Any) -> tuple[str, str | None, Correction | None, str]:
-        origin = problem.wb if parameter == "wb" else getattr(problem.params, parameter)
+        origin = {"wb": problem.wb, "Omega": problem.Omega}.get(
+            parameter, getattr(problem.params, parameter, math.nan))
         form = options.form
         if parameter in SYMMETRY_BREAKING:
             # away from h = 0, phi in {0, pi} the reversor is lost: only the full form applies
@@ -222,6 +272,8 @@ class BreatherFamily:
 
     def refusal(self, problem: BreatherProblem, previous: Any, correction: Correction,
                 options: ContinuationOptions) -> tuple[str, str] | None:
+        if not problem.params.is_hamiltonian:
+            return dissipative_refusal(problem, previous, correction.result, options)
         result = correction.result
         before = amplitudes(problem, previous.u0, previous.p0)
         after = amplitudes(problem, result.u0, result.p0)

@@ -1,0 +1,166 @@
+"""Continuation of damped driven orbits and the events of dissipative branches.
+
+Physics checked: the frequency-response curve of the hard damped Duffing oscillator folds
+over (an S-curve whose two turning points are the ends of the hysteresis loop, equal to
+the natural-continuation fold of :func:`locate_fold`), the parametric resonance of the
+driven response at Omega = 2 omega_lin starts where a multiplier passes -1 near the damped
+Mathieu threshold delta = 2 gamma, the period follows the drive, and located events do not
+move when the step is halved.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from floquet_breathers.continuation import ContinuationError, ContinuationOptions
+from floquet_breathers.continuation.engine import continue_in_parameter
+from floquet_breathers.continuation.parameter import (
+    canonical_parameter,
+    check_parameter,
+    parameter_value,
+    problem_at,
+)
+from floquet_breathers.model.params import LatticeParams
+from floquet_breathers.orbits import BreatherProblem
+from floquet_breathers.orbits.damped_seeds import (
+    locate_fold,
+    oscillator_responses,
+    single_site_params,
+)
+from floquet_breathers.orbits.shooting import ShootingOptions
+
+GAMMA = 0.05
+HARD = dict(potential="phi4(beta=1.0)", d2=0.0, damping=GAMMA, drive_amplitude=0.1)
+#: One time grid for every solve, so the folds of two methods are those of one map.
+GRID = ShootingOptions(steps_per_period=200)
+
+
+def uniform_problem(omega_d: float, **changes) -> tuple[BreatherProblem, tuple]:
+    """The uniform response of a 3-site ring (every site the same single oscillator) on its
+    low branch, with the oscillator's exact response as the seed."""
+    fields = dict(N=3, kappa=0.01, drive_frequency=omega_d, **HARD)
+    fields.update(changes)
+    lattice = LatticeParams(**fields)
+    problem = BreatherProblem.create(omega_d, "1", mode="L,L,L", params=lattice)
+    low = oscillator_responses(single_site_params(lattice), omega_d, GRID)[0]
+    return problem, (np.full(3, low.u0), np.full(3, low.p0))
+
+
+def s_curve(step: float):
+    problem, seed = uniform_problem(1.0)
+    options = ContinuationOptions(step=step, predictor="arclength", shooting=GRID)
+    return continue_in_parameter(problem, "omega_d", 1.8, options, seed=seed)
+
+
+@pytest.fixture(scope="module")
+def curve():
+    return s_curve(0.1)
+
+
+# -- what may vary -------------------------------------------------------------------------
+def test_damped_parameters_their_aliases_and_refusals():
+    problem, _ = uniform_problem(1.3)
+    assert canonical_parameter("omega_d") == "drive_frequency"
+    for name in ("omega_d", "A", "gamma", "kappa", "wb"):
+        check_parameter(name, problem)
+    with pytest.raises(ContinuationError, match="no parametric modulation"):
+        check_parameter("Omega", problem)
+    hamiltonian = BreatherProblem.create(0.9, "10", N=8)
+    with pytest.raises(ContinuationError, match="damped or driven"):
+        check_parameter("drive_frequency", hamiltonian)
+    per_site = problem.with_(damping=(0.05, 0.06, 0.05))
+    with pytest.raises(ContinuationError, match="per site"):
+        check_parameter("gamma", per_site)
+
+
+def test_the_period_follows_the_drive_and_gamma_replaces_a_quality_factor():
+    problem, _ = uniform_problem(1.3)
+    moved = problem_at(problem, "omega_d", 1.45)
+    assert moved.wb == pytest.approx(1.45, rel=1e-15)
+    assert moved.period == pytest.approx(2 * math.pi / 1.45, rel=1e-15)
+    # with the parametric modulation on, the drive keeps its number of periods in T
+    both = BreatherProblem.create(2.0, "1", mode="L,L,L", params=LatticeParams(
+        N=3, kappa=0.01, potential="phi4(beta=1.0)", delta=0.05, damping=GAMMA,
+        drive_amplitude=0.05, drive_frequency=2.0))
+    scaled = problem_at(both, "Omega", 2.2)
+    assert scaled.params.drive_frequency == pytest.approx(2.2, rel=1e-15)
+    assert scaled.period == pytest.approx(2 * math.pi / 2.2, rel=1e-15)
+    by_q = problem.with_(damping=0.0, quality_factor=20.0)
+    gamma = parameter_value(by_q, "gamma")
+    assert gamma == pytest.approx(by_q.params.linear_frequency / 20.0)
+    assert problem_at(by_q, "gamma", 0.07).params.gamma[0] == pytest.approx(0.07)
+
+
+# -- the frequency-response curve ----------------------------------------------------------
+def test_the_response_curve_folds_over_and_its_folds_are_locate_folds(curve):
+    assert curve.stop_code == "end"
+    folds = sorted(e.value for e in curve.events if e.type == "fold")
+    assert len(folds) == 2
+    # the branch goes up on H, back on M (unstable), up again on L: an S-curve
+    classes = [run["stability"] for run in curve.stability_runs()]
+    assert classes == ["stable", "real instability", "stable"]
+    lattice = LatticeParams(N=3, kappa=0.0, drive_frequency=1.3, **HARD)
+    upper = locate_fold(lattice, 1.3, 1.8, "H", tol=1e-10, options=GRID)
+    lower = locate_fold(lattice, 1.3, 1.0, "L", tol=1e-10, options=GRID)
+    assert abs(folds[1] - upper) < 1e-8
+    assert abs(folds[0] - lower) < 1e-8
+    for event in curve.events:
+        if event.type == "fold":  # a multiplier at +1 there
+            assert float(np.min(np.abs(event.multipliers - 1.0))) < 1e-3
+    # the middle branch loses the attractor at the upper fold and regains it at the lower
+    attractor = [e for e in curve.events if e.type == "attractor"]
+    assert abs(attractor[0].value - folds[1]) < 1e-8
+
+
+def test_the_high_branch_amplitude_grows_to_the_fold(curve):
+    top = int(np.argmax([np.max(np.hypot(p.u0, p.p0 / p.wb)) for p in curve.points]))
+    fold = max(e.value for e in curve.events if e.type == "fold")
+    assert abs(curve.points[top].value - fold) < 0.05
+    # the response period is the drive's at every point
+    for p in curve.points:
+        assert p.period == pytest.approx(2 * math.pi / p.value, rel=1e-14)
+
+
+@pytest.mark.slow
+def test_events_of_the_response_curve_are_stable_under_step_halving(curve):
+    finer = s_curve(0.05)
+    for kind in ("fold", "attractor"):
+        coarse = sorted(e.value for e in curve.events if e.type == kind)
+        fine = sorted(e.value for e in finer.events if e.type == kind)
+        assert len(coarse) == len(fine)
+        assert np.max(np.abs(np.subtract(coarse, fine))) < 1e-8
+
+
+# -- period doubling: the parametric resonance of the driven response -----------------------
+def parametric_branch(step: float = 0.02):
+    lattice = LatticeParams(N=3, kappa=0.01, potential="phi4(beta=1.0)", delta=0.02,
+                            damping=GAMMA, drive_amplitude=0.05, drive_frequency=2.0)
+    problem = BreatherProblem.create(2.0, "1", mode="L,L,L", params=lattice)
+    options = ContinuationOptions(step=step, predictor="arclength",
+                                  shooting=ShootingOptions(steps_per_period=100))
+    return continue_in_parameter(problem, "delta", 0.3, options,
+                                 seed=(np.zeros(3), np.zeros(3)))
+
+
+def test_period_doubling_of_the_driven_response_at_the_mathieu_threshold():
+    branch = parametric_branch()
+    doubling = [e for e in branch.events if e.type == "period-doubling"]
+    assert doubling, branch.summary()
+    first = doubling[0]
+    # the damped Mathieu tongue at Omega = 2 omega_lin: delta = 2 gamma to first order
+    assert abs(first.value - 2 * GAMMA) < 0.1 * 2 * GAMMA
+    assert float(np.min(np.abs(first.multipliers + 1.0))) < 1e-8
+    assert "period-doubling instability" in branch.stability
+    # the Hamiltonian kinds are not looked for on a damped branch
+    assert not {e.type for e in branch.events} & {"krein-collision", "band-entry"}
+
+
+@pytest.mark.slow
+def test_period_doubling_is_stable_under_step_halving():
+    coarse = [e.value for e in parametric_branch(0.02).events if e.type == "period-doubling"]
+    fine = [e.value for e in parametric_branch(0.01).events if e.type == "period-doubling"]
+    assert len(coarse) == len(fine) > 0
+    assert np.max(np.abs(np.subtract(coarse, fine))) < 1e-8
