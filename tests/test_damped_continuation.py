@@ -10,6 +10,7 @@ move when the step is halved.
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
@@ -164,3 +165,49 @@ def test_period_doubling_is_stable_under_step_halving():
     fine = [e.value for e in parametric_branch(0.01).events if e.type == "period-doubling"]
     assert len(coarse) == len(fine) > 0
     assert np.max(np.abs(np.subtract(coarse, fine))) < 1e-8
+
+
+# -- the continue command ----------------------------------------------------------------------
+UNIFORM_FLAGS = ("--N", "3", "--kappa", "0.01", "--potential", "phi4(beta=1.0)", "--d2", "0",
+                 "--damping", str(GAMMA), "--drive-amplitude", "0.1", "--code", "H,H,H")
+
+
+def run(capsys, *argv: str) -> tuple[int, str, str]:
+    from floquet_breathers.cli.main import main
+
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_continue_command_follows_the_high_branch_round_its_fold(capsys, tmp_path):
+    import floquet_breathers as fb
+
+    out = tmp_path / "branch.h5"
+    code, stdout, err = run(capsys, "continue", *UNIFORM_FLAGS, "--drive-frequency", "1.3",
+                            "--vary", "omega_d", "--wb-stop", "1.7", "--step", "0.1",
+                            "--quiet", "--json", "--out", str(out))
+    assert code == 0, err
+    report = json.loads(stdout)
+    assert report["parameter"] == "drive_frequency"
+    assert "fold" in [e["type"] for e in report["events"]]
+    branch = fb.load(out)
+    assert branch.parameter == "drive_frequency" and branch.form == "full"
+    xr = pytest.importorskip("xarray")
+    with xr.open_dataset(out) as ds:
+        assert "drive_frequency" in ds.coords and ds.sizes["point"] == len(branch)
+
+
+@pytest.mark.parametrize("flags, words", [
+    (("--N", "3", "--vary", "gamma", "--wb-stop", "0.1"), "--vary damping"),
+    ((*UNIFORM_FLAGS, "--drive-frequency", "1.3", "--vary", "Omega", "--wb-stop", "2"),
+     "no parametric modulation"),
+    ((*UNIFORM_FLAGS, "--drive-frequency", "1.3", "--vary", "omega_d", "--wb-stop", "-1"),
+     "--wb-stop -1"),
+])
+def test_continue_command_refuses_bad_damped_input(capsys, tmp_path, flags, words):
+    out = tmp_path / "branch.h5"
+    code, stdout, err = run(capsys, "continue", *flags, "--out", str(out))
+    lines = err.strip().splitlines()
+    assert code == 2 and len(lines) == 1 and words in lines[0], err
+    assert not out.exists() and stdout == ""

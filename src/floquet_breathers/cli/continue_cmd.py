@@ -9,6 +9,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
+from floquet_breathers.cli import dissipation_flags
 from floquet_breathers.cli.breather_cmd import (
     add_breather_arguments,
     check_breather_budget,
@@ -50,7 +51,16 @@ from floquet_breathers.continuation.event_kinds import (
     EventError,
     level,
 )
-from floquet_breathers.continuation.parameter import parameter_value
+from floquet_breathers.continuation.options import ContinuationError
+from floquet_breathers.continuation.parameter import (
+    ALIASES,
+    DISSIPATIVE_FIELDS,
+    TIME_SCALES,
+    canonical_parameter,
+    check_parameter,
+    parameter_value,
+    validate_target,
+)
 from floquet_breathers.integrators import DEFAULT_SCHEME, SCHEMES
 from floquet_breathers.io import ResultFileError
 from floquet_breathers.orbits import ShootingOptions
@@ -78,7 +88,7 @@ def _stop_at(args: argparse.Namespace) -> Any:
     return event
 #: Flags that define the branch itself (refused with --resume).
 PROBLEM_FLAGS = (*MODEL_FLAGS.values(), "wb", "ratio", "family", "turning", "mode", "code", "vary",
-                 "seed_file")
+                 "seed_file", *dissipation_flags.FIELDS, "drive_profile")
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -93,6 +103,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                     "file is rewritten after every point and --resume extends it with the "
                     "options stored in it (flags given explicitly override them).")
     add_model_arguments(parser, N=16, Omega=None)
+    dissipation_flags.add_arguments(parser)
     b = parser.add_argument_group("breather")
     add_breather_arguments(b, ratio="1", wb_flags=("--wb-start", "--wb"),
                            ratio_help="1 (equal period), 1/2 (period doubled, Omega = 2 wb), "
@@ -102,10 +113,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         "lattice, wb, ratio, family, coding and modulation phase are used "
                         "unless given")
     c = parser.add_argument_group("continuation")
-    c.add_argument("--vary", default="wb", choices=PARAMETERS,
+    c.add_argument("--vary", default="wb",
+                   choices=(*PARAMETERS, *DISSIPATIVE_FIELDS, *ALIASES),
                    help="continuation parameter (default wb at fixed ratio; a lattice field "
                         "such as kappa or d2 is varied at fixed wb, from its --kappa/--d2 "
-                        "value)")
+                        "value; on a damped or driven lattice also omega_d (drive_frequency: "
+                        "the period follows the drive), A (drive_amplitude), gamma "
+                        "(damping) and Omega)")
     c.add_argument("--wb-stop", "--stop", dest="stops", type=REAL, action="append",
                    default=None,
                    help="end value of the varied parameter; repeat it with one value on each "
@@ -251,8 +265,23 @@ def _start(args: argparse.Namespace, stops: list[float]) -> Branch:
                            "--no-spectrum")
     seed = load_seed("--from", args.seed_file) if args.seed_file is not None else None
     problem = problem_from_args(args, seed, f"--from {args.seed_file}")
-    start = parameter_value(problem, args.vary)
-    lowest_wb = min([problem.wb, *stops]) if args.vary == "wb" else problem.wb
+    args.vary = canonical_parameter(args.vary)
+    try:
+        check_parameter(args.vary, problem)
+        start = parameter_value(problem, args.vary)
+    except ContinuationError as exc:
+        raise CommandError(f"--vary {args.vary}: {exc}") from None
+    if not problem.params.is_hamiltonian and args.predictor != "arclength" and not given(
+            args, "predictor"):
+        args.predictor = "arclength"  # a response curve folds over: go round its folds
+    for stop in stops:
+        try:
+            validate_target(problem, args.vary, stop)
+        except ContinuationError as exc:
+            raise CommandError(f"--wb-stop {stop:g}: {exc}") from None
+    # the time scales move wb with them (continuation/parameter.py)
+    lowest_wb = (problem.wb * min([start, *stops]) / start if args.vary in TIME_SCALES
+                 else problem.wb)
     if lowest_wb > 0:
         check_breather_budget(args, lowest_wb, str(problem.ratio), problem.params.N)
     options = _options(args)
@@ -320,6 +349,7 @@ def _track(args: argparse.Namespace, stops: list[float]) -> int:
 
     source, index = _event_source(args, "--track-event", args.track_event)
     event = source.events[index]
+    args.vary = canonical_parameter(args.vary)
     if args.vary == source.parameter:
         raise CommandError(f"--track-event: --vary must name the second parameter (not the "
                            f"branch's {source.parameter}), e.g. --vary d2")
