@@ -211,3 +211,86 @@ def test_continue_command_refuses_bad_damped_input(capsys, tmp_path, flags, word
     lines = err.strip().splitlines()
     assert code == 2 and len(lines) == 1 and words in lines[0], err
     assert not out.exists() and stdout == ""
+
+
+# -- frequency-response curves -----------------------------------------------------------------
+@pytest.fixture(scope="module")
+def response():
+    from floquet_breathers.continuation.response import response_curves
+
+    lattice = LatticeParams(N=3, kappa=0.01, drive_frequency=1.0, **HARD)
+    options = ContinuationOptions(step=0.1, predictor="arclength", shooting=GRID)
+    return response_curves(lattice, 1.0, 1.8, ("H",), options)
+
+
+def test_response_has_the_s_curve_and_a_breather_inside_its_bistable_range(response):
+    uniform, breather = response.branches
+    assert uniform.label == "uniform L" and breather.label == "breather H"
+    folds = sorted(e["value"] for e in uniform.events if e["type"] == "fold")
+    assert len(folds) == 2
+    # every uniform point is the single oscillator's: the amplitude at 1.8 is the low
+    # branch's, the top of the curve is at the upper fold
+    top = int(np.argmax(uniform.amplitude))
+    assert abs(uniform.values[top] - folds[1]) < 0.05
+    assert uniform.stable[0] and uniform.stable[-1] and not uniform.stable.all()
+    # the breather's high site exists only inside the oscillator's bistable range
+    assert breather.values.size > 3
+    assert folds[0] - 0.02 < breather.values.min() and breather.values.max() < folds[1] + 0.02
+    assert breather.stable.any()
+
+
+def test_response_file_loads_and_reads_as_xarray(response, tmp_path):
+    import floquet_breathers as fb
+
+    path = response.save(tmp_path / "response.h5")
+    back = fb.load(path)
+    assert [b.label for b in back.branches] == [b.label for b in response.branches]
+    for a, b in zip(back.branches, response.branches, strict=True):
+        np.testing.assert_array_equal(a.values, b.values)
+        np.testing.assert_array_equal(a.stable, b.stable)
+        assert [e["type"] for e in a.events] == [e["type"] for e in b.events]
+    xr = pytest.importorskip("xarray")
+    with xr.open_dataset(path) as ds:
+        assert "drive_frequency" in ds.coords
+        assert ds.sizes["point"] == sum(b.values.size for b in response.branches)
+
+
+def test_response_plot_draws_stable_solid_and_unstable_dashed(response):
+    from floquet_breathers.plotting.response import plot_response
+
+    fig = plot_response(response)
+    styles = {line.get_linestyle() for line in fig.axes[0].lines if line.get_xdata().size > 1}
+    assert {"-", "--"} <= styles
+    shaded = plot_response(response, tongue=lambda params, w: w > 1.6)
+    assert shaded.axes[0].collections  # the tongue hook shades the zero state's tongue
+
+
+def test_response_command_writes_the_curves(capsys, tmp_path):
+    out, plot = tmp_path / "r.h5", tmp_path / "r.png"
+    code, stdout, err = run(capsys, "response", *UNIFORM_FLAGS[:-2], "--from", "1.0", "--to",
+                            "1.8", "--step", "0.1", "--no-breathers", "--out", str(out),
+                            "--plot", str(plot), "--json", "--quiet")
+    assert code == 0, err
+    report = json.loads(stdout)
+    assert [b["label"] for b in report["branches"]] == ["uniform L"]
+    assert out.exists() and plot.exists()
+
+
+@pytest.mark.parametrize("flags, words", [
+    (("--from", "1", "--to", "2", "--drive-amplitude", "0.1"), "--damping must be > 0"),
+    (("--from", "1", "--to", "2", "--damping", "0.05"), "--drive-amplitude must be != 0"),
+    (("--from", "2", "--to", "1", "--damping", "0.05", "--drive-amplitude", "0.1"),
+     "--from 2 must be below --to 1"),
+    (("--from", "1", "--to", "2", "--damping", "0.05", "--drive-amplitude", "0.1",
+      "--code", "H,Q"), "--code H,Q"),
+    (("--from", "1", "--to", "2", "--damping", "0.05", "--drive-amplitude", "0.1",
+      "--drive-frequency", "1"), "--drive-frequency: the drive frequency is what"),
+    (("--from", "1", "--to", "2", "--damping", "0.05", "--drive-amplitude", "0.1",
+      "--code", "H,H,H,H"), "--code H,H,H,H"),
+])
+def test_response_command_refuses_bad_input_before_computing(capsys, tmp_path, flags, words):
+    out = tmp_path / "r.h5"
+    code, stdout, err = run(capsys, "response", "--N", "3", *flags, "--out", str(out))
+    lines = err.strip().splitlines()
+    assert code == 2 and len(lines) == 1 and words in lines[0], err
+    assert not out.exists() and stdout == ""

@@ -210,6 +210,7 @@ READERS: dict[str, str] = dict([
     ("Trajectory", "floquet_breathers.integrators.trajectory:Trajectory.load"),
     ("Branch", "floquet_breathers.continuation.branch:Branch.load"),
     ("EventCurve", "floquet_breathers.continuation.two_parameter:EventCurve.load"),
+    ("ResponseCurve", "floquet_breathers.continuation.response:ResponseCurve.load"),
     ("Panorama", "floquet_breathers.sweeps.panorama:Panorama.load"),
     ("StabilityMap", "floquet_breathers.sweeps.stability_map:StabilityMap.load"),
     ("SweepResult", "floquet_breathers.sweeps.jobs:load_dict_result"),

@@ -60,6 +60,7 @@ COMMAND_MODULES = [
     "panorama",
     "stability_map",
     "traveling",
+    "response",
 ]
 
 __all__ = ["CommandError", "NumericalTrouble", "build_parser", "main"]

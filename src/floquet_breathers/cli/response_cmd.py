@@ -1,0 +1,128 @@
+"""``floquet-breathers response``: frequency-response curves of a damped driven lattice,
+the uniform response and the breather branches against the drive frequency
+(:mod:`floquet_breathers.continuation.response`)."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+from floquet_breathers.cli import dissipation_flags
+from floquet_breathers.cli.breather_cmd import check_breather_budget
+from floquet_breathers.cli.common import (
+    POSITIVE,
+    CommandError,
+    add_lock_arguments,
+    add_model_arguments,
+    add_output_flag,
+    add_quiet_arguments,
+    given,
+    notify,
+    params_from_args,
+    print_json,
+    require_finite,
+)
+from floquet_breathers.continuation import ContinuationError, ContinuationOptions
+from floquet_breathers.continuation.response import response_curves, response_problem
+from floquet_breathers.integrators import DEFAULT_SCHEME, SCHEMES
+from floquet_breathers.orbits import ShootingOptions
+from floquet_breathers.orbits.problem import ProblemError
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser(
+        "response", help="frequency-response curves: the uniform response and breather "
+                         "branches of a damped driven lattice against omega_d",
+        description="Continue, by arclength in the drive frequency from --from to --to, the "
+                    "uniform response (every site on the same branch of the single damped "
+                    "driven oscillator) and the breather branches of each --code (default H: "
+                    "one site high, the others low), with the Floquet multipliers, the "
+                    "attractor verdict and the folds, branch points, period doublings and "
+                    "Neimark-Sacker points of every branch.  The amplitude is max |u_c(t)| "
+                    "of the centre site over one period.")
+    add_model_arguments(parser, N=8, Omega=None)
+    dissipation_flags.add_arguments(parser)
+    r = parser.add_argument_group("response")
+    r.add_argument("--vary", default="omega_d", choices=("omega_d", "drive_frequency"),
+                   help="the swept parameter: the drive frequency (the only one)")
+    r.add_argument("--from", dest="lower", type=POSITIVE, required=True,
+                   help="lower end of omega_d")
+    r.add_argument("--to", dest="upper", type=POSITIVE, required=True,
+                   help="upper end of omega_d")
+    r.add_argument("--code", dest="codes", action="append", default=None,
+                   help="branch coding of a breather branch (L, M, H entries, e.g. H or "
+                        "H,L,H); repeat for several (default H)")
+    r.add_argument("--no-breathers", action="store_true",
+                   help="only the uniform response")
+    r.add_argument("--step", type=POSITIVE, default=0.05,
+                   help="arclength step (default 0.05)")
+    r.add_argument("--dt-max", type=POSITIVE, default=0.05, help="largest time step (0.05)")
+    r.add_argument("--scheme", choices=sorted(SCHEMES), default=DEFAULT_SCHEME)
+    o = parser.add_argument_group("output")
+    add_output_flag(parser, o, "--out", "the response curves (HDF5, xarray-readable: point "
+                    "dimension with drive_frequency as its coordinate)")
+    add_output_flag(parser, o, "--plot", "the frequency-response figure")
+    o.add_argument("--json", action="store_true", help="print one JSON object")
+    add_lock_arguments(parser)
+    add_quiet_arguments(parser)
+    parser.set_defaults(func=run_response)
+
+
+def _checked(args: argparse.Namespace) -> tuple[Any, tuple[str, ...]]:
+    """The lattice and the codings, every input refused before computing."""
+    if given(args, "drive_frequency"):
+        raise CommandError("--drive-frequency: the drive frequency is what response sweeps; "
+                           "drop it and give the range as --from LOW --to HIGH")
+    args.drive_frequency = args.lower
+    params = dissipation_flags.apply(args, params_from_args(args, Omega=0.0))
+    if not params.is_driven:
+        raise CommandError("--drive-amplitude must be != 0: a frequency response needs an "
+                           "additive drive; give e.g. --drive-amplitude 0.1")
+    if not params.is_damped:
+        raise CommandError("--damping must be > 0 (or give --Q): without damping the response "
+                           "has no steady state at resonance; give e.g. --damping 0.05")
+    if not args.lower < args.upper:
+        raise CommandError(f"--from {args.lower:g} must be below --to {args.upper:g}; give "
+                           "the range of omega_d as --from LOW --to HIGH")
+    codes = () if args.no_breathers else tuple(args.codes or ["H"])
+    for code in [",".join(["L"] * params.N), *codes]:
+        try:
+            problem = response_problem(params, args.lower, code)
+        except (ContinuationError, ProblemError, ValueError) as exc:
+            raise CommandError(f"--code {code}: {exc}") from None
+        check_breather_budget(args, problem.wb, str(problem.ratio), params.N)
+    return params, codes
+
+
+def run_response(args: argparse.Namespace) -> int:
+    params, codes = _checked(args)
+    options = ContinuationOptions(step=args.step, predictor="arclength",
+                                  shooting=ShootingOptions(dt_max=args.dt_max,
+                                                           scheme=args.scheme))
+    curve = response_curves(params, args.lower, args.upper, codes, options)
+    require_finite("the response curves", {b.label: {"amplitude": b.amplitude,
+                                                     "max_abs": b.max_abs}
+                                           for b in curve.branches},
+                   "try a smaller --dt-max or --step")
+    report: dict[str, Any] = curve.to_dict()
+    files: dict[str, str] = {}
+    if args.out is not None:
+        curve.save(args.out)
+        files["response"] = str(args.out)
+    if args.plot is not None:
+        from floquet_breathers.plotting.response import plot_response
+
+        fig = plot_response(curve)
+        args.plot.parent.mkdir(parents=True, exist_ok=True)
+        fig.savefig(args.plot, dpi=150)
+        files["plot"] = str(args.plot)
+    report["files"] = files
+    for note in curve.notes:
+        notify(args, note)
+    if args.json:
+        print_json(report)
+    else:
+        print(curve.summary())
+        for name, path in files.items():
+            print(f"  wrote {name}: {path}")
+    return 0 if any(b.values.size for b in curve.branches) else 1
