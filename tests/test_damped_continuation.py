@@ -294,3 +294,41 @@ def test_response_command_refuses_bad_input_before_computing(capsys, tmp_path, f
     lines = err.strip().splitlines()
     assert code == 2 and len(lines) == 1 and words in lines[0], err
     assert not out.exists() and stdout == ""
+
+
+# -- branch switching at period doubling, two-parameter folds ----------------------------------
+def test_switching_at_period_doubling_gives_the_period_two_response():
+    from floquet_breathers.continuation.switching import switch_branch
+
+    branch = parametric_branch()
+    index = next(i for i, e in enumerate(branch.events) if e.type == "period-doubling")
+    event = branch.events[index]
+    new = switch_branch(branch, index, 0.05, amplitude=0.05)
+    assert len(new) > 2, new.summary()
+    assert new.problem.ratio.periods == 2
+    assert new.problem.period == pytest.approx(2 * branch.problem.period)
+    # the new family starts at the event and is 2T- but not T-periodic
+    assert abs(new.points[0].value - event.value) < 1e-5
+    widest = int(np.argmax([np.max(np.abs(p.u0)) for p in new.points]))
+    u = new.breather(widest).trajectory(1).u
+    half = (u.shape[0] - 1) // 2
+    assert np.max(np.abs(u[-1] - u[0])) < 1e-10
+    assert np.max(np.abs(u[half] - u[0])) > 0.1 * np.max(np.abs(u[0]))
+    # the doubled orbit's multipliers are those of a damped 2T map: det M = exp(-N gamma 2T)
+    lam = new.points[-1].multipliers
+    assert abs(np.prod(lam).real - math.exp(-3 * GAMMA * new.problem.period)) < 1e-9
+
+
+def test_the_fold_curve_in_omega_d_and_a_matches_locate_fold(curve):
+    from floquet_breathers.continuation.two_parameter import continue_event
+
+    upper = max((i for i, e in enumerate(curve.events) if e.type == "fold"),
+                key=lambda i: curve.events[i].value)
+    folds = continue_event(curve, upper, "A", stop=0.12, step=0.01)
+    assert folds.second == "drive_amplitude" and len(folds) == 3
+    # a harder drive moves the end of the bistable range up (the resonance bends further)
+    assert np.all(np.diff(folds.values) > 0)
+    amplitude, value = folds.second_values[-1], folds.values[-1]
+    lattice = LatticeParams(N=3, kappa=0.0, drive_frequency=1.3,
+                            **{**HARD, "drive_amplitude": amplitude})
+    assert abs(value - locate_fold(lattice, 1.3, 1.9, "H", tol=1e-10, options=GRID)) < 1e-7

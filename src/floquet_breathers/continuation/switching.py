@@ -6,7 +6,8 @@ the breather centre).  In both cases the new family meets the old one in a pitch
 a suitable problem, with tangent ``(v, 0)`` there:
 
 * **period doubling** - the problem of period ``2T`` (the same ratio ``wb/Omega`` with
-  ``periods = 2``, :meth:`FrequencyRatio.doubled`, so ``Omega`` is unchanged): the
+  ``periods = 2``, :meth:`FrequencyRatio.doubled`, so ``Omega`` is unchanged; on a damped
+  driven lattice the drive fits twice as many periods into ``2T``): the
   ``T``-periodic orbit is a solution of it, and the ``2T``-periodic one bifurcates along
   the eigenvector of ``M`` for ``lambda = -1`` (``v(T) = -v(0)``, so ``x* + e v`` is not
   ``T``-periodic); the two are exchanged by the time shift ``t -> t + T``;
@@ -14,8 +15,10 @@ a suitable problem, with tangent ``(v, 0)`` there:
   odd eigenvector of ``lambda = +1``; the two are exchanged by the reflection.
 
 The first point of the new family is the bordered Newton solution on the plane
-``<(v, 0), z - z* - e (v, 0)>_W = 0`` from ``z* + e (v, 0)`` (``e`` set by ``amplitude``,
-the root-mean-square size of ``e v`` relative to ``x*``); it is then followed by
+``<d, z - z* - e d>_W = 0`` from ``z* + e d``, ``d = (v, 0)`` less its component along
+the old family's tangent (a damped orbit has no symmetry that makes them orthogonal;
+``e`` set by ``amplitude``, the root-mean-square size of ``e v`` relative to ``x*``, which
+a small damped orbit may need larger than the default); it is then followed by
 pseudo-arclength continuation like any family, away from the event.  The reduced
 symmetric form is kept when ``v`` respects the family's reversor (in phase: ``v_p = 0``;
 in quadrature: ``v_u = 0``), else the full form is used.
@@ -30,7 +33,12 @@ from typing import Any
 
 import numpy as np
 
-from floquet_breathers.continuation.bordered import PathSystem, solve_on_plane, tangent
+from floquet_breathers.continuation.bordered import (
+    PathSystem,
+    initial_tangent,
+    solve_on_plane,
+    tangent,
+)
 from floquet_breathers.continuation.branch import Branch, BranchEnd
 from floquet_breathers.continuation.event_record import BranchEvent
 from floquet_breathers.continuation.family import family_of
@@ -70,6 +78,23 @@ def _form(problem: BreatherProblem, branch: Branch, vector: np.ndarray, requeste
     u_part, p_part = np.linalg.norm(vector[:n]), np.linalg.norm(vector[n:])
     keeps = p_part <= 1e-6 * u_part if problem.family == "in" else u_part <= 1e-6 * p_part
     return "reduced" if keeps else "full"
+
+
+def _off_branch(branch: Branch, event: BranchEvent, system: PathSystem, z_star: np.ndarray,
+                d: np.ndarray, chosen: str, options: ContinuationOptions) -> np.ndarray:
+    """The seed direction ``(v, 0)`` without its component along the old family's tangent
+    (in the weighted norm), so that the seed's plane crosses the old family only
+    ``O(sqrt(e))`` away and Newton from ``z* + e d`` finds the new one.  A symmetric orbit's
+    ``v`` is already orthogonal to it; a damped driven orbit's is not (no symmetry relates
+    ``v`` and the old tangent, the drive fixes the phase)."""
+    if chosen != branch.form:
+        return d
+    old = PathSystem.create(branch.problem, branch.parameter, branch.form, event.value,
+                            options)
+    t_old = tangent(old, z_star, initial_tangent(z_star.size, 1.0))
+    w = system.weights(d.size)
+    out = d - float(np.sum(w * d * t_old)) * t_old
+    return out / max(system.norm(out), 1e-300) * system.norm(d)
 
 
 def switch_branch(branch: Branch, event: BranchEvent | int, stop: float,
@@ -125,7 +150,8 @@ def switch_branch(branch: Branch, event: BranchEvent | int, stop: float,
     v_x = family.unknowns(problem, vector[:n], vector[n:], chosen)
     v_x /= max(float(np.linalg.norm(v_x)), 1e-300)
     z_star = np.concatenate([x_star, [at_event.value]])
-    d = np.concatenate([v_x, [0.0]])
+    d = _off_branch(branch, at_event, system, z_star, np.concatenate([v_x, [0.0]]), chosen,
+                    options)
     scale = amplitude * max(float(np.max(np.abs(x_star))), 1e-12) * math.sqrt(x_star.size)
     start = time.perf_counter()
     empty = Branch(problem, branch.parameter, (), chosen, symmetry, options, at_event.value)

@@ -59,7 +59,8 @@ from floquet_breathers.model.params import LatticeParams
 
 KIND = "EventCurve"
 #: Event types that can be continued in a second parameter.
-CONTINUABLE = ("fold", "real", "period-doubling", "krein-collision", "restabilization")
+CONTINUABLE = ("fold", "real", "period-doubling", "krein-collision", "restabilization",
+               "neimark-sacker")
 #: Widenings of the bracket before a step in q counts as failed.
 WIDENINGS = 5
 #: Orbits along the bracket (the event is located between neighbouring ones, so a wide
@@ -248,7 +249,9 @@ def continue_event(branch: Branch, event: BranchEvent | int, second: str,
         The event (or its index in ``branch.events``).
     second : str
         The second parameter (a lattice field such as ``d2`` or ``kappa``; ``wb`` when the
-        branch is in a lattice field).
+        branch is in a lattice field; for a damped driven branch also ``drive_amplitude``
+        (``A``), ``damping`` (``gamma``) or ``drive_frequency``, e.g. the fold curve of a
+        bistable range in ``(omega_d, A)``).
     stop, step : float
         End value of ``second`` and the first step (its size); or
     values : sequence of float
@@ -263,7 +266,7 @@ def continue_event(branch: Branch, event: BranchEvent | int, second: str,
     if at_event.type not in CONTINUABLE:
         raise ContinuationError(f"cannot continue a {at_event.type!r} event in a second "
                                 f"parameter; continuable: {', '.join(CONTINUABLE)}")
-    check_parameter(second, branch.problem)
+    second = check_parameter(second, branch.problem)  # an alias (A, gamma) named
     if second == branch.parameter:
         raise ContinuationError(f"the second parameter must differ from the branch's "
                                 f"({branch.parameter})")
