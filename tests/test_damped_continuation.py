@@ -214,17 +214,22 @@ def test_continue_command_refuses_bad_damped_input(capsys, tmp_path, flags, word
 
 
 # -- frequency-response curves -----------------------------------------------------------------
-@pytest.fixture(scope="module")
-def response():
+def response_of(codes: tuple[str, ...]):
     from floquet_breathers.continuation.response import response_curves
 
     lattice = LatticeParams(N=3, kappa=0.01, drive_frequency=1.0, **HARD)
     options = ContinuationOptions(step=0.1, predictor="arclength", shooting=GRID)
-    return response_curves(lattice, 1.0, 1.8, ("H",), options)
+    return response_curves(lattice, 1.0, 1.8, codes, options)
 
 
-def test_response_has_the_s_curve_and_a_breather_inside_its_bistable_range(response):
-    uniform, breather = response.branches
+@pytest.fixture(scope="module")
+def uniform_response():
+    return response_of(())
+
+
+@pytest.mark.slow
+def test_response_has_the_s_curve_and_a_breather_inside_its_bistable_range():
+    uniform, breather = response_of(("H",)).branches
     assert uniform.label == "uniform L" and breather.label == "breather H"
     folds = sorted(e["value"] for e in uniform.events if e["type"] == "fold")
     assert len(folds) == 2
@@ -239,7 +244,8 @@ def test_response_has_the_s_curve_and_a_breather_inside_its_bistable_range(respo
     assert breather.stable.any()
 
 
-def test_response_file_loads_and_reads_as_xarray(response, tmp_path):
+def test_response_file_loads_and_reads_as_xarray(uniform_response, tmp_path):
+    response = uniform_response
     import floquet_breathers as fb
 
     path = response.save(tmp_path / "response.h5")
@@ -255,7 +261,8 @@ def test_response_file_loads_and_reads_as_xarray(response, tmp_path):
         assert ds.sizes["point"] == sum(b.values.size for b in response.branches)
 
 
-def test_response_plot_draws_stable_solid_and_unstable_dashed(response):
+def test_response_plot_draws_stable_solid_and_unstable_dashed(uniform_response):
+    response = uniform_response
     from floquet_breathers.plotting.response import plot_response
 
     fig = plot_response(response)
@@ -332,3 +339,60 @@ def test_the_fold_curve_in_omega_d_and_a_matches_locate_fold(curve):
     lattice = LatticeParams(N=3, kappa=0.0, drive_frequency=1.3,
                             **{**HARD, "drive_amplitude": amplitude})
     assert abs(value - locate_fold(lattice, 1.3, 1.9, "H", tol=1e-10, options=GRID)) < 1e-7
+
+
+# -- the census of a damped spectrum, the guide's examples --------------------------------------
+def test_the_dissipative_census_counts_multipliers_beyond_the_unit_circle():
+    from types import SimpleNamespace
+
+    from floquet_breathers.continuation.dissipative_census import (
+        attractor_count,
+        beyond,
+        count_beyond,
+    )
+    from floquet_breathers.orbits.protocol import OrbitContext
+
+    damped = OrbitContext(LatticeParams(N=3, damping=GAMMA), "srkn14a")
+    pair = 1.05 * np.exp(0.7j)
+    lam = np.array([pair, np.conj(pair), -1.2, 1.1, 0.3, -0.5])
+    point = SimpleNamespace(multipliers=lam, context=damped)
+    assert count_beyond(point, "neimark-sacker", 1e-9) == 1
+    assert count_beyond(point, "period-doubling", 1e-9) == 1
+    assert count_beyond(point, "real", 1e-9) == 1
+    assert attractor_count(point, 1e-9) == 0
+    np.testing.assert_allclose(beyond(lam, "neimark-sacker"), [0.05])
+    np.testing.assert_allclose(beyond(lam, "period-doubling"), [0.2, -0.5, -1.3, -2.1])
+    inside = SimpleNamespace(multipliers=0.5 * lam, context=damped)
+    assert count_beyond(inside, "neimark-sacker", 1e-9) == 0 and attractor_count(inside, 1e-9)
+    # a Hamiltonian point is the mu census's: these kinds do not apply
+    hamiltonian = SimpleNamespace(multipliers=lam, context=OrbitContext(LatticeParams(N=3),
+                                                                        "srkn14a"))
+    assert count_beyond(hamiltonian, "real", 1e-9) is None
+
+
+def guide_example(section: str) -> str:
+    from pathlib import Path
+
+    text = (Path(__file__).parents[1] / "docs" / "damped.rst").read_text()
+    lines = text.split(section, 1)[1].split(".. code-block:: python", 1)[1].splitlines()[1:]
+    body = []
+    for line in lines:
+        if line.strip() and not line.startswith("    "):
+            break
+        body.append(line[4:])
+    return "\n".join(body)
+
+
+def test_the_continuation_example_of_the_damped_guide_runs():
+    code = guide_example("Continuation and events\n")
+    assert "continue_event" in code and "assert" in code
+    exec(compile(code, "damped.rst", "exec"), {})
+
+
+@pytest.mark.slow
+def test_the_response_example_of_the_damped_guide_runs():
+    code = guide_example("Frequency-response curves\n")
+    assert "response_curves" in code
+    scope: dict = {}
+    exec(compile(code, "damped.rst", "exec"), scope)
+    assert [b.label for b in scope["curve"].branches] == ["uniform L", "breather H"]

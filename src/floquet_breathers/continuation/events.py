@@ -366,23 +366,21 @@ def _ordered_real(mu: np.ndarray, target: float) -> np.ndarray:
     return np.sort(beyond)[::-1]
 
 
-def _track_real(segment: Segment, target: float, kind: str, count_a: int,
-                count_b: int) -> list[BranchEvent]:
-    """Real ``mu`` through ``target`` (0: +1, -2: -1), one event per change of the count.
-
-    The test function of the crossing from ``k`` to ``k + 1`` pairs beyond ``target`` is
-    the ``(k + 1)``-th largest distance beyond it (an order statistic: continuous, and
-    robust when several pairs - degenerate phonons - cross in one interval)."""
-    a, b = segment.a, segment.b
+def _crossings(segment: Segment, count_a: int, count_b: int,
+               ordered: Callable[[Any], np.ndarray]) -> list[tuple[Probe, float]]:
+    """The located crossings of an order statistic, one per change of the count: the
+    test of the crossing from ``k`` to ``k + 1`` values beyond a threshold is the
+    ``(k + 1)``-th largest of ``ordered(x)`` (``x`` a branch point or a probe's spectrum):
+    continuous, and robust when several values (degenerate modes) cross in one interval.
+    Returns ``(probe, test value)`` of each located crossing."""
     found = []
     low, high = sorted((count_a, count_b))
     for level in range(low, high):
         def test(probe: Probe, level: int = level) -> float | None:
-            d = _ordered_real(_mu_pairs_of(segment.spectrum(probe)), target)
+            d = ordered(segment.spectrum(probe))
             return float(d[level]) if d.size > level else None
 
-        d_a = _ordered_real(point_mu(a), target)
-        d_b = _ordered_real(point_mu(b), target)
+        d_a, d_b = ordered(segment.a), ordered(segment.b)
         if d_a.size <= level or d_b.size <= level:
             continue
         g_a, g_b = float(d_a[level]), float(d_b[level])
@@ -390,15 +388,34 @@ def _track_real(segment: Segment, target: float, kind: str, count_a: int,
             continue
         segment.evaluations = 0
         probe, g = find_root(segment, test, g_a, g_b, segment.options.event_tol)
-        if probe is None:
-            continue
+        if probe is not None:
+            found.append((probe, g))
+    return found
+
+
+def _onset(segment: Segment, count_a: int, count_b: int) -> str:
+    """``"onset"`` when the count grows with the parameter, else ``"end"``."""
+    return "onset" if (count_b > count_a) == (segment.b.value >= segment.a.value) else "end"
+
+
+def _track_real(segment: Segment, target: float, kind: str, count_a: int,
+                count_b: int) -> list[BranchEvent]:
+    """Real ``mu`` through ``target`` (0: +1, -2: -1), one event per change of the count
+    (:func:`_crossings` of the distances beyond ``target``)."""
+    a, b = segment.a, segment.b
+
+    def ordered(x: Any) -> np.ndarray:  # a point or a spectrum: the same mu pairs
+        return _ordered_real(point_mu(x), target)
+
+    found = []
+    for probe, g in _crossings(segment, count_a, count_b, ordered):
         spec = segment.spectrum(probe)
         mu = _mu_pairs_of(spec)
         tracked = (g + target) if target == 0.0 else (-2.0 - g)
         lam, vec, krein = _involved(spec, [mu[_nearest(mu, tracked)[0]]])
         if krein.size and krein[0] == 0:  # at the collision: the signature before it
             krein = _krein_on_circle(a if count_a < count_b else b, [tracked])
-        detail = "onset" if (count_b > count_a) == (b.value >= a.value) else "end"
+        detail = _onset(segment, count_a, count_b)
         if kind == "real" and vec.size:
             parity = _parity(segment.system.problem(probe.value), vec[:, 0], probe.u0,
                              probe.p0)
@@ -412,39 +429,23 @@ def _track_real(segment: Segment, target: float, kind: str, count_a: int,
 def _track_beyond(segment: Segment, statistic: str, count_a: int, count_b: int
                   ) -> list[BranchEvent]:
     """A damped orbit's multipliers through the unit circle (:mod:`.dissipative_census`:
-    real ones through +1 / -1, complex pairs), one event per change of the count, the
-    test of the crossing from ``k`` to ``k + 1`` the ``(k + 1)``-th largest distance
-    beyond the circle."""
-    a, b = segment.a, segment.b
-    found = []
-    low, high = sorted((count_a, count_b))
-    for level in range(low, high):
-        def test(probe: Probe, level: int = level) -> float | None:
-            d = beyond(segment.spectrum(probe).multipliers, statistic)
-            return float(d[level]) if d.size > level else None
+    real ones through +1 / -1, complex pairs), one event per change of the count
+    (:func:`_crossings` of the distances beyond the circle)."""
+    def ordered(x: Any) -> np.ndarray:
+        return beyond(x.multipliers, statistic)
 
-        d_a, d_b = beyond(a.multipliers, statistic), beyond(b.multipliers, statistic)
-        if d_a.size <= level or d_b.size <= level:
-            continue
-        g_a, g_b = float(d_a[level]), float(d_b[level])
-        if g_a * g_b >= 0:
-            continue
-        segment.evaluations = 0
-        probe, g = find_root(segment, test, g_a, g_b, segment.options.event_tol)
-        if probe is None:
-            continue
+    found = []
+    for probe, g in _crossings(segment, count_a, count_b, ordered):
         spec = segment.spectrum(probe)
         k = nearest_involved(spec.multipliers, statistic, g)
         picked = [k]
         if statistic == "neimark-sacker":  # the pair: lambda and its conjugate
             picked.append(int(np.argmin(np.abs(spec.multipliers - np.conj(
                 spec.multipliers[k])) + (np.arange(spec.multipliers.size) == k))))
-        lam = spec.multipliers[picked]
-        vec = spec.eigenvectors[:, picked]
-        detail = ("onset" if (count_b > count_a) == (b.value >= a.value) else "end") + (
-            f"; {statistic} test of the damped multipliers against the unit circle")
-        found.append(_make(segment, statistic, probe, g, detail, lam, vec,
-                           np.zeros(len(picked), int)))
+        detail = (_onset(segment, count_a, count_b)
+                  + f"; {statistic} test of the damped multipliers against the unit circle")
+        found.append(_make(segment, statistic, probe, g, detail, spec.multipliers[picked],
+                           spec.eigenvectors[:, picked], np.zeros(len(picked), int)))
     return _merge(found, segment.options.event_tol)
 
 

@@ -208,10 +208,21 @@ def dissipative_refusal(problem: BreatherProblem, previous: Any, result: Shootin
     if top is not None and int(np.argmax(after)) not in top:
         return "coding", (f"the largest amplitude moved to site {int(np.argmax(after))}, "
                           f"off the sites {sorted(top)} of the coding's highest branch")
+    return _jumped(before, after, coded, scale, options) or _widened(before, after)
+
+
+def _jumped(before: np.ndarray, after: np.ndarray, coded: np.ndarray, scale: float,
+            options: ContinuationOptions) -> tuple[str, str] | None:
+    """The coded amplitudes changed by more than ``max_jump`` of ``scale`` in one step."""
     jump = float(np.max(np.abs(after[coded] - before[coded]))) / max(scale, 1e-300)
     if jump > options.max_jump:
         return "coding", (f"the coded amplitudes changed by {jump:.2f} of their size in one "
                           f"step (limit {options.max_jump}): Newton jumped to another orbit")
+    return None
+
+
+def _widened(before: np.ndarray, after: np.ndarray) -> tuple[str, str] | None:
+    """The participation number jumped (Newton went to a wider orbit)."""
     p_before, p_after = participation(before), participation(after)
     if p_after > (1.0 + PARTICIPATION_JUMP) * p_before:
         return "coding", (f"the participation number jumped from {p_before:.3g} to "
@@ -298,19 +309,14 @@ class BreatherFamily:
         if int(np.argmax(after)) not in set(coded.tolist()):
             return "coding", (f"the largest amplitude moved to site {int(np.argmax(after))}, "
                               f"off the coded sites {coded.tolist()}")
-        jump = float(np.max(np.abs(after[coded] - before[coded]))) / scale
-        if jump > options.max_jump:
-            return "coding", (f"the coded amplitudes changed by {jump:.2f} of their size in one "
-                              f"step (limit {options.max_jump}): Newton jumped to another orbit")
+        jumped = _jumped(before, after, coded, scale, options)
+        if jumped is not None:
+            return jumped
         background = Breather(problem, result.u0, result.p0, result.status).background().relative
         if background > options.max_background:
             return "delocalized", (f"far-site amplitude {background:.2g} of the core (limit "
                                    f"{options.max_background}): the orbit is no longer localized")
-        p_before, p_after = participation(before), participation(after)
-        if p_after > (1.0 + PARTICIPATION_JUMP) * p_before:
-            return "coding", (f"the participation number jumped from {p_before:.3g} to "
-                              f"{p_after:.3g} in one step: Newton jumped to a wider orbit")
-        return None
+        return _widened(before, after)
 
     def stop_before(self, problem: BreatherProblem, options: ContinuationOptions) -> str | None:
         mode = options.stop_at_band
