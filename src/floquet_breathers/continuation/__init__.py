@@ -14,7 +14,10 @@
   the one engine asks of each kind of orbit; traveling breathers continue in ``T_F``,
   ``V_b`` or a lattice field with the spectrum of ``S_s M`` at every point;
 * :func:`solve_traveling` - a traveling breather at any lattice by kick, Melnikov
-  placement and continuation in kappa and d2 (``traveling_search.py``).
+  placement and continuation in kappa and d2 (``traveling_search.py``);
+* damped driven orbits continue in ``drive_frequency`` (``omega_d``), ``drive_amplitude``,
+  ``damping`` and ``Omega`` too, with their events against the unit circle
+  (``dissipative_census.py``); ``response.py`` makes frequency-response curves.
 """
 
 from floquet_breathers.continuation.branch import (

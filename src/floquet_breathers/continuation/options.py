@@ -79,8 +79,9 @@ class ContinuationOptions:
         The events located between neighbouring points (:mod:`.events`): a tuple of
         built-in kind names (:data:`.event_kinds.BUILTIN_NAMES`: ``fold``, ``real``,
         ``period-doubling``, ``krein`` - Krein collisions and restabilizations -,
-        ``band`` - band entries and exits -, ``delocalized``; an event type name selects
-        its kind) and your own kinds (:class:`.event_kinds.ValueEvent`,
+        ``band`` - band entries and exits -, ``delocalized``, and for damped orbits
+        ``neimark-sacker`` and ``attractor``; an event type name selects its kind) and your
+        own kinds (:class:`.event_kinds.ValueEvent`,
         :func:`.event_kinds.level`).  ``True`` (the default) is every built-in kind,
         ``False`` none.  Stored normalized (a tuple of names and kind objects); a saved
         branch keeps the built-in names (your own kinds' functions are not saved: pass
