@@ -7,15 +7,10 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from floquet_breathers.cli import dissipation_flags
+from floquet_breathers.cli import dissipation_flags, response_args
 from floquet_breathers.cli.breather_cmd import check_breather_budget
 from floquet_breathers.cli.common import (
-    POSITIVE,
     CommandError,
-    add_lock_arguments,
-    add_model_arguments,
-    add_output_flag,
-    add_quiet_arguments,
     given,
     notify,
     params_from_args,
@@ -24,48 +19,13 @@ from floquet_breathers.cli.common import (
 )
 from floquet_breathers.continuation import ContinuationError, ContinuationOptions
 from floquet_breathers.continuation.response import response_curves, response_problem
-from floquet_breathers.integrators import DEFAULT_SCHEME, SCHEMES
 from floquet_breathers.orbits import ShootingOptions
 from floquet_breathers.orbits.problem import ProblemError
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
-    parser = subparsers.add_parser(
-        "response", help="frequency-response curves: the uniform response and breather "
-                         "branches of a damped driven lattice against omega_d",
-        description="Continue, by arclength in the drive frequency from --from to --to, the "
-                    "uniform response (every site on the same branch of the single damped "
-                    "driven oscillator) and the breather branches of each --code (default H: "
-                    "one site high, the others low), with the Floquet multipliers, the "
-                    "attractor verdict and the folds, branch points, period doublings and "
-                    "Neimark-Sacker points of every branch.  The amplitude is max |u_c(t)| "
-                    "of the centre site over one period.")
-    add_model_arguments(parser, N=8, Omega=None)
-    dissipation_flags.add_arguments(parser)
-    r = parser.add_argument_group("response")
-    r.add_argument("--vary", default="omega_d", choices=("omega_d", "drive_frequency"),
-                   help="the swept parameter: the drive frequency (the only one)")
-    r.add_argument("--from", dest="lower", type=POSITIVE, required=True,
-                   help="lower end of omega_d")
-    r.add_argument("--to", dest="upper", type=POSITIVE, required=True,
-                   help="upper end of omega_d")
-    r.add_argument("--code", dest="codes", action="append", default=None,
-                   help="branch coding of a breather branch (L, M, H entries, e.g. H or "
-                        "H,L,H); repeat for several (default H)")
-    r.add_argument("--no-breathers", action="store_true",
-                   help="only the uniform response")
-    r.add_argument("--step", type=POSITIVE, default=0.05,
-                   help="arclength step (default 0.05)")
-    r.add_argument("--dt-max", type=POSITIVE, default=0.05, help="largest time step (0.05)")
-    r.add_argument("--scheme", choices=sorted(SCHEMES), default=DEFAULT_SCHEME)
-    o = parser.add_argument_group("output")
-    add_output_flag(parser, o, "--out", "the response curves (HDF5, xarray-readable: point "
-                    "dimension with drive_frequency as its coordinate)")
-    add_output_flag(parser, o, "--plot", "the frequency-response figure")
-    o.add_argument("--json", action="store_true", help="print one JSON object")
-    add_lock_arguments(parser)
-    add_quiet_arguments(parser)
-    parser.set_defaults(func=run_response)
+    """The parser of :mod:`.response_args`, run by :func:`run_response`."""
+    response_args.register(subparsers, func=run_response)
 
 
 def _checked(args: argparse.Namespace) -> tuple[Any, tuple[str, ...]]:
@@ -97,8 +57,7 @@ def _checked(args: argparse.Namespace) -> tuple[Any, tuple[str, ...]]:
 def run_response(args: argparse.Namespace) -> int:
     params, codes = _checked(args)
     options = ContinuationOptions(step=args.step, predictor="arclength",
-                                  shooting=ShootingOptions(dt_max=args.dt_max,
-                                                           scheme=args.scheme))
+                                  shooting=ShootingOptions(dt_max=args.dt_max))
     curve = response_curves(params, args.lower, args.upper, codes, options)
     require_finite("the response curves", {b.label: {"amplitude": b.amplitude,
                                                      "max_abs": b.max_abs}
