@@ -310,7 +310,7 @@ def test_switching_at_period_doubling_gives_the_period_two_response():
     branch = parametric_branch()
     index = next(i for i, e in enumerate(branch.events) if e.type == "period-doubling")
     event = branch.events[index]
-    new = switch_branch(branch, index, 0.05, amplitude=0.05)
+    new = switch_branch(branch, index, 0.05)  # the offset grows until the first step holds
     assert len(new) > 2, new.summary()
     assert new.problem.ratio.periods == 2
     assert new.problem.period == pytest.approx(2 * branch.problem.period)
@@ -396,3 +396,21 @@ def test_the_response_example_of_the_damped_guide_runs():
     scope: dict = {}
     exec(compile(code, "damped.rst", "exec"), scope)
     assert [b.label for b in scope["curve"].branches] == ["uniform L", "breather H"]
+
+
+def test_continue_command_switches_at_a_damped_period_doubling(capsys, tmp_path):
+    source, new = tmp_path / "t.h5", tmp_path / "2t.h5"
+    flags = ("--N", "3", "--kappa", "0.01", "--potential", "phi4(beta=1.0)", "--delta",
+             "0.02", "--damping", str(GAMMA), "--drive-amplitude", "0.05",
+             "--drive-frequency", "2.0", "--wb", "2.0", "--code", "L,L,L")
+    code, _, err = run(capsys, "continue", *flags, "--vary", "delta", "--wb-stop", "0.3",
+                       "--step", "0.02", "--dt-max", "0.0314", "--quiet", "--out", str(source))
+    assert code == 0, err
+    import floquet_breathers as fb
+
+    index = [e.type for e in fb.load(source).events].index("period-doubling")
+    code, stdout, err = run(capsys, "continue", "--from-event", f"{source}:{index}",
+                            "--wb-stop", "0.05", "--quiet", "--json", "--out", str(new))
+    assert code == 0, err
+    report = json.loads(stdout)
+    assert report["points"] > 2 and report["ratio"] == "1x2"

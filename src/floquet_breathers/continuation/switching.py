@@ -17,8 +17,8 @@ a suitable problem, with tangent ``(v, 0)`` there:
 The first point of the new family is the bordered Newton solution on the plane
 ``<d, z - z* - e d>_W = 0`` from ``z* + e d``, ``d = (v, 0)`` less its component along
 the old family's tangent (a damped orbit has no symmetry that makes them orthogonal;
-``e`` set by ``amplitude``, the root-mean-square size of ``e v`` relative to ``x*``, which
-a small damped orbit may need larger than the default); it is then followed by
+``e`` set by ``amplitude``, the root-mean-square size of ``e v`` relative to ``x*``, grown
+when the first step is refused); it is then followed by
 pseudo-arclength continuation like any family, away from the event.  The reduced
 symmetric form is kept when ``v`` respects the family's reversor (in phase: ``v_p = 0``;
 in quadrature: ``v_u = 0``), else the full form is used.
@@ -97,10 +97,21 @@ def _off_branch(branch: Branch, event: BranchEvent, system: PathSystem, z_star: 
     return out / max(system.norm(out), 1e-300) * system.norm(d)
 
 
+#: Growth of the seed's offset when the new family's first step is refused.
+RETRY_GROWTH = 10.0
+#: Seed offsets tried before the new family counts as not found.
+RETRIES = 3
+
+
 def switch_branch(branch: Branch, event: BranchEvent | int, stop: float,
                   options: ContinuationOptions | None = None, amplitude: float = 2e-3,
                   form: str = "auto", path: Any = None, progress: Any = None) -> Branch:
     """Start and continue the family born at ``event`` of ``branch`` (module docstring).
+
+    A first point so near the event that its critical multiplier is still on the circle
+    can have its class change at the next step with no event to bracket (the step is
+    refused down to the smallest step, code ``"coding"``); the seed's offset then grows by
+    :data:`RETRY_GROWTH`, up to :data:`RETRIES` offsets (a small damped orbit needs it).
 
     Parameters
     ----------
@@ -126,6 +137,19 @@ def switch_branch(branch: Branch, event: BranchEvent | int, stop: float,
         The new family from its first point (next to the event) towards ``stop``; an empty
         branch with a ``failed`` end when no orbit off the old one is found.
     """
+    new = _switch_once(branch, event, stop, options, amplitude, form, path, progress)
+    for _ in range(RETRIES - 1):
+        if len(new) > 1 or not new.ends or new.ends[-1].code != "coding":
+            break
+        amplitude *= RETRY_GROWTH
+        new = _switch_once(branch, event, stop, options, amplitude, form, path, progress)
+    return new
+
+
+def _switch_once(branch: Branch, event: BranchEvent | int, stop: float,
+                 options: ContinuationOptions | None, amplitude: float, form: str,
+                 path: Any, progress: Any) -> Branch:
+    """:func:`switch_branch` with one seed offset."""
     from floquet_breathers.continuation.engine import _advance, _finish, _saver
 
     at_event = branch.event(event)
@@ -207,4 +231,4 @@ def switch_branch(branch: Branch, event: BranchEvent | int, stop: float,
     return _finish(new, path)
 
 
-__all__ = ["SWITCHABLE", "switch_branch", "switch_problem"]
+__all__ = ["RETRIES", "RETRY_GROWTH", "SWITCHABLE", "switch_branch", "switch_problem"]
