@@ -152,6 +152,8 @@ KNOWN_CLASHES = {
     "--damping": "params: in 1/s; elsewhere scaled",
     "--drive-amplitude": "params: the base acceleration [m/s^2]; elsewhere A",
     "--drive-frequency": "params: in rad/s; elsewhere scaled",
+    "--code": "response: repeatable, one breather branch (L/M/H entries) each; elsewhere "
+              "the one coding of the breather",
 }
 
 
@@ -176,7 +178,7 @@ def test_a_flag_means_one_thing_in_every_command():
 # -- the names spelled in cli/choices.py are the library's -----------------------------------
 def test_choices_are_the_libraries():
     from floquet_breathers.continuation.options import BAND_STOPS, PREDICTORS
-    from floquet_breathers.continuation.parameter import PARAMETERS
+    from floquet_breathers.continuation.parameter import ALIASES, DISSIPATIVE_FIELDS, PARAMETERS
     from floquet_breathers.integrators.schemes import DEFAULT_SCHEME, SCHEMES
     from floquet_breathers.integrators.stream import SAVE_CHOICES
     from floquet_breathers.integrators.tolerance import DEFAULT_TOL
@@ -210,6 +212,8 @@ def test_choices_are_the_libraries():
     assert choices.CENTRE_CHOICES == tuple(CENTRE_CHOICES)
     assert choices.AUTO_KRYLOV_SITES == AUTO_KRYLOV_SITES
     assert choices.PARAMETERS == tuple(PARAMETERS)
+    assert choices.DISSIPATIVE_FIELDS == tuple(DISSIPATIVE_FIELDS)
+    assert choices.DISSIPATIVE_ALIASES == tuple(ALIASES)
     assert choices.PREDICTORS == tuple(PREDICTORS)
     assert choices.BAND_STOPS == tuple(BAND_STOPS)
     assert choices.INIT_KINDS == tuple(INIT_KINDS)

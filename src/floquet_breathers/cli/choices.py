@@ -32,6 +32,10 @@ CENTRE_CHOICES = ("max", "min")
 AUTO_KRYLOV_SITES = 6000
 #: continuation.parameter.PARAMETERS, continuation.options: PREDICTORS, BAND_STOPS.
 PARAMETERS = ("wb", "kappa", "d0", "d2", "omega0", "h", "phi", "delta")
+#: Continuation parameters of a damped or driven lattice and their short names
+#: (continuation.parameter.DISSIPATIVE_FIELDS and ALIASES).
+DISSIPATIVE_FIELDS = ("drive_frequency", "drive_amplitude", "damping", "Omega")
+DISSIPATIVE_ALIASES = ("omega_d", "A", "gamma")
 PREDICTORS = ("secant", "natural", "arclength")
 BAND_STOPS = ("never", "band", "replica", "any")
 #: thermal.initial.INIT_KINDS, thermal.dispersion.THEORIES.

@@ -6,12 +6,15 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from floquet_breathers.cli import dissipation_flags
 from floquet_breathers.cli.breather_args import (
     add_breather_arguments,
     add_spectrum_method_arguments,
 )
 from floquet_breathers.cli.choices import (
     BAND_STOPS,
+    DISSIPATIVE_ALIASES,
+    DISSIPATIVE_FIELDS,
     PARAMETERS,
     PREDICTORS,
 )
@@ -38,6 +41,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                     "file is rewritten after every point and --resume extends it with the "
                     "options stored in it (flags given explicitly override them).")
     add_model_arguments(parser, N=16, Omega=None)
+    dissipation_flags.add_arguments(parser)
     b = parser.add_argument_group("breather")
     add_breather_arguments(b, ratio="1", wb_flags=("--wb-start", "--wb"),
                            ratio_help="1 (equal period), 1/2 (period doubled, Omega = 2 wb), "
@@ -47,10 +51,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         "lattice, wb, ratio, family, coding and modulation phase are used "
                         "unless given")
     c = parser.add_argument_group("continuation")
-    c.add_argument("--vary", default="wb", choices=PARAMETERS,
+    c.add_argument("--vary", default="wb",
+                   choices=(*PARAMETERS, *DISSIPATIVE_FIELDS, *DISSIPATIVE_ALIASES),
                    help="continuation parameter (default wb at fixed ratio; a lattice field "
                         "such as kappa or d2 is varied at fixed wb, from its --kappa/--d2 "
-                        "value)")
+                        "value; on a damped or driven lattice also omega_d (drive_frequency: "
+                        "the period follows the drive), A (drive_amplitude), gamma "
+                        "(damping) and Omega)")
     c.add_argument("--wb-stop", "--stop", dest="stops", type=REAL, action="append",
                    default=None,
                    help="end value of the varied parameter; repeat it with one value on each "

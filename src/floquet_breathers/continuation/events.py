@@ -57,6 +57,13 @@ import scipy.optimize
 
 from floquet_breathers.continuation.angles import internal_angles
 from floquet_breathers.continuation.bordered import PathSystem, point_z, solve_on_plane, tangent
+from floquet_breathers.continuation.dissipative_census import (
+    attractor_count,
+    beyond,
+    count_beyond,
+    is_dissipative_point,
+    nearest_involved,
+)
 from floquet_breathers.continuation.event_kinds import (
     BUILTIN_NAMES,
     CountEvent,
@@ -359,23 +366,21 @@ def _ordered_real(mu: np.ndarray, target: float) -> np.ndarray:
     return np.sort(beyond)[::-1]
 
 
-def _track_real(segment: Segment, target: float, kind: str, count_a: int,
-                count_b: int) -> list[BranchEvent]:
-    """Real ``mu`` through ``target`` (0: +1, -2: -1), one event per change of the count.
-
-    The test function of the crossing from ``k`` to ``k + 1`` pairs beyond ``target`` is
-    the ``(k + 1)``-th largest distance beyond it (an order statistic: continuous, and
-    robust when several pairs - degenerate phonons - cross in one interval)."""
-    a, b = segment.a, segment.b
+def _crossings(segment: Segment, count_a: int, count_b: int,
+               ordered: Callable[[Any], np.ndarray]) -> list[tuple[Probe, float]]:
+    """The located crossings of an order statistic, one per change of the count: the
+    test of the crossing from ``k`` to ``k + 1`` values beyond a threshold is the
+    ``(k + 1)``-th largest of ``ordered(x)`` (``x`` a branch point or a probe's spectrum):
+    continuous, and robust when several values (degenerate modes) cross in one interval.
+    Returns ``(probe, test value)`` of each located crossing."""
     found = []
     low, high = sorted((count_a, count_b))
     for level in range(low, high):
         def test(probe: Probe, level: int = level) -> float | None:
-            d = _ordered_real(_mu_pairs_of(segment.spectrum(probe)), target)
+            d = ordered(segment.spectrum(probe))
             return float(d[level]) if d.size > level else None
 
-        d_a = _ordered_real(point_mu(a), target)
-        d_b = _ordered_real(point_mu(b), target)
+        d_a, d_b = ordered(segment.a), ordered(segment.b)
         if d_a.size <= level or d_b.size <= level:
             continue
         g_a, g_b = float(d_a[level]), float(d_b[level])
@@ -383,15 +388,34 @@ def _track_real(segment: Segment, target: float, kind: str, count_a: int,
             continue
         segment.evaluations = 0
         probe, g = find_root(segment, test, g_a, g_b, segment.options.event_tol)
-        if probe is None:
-            continue
+        if probe is not None:
+            found.append((probe, g))
+    return found
+
+
+def _onset(segment: Segment, count_a: int, count_b: int) -> str:
+    """``"onset"`` when the count grows with the parameter, else ``"end"``."""
+    return "onset" if (count_b > count_a) == (segment.b.value >= segment.a.value) else "end"
+
+
+def _track_real(segment: Segment, target: float, kind: str, count_a: int,
+                count_b: int) -> list[BranchEvent]:
+    """Real ``mu`` through ``target`` (0: +1, -2: -1), one event per change of the count
+    (:func:`_crossings` of the distances beyond ``target``)."""
+    a, b = segment.a, segment.b
+
+    def ordered(x: Any) -> np.ndarray:  # a point or a spectrum: the same mu pairs
+        return _ordered_real(point_mu(x), target)
+
+    found = []
+    for probe, g in _crossings(segment, count_a, count_b, ordered):
         spec = segment.spectrum(probe)
         mu = _mu_pairs_of(spec)
         tracked = (g + target) if target == 0.0 else (-2.0 - g)
         lam, vec, krein = _involved(spec, [mu[_nearest(mu, tracked)[0]]])
         if krein.size and krein[0] == 0:  # at the collision: the signature before it
             krein = _krein_on_circle(a if count_a < count_b else b, [tracked])
-        detail = "onset" if (count_b > count_a) == (b.value >= a.value) else "end"
+        detail = _onset(segment, count_a, count_b)
         if kind == "real" and vec.size:
             parity = _parity(segment.system.problem(probe.value), vec[:, 0], probe.u0,
                              probe.p0)
@@ -400,6 +424,52 @@ def _track_real(segment: Segment, target: float, kind: str, count_a: int,
                        else "")
         found.append(_make(segment, kind, probe, g, detail, lam, vec, krein))
     return _merge(found, segment.options.event_tol)
+
+
+def _track_beyond(segment: Segment, statistic: str, count_a: int, count_b: int
+                  ) -> list[BranchEvent]:
+    """A damped orbit's multipliers through the unit circle (:mod:`.dissipative_census`:
+    real ones through +1 / -1, complex pairs), one event per change of the count
+    (:func:`_crossings` of the distances beyond the circle)."""
+    def ordered(x: Any) -> np.ndarray:
+        return beyond(x.multipliers, statistic)
+
+    found = []
+    for probe, g in _crossings(segment, count_a, count_b, ordered):
+        spec = segment.spectrum(probe)
+        k = nearest_involved(spec.multipliers, statistic, g)
+        picked = [k]
+        if statistic == "neimark-sacker":  # the pair: lambda and its conjugate
+            picked.append(int(np.argmin(np.abs(spec.multipliers - np.conj(
+                spec.multipliers[k])) + (np.arange(spec.multipliers.size) == k))))
+        detail = (_onset(segment, count_a, count_b)
+                  + f"; {statistic} test of the damped multipliers against the unit circle")
+        found.append(_make(segment, statistic, probe, g, detail, spec.multipliers[picked],
+                           spec.eigenvectors[:, picked], np.zeros(len(picked), int)))
+    return _merge(found, segment.options.event_tol)
+
+
+def _track_attractor(segment: Segment, count_a: int, count_b: int) -> list[BranchEvent]:
+    """Where the orbit stops (or starts) being an attractor: ``max |lambda| = 1``."""
+    a, b = segment.a, segment.b
+
+    def test(probe: Probe) -> float:
+        return 1.0 - float(np.max(np.abs(segment.spectrum(probe).multipliers)))
+
+    g_a = 1.0 - float(np.max(np.abs(a.multipliers)))
+    g_b = 1.0 - float(np.max(np.abs(b.multipliers)))
+    if g_a * g_b >= 0:
+        return []
+    probe, g = find_root(segment, test, g_a, g_b, segment.options.event_tol)
+    if probe is None:
+        return []
+    spec = segment.spectrum(probe)
+    k = int(np.argmax(np.abs(spec.multipliers)))
+    gained = (count_b > count_a) == (b.value >= a.value)
+    detail = ("attractor above, unstable below" if gained else
+              "attractor below, unstable above") + " (max |lambda| = 1)"
+    return [_make(segment, "attractor", probe, g, detail, spec.multipliers[k:k + 1],
+                  spec.eigenvectors[:, k:k + 1], np.zeros(1, int))]
 
 
 def _merge(events: list[BranchEvent], tol: float) -> list[BranchEvent]:
@@ -617,14 +687,6 @@ def _search_fold(segment: Segment, count_a: int, count_b: int) -> list[BranchEve
     return [] if event is None else [event]
 
 
-def _search_real(segment: Segment, count_a: int, count_b: int) -> list[BranchEvent]:
-    return _track_real(segment, 0.0, "real", count_a, count_b)
-
-
-def _search_doubling(segment: Segment, count_a: int, count_b: int) -> list[BranchEvent]:
-    return _track_real(segment, -2.0, "period-doubling", count_a, count_b)
-
-
 def _not_between(point: Any) -> None:
     return None
 
@@ -633,18 +695,65 @@ def _search_none(segment: Segment, count_a: int, count_b: int) -> list[BranchEve
     return []
 
 
-#: The built-in kinds by name (:data:`.event_kinds.BUILTIN_NAMES`).
+def _hamiltonian_count(census: Callable[[Any], int]) -> Callable[[Any], int | None]:
+    """A census of the Hamiltonian spectrum (``mu`` pairs), None for a damped point."""
+    def count(point: Any) -> int | None:
+        return None if is_dissipative_point(point) else census(point)
+
+    return count
+
+
+def _either(census: Callable[[Any], int], statistic: str) -> Callable[[Any], int | None]:
+    """The Hamiltonian census, or for a damped point the count of ``statistic``
+    (:mod:`.dissipative_census`)."""
+    def count(point: Any) -> int | None:
+        if is_dissipative_point(point):
+            return count_beyond(point, statistic, resolution(point))
+        return census(point)
+
+    return count
+
+
+def _search_real(segment: Segment, count_a: int, count_b: int) -> list[BranchEvent]:
+    if is_dissipative_point(segment.a):
+        return _track_beyond(segment, "real", count_a, count_b)
+    return _track_real(segment, 0.0, "real", count_a, count_b)
+
+
+def _search_doubling(segment: Segment, count_a: int, count_b: int) -> list[BranchEvent]:
+    if is_dissipative_point(segment.a):
+        return _track_beyond(segment, "period-doubling", count_a, count_b)
+    return _track_real(segment, -2.0, "period-doubling", count_a, count_b)
+
+
+def _search_neimark_sacker(segment: Segment, count_a: int, count_b: int
+                           ) -> list[BranchEvent]:
+    return _track_beyond(segment, "neimark-sacker", count_a, count_b)
+
+
+#: The built-in kinds by name (:data:`.event_kinds.BUILTIN_NAMES`).  The spectral ones
+#: read the ``mu`` pairs of a Hamiltonian orbit or the multipliers of a damped one
+#: against the unit circle (:mod:`.dissipative_census`); ``krein`` and ``band`` are
+#: Hamiltonian only, ``neimark-sacker`` and ``attractor`` dissipative only (their count is
+#: None elsewhere, so they are never looked for there).
 BUILTIN_KINDS: dict[str, EventKind] = {k.name: k for k in (
     CountEvent("fold", ("fold",), _tangent_sign, _search_fold),
-    CountEvent("real", ("real",), lambda p: Census.of(p).real, _search_real, True),
-    CountEvent("period-doubling", ("period-doubling",), lambda p: Census.of(p).doubling,
+    CountEvent("real", ("real",), _either(lambda p: Census.of(p).real, "real"),
+               _search_real, True),
+    CountEvent("period-doubling", ("period-doubling",),
+               _either(lambda p: Census.of(p).doubling, "period-doubling"),
                _search_doubling, True),
     CountEvent("krein", ("krein-collision", "restabilization"),
-               lambda p: Census.of(p).complex, _track_collision, True),
-    CountEvent("band", ("band-entry", "band-exit"), lambda p: Census.of(p).internal,
-               _track_band, True),
+               _hamiltonian_count(lambda p: Census.of(p).complex), _track_collision, True),
+    CountEvent("band", ("band-entry", "band-exit"),
+               _hamiltonian_count(lambda p: Census.of(p).internal), _track_band, True),
     # looked for only where the branch ends delocalized (:func:`locate_delocalization`)
     CountEvent("delocalized", ("delocalized",), _not_between, _search_none),
+    CountEvent("neimark-sacker", ("neimark-sacker",),
+               lambda p: count_beyond(p, "neimark-sacker", resolution(p)),
+               _search_neimark_sacker, True),
+    CountEvent("attractor", ("attractor",), lambda p: attractor_count(p, resolution(p)),
+               lambda segment, a, b: _track_attractor(segment, a, b), True),
 )}
 assert tuple(BUILTIN_KINDS) == BUILTIN_NAMES
 

@@ -6,7 +6,8 @@ the breather centre).  In both cases the new family meets the old one in a pitch
 a suitable problem, with tangent ``(v, 0)`` there:
 
 * **period doubling** - the problem of period ``2T`` (the same ratio ``wb/Omega`` with
-  ``periods = 2``, :meth:`FrequencyRatio.doubled`, so ``Omega`` is unchanged): the
+  ``periods = 2``, :meth:`FrequencyRatio.doubled`, so ``Omega`` is unchanged; on a damped
+  driven lattice the drive fits twice as many periods into ``2T``): the
   ``T``-periodic orbit is a solution of it, and the ``2T``-periodic one bifurcates along
   the eigenvector of ``M`` for ``lambda = -1`` (``v(T) = -v(0)``, so ``x* + e v`` is not
   ``T``-periodic); the two are exchanged by the time shift ``t -> t + T``;
@@ -14,8 +15,10 @@ a suitable problem, with tangent ``(v, 0)`` there:
   odd eigenvector of ``lambda = +1``; the two are exchanged by the reflection.
 
 The first point of the new family is the bordered Newton solution on the plane
-``<(v, 0), z - z* - e (v, 0)>_W = 0`` from ``z* + e (v, 0)`` (``e`` set by ``amplitude``,
-the root-mean-square size of ``e v`` relative to ``x*``); it is then followed by
+``<d, z - z* - e d>_W = 0`` from ``z* + e d``, ``d = (v, 0)`` less its component along
+the old family's tangent (a damped orbit has no symmetry that makes them orthogonal;
+``e`` set by ``amplitude``, the root-mean-square size of ``e v`` relative to ``x*``, grown
+when the first step is refused); it is then followed by
 pseudo-arclength continuation like any family, away from the event.  The reduced
 symmetric form is kept when ``v`` respects the family's reversor (in phase: ``v_p = 0``;
 in quadrature: ``v_u = 0``), else the full form is used.
@@ -30,7 +33,12 @@ from typing import Any
 
 import numpy as np
 
-from floquet_breathers.continuation.bordered import PathSystem, solve_on_plane, tangent
+from floquet_breathers.continuation.bordered import (
+    PathSystem,
+    initial_tangent,
+    solve_on_plane,
+    tangent,
+)
 from floquet_breathers.continuation.branch import Branch, BranchEnd
 from floquet_breathers.continuation.event_record import BranchEvent
 from floquet_breathers.continuation.family import family_of
@@ -72,10 +80,38 @@ def _form(problem: BreatherProblem, branch: Branch, vector: np.ndarray, requeste
     return "reduced" if keeps else "full"
 
 
+def _off_branch(branch: Branch, event: BranchEvent, system: PathSystem, z_star: np.ndarray,
+                d: np.ndarray, chosen: str, options: ContinuationOptions) -> np.ndarray:
+    """The seed direction ``(v, 0)`` without its component along the old family's tangent
+    (in the weighted norm), so that the seed's plane crosses the old family only
+    ``O(sqrt(e))`` away and Newton from ``z* + e d`` finds the new one.  A symmetric orbit's
+    ``v`` is already orthogonal to it; a damped driven orbit's is not (no symmetry relates
+    ``v`` and the old tangent, the drive fixes the phase)."""
+    if chosen != branch.form:
+        return d
+    old = PathSystem.create(branch.problem, branch.parameter, branch.form, event.value,
+                            options)
+    t_old = tangent(old, z_star, initial_tangent(z_star.size, 1.0))
+    w = system.weights(d.size)
+    out = d - float(np.sum(w * d * t_old)) * t_old
+    return out / max(system.norm(out), 1e-300) * system.norm(d)
+
+
+#: Growth of the seed's offset when the new family's first step is refused.
+RETRY_GROWTH = 10.0
+#: Seed offsets tried before the new family counts as not found.
+RETRIES = 3
+
+
 def switch_branch(branch: Branch, event: BranchEvent | int, stop: float,
                   options: ContinuationOptions | None = None, amplitude: float = 2e-3,
                   form: str = "auto", path: Any = None, progress: Any = None) -> Branch:
     """Start and continue the family born at ``event`` of ``branch`` (module docstring).
+
+    A first point so near the event that its critical multiplier is still on the circle
+    can have its class change at the next step with no event to bracket (the step is
+    refused down to the smallest step, code ``"coding"``); the seed's offset then grows by
+    :data:`RETRY_GROWTH`, up to :data:`RETRIES` offsets (a small damped orbit needs it).
 
     Parameters
     ----------
@@ -101,6 +137,19 @@ def switch_branch(branch: Branch, event: BranchEvent | int, stop: float,
         The new family from its first point (next to the event) towards ``stop``; an empty
         branch with a ``failed`` end when no orbit off the old one is found.
     """
+    new = _switch_once(branch, event, stop, options, amplitude, form, path, progress)
+    for _ in range(RETRIES - 1):
+        if len(new) > 1 or not new.ends or new.ends[-1].code != "coding":
+            break
+        amplitude *= RETRY_GROWTH
+        new = _switch_once(branch, event, stop, options, amplitude, form, path, progress)
+    return new
+
+
+def _switch_once(branch: Branch, event: BranchEvent | int, stop: float,
+                 options: ContinuationOptions | None, amplitude: float, form: str,
+                 path: Any, progress: Any) -> Branch:
+    """:func:`switch_branch` with one seed offset."""
     from floquet_breathers.continuation.engine import _advance, _finish, _saver
 
     at_event = branch.event(event)
@@ -125,7 +174,8 @@ def switch_branch(branch: Branch, event: BranchEvent | int, stop: float,
     v_x = family.unknowns(problem, vector[:n], vector[n:], chosen)
     v_x /= max(float(np.linalg.norm(v_x)), 1e-300)
     z_star = np.concatenate([x_star, [at_event.value]])
-    d = np.concatenate([v_x, [0.0]])
+    d = _off_branch(branch, at_event, system, z_star, np.concatenate([v_x, [0.0]]), chosen,
+                    options)
     scale = amplitude * max(float(np.max(np.abs(x_star))), 1e-12) * math.sqrt(x_star.size)
     start = time.perf_counter()
     empty = Branch(problem, branch.parameter, (), chosen, symmetry, options, at_event.value)
@@ -181,4 +231,4 @@ def switch_branch(branch: Branch, event: BranchEvent | int, stop: float,
     return _finish(new, path)
 
 
-__all__ = ["SWITCHABLE", "switch_branch", "switch_problem"]
+__all__ = ["RETRIES", "RETRY_GROWTH", "SWITCHABLE", "switch_branch", "switch_problem"]

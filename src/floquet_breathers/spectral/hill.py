@@ -495,6 +495,10 @@ def floquet_bloch_bands(q: ArrayLike, kappa: float, delta: float, Omega: float, 
         Uniform viscous damping ``0 <= gamma < 2 omega0`` of ``u'' + gamma u'``; solved
         exactly through ``u = exp(-gamma t/2) v`` (module docstring).
 
+    Parameters beyond ten: one per physical field of the linear chain (coupling, the
+    on-site and bond modulations, the damping) and the solver's truncation and tolerance;
+    each is independent and has a default.
+
     Returns
     -------
     FloquetBlochBands
