@@ -5,7 +5,9 @@
 * :func:`anticontinuous_seed`, :func:`single_oscillator_orbit` - kappa = 0 seeds (``seeds.py``);
 * :func:`oscillator_responses`, :func:`damped_seed` - the single damped driven oscillator's
   coexisting responses and the branch-coded seeds of a damped driven lattice
-  (``damped_seeds.py``);
+  (``damped_seeds.py``); :func:`parametric_responses` - its period-doubled responses to
+  the parametric modulation alone, the seeds of parametrically sustained breathers
+  (``parametric_seeds.py``; shared refinement in ``site_response.py``);
 * :func:`newton_shooting` - reduced symmetric or full Newton shooting (``shooting.py``);
 * :func:`continue_in_kappa` - natural continuation from kappa = 0 (``continuation_kappa.py``);
 * :func:`find_breather` -> :class:`Breather` - the entry function (``breather.py``);
@@ -31,6 +33,7 @@ from floquet_breathers.orbits.damped_seeds import (
 from floquet_breathers.orbits.files import load_orbit
 from floquet_breathers.orbits.fourier_options import FourierOptions
 from floquet_breathers.orbits.newton import NewtonResult, newton_solve
+from floquet_breathers.orbits.parametric_seeds import parametric_responses
 from floquet_breathers.orbits.problem import (
     FAMILIES,
     MODES,
@@ -79,6 +82,7 @@ __all__ = [
     "frequency_response",
     "locate_fold",
     "oscillator_responses",
+    "parametric_responses",
     "CommensurateSet",
     "KickOptions",
     "NewtonResult",

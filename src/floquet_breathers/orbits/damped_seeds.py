@@ -37,63 +37,29 @@ a bistable range by bisection with natural continuation of the branch.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
 
 from floquet_breathers.model.params import LatticeParams
-from floquet_breathers.orbits.oscillator import amplitude_range, oscillator_frequency
-from floquet_breathers.orbits.problem import BRANCHES, BreatherProblem
+from floquet_breathers.orbits.oscillator import oscillator_frequency
+from floquet_breathers.orbits.parametric_seeds import parametric_seed
+from floquet_breathers.orbits.problem import BRANCHES, BreatherProblem, is_parametric
 from floquet_breathers.orbits.ratio import FrequencyRatio
 from floquet_breathers.orbits.seeds import SeedError
 from floquet_breathers.orbits.shooting import ShootingOptions, newton_shooting
+from floquet_breathers.orbits.site_response import (
+    Response,
+    balance_roots,
+    coded_seed,
+    is_new,
+    refine_response,
+    single_site_params,
+)
 
-#: Two refined responses closer than this (relative, in the state) are the same one.
-_SAME = 1e-6
-#: Amplitudes scanned by the one-harmonic balance.
-_GRID = 600
-#: Relative offset of the two seeds around a near-double root of the balance.
-_NEAR_FOLD = 0.05
 #: Seed amplitudes of the scan for a middle branch the balance missed.
 _MIDDLE_SCAN = 8
 #: Initial steps of the fold search between its inside and outside frequencies.
 _FOLD_STEPS = 40
-
-
-@dataclass(frozen=True)
-class Response:
-    """One periodic response of the single damped driven oscillator.
-
-    Attributes
-    ----------
-    branch : str
-        ``"L"``, ``"M"`` or ``"H"`` (by amplitude; ``"L"`` alone when it is unique).
-    u0, p0 : float
-        State at ``t = 0``.
-    amplitude : float
-        ``max |u(t)|`` estimate ``hypot(u0, p0 / omega_d)``.
-    residual : float
-        Final shooting residual.
-    """
-
-    branch: str
-    u0: float
-    p0: float
-    amplitude: float
-    residual: float
-
-
-def single_site_params(params: LatticeParams, site: int = 0) -> LatticeParams:
-    """Three uncoupled sites with site ``site``'s on-site model, damping and drive on
-    site 0 (its modulation phase ``h site + phi``)."""
-    gamma = float(params.gamma[site])
-    return params.with_(N=3, kappa=0.0, h=0.0, phi=params.h * site + params.phi,
-                        coupling_epsilon=0.0, coupling_alpha=0.0, coupling_beta=0.0,
-                        boundary="periodic", damping=gamma, quality_factor=None,
-                        drive_amplitude=float(params.drive_amplitudes[site]),
-                        drive_phase=float(params.drive_site_phases[site]),
-                        drive_profile="site:0", drive_weights=None, drive_phases=None)
 
 
 def balance_amplitudes(params: LatticeParams, omega_d: float) -> list[tuple[float, float]]:
@@ -105,26 +71,15 @@ def balance_amplitudes(params: LatticeParams, omega_d: float) -> list[tuple[floa
         w2 = params.linear_frequency ** 2
         a = amp / math.hypot(w2 - omega_d**2, gamma * omega_d)
         return [(a, math.atan2(gamma * omega_d, w2 - omega_d**2))]
-    small, large = amplitude_range(params)
-    grid = np.geomspace(small, 0.999 * large, _GRID)
-    freq = np.asarray(oscillator_frequency(params, grid))
 
-    def excess(a: float) -> float:
-        w2 = float(oscillator_frequency(params, a)) ** 2
+    def excess(a: np.ndarray) -> np.ndarray:
+        w2 = np.asarray(oscillator_frequency(params, a)) ** 2
         return a * a * ((w2 - omega_d**2) ** 2 + (gamma * omega_d) ** 2) - amp * amp
 
-    values = grid**2 * ((freq**2 - omega_d**2) ** 2 + (gamma * omega_d) ** 2) - amp**2
-    amplitudes = [brentq(excess, grid[i], grid[i + 1], xtol=1e-14 * grid[i])
-                  for i in np.flatnonzero(np.sign(values[:-1]) != np.sign(values[1:]))]
-    # near a fold the balance may miss a pair of roots the exact problem has: seed on both
-    # sides of every positive local minimum that comes close to zero
-    inner = np.flatnonzero((values[1:-1] < values[:-2]) & (values[1:-1] < values[2:])
-                           & (values[1:-1] > 0) & (values[1:-1] < amp * amp)) + 1
-    amplitudes += [grid[i] * f for i in inner for f in (1.0 - _NEAR_FOLD, 1.0 + _NEAR_FOLD)]
     roots = []
-    for a in amplitudes:
+    for a in balance_roots(params, excess, amp * amp):
         w2 = float(oscillator_frequency(params, a)) ** 2
-        roots.append((float(a), math.atan2(gamma * omega_d, w2 - omega_d**2)))
+        roots.append((a, math.atan2(gamma * omega_d, w2 - omega_d**2)))
     return roots
 
 
@@ -142,16 +97,9 @@ def oscillator_responses(params: LatticeParams, omega_d: float,
 
     def refine(a: float, theta: float) -> None:
         """Newton from ``u = a cos(omega_d t + psi - theta)``; keep a new orbit."""
-        u0 = np.zeros(3)
-        p0 = np.zeros(3)
-        u0[0] = a * math.cos(psi - theta)
-        p0[0] = -a * omega_d * math.sin(psi - theta)
-        result = newton_shooting(problem, u0, p0, form="full", options=options)
-        if not result.status.converged:
-            return
-        state = (float(result.u0[0]), float(result.p0[0]), result.residual)
-        scale = max(1.0, math.hypot(state[0], state[1]))
-        if all(math.hypot(state[0] - f[0], state[1] - f[1]) > _SAME * scale for f in found):
+        state = refine_response(problem, a * math.cos(psi - theta),
+                                -a * omega_d * math.sin(psi - theta), options)
+        if state is not None and is_new(found, state):
             found.append(state)
 
     for a, theta in balance_amplitudes(problem.params, omega_d):
@@ -185,37 +133,31 @@ def damped_seed(problem: BreatherProblem, options: ShootingOptions | None = None
     """Initial state ``(u0, p0)`` of the kappa = 0 orbit with the problem's branch coding.
 
     Every site takes the response of its branch (``"L"`` outside the coded window) of its
-    own single damped driven oscillator (its ``A_n``, ``psi_n``, ``gamma_n``).  Raises
+    own single damped driven oscillator (its ``A_n``, ``psi_n``, ``gamma_n``); a parametric
+    coding (``"P,0,0"``) is seeded by :func:`.parametric_seeds.parametric_seed`.  Raises
     :class:`SeedError` naming the branches the oscillator has when the coding asks for
     one it does not have, or when ``wb != omega_d`` (only the primary resonance is seeded).
     """
+    if is_parametric(problem.branches):
+        return parametric_seed(problem, options)
     params = problem.params
     omega_d = params.drive_frequency
     if abs(problem.wb - omega_d) > 1e-12 * omega_d:
         raise SeedError(
             f"branch seeds are the primary resonance wb = omega_d; got wb = {problem.wb:g}, "
             f"omega_d = {omega_d:g}: use the ratio 1 against the drive")
-    branches = problem.site_branches
-    cache: dict[tuple[float, float, float], tuple[Response, ...]] = {}
-    n = params.N
-    u0 = np.zeros(n)
-    p0 = np.zeros(n)
-    for site in range(n):
-        key = (float(params.gamma[site]), float(params.drive_amplitudes[site]),
-               float(params.drive_site_phases[site]) % (2 * math.pi))
-        if key not in cache:
-            cache[key] = oscillator_responses(single_site_params(params, site), omega_d,
-                                              options)
-        by_name = {r.branch: r for r in cache[key]}
-        wanted = branches[site]
-        if wanted not in by_name:
-            raise SeedError(
-                f"code {problem.mode}: site {site} asks for branch {wanted}, but the single "
-                f"damped driven oscillator at omega_d = {omega_d:g}, A = {key[1]:g}, gamma = "
-                f"{key[0]:g} has only {', '.join(by_name)}; use those branches or move "
-                "omega_d / A into the bistable range")
-        u0[site], p0[site] = by_name[wanted].u0, by_name[wanted].p0
-    return u0, p0
+
+    def key(site: int) -> tuple[float, float, float]:
+        return (float(params.gamma[site]), float(params.drive_amplitudes[site]),
+                float(params.drive_site_phases[site]) % (2 * math.pi))
+
+    def describe(k: tuple[float, float, float], names: str) -> str:
+        return (f"the single damped driven oscillator at omega_d = {omega_d:g}, A = {k[1]:g}, "
+                f"gamma = {k[0]:g} has only {names}; use those branches or move omega_d / A "
+                "into the bistable range")
+
+    return coded_seed(problem, key, lambda site: oscillator_responses(
+        single_site_params(params, site), omega_d, options), describe)
 
 
 def frequency_response(params: LatticeParams, omegas: np.ndarray,

@@ -24,7 +24,11 @@ with the parametric modulation on too it sets ``Omega`` and the drive must fit a
 number of periods into ``T`` (:func:`.ratio.drive_periods`).  Their coding may name the
 branch of each coded site instead of a sign: ``branches`` such as ``("H", "L", "L")``, the
 high / middle / low coexisting responses of the single damped driven oscillator
-(:mod:`.damped_seeds`); sites outside the coding sit on the low branch.
+(:mod:`.damped_seeds`); sites outside the coding sit on the low branch.  Without the
+additive drive, at the first tongue of the parametric modulation (ratio 1/2), the branches
+are ``"0"`` (zero state), ``"P"`` (the period-doubled parametric response) and ``"-P"``
+(its half-period shift), e.g. ``("P", "0", "0")`` (:mod:`.parametric_seeds`); sites
+outside the coding sit in the zero state.
 
 A breather frequency inside the phonon band or one of its replicas
 ``|omega_q + m Omega|`` is allowed but flagged (:attr:`BreatherProblem.resonances`).
@@ -59,6 +63,11 @@ _PHASE_TOL = 1e-12
 #: Branch names of the single damped driven oscillator's coexisting responses, by
 #: amplitude: low, middle (the unstable one of a bistable range), high.
 BRANCHES = ("L", "M", "H")
+#: Branch names of the single damped oscillator under the parametric modulation alone: the
+#: zero state, its period-doubled response and that response shifted by half its period.
+PARAMETRIC_BRANCHES = ("0", "P", "-P")
+#: The coding sign of a parametric branch (the core of the breather: its nonzero sites).
+_PARAMETRIC_SIGN = {"0": 0, "P": 1, "-P": -1}
 
 
 class ProblemError(ValueError):
@@ -101,28 +110,45 @@ def parse_coding(value: str | tuple[int, ...] | list[int]) -> tuple[int, ...]:
 
 
 def parse_branches(value: str | Sequence[str] | None) -> tuple[str, ...] | None:
-    """A branch coding from ``"H,L,L"`` or a sequence of branch names (None stays None).
+    """A branch coding from ``"H,L,L"``, ``"P,0,0"`` or a sequence of branch names (None
+    stays None).
 
-    Raises :class:`ProblemError` naming the valid branches when an entry is none of them.
+    Additive-drive branches (:data:`BRANCHES`) and parametric ones
+    (:data:`PARAMETRIC_BRANCHES`) are not mixed.  Raises :class:`ProblemError` naming the
+    valid branches when an entry is none of them.
     """
     if value is None:
         return None
     entries = [x.strip().upper() for x in (value.split(",") if isinstance(value, str)
                                            else value)]
     entries = [x for x in entries if x]
+    if entries and all(x in PARAMETRIC_BRANCHES for x in entries):
+        if all(x == "0" for x in entries):
+            raise ProblemError(f"branch coding {value!r} puts every site in the zero state; "
+                               "put P (or -P) on at least one site, e.g. P,0,0")
+        return tuple(entries)
     if not entries or any(x not in BRANCHES for x in entries):
         raise ProblemError(
             f"branch coding {value!r}: every entry must be one of {', '.join(BRANCHES)} (low, "
-            "middle, high response of the single damped driven oscillator), e.g. H,L,L")
+            "middle, high response of the single damped driven oscillator, e.g. H,L,L) or, "
+            f"without the additive drive, one of {', '.join(PARAMETRIC_BRANCHES)} (zero "
+            "state, parametric response, its half-period shift, e.g. P,0,0); not both kinds")
     return tuple(entries)
 
 
+def is_parametric(branches: Sequence[str] | None) -> bool:
+    """True for a parametric branch coding (entries in :data:`PARAMETRIC_BRANCHES`)."""
+    return branches is not None and all(x in PARAMETRIC_BRANCHES for x in branches)
+
+
 def is_branch_coding(value: object) -> bool:
-    """True for a string whose comma-separated entries are single letters (``"H,L,L"``)."""
+    """True for a string whose comma-separated entries are single letters (``"H,L,L"``),
+    possibly with ``0`` and ``-P`` entries (``"P,0,-P"``): at least one letter."""
     if not isinstance(value, str):
         return False
-    entries = [x.strip() for x in value.split(",") if x.strip()]
-    return bool(entries) and all(len(x) == 1 and x.isalpha() for x in entries)
+    entries = [x.strip().lstrip("-") for x in value.split(",") if x.strip()]
+    return (bool(entries) and all(len(x) == 1 and (x.isalpha() or x == "0") for x in entries)
+            and any(x.isalpha() for x in entries))
 
 
 def mode_name(coding: tuple[int, ...]) -> str:
@@ -229,16 +255,21 @@ class BreatherProblem:
                 "(in quadrature, u(0) = 0)")
         branches = parse_branches(self.branches)
         object.__setattr__(self, "branches", branches)
-        if branches is not None:
+        if is_parametric(branches):
+            # the core is the sites off the zero state, -P the other sign
+            object.__setattr__(self, "coding", tuple(_PARAMETRIC_SIGN[b] for b in branches))
+        elif branches is not None:
             # every coded site carries a response; the branch says which one
             object.__setattr__(self, "coding", (1,) * len(branches))
         object.__setattr__(self, "coding", parse_coding(self.coding))
         require_params(self.params)
-        if branches is not None and not self.params.is_driven:
+        if is_parametric(branches):
+            self._check_parametric()
+        elif branches is not None and not self.params.is_driven:
             raise ProblemError(
                 f"branch coding {','.join(branches)} names responses to an additive drive, "
-                "but the lattice is not driven: give drive_amplitude and drive_frequency, or "
-                "a coding of signs such as 1,0,-1")
+                "but the lattice is not driven: give drive_amplitude and drive_frequency, a "
+                "parametric coding such as P,0,0, or a coding of signs such as 1,0,-1")
         if self.turning not in (1, -1) or isinstance(self.turning, bool):
             raise ProblemError(f"turning must be +1 (u > 0) or -1 (u < 0), got {self.turning!r}")
         object.__setattr__(self, "turning", int(self.turning))
@@ -285,6 +316,30 @@ class BreatherProblem:
             raise ProblemError(f"first_site must be a site 0..{n - 1} of the N = {n} lattice, "
                                f"got {first!r}")
         object.__setattr__(self, "first_site", int(first))
+
+    def _check_parametric(self) -> None:
+        """A parametric coding names responses of the damped oscillator to the modulation
+        alone at its first tongue: damping, a modulation, no additive drive, ratio 1/2."""
+        code = ",".join(self.branches or ())
+        params = self.params
+        if params.is_driven:
+            raise ProblemError(
+                f"branch coding {code} names responses to the parametric modulation alone, but "
+                "the lattice has an additive drive: set drive_amplitude to 0, or code the "
+                "additive responses with L, M, H")
+        if not params.is_damped:
+            raise ProblemError(
+                f"branch coding {code} names parametrically sustained responses of a damped "
+                "lattice, but damping is 0: give damping (or quality_factor), or the sign "
+                "coding 1,0,0 with ratio 1/2 for the period-doubled Floquet breather")
+        if not params.onsite_modulated:
+            raise ProblemError(
+                f"branch coding {code} needs the on-site parametric modulation: give d2 > 0 "
+                "(delta != 0 for the other potentials)")
+        if (self.ratio.m_b, self.ratio.m_m) != (1, 2):
+            raise ProblemError(
+                f"branch coding {code} names the period-doubled response of the first tongue, "
+                f"Omega = 2 wb: use ratio 1/2 (got {self.ratio})")
 
     # -- construction ---------------------------------------------------------------------
     @classmethod
@@ -334,11 +389,11 @@ class BreatherProblem:
 
     @property
     def site_branches(self) -> tuple[str, ...]:
-        """The branch of every site (``"L"`` outside the coded window); empty without a
-        branch coding."""
+        """The branch of every site (``"L"``, or ``"0"`` for a parametric coding, outside
+        the coded window); empty without a branch coding."""
         if self.branches is None:
             return ()
-        out = ["L"] * self.params.N
+        out = ["0" if is_parametric(self.branches) else "L"] * self.params.N
         for site, name in zip(self.sites, self.branches, strict=True):
             out[int(site)] = name
         return tuple(out)
@@ -470,6 +525,6 @@ def _stored_list(value: Any) -> Any:
     return value
 
 
-__all__ = ["BRANCHES", "FAMILIES", "MODES", "BreatherProblem", "ParameterError", "ProblemError",
-           "Resonance", "is_branch_coding", "mode_name", "parse_branches", "parse_coding",
-           "phonon_resonances"]
+__all__ = ["BRANCHES", "FAMILIES", "MODES", "PARAMETRIC_BRANCHES", "BreatherProblem",
+           "ParameterError", "ProblemError", "Resonance", "is_branch_coding", "is_parametric",
+           "mode_name", "parse_branches", "parse_coding", "phonon_resonances"]
