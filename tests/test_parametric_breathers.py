@@ -207,3 +207,49 @@ def test_parametric_codings_are_refused_where_they_mean_nothing():
                                  params=LatticeParams(N=8, damping=GAMMA))
     with pytest.raises(SeedError, match="has only 0"):
         find_breather(far)
+
+
+# -- harmonic balance and the record of a damped breather ---------------------------------------
+def hard_driven_problem() -> BreatherProblem:
+    """The dissipative breather H,L,L of hard damped oscillators under an additive drive."""
+    lattice = LatticeParams(N=8, kappa=0.01, potential="phi4(beta=1.0)", d2=0.0,
+                            damping=0.05, drive_amplitude=0.1, drive_frequency=1.3)
+    return BreatherProblem.create(1.3, "1", mode="H,L,L", params=lattice)
+
+
+@pytest.mark.parametrize("make", [breather_problem, hard_driven_problem],
+                         ids=["parametric P,0,0", "additive H,L,L"])
+def test_fourier_and_shooting_find_the_same_dissipative_breather(make):
+    problem = make()
+    shot = find_breather(problem, options=FINE)
+    fourier = find_breather(problem, method="fourier", options=FINE, n_harmonics="auto")
+    assert shot.converged and fourier.converged and fourier.form == "harmonic-balance"
+    assert np.max(np.abs(fourier.u0 - shot.u0)) < 1e-10
+    assert np.max(np.abs(fourier.p0 - shot.p0)) < 1e-10
+
+
+def test_fourier_still_needs_a_reversible_hamiltonian_problem():
+    problem = BreatherProblem.create(0.98, "10", N=8, h=0.3)
+    with pytest.raises(ProblemError, match="needs h = 0"):
+        find_breather(problem, method="fourier")
+
+
+def test_the_summary_of_a_damped_breather_names_damping_drives_and_coding():
+    problem = breather_problem(damping=0.0, quality_factor=50.0)
+    breather = find_breather(problem)
+    text = breather.summary()
+    assert text.startswith("breather P,0,0 (damped)")
+    assert "gamma = 0.02, Q = 50" in text and "parametric drive delta, Omega" in text
+    assert f"T = {problem.period:.6g}" in text and "attractor verdict" in text
+    # its far sites respond to the modulation: no phonon background to report
+    assert breather.background().is_phonobreather and "phonon background" not in text
+    assert "wb/Omega = 1/2" in text and "Omega = " not in text.splitlines()[0]
+    shown = repr(breather)
+    assert "P,0,0 damped" in shown and "gamma=0.02" in shown and "omega_d" not in shown
+    html = breather._repr_html_()
+    assert "branch coding" in html and "Q = 50" in html and "background" not in html
+    driven = find_breather(hard_driven_problem())
+    assert "additive drive A, omega_d = 0.1, 1.3 (uniform)" in driven.summary()
+    assert "parametric" not in driven.summary() and "omega_d=1.3" in repr(driven)
+    hamiltonian = find_breather(BreatherProblem.create(0.98, "10", N=8))
+    assert "(in)" in hamiltonian.summary() and "gamma" not in repr(hamiltonian)

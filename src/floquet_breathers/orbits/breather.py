@@ -4,7 +4,8 @@
 (:mod:`.seeds`), Newton-shoots it (:mod:`.shooting`; reduced symmetric form for
 reversible problems, full form otherwise) and, when direct Newton at the target kappa
 fails, continues it in kappa from 0 (:mod:`.continuation_kappa`).  ``method="fourier"``
-uses harmonic balance (:mod:`.harmonic_balance`) instead, on the same seed.
+uses harmonic balance (:mod:`.harmonic_balance`) instead, on the same seed (for a damped or
+driven lattice in the full cosine-and-sine basis).
 
 The result holds the initial state ``(u0, p0)`` at ``t = 0`` of a ``T``-periodic orbit,
 ``T = m_b 2 pi / wb``, with the solver record and flags (wb in a phonon band or replica,
@@ -287,12 +288,47 @@ class Breather:
                        str(attrs["scheme"]), float(attrs["wall_time"]),
                        str(attrs.get("path", "not recorded")))
 
+    def dissipation_rows(self) -> list[tuple[str, str]]:
+        """``(name, value)`` of the damping and the drives of a damped or driven breather
+        (empty for a Hamiltonian lattice): ``gamma`` (with ``Q = omega_lin / gamma``), the
+        additive drive ``A, omega_d`` and the parametric drive ``delta, Omega``."""
+        params = self.params
+        if params.is_hamiltonian:
+            return []
+        gamma = params.gamma
+        rows = []
+        if np.all(gamma == gamma[0]):
+            q = (f", Q = {number(params.linear_frequency / gamma[0])}" if gamma[0] > 0 else "")
+            rows.append(("gamma", f"{number(float(gamma[0]))}{q}"))
+        else:
+            rows.append(("gamma", f"{number(float(gamma.min()))}..{number(float(gamma.max()))}"
+                                  " (per site)"))
+        if params.is_driven:
+            rows.append(("additive drive A, omega_d",
+                         f"{number(params.drive_amplitude)}, {number(params.drive_frequency)} "
+                         f"({params.drive_profile})"))
+        if params.is_modulated:
+            rows.append(("parametric drive delta, Omega",
+                         f"{number(params.modulation_depth)}, {number(self.Omega)} (wb/Omega "
+                         f"= {self.ratio})"))
+        return rows
+
     def summary(self) -> str:
-        """A few readable lines."""
+        """A few readable lines; a damped or driven breather names its damping, its drives
+        and its branch coding instead of the phonon background (which there is the
+        response of the far sites, not phonons)."""
         bg = self.background()
+        damped = self.dissipation_rows()
+        if damped:
+            head = [f"breather {self.mode} (damped), wb = {self.wb:g}, T = {self.period:.6g}, "
+                    f"N = {self.params.N}",
+                    "  " + "; ".join(f"{k} = {v}" for k, v in damped)]
+        else:
+            head = [f"breather {self.mode} ({self.family}), wb = {self.wb:g}, wb/Omega = "
+                    f"{self.ratio}, Omega = {self.Omega:.6g}, T = {self.period:.6g}, "
+                    f"N = {self.params.N}"]
         lines = [
-            f"breather {self.mode} ({self.family}), wb = {self.wb:g}, wb/Omega = {self.ratio}, "
-            f"Omega = {self.Omega:.6g}, T = {self.period:.6g}, N = {self.params.N}",
+            *head,
             f"  {self.status}",
             f"  method {self.method} ({self.form}), {self.iterations} updates, "
             f"residual {self.residual:.2e}, |x(T) - x(0)| = {self.periodicity_error:.2e}, "
@@ -300,7 +336,10 @@ class Breather:
             f"  H(0) = {self.energy:.12g}",
             f"  path: {self.path}",
         ]
-        if bg.is_phonobreather:
+        if damped:
+            lines.append("  attractor verdict: floquet_spectrum(breather).dissipation (not "
+                         "computed here)")
+        elif bg.is_phonobreather:
             lines.append(f"  phonon background: amplitude {bg.amplitude:.3g} "
                          f"({bg.relative:.2g} of the core), q = {bg.q:.4g}")
         return "\n".join(lines)
@@ -320,25 +359,43 @@ class Breather:
         return stability.floquet_spectrum(self, extended=extended)
 
     def __repr__(self) -> str:
+        if self.params.is_hamiltonian:
+            which = [("", f"{self.mode} {self.family}"), ("wb", number(self.wb)),
+                     ("ratio", f"'{self.ratio}'"), ("Omega", number(self.Omega))]
+        else:
+            which = [("", f"{self.mode} damped"), ("wb", number(self.wb)),
+                     ("T", number(self.period)),
+                     ("gamma", number(float(np.max(self.params.gamma))))]
+            if self.params.is_driven:
+                which += [("A", number(self.params.drive_amplitude)),
+                          ("omega_d", number(self.params.drive_frequency))]
+            if self.params.is_modulated:
+                which.append(("Omega", number(self.Omega)))
         return short_repr("Breather", [
-            ("", f"{self.mode} {self.family}"), ("wb", number(self.wb)),
-            ("ratio", f"'{self.ratio}'"), ("Omega", number(self.Omega)),
-            ("N", self.params.N),
+            *which, ("N", self.params.N),
             ("", "converged" if self.converged else "NOT converged"),
             ("residual", number(self.residual, 2)), ("energy", number(self.energy))])
 
     def _repr_html_(self) -> str:
         bg = self.background()
+        damped = self.dissipation_rows()
+        if damped:
+            which = [("branch coding", self.mode), ("wb", number(self.wb, 10)), *damped]
+            tail = [("attractor verdict", "floquet_spectrum(breather).dissipation")]
+        else:
+            which = [("mode, family", f"{self.mode}, {self.family}"),
+                     ("wb", number(self.wb, 10)), ("wb/Omega", str(self.ratio)),
+                     ("Omega", number(self.Omega, 10))]
+            tail = [("background (relative, q)", f"{number(bg.relative, 3)}, "
+                                                 f"{number(bg.q, 4)}")]
         return html_table("Breather", [
-            ("mode, family", f"{self.mode}, {self.family}"), ("wb", number(self.wb, 10)),
-            ("wb/Omega", str(self.ratio)), ("Omega", number(self.Omega, 10)),
+            *which,
             ("common period T", number(self.period, 10)), ("N", self.params.N),
             ("status", str(self.status)),
             ("method (form)", f"{self.method} ({self.form})"),
             ("residual", number(self.residual, 3)),
             ("|x(T) - x(0)|", number(self.periodicity_error, 3)),
-            ("steps per T", self.n_steps), ("H(0)", number(self.energy, 12)),
-            ("background (relative, q)", f"{number(bg.relative, 3)}, {number(bg.q, 4)}")])
+            ("steps per T", self.n_steps), ("H(0)", number(self.energy, 12)), *tail])
 
 
 #: Largest time-domain periodicity error (relative to the orbit's size) of a Fourier
@@ -382,7 +439,8 @@ def find_breather(problem: BreatherProblem, method: str = "shooting",
     ----------
     problem : BreatherProblem
     method : {"shooting", "fourier"}
-        Newton shooting (any problem) or harmonic balance (reversible problems only).
+        Newton shooting (any problem) or harmonic balance (reversible problems, and damped
+        or driven ones in the full cosine-and-sine basis).
     seed : Breather or (u0, p0), optional
         Initial guess; default the anticontinuous seed.  A breather seed must have the
         same N.  A pair ``(u0, p0)`` has no known accuracy: only its coding and
@@ -553,7 +611,9 @@ def _fourier(problem: BreatherProblem, seed_state, options: ShootingOptions, n_s
         raise ProblemError(f"method='fourier' is not available ({exc}); use "
                            "method='shooting'") from None
 
-    problem.require_reversible()
+    if problem.params.is_hamiltonian:
+        problem.require_reversible()
+    # a damped or driven orbit: solve_harmonic_balance takes the full cosine-and-sine basis
     hb = solve_harmonic_balance(problem, seed_state[0], seed_state[1], n_harmonics=n_harmonics,
                                 **extra)
     u0 = np.asarray(hb.u0, dtype=float)
