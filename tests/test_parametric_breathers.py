@@ -253,3 +253,19 @@ def test_the_summary_of_a_damped_breather_names_damping_drives_and_coding():
     assert "parametric" not in driven.summary() and "omega_d=1.3" in repr(driven)
     hamiltonian = find_breather(BreatherProblem.create(0.98, "10", N=8))
     assert "(in)" in hamiltonian.summary() and "gamma" not in repr(hamiltonian)
+
+
+def test_the_example_of_the_parametric_section_of_the_damped_guide_runs():
+    from pathlib import Path
+
+    text = (Path(__file__).parents[1] / "docs" / "damped.rst").read_text()
+    section = text.split("Parametrically sustained breathers\n---", 1)[1]
+    lines = section.split(".. code-block:: python", 1)[1].splitlines()[1:]
+    body = []
+    for line in lines:
+        if line.strip() and not line.startswith("    "):
+            break  # the first unindented line ends the block
+        body.append(line[4:])
+    code = "\n".join(body)
+    assert 'mode="P,0,0"' in code and "is_attractor" in code
+    exec(compile(code, "damped.rst", "exec"), {})  # its asserts check the verdict
