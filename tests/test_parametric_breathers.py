@@ -12,6 +12,9 @@ coded ``P,0,0`` converges at small coupling, its multipliers pair as
 from __future__ import annotations
 
 import math
+import re
+import textwrap
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -49,6 +52,17 @@ def hill_multipliers(params: LatticeParams, gamma: float, omega: float) -> np.nd
     columns = [solve_ivp(rhs, (0.0, 2 * math.pi / omega), y0, method="DOP853", rtol=1e-12,
                          atol=1e-14).y[:, -1] for y0 in ([1.0, 0.0], [0.0, 1.0])]
     return np.linalg.eigvals(np.array(columns).T)
+
+
+def dop853(params: LatticeParams, y0: np.ndarray, times: list[float]) -> list[np.ndarray]:
+    """The lattice's states ``(u, p)`` at ``times`` from ``y0`` at 0 by scipy's DOP853 on
+    the package's force (an integrator independent of the splitting schemes)."""
+    n = params.N
+    sol = solve_ivp(lambda t, y: np.concatenate([y[n:], energy.acceleration(
+        params, y[:n], y[n:], t)]), (0.0, times[-1]), y0, method="DOP853", rtol=1e-12,
+        atol=1e-13, t_eval=times)
+    assert sol.success
+    return [sol.y[:, i] for i in range(len(times))]
 
 
 def det_plus(params: LatticeParams, gamma: float, omega: float) -> float:
@@ -91,16 +105,9 @@ def test_the_response_is_period_doubled_with_the_half_period_symmetry():
     site = single(0.02).with_(Omega=1.96)
     found = branches(parametric_responses(site, 1.96, FINE))
     pos, neg = found["P"], found["-P"]
-    n = 3
-    y0 = np.array([pos.u0, 0, 0, pos.p0, 0, 0], dtype=float)
-
-    def rhs(t, y):
-        return np.concatenate([y[n:], energy.acceleration(site, y[:n], y[n:], t)])
-
     t_omega = 2 * math.pi / 1.96
-    sol = solve_ivp(rhs, (0.0, 2 * t_omega), y0, method="DOP853", rtol=1e-12, atol=1e-13,
-                    t_eval=[t_omega, 2 * t_omega])
-    half, full = sol.y[:, 0], sol.y[:, 1]
+    half, full = dop853(site, np.array([pos.u0, 0, 0, pos.p0, 0, 0], dtype=float),
+                        [t_omega, 2 * t_omega])
     # x(T_Omega) = -x(0) (the cantilever's force is odd), x(2 T_Omega) = x(0)
     np.testing.assert_allclose(half[[0, 3]], [-pos.u0, -pos.p0], atol=1e-8)
     np.testing.assert_allclose(full[[0, 3]], [pos.u0, pos.p0], atol=1e-8)
@@ -174,18 +181,11 @@ def test_a_run_started_near_the_breather_returns_to_it():
 def test_scipy_reaches_the_same_parametrically_sustained_orbit():
     problem = breather_problem()
     breather = find_breather(problem, options=FINE)
-    params, n = problem.params, problem.params.N
-
-    def rhs(t, y):
-        return np.concatenate([y[n:], energy.acceleration(params, y[:n], y[n:], t)])
-
     rng = np.random.default_rng(4)
-    y0 = np.concatenate([breather.u0 + 1e-3 * rng.standard_normal(n), breather.p0])
-    sol = solve_ivp(rhs, (0.0, 500 * problem.period), y0, method="DOP853", rtol=1e-12,
-                    atol=1e-13)
-    assert sol.success
-    np.testing.assert_allclose(sol.y[:, -1], np.concatenate([breather.u0, breather.p0]),
-                               atol=1e-8)
+    start = breather.u0 + 1e-3 * rng.standard_normal(problem.params.N)
+    (end,) = dop853(problem.params, np.concatenate([start, breather.p0]),
+                    [500 * problem.period])
+    np.testing.assert_allclose(end, np.concatenate([breather.u0, breather.p0]), atol=1e-8)
 
 
 # -- bad input ---------------------------------------------------------------------------------
@@ -256,16 +256,11 @@ def test_the_summary_of_a_damped_breather_names_damping_drives_and_coding():
 
 
 def test_the_example_of_the_parametric_section_of_the_damped_guide_runs():
-    from pathlib import Path
-
     text = (Path(__file__).parents[1] / "docs" / "damped.rst").read_text()
     section = text.split("Parametrically sustained breathers\n---", 1)[1]
-    lines = section.split(".. code-block:: python", 1)[1].splitlines()[1:]
-    body = []
-    for line in lines:
-        if line.strip() and not line.startswith("    "):
-            break  # the first unindented line ends the block
-        body.append(line[4:])
-    code = "\n".join(body)
+    # the first python block of the section: its indented lines (and blank ones)
+    block = re.search(r"\.\. code-block:: python\n\n((?:    .*\n|\n)+)", section)
+    assert block is not None
+    code = textwrap.dedent(block.group(1))
     assert 'mode="P,0,0"' in code and "is_attractor" in code
     exec(compile(code, "damped.rst", "exec"), {})  # its asserts check the verdict

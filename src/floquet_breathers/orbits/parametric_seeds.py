@@ -47,19 +47,13 @@ import numpy as np
 
 from floquet_breathers.integrators import integrate
 from floquet_breathers.model.params import LatticeParams
+from floquet_breathers.orbits import site_response
 from floquet_breathers.orbits.oscillator import oscillator_frequency
 from floquet_breathers.orbits.problem import BreatherProblem
 from floquet_breathers.orbits.ratio import FrequencyRatio
 from floquet_breathers.orbits.seeds import SeedError
 from floquet_breathers.orbits.shooting import ShootingOptions, steps_per_period
-from floquet_breathers.orbits.site_response import (
-    Response,
-    balance_roots,
-    coded_seed,
-    is_new,
-    refine_response,
-    single_site_params,
-)
+from floquet_breathers.orbits.site_response import Response
 
 #: A refined orbit smaller than this fraction of its seed amplitude is the zero state.
 _ZERO = 1e-6
@@ -93,7 +87,7 @@ def parametric_balance(params: LatticeParams, Omega: float  # noqa: N803 - physi
     roots = []
     # level 0: no seeds around near-double roots (the backbone's quadrature noise makes
     # many shallow minima of this excess on its flat stretches)
-    for a in balance_roots(params, excess, 0.0):
+    for a in site_response.balance_roots(params, excess, 0.0):
         w2 = float(oscillator_frequency(params, a)) ** 2
         q = float(modulated_stiffness(params, np.array([a]))[0])
         if q == 0.0:
@@ -114,15 +108,15 @@ def parametric_responses(params: LatticeParams, Omega: float,  # noqa: N803 - ph
     w = 0.5 * Omega
     found: list[tuple[float, float, float]] = []
     for a, theta in parametric_balance(problem.params, Omega):
-        state = refine_response(problem, a * math.cos(theta), w * a * math.sin(theta),
-                                options)
+        state = site_response.refine_response(problem, a * math.cos(theta),
+                                              w * a * math.sin(theta), options)
         if state is None or math.hypot(state[0], state[1] / w) < _ZERO * a:
             continue
         shifted = _half_period_shift(problem, state, options)
         size = math.hypot(state[0], state[1] / w)
         if math.hypot(shifted[0] - state[0], (shifted[1] - state[1]) / w) < _NOT_DOUBLED * size:
             continue  # a T_Omega-periodic orbit, not the period-doubled response
-        if is_new(found, state) and is_new(found, shifted):
+        if site_response.is_new(found, state) and site_response.is_new(found, shifted):
             found.append(state)
     found.sort(key=lambda f: -math.hypot(f[0], f[1] / w))
     out = [Response("0", 0.0, 0.0, 0.0, 0.0)]
@@ -156,8 +150,8 @@ def parametric_seed(problem: BreatherProblem, options: ShootingOptions | None = 
                 "the first tongue Omega ~ 2 omega_lin, lower the damping or deepen the "
                 "modulation")
 
-    return coded_seed(problem, key, lambda site: parametric_responses(
-        single_site_params(params, site), Omega, options), describe)
+    return site_response.coded_seed(problem, key, lambda site: parametric_responses(
+        site_response.single_site_params(params, site), Omega, options), describe)
 
 
 def _half_period_shift(problem: BreatherProblem, state: tuple[float, float, float],
