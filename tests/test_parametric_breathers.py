@@ -11,6 +11,7 @@ coded ``P,0,0`` converges at small coupling, its multipliers pair as
 
 from __future__ import annotations
 
+import json
 import math
 import re
 import textwrap
@@ -186,6 +187,52 @@ def test_scipy_reaches_the_same_parametrically_sustained_orbit():
     (end,) = dop853(problem.params, np.concatenate([start, breather.p0]),
                     [500 * problem.period])
     np.testing.assert_allclose(end, np.concatenate([breather.u0, breather.p0]), atol=1e-8)
+
+
+def test_a_parametric_breather_file_reads_back_with_its_coding(tmp_path):
+    from floquet_breathers.orbits import Breather
+
+    breather = find_breather(breather_problem("P,0,-P"))
+    back = Breather.load(breather.save(tmp_path / "b.h5"))
+    assert back.problem.branches == ("P", "0", "-P") and back.problem == breather.problem
+    assert back.problem.coding == (1, 0, -1)
+    np.testing.assert_array_equal(back.u0, breather.u0)
+
+
+# -- the command line ------------------------------------------------------------------------------
+FLAGS = ("breather", "--N", "8", "--kappa", "0.005", "--damping", str(GAMMA), "--wb",
+         str(OMEGA / 2))
+
+
+def run(capsys, *argv: str) -> tuple[int, str, str]:
+    from floquet_breathers.cli.main import main
+
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_breather_command_finds_the_parametrically_sustained_attractor(capsys):
+    code, stdout, err = run(capsys, *FLAGS, "--ratio", "1/2", "--code", "P,0,0", "--json")
+    assert code == 0, err
+    report = json.loads(stdout)
+    assert report["branches"] == ["P", "0", "0"] and report["attractor"] is True
+    assert report["Omega"] == pytest.approx(OMEGA, rel=1e-14)
+
+
+@pytest.mark.parametrize("flags, words", [
+    (("--code", "P,0,0"), "use ratio 1/2 (got 10)"),
+    (("--ratio", "1/2", "--code", "P,L"), "not both kinds"),
+    (("--ratio", "1/2", "--code", "P,0", "--drive-amplitude", "0.01", "--drive-frequency",
+      str(OMEGA / 2)), "has an additive drive"),
+])
+def test_breather_command_refuses_parametric_codings_that_mean_nothing(capsys, tmp_path,
+                                                                       flags, words):
+    out = tmp_path / "b.h5"
+    code, stdout, err = run(capsys, *FLAGS, *flags, "--out", str(out))
+    lines = err.strip().splitlines()
+    assert code == 2 and len(lines) == 1 and "--code" in lines[0] and words in lines[0], err
+    assert not out.exists() and stdout == ""
 
 
 # -- bad input ---------------------------------------------------------------------------------
