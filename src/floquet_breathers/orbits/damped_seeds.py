@@ -24,8 +24,11 @@ middle (``"M"``) one between them, unstable.  They are found in two steps:
    one ``u = a cos(omega_d t + psi - theta)``
    (exact for the linear oscillator, where ``omega(a) = omega_0``);
 2. each root is refined by the package's full-form Newton shooting
-   (:func:`.shooting.newton_shooting`) on a ring of three uncoupled sites, site 0 driven,
-   exact to round-off on the lattice's time grid.
+   (:func:`.site_response.refine_response`) on a ring of three uncoupled sites, site 0
+   driven, exact to round-off on the lattice's time grid.
+
+The root scan, the refinement and the coded seed are shared with the parametric responses
+(:mod:`.parametric_seeds`, codings such as ``P,0,0``) in :mod:`.site_response`.
 
 A breather's branch coding (``BreatherProblem.branches``) puts every site on one of them,
 e.g. one site high and the others low: a dissipative breather (Marin, Falo, Martinez and
