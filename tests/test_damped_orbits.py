@@ -280,8 +280,6 @@ def test_breather_command_reports_the_attractor_verdict(capsys, tmp_path):
      "--drive-frequency 1.3: drive_frequency = 1.3 contradicts"),
     (("--drive-frequency", "1.3", "--code", "H", "--form", "reduced"),
      "--form reduced: damping breaks time reversal"),
-    (("--drive-frequency", "1.3", "--code", "H", "--method", "fourier"),
-     "--method fourier: harmonic balance of a damped"),
 ])
 def test_breather_command_refuses_bad_damped_input(capsys, tmp_path, flags, words):
     out = tmp_path / "b.h5"
@@ -289,6 +287,21 @@ def test_breather_command_refuses_bad_damped_input(capsys, tmp_path, flags, word
     lines = err.strip().splitlines()
     assert code == 2 and len(lines) == 1 and words in lines[0], err
     assert "Traceback" not in err and not out.exists() and stdout == ""
+
+
+def test_breather_command_fourier_equals_shooting_on_a_damped_lattice(capsys):
+    """``--method fourier`` takes the full (cosine and sine) basis on a damped driven
+    lattice: the same orbit as the full-form shooting Newton, an independent method."""
+    states = {}
+    for method in ("shooting", "fourier"):
+        code, stdout, err = run(capsys, "breather", *LATTICE_FLAGS, "--drive-frequency", "1.3",
+                                "--code", "H,L,L", "--method", method, "--dt-max", "0.01",
+                                "--json")
+        assert code == 0, err
+        report = json.loads(stdout)
+        assert report["dissipation"]["verdict"] == "attractor"
+        states[method] = np.concatenate([report["u0"], report["p0"]])
+    assert np.max(np.abs(states["fourier"] - states["shooting"])) < 1e-9
 
 
 def test_breather_command_refuses_incommensurate_drives(capsys, tmp_path):

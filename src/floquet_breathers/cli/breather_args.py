@@ -47,7 +47,9 @@ def add_breather_arguments(group, ratio: str, ratio_help: str, wb_flags=("--wb",
                        help="coding of consecutive sites, entries in {-1, 0, 1}, e.g. 1,0,-1; "
                             "on a damped driven lattice the branch of each site instead: "
                             "L, M or H (low, middle, high response), e.g. H,L,L (the other "
-                            "sites low)")
+                            "sites low); with damping and a parametric drive alone (ratio "
+                            "1/2) 0, P or -P (zero state, period-doubled response, its half-"
+                            "period shift), e.g. P,0,0")
 
 
 def harmonics_count(text: str) -> int | str:
