@@ -1,26 +1,38 @@
 """Every result type prints as one short line, summarizes in a few lines that name its
 status, and shows as a small table in a notebook; a list of events prints one line each.
 
-The results here are built directly from their fields (no solver runs); the files written
-by the commands are loaded and displayed in tests/test_xarray_files.py.
+The results of :data:`RESULTS` are built directly from their fields (no solver runs);
+those of :data:`SOLVED` come from small real runs (slow).  A walk over the package finds
+every class that is saved and loaded or derives from ``Displayed`` and checks that one
+of the two tables covers it.  The files written by the commands are loaded and displayed
+in tests/test_xarray_files.py too.
 """
 
 from __future__ import annotations
 
+import importlib
+import inspect
+import pkgutil
+from html.parser import HTMLParser
+
 import numpy as np
 import pytest
 
-from floquet_breathers._repr import MAX_REPR, Records
+import floquet_breathers
+from floquet_breathers._repr import MAX_LISTED, MAX_REPR, Displayed, Records
 from floquet_breathers.continuation import Branch, ContinuationOptions
 from floquet_breathers.continuation.branch import BranchEnd, BranchPoint
 from floquet_breathers.continuation.event_record import BranchEvent
 from floquet_breathers.continuation.two_parameter import EventCurve
 from floquet_breathers.model.params import LatticeParams
 from floquet_breathers.orbits import BreatherProblem
+from floquet_breathers.orbits.damped_seeds import Response
 from floquet_breathers.orbits.harmonic_balance import solve_harmonic_balance_raw
 from floquet_breathers.spectral.hill import floquet_bloch_bands
 from floquet_breathers.spectral.space_modulation import first_order_splitting
 from floquet_breathers.spectral.xtdft import BandAgreement, DispersionMap
+from floquet_breathers.stability.classify import classify_multipliers
+from floquet_breathers.stability.dissipative import dissipative_verdict
 from floquet_breathers.sweeps.panorama import Panorama, PanoramaSpec
 from floquet_breathers.sweeps.runner import JobOutcome, SweepReport
 from floquet_breathers.sweeps.stability_map import StabilityMap, StabilityMapSpec
@@ -138,6 +150,54 @@ RESULTS = {
 }
 
 
+def damped_multipliers(gamma: float, period: float, outside: bool) -> np.ndarray:
+    """Pairs about the circle exp(-gamma T / 2), one pushed outside the unit circle."""
+    radius = np.exp(-gamma * period / 2)
+    lam = radius * np.exp(1j * np.linspace(0.3, 2.8, 4))
+    lam = np.concatenate([lam, radius**2 / lam])
+    if outside:
+        lam = np.concatenate([lam, [1.2, radius**2 / 1.2]])
+    return lam
+
+
+RESULTS.update({
+    "Response": (lambda: Response("H", 1.3, -0.02, 1.31, 2e-13), "H"),
+    "DissipativeVerdict": (lambda: dissipative_verdict(
+        damped_multipliers(0.01, 6.4, False), 0.01, 6.4), "attractor"),
+    "StabilityVerdict": (lambda: classify_multipliers(
+        np.array([1.3, 1 / 1.3, np.exp(0.4j), np.exp(-0.4j)]), 1e-8), "real"),
+})
+
+
+class _Html(HTMLParser):
+    """Checks that every opened tag is closed in order (void tags aside)."""
+
+    VOID = {"br", "hr", "img", "meta", "link", "input", "col", "wbr"}
+
+    def __init__(self):
+        super().__init__()
+        self.stack: list[str] = []
+        self.cells = 0
+
+    def handle_starttag(self, tag, attrs):
+        if tag not in self.VOID:
+            self.stack.append(tag)
+        self.cells += tag == "td"
+
+    def handle_endtag(self, tag):
+        assert self.stack and self.stack[-1] == tag, (tag, self.stack)
+        self.stack.pop()
+
+
+def valid_html(table: str) -> int:
+    """Parse ``table`` (balanced tags, one table); returns its number of cells."""
+    parser = _Html()
+    parser.feed(table)
+    parser.close()
+    assert not parser.stack, parser.stack
+    return parser.cells
+
+
 def check_display(obj, status_word: str) -> None:
     """The three views of a result: one line, a short text naming the status, a table."""
     text = repr(obj)
@@ -150,6 +210,7 @@ def check_display(obj, status_word: str) -> None:
     table = obj._repr_html_()
     assert table.startswith("<table>") and table.endswith("</table>")
     assert table.count("<tr>") >= 3 and "array(" not in table
+    assert valid_html(table) >= 4
 
 
 @pytest.mark.parametrize("name", sorted(RESULTS))
@@ -187,3 +248,90 @@ def test_a_failed_map_says_so_and_a_complete_one_too():
     complete = StabilityMap(sm.spec, sm.codes, sm.max_abs, sm.events, sm.rows)
     assert "status='complete'" in repr(complete)
     assert "no convergence" in sm.summary() and "no convergence" not in complete.summary()
+
+
+def result_classes() -> dict[str, type]:
+    """Every class of the package that is saved and loaded back (``save`` and ``load``)
+    or shows itself through :class:`Displayed`, by name."""
+    found: dict[str, type] = {}
+    for info in pkgutil.walk_packages(floquet_breathers.__path__, "floquet_breathers."):
+        if ".cli" in info.name or info.name.endswith("__main__"):
+            continue
+        module = importlib.import_module(info.name)
+        for name, cls in inspect.getmembers(module, inspect.isclass):
+            if cls.__module__ != module.__name__ or name.startswith("_"):
+                continue
+            saved = callable(getattr(cls, "save", None)) and callable(getattr(cls, "load", None))
+            if saved or (issubclass(cls, Displayed) and cls is not Displayed):
+                found[name] = cls
+    return found
+
+
+def test_every_saved_or_displayed_class_is_checked():
+    classes = result_classes()
+    assert {"Breather", "TravelingBreather", "Branch", "Panorama", "ThermalRun",
+            "Trajectory", "FloquetSpectrum"} <= set(classes)
+    unchecked = sorted(set(classes) - set(RESULTS) - set(SOLVED))
+    assert not unchecked, f"add these to RESULTS or SOLVED: {unchecked}"
+
+
+def test_map_and_panorama_list_their_events():
+    sm = stability_map()
+    assert "fold at wb = 0.976, kappa = 0.12" in sm.summary()
+    assert "fold at wb = 0.976" in sm._repr_html_()
+    many = [{"row": 0, "q": 0.1, "type": "krein-collision", "value": 0.97 + 1e-4 * i,
+             "amplitude": 1.2} for i in range(MAX_LISTED + 5)]
+    crowded = StabilityMap(sm.spec, sm.codes, sm.max_abs, many, sm.rows)
+    lines = crowded.summary().splitlines()
+    assert sum("krein-collision at" in line for line in lines) == MAX_LISTED
+    assert "... and 5 more events" in lines[-1] and len(lines) <= 40
+    pan = panorama()
+    events = [{"m_m": 5, "family": "in", "type": "fold", "wb": 0.9812345, "Omega": 0.49,
+               "amplitude": 1.7}]
+    with_events = Panorama(pan.spec, pan.m_m, pan.family, pan.Omega, pan.wb, pan.max_abs,
+                           pan.stability, pan.branches, events=events,
+                           resolution=pan.resolution)
+    assert "events=1" in repr(with_events)
+    for text in (with_events.summary(), with_events._repr_html_()):
+        assert "fold at wb = 0.9812345 (m_m = 5, in)" in text
+
+
+def test_a_verdict_says_what_it_found():
+    unstable = dissipative_verdict(damped_multipliers(0.01, 6.4, True), 0.01, 6.4)
+    assert "'unstable'" in repr(unstable) and "outside the unit circle" in unstable.summary()
+    assert "'attractor'" in repr(RESULTS["DissipativeVerdict"][0]())
+
+
+# -- results of small real runs -------------------------------------------------------------
+TRAVELING = ["traveling", "--N", "32", "--kappa", "0.1", "--d2", "0", "--h", "2pi/32",
+             "--step", "1", "--mb", "9", "--mm", "0", "--TF", "57.84785"]
+
+
+@pytest.fixture(scope="module")
+def solved(tmp_path_factory):
+    """A breather, its spectrum and trajectory, a traveling breather and a thermal run
+    (the last two as their commands write them, read back with ``fb.load``)."""
+    from floquet_breathers.cli.main import main
+
+    folder = tmp_path_factory.mktemp("solved")
+    assert main([*TRAVELING, "--out", str(folder / "t.h5"), "--quiet"]) == 0
+    assert main(["thermalize", "--N", "32", "--t-therm", "20", "--t-record", "20",
+                 "--out", str(folder / "th.h5"), "--quiet"]) == 0
+    breather = floquet_breathers.find_breather(PROBLEM)
+    return {"Breather": breather, "FloquetSpectrum": breather.spectrum(),
+            "Trajectory": breather.trajectory(1, 8),
+            "TravelingBreather": floquet_breathers.load(folder / "t.h5"),
+            "ThermalRun": floquet_breathers.load(folder / "th.h5")}
+
+
+#: type name -> a word its status shows
+SOLVED = {"Breather": "converged", "FloquetSpectrum": "stable", "Trajectory": "ok",
+          "TravelingBreather": "converged", "ThermalRun": "ok"}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", sorted(SOLVED))
+def test_solved_results_have_a_line_a_summary_and_a_table(solved, name):
+    obj = solved[name]
+    assert type(obj).__name__ == name
+    check_display(obj, SOLVED[name])

@@ -2,7 +2,7 @@
 
 A base utility like :mod:`floquet_breathers.io`: it imports nothing from the package.
 A result class derives from :class:`Displayed` and lists once, in ``_display``, what
-it shows: ``repr`` is then one line (:func:`short_repr`, well under 300 characters, no
+it shows: ``repr`` is then one line (:func:`short_repr`, at most 200 characters, no
 arrays), ``summary()`` a few lines of text (:func:`text_table`) and ``_repr_html_`` a
 two-column table that Jupyter shows instead of the text (:func:`html_table`).  The few
 older classes with their own ``__repr__`` use the same three functions.  A tuple of
@@ -17,7 +17,9 @@ from collections.abc import Iterable
 from typing import Any
 
 #: Longest repr; longer text is cut with an ellipsis.
-MAX_REPR = 300
+MAX_REPR = 200
+#: Most items a summary lists one per line (:func:`listed`); the rest are counted.
+MAX_LISTED = 12
 
 
 def number(value: Any, digits: int = 6) -> str:
@@ -40,6 +42,16 @@ def short_repr(name: str, fields: Iterable[tuple[str, Any]]) -> str:
     parts = [str(value) if key == "" else f"{key}={value}" for key, value in fields]
     text = f"{name}({', '.join(parts)})"
     return text if len(text) <= MAX_REPR else text[:MAX_REPR - 4] + "...)"
+
+
+def listed(label: str, lines: Iterable[str]) -> list[tuple[str, str]]:
+    """Summary rows ``label 0``, ``label 1``, ... for the first :data:`MAX_LISTED` lines
+    (e.g. the located events of a map), then one row counting the rest."""
+    lines = list(lines)
+    rows = [(f"{label} {i}", text) for i, text in enumerate(lines[:MAX_LISTED])]
+    if len(lines) > MAX_LISTED:
+        rows.append(("", f"... and {len(lines) - MAX_LISTED} more {label}s"))
+    return rows
 
 
 def html_table(title: str, rows: Iterable[tuple[str, Any]]) -> str:

@@ -38,10 +38,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from scipy.optimize import brentq
 
+from floquet_breathers._repr import Displayed, number
 from floquet_breathers.model.params import LatticeParams
 from floquet_breathers.orbits.oscillator import amplitude_range, oscillator_frequency
 from floquet_breathers.orbits.problem import BRANCHES, BreatherProblem
@@ -61,8 +63,8 @@ _MIDDLE_SCAN = 8
 _FOLD_STEPS = 40
 
 
-@dataclass(frozen=True)
-class Response:
+@dataclass(frozen=True, repr=False)
+class Response(Displayed):
     """One periodic response of the single damped driven oscillator.
 
     Attributes
@@ -82,6 +84,12 @@ class Response:
     p0: float
     amplitude: float
     residual: float
+
+    def _display(self) -> tuple[list[tuple[str, Any]], list[tuple[str, Any]]]:
+        fields: list[tuple[str, Any]] = [("branch", self.branch),
+                                         ("amplitude", number(self.amplitude)),
+                                         ("residual", number(self.residual, 2))]
+        return fields, [("u0", number(self.u0, 10)), ("p0", number(self.p0, 10))]
 
 
 def single_site_params(params: LatticeParams, site: int = 0) -> LatticeParams:

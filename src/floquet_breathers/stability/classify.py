@@ -28,9 +28,12 @@ and complex ``mu`` a quadruplet.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+
+from floquet_breathers._repr import Displayed, number
 
 STABLE = "stable"
 REAL = "real instability"
@@ -39,8 +42,8 @@ OSCILLATORY = "oscillatory instability"
 STABILITY_CLASSES = (STABLE, REAL, PERIOD_DOUBLING, OSCILLATORY)
 
 
-@dataclass(frozen=True)
-class StabilityVerdict:
+@dataclass(frozen=True, repr=False)
+class StabilityVerdict(Displayed):
     """The stability class of a set of multipliers and how it was decided.
 
     Attributes
@@ -69,6 +72,15 @@ class StabilityVerdict:
     @property
     def is_stable(self) -> bool:
         return self.stability == STABLE
+
+    def _display(self) -> tuple[list[tuple[str, Any]], list[tuple[str, Any]]]:
+        fields: list[tuple[str, Any]] = [("", repr(self.stability)),
+                                         ("max_abs", number(self.max_abs, 10)),
+                                         ("tolerance", number(self.tolerance, 2))]
+        rows: list[tuple[str, Any]] = [("kinds", ", ".join(self.kinds) or "none"),
+                                       ("multipliers outside", len(self.unstable)),
+                                       ("message", self.message)]
+        return fields, rows
 
 
 def _thresholds(values: NDArray, thresholds: ArrayLike) -> NDArray[np.float64]:

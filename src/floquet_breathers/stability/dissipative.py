@@ -19,10 +19,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
+from floquet_breathers._repr import Displayed, number
 from floquet_breathers.model.params import LatticeParams
 from floquet_breathers.stability.classify import STABLE, StabilityVerdict, multiplier_kind
 
@@ -34,8 +36,8 @@ MARGINAL = "marginal"
 _MIN_TOL = 1e-9
 
 
-@dataclass(frozen=True)
-class DissipativeVerdict:
+@dataclass(frozen=True, repr=False)
+class DissipativeVerdict(Displayed):
     """Attractor or not, with the damped pairing check.
 
     Attributes
@@ -74,6 +76,17 @@ class DissipativeVerdict:
         return (f"{what[self.verdict]}, max |lambda| = {self.max_abs:.12g}; pairs about the "
                 f"circle of radius exp(-gamma T/2) = {self.radius:.12g} (pairing error "
                 f"{self.pairing_error:.1e})")
+
+    def _display(self) -> tuple[list[tuple[str, Any]], list[tuple[str, Any]]]:
+        fields: list[tuple[str, Any]] = [("", repr(self.verdict)),
+                                         ("max_abs", number(self.max_abs, 10)),
+                                         ("radius", number(self.radius, 10))]
+        if self.kind:
+            fields.append(("kind", self.kind))
+        rows: list[tuple[str, Any]] = [("pairing error", number(self.pairing_error, 2)),
+                                       ("tolerance", number(self.tolerance, 2)),
+                                       ("message", self.message)]
+        return fields, rows
 
     def to_dict(self) -> dict[str, object]:
         return {"verdict": self.verdict, "attractor": self.is_attractor,

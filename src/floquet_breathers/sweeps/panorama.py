@@ -25,7 +25,7 @@ from typing import Any, cast
 
 import numpy as np
 
-from floquet_breathers._repr import Displayed
+from floquet_breathers._repr import Displayed, listed, number
 from floquet_breathers.continuation import (
     Branch,
     ContinuationOptions,
@@ -283,6 +283,10 @@ class Panorama(Displayed):
         rows: list[tuple[str, Any]] = [(fam, ", ".join(f"{c}: {n}" for c, n in counts.items()))
                 for fam, counts in self.counts().items()]
         rows += [(f"failed {key}", why) for key, why in self.failures.items()]
+        rows += listed("event", (
+            f"{e.get('type')} at wb = {number(e.get('wb'), 7)} (m_m = {e.get('m_m')}, "
+            f"{e.get('family')}), amplitude {number(e.get('amplitude'), 4)}"
+            for e in self.events))
         return fields, rows
 
     def counts(self) -> dict[str, dict[str, int]]:

@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from floquet_breathers._repr import Displayed, number
+from floquet_breathers._repr import Displayed, listed, number
 from floquet_breathers.continuation import Branch, ContinuationOptions, continue_both_ways
 from floquet_breathers.continuation.parameter import (
     check_parameter,
@@ -253,6 +253,10 @@ class StabilityMap(Displayed):
             ("events", len(self.events)), ("status", repr(status))]
         rows: list[tuple[str, Any]] = [(name, n) for name, n in self.counts().items() if n]
         rows += [(f"failed {key}", why) for key, why in self.failures.items()]
+        rows += listed("event", (
+            f"{e.get('type')} at {sp.parameter} = {number(e.get('value'), 7)}, "
+            f"{sp.second} = {number(e.get('q'))}, amplitude {number(e.get('amplitude'), 4)}"
+            for e in self.events))
         return fields, rows
 
     def counts(self) -> dict[str, int]:
