@@ -19,6 +19,7 @@ import time
 
 import numpy as np
 import scipy.linalg
+from record import add_record_arguments, row, write_record
 
 from floquet_breathers.spectral.hill import (
     _split_and_label,
@@ -40,10 +41,20 @@ def best_of(repeat: int, func) -> float:
     return min(times)
 
 
+def table_rows(results: dict) -> list[dict[str, str]]:
+    """The speed-table row: the batched solve against a loop of scipy eig."""
+    return [row(f"exact bands, {NQ} q, M={M}",
+                f"{results['full_solver_s']:.2f} s (batched eig {results['batched_eig_s']:.2f} s)",
+                f"loop of scipy.linalg.eig: {results['loop_scipy_eig_s']:.2f} s",
+                f"{results['speedup_vs_scipy_loop']:.1f}x",
+                "< 1 s: " + ("met" if results["full_solver_s"] < 1 else "not met"))]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--repeat", type=int, default=3)
+    add_record_arguments(parser)
     args = parser.parse_args()
     q = np.linspace(0, 2 * math.pi, NQ)
     stiffness, shift = hill_matrices(q, ARGS["kappa"], ARGS["delta"], ARGS["Omega"], ARGS["h"], M)
@@ -64,6 +75,7 @@ def main() -> None:
     results["paper_fig_mod_spt_s"] = best_of(1, lambda: floquet_bloch_bands(q, 0.1, 0.05, 0.05,
                                                                            0.5))
     results["speedup_vs_scipy_loop"] = results["loop_scipy_eig_s"] / results["batched_eig_s"]
+    write_record("bands", results, table_rows, args)
     if args.json:
         print(json.dumps(results, indent=2))
         return

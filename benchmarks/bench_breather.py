@@ -25,6 +25,7 @@ import time
 
 import numpy as np
 from baselines import dop853_flow
+from record import add_record_arguments, row, write_record
 
 from floquet_breathers.orbits import BreatherProblem, anticontinuous_seed, find_breather
 from floquet_breathers.orbits.shooting import newton_shooting, steps_per_period
@@ -71,10 +72,24 @@ def scipy_from_seed(problem: BreatherProblem, seed, tol=1e-11, max_iter=20):
     return time.perf_counter() - start, x, residual, multipliers
 
 
+def table_rows(report: dict) -> list[dict[str, str]]:
+    """The speed-table rows: one per ratio (end to end and from the seed)."""
+    rows = report["rows"]
+    return [row(f"ST breather N={r['N']}, ratio {r['ratio']}, found + Floquet spectrum",
+                f"{r['ours_end_to_end_ms']:.0f} ms end to end, {r['ours_from_seed_ms']:.0f} ms "
+                "from the seed",
+                f"shooting with DOP853 variational equations: "
+                f"{r['scipy_dop853_from_seed_ms'] / 1e3:.2f} s",
+                f"{r['speedup_end_to_end']:.0f}x / {r['speedup_from_seed']:.0f}x",
+                "< 50 ms and >= 50x: " + ("met" if r["target_met"] else "not met"))
+            for r in rows]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--repeat", type=int, default=5, help="timing repeats (min is kept)")
+    add_record_arguments(parser)
     args = parser.parse_args()
     rows = []
     for ratio in RATIOS:
@@ -97,8 +112,10 @@ def main() -> None:
             "ours_stability": spec.stability, "iterations": b.iterations,
             "target_met": bool(t_scipy / t_end >= 50 and t_end < 0.05),
         })
+    report = {"benchmark": "breather", "rows": rows}
+    write_record("breather", report, table_rows, args)
     if args.json:
-        print(json.dumps({"benchmark": "breather", "rows": rows}, indent=2))
+        print(json.dumps(report, indent=2))
         return
     print(f"{'ratio':>6} {'ours e2e':>10} {'ours seed':>10} {'scipy':>10} {'x seed':>8} "
           f"{'x e2e':>8} {'|du0|':>9} {'max|lam| ours / scipy':>26}")

@@ -32,6 +32,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from record import add_record_arguments, row, write_record
 
 from floquet_breathers.continuation import (
     ContinuationOptions,
@@ -149,10 +150,49 @@ def sweep_case(workers: int) -> dict:
             "points": len(panorama), "seconds": seconds}
 
 
+def table_rows(report: dict) -> list[dict[str, str]]:
+    """The speed-table rows: points along wb, the sweep, arclength, events, the map."""
+    def case(r: dict) -> str:
+        return f"ratio {r['ratio']}: {r['ms_per_point']:.0f} ms/point, " \
+               f"{r['newton_per_point']:.1f} Newton/point"
+
+    with_spectrum = [r for r in report["branches"] if r["spectrum"] and not r["checkpoint"]
+                     and r["events"] is None]
+    secant = [r for r in with_spectrum if r["predictor"] == "secant"]
+    natural = [r for r in with_spectrum if r["predictor"] == "natural"]
+    serial, pool = report["sweeps"]
+    out = [row("points along wb with spectrum (secant predictor)", "; ".join(map(case, secant)),
+               "natural predictor: " + "; ".join(map(case, natural))),
+           row(f"{pool['branches']}-branch sweep", f"process pool ({pool['workers']} workers) "
+               f"{pool['seconds']:.2f} s", f"in-process {serial['seconds']:.2f} s",
+               f"{report['speedup']:.1f}x"),
+           row("pseudo-arclength, step 0.02 in the weighted norm, with spectrum",
+               "; ".join(f"ratio {r['ratio']}: {r['points']} points, {r['ms_per_point']:.0f} "
+                         f"ms/point, {r['newton_per_point']:.1f} Newton updates/point"
+                         for r in report["arclength"]))]
+    e = report["events"]
+    out.append(row(f"event search: the {e['event']} (in phase, ratio 1/2)",
+                   f"{e['search_seconds']:.2f} s, error {e['search_error']:.1e}",
+                   f"a grid of {e['grid_points']} orbits with spectra (spacing "
+                   f"{e['grid_spacing']:g}): {e['grid_seconds']:.1f} s, error "
+                   f"{e['grid_error']:.1e}" if e["grid_error"] is not None else
+                   f"a grid of {e['grid_points']} orbits: {e['grid_seconds']:.1f} s",
+                   f"{e['speedup_at_1e-8']:.0f}x at 1e-8", "located, not gridded"))
+    m = report["map"]
+    if m is not None:
+        out.append(row(f"{m['grid'][0]} x {m['grid'][1]} stability map (wb x d2, events where "
+                       "the class changes)",
+                       f"{m['seconds']:.0f} s on {m['workers']} workers, {m['points']} branch "
+                       f"points, {m['ms_per_point']:.0f} ms per point and core, "
+                       f"{m['events']} events"))
+    return out
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--no-map", action="store_true", help="skip the 20 x 20 map")
+    add_record_arguments(parser)
     args = parser.parse_args()
     branch_case("1", "secant", True, False)  # compile / warm the numba cache
     rows = [branch_case(r, p, s, c, e)
@@ -165,9 +205,11 @@ def main() -> None:
     arcs = [arclength_case(r, 0.02) for r in ("1", "10/3")]
     events = event_case()
     smap = None if args.no_map else map_case()
+    report = {"branches": rows, "sweeps": sweeps, "speedup": speedup, "arclength": arcs,
+              "events": events, "map": smap}
+    write_record("continuation", report, table_rows, args)
     if args.json:
-        print(json.dumps({"branches": rows, "sweeps": sweeps, "speedup": speedup,
-                          "arclength": arcs, "events": events, "map": smap}, indent=1))
+        print(json.dumps(report, indent=1))
         return
     print("branch: wb 0.98 -> 0.955, step 0.0025, ST in phase, N = 16")
     for r in rows:

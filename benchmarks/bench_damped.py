@@ -18,6 +18,7 @@ import json
 import time
 
 import numpy as np
+from record import add_record_arguments, row, write_record
 
 from floquet_breathers.integrators import evolve
 from floquet_breathers.model import LatticeParams
@@ -59,19 +60,35 @@ def measure(n: int, repeats: int) -> dict:
     return out
 
 
+def table_rows(rows: list[dict]) -> list[dict[str, str]]:
+    """The speed-table row: damped (and driven) kernel against the Hamiltonian one."""
+    ns = " / ".join(str(r["N"]) for r in rows)
+    damped = [r["damped_ratio"] for r in rows]
+    return [row(f"site-steps/s of the damped kernel (gamma = 0.01) / damped and driven, "
+                f"N={ns}, leapfrog, interleaved, median",
+                "damped " + " / ".join(f"{x:.2f}" for x in damped) + "; driven "
+                + " / ".join(f"{r['damped_driven_ratio']:.2f}" for r in rows),
+                "the Hamiltonian kernel " + " / ".join(
+                    f"{r['hamiltonian_site_steps_per_s']:.1e}" for r in rows),
+                " / ".join(f"{x:.2f}" for x in damped),
+                "damped >= 0.9: " + ("met" if min(damped) >= 0.9 else "not met"))]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--repeats", type=int, default=7)
+    add_record_arguments(parser)
     args = parser.parse_args()
     rows = [measure(n, args.repeats) for n in (16, 160, 1600)]
+    write_record("damped", rows, table_rows, args)
     if args.json:
         print(json.dumps(rows, indent=2))
         return
     print(f"{'N':>6s} {'Hamiltonian [site-steps/s]':>28s} {'damped':>8s} {'+ drive':>8s}")
-    for row in rows:
-        print(f"{row['N']:6d} {row['hamiltonian_site_steps_per_s']:28.3g} "
-              f"{row['damped_ratio']:8.3f} {row['damped_driven_ratio']:8.3f}")
+    for r in rows:
+        print(f"{r['N']:6d} {r['hamiltonian_site_steps_per_s']:28.3g} "
+              f"{r['damped_ratio']:8.3f} {r['damped_driven_ratio']:8.3f}")
     print("(median of per-repeat ratios to the Hamiltonian kernel; target damped >= 0.9)")
 
 

@@ -29,6 +29,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from record import add_record_arguments, row, write_record
 from scipy.integrate import solve_ivp
 
 from floquet_breathers.integrators import integrate
@@ -72,11 +73,23 @@ def scipy_segment(segment: float) -> tuple[float, np.ndarray, np.ndarray]:
     return elapsed, sol.y[:n, -1], sol.y[n:, -1]
 
 
+def table_rows(result: dict) -> list[dict[str, str]]:
+    """The speed-table row: the fig_mod_spt experiment end to end against DOP853."""
+    return [row("fig_mod_spt experiment, N=120, 5000 + 5000 time units",
+                f"{result['ours_total_incl_plot_s']:.2f} s incl. XTDFT, bands, plot",
+                f"DOP853 rtol 1e-9: {result['scipy_extrapolated_10000_s']:.0f} s (extrapolated "
+                f"from {result['scipy_segment_time_units']:g})",
+                f"{result['ratio_scipy_over_ours']:.0f}x "
+                f"({result['ratio_integration_only']:.0f}x integration only)",
+                "< 5 s: " + ("met" if result["target_total_below_5_s"] else "not met"))]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--dt", type=float, default=0.2)
     parser.add_argument("--scipy-segment", type=float, default=500.0)
     parser.add_argument("--json", action="store_true")
+    add_record_arguments(parser)
     args = parser.parse_args()
 
     with tempfile.TemporaryDirectory() as tmp:
@@ -107,6 +120,7 @@ def main() -> None:
         "segment_end_state_max_difference": state_difference,
         "target_total_below_5_s": total < 5.0,
     }
+    write_record("dispersion", result, table_rows, args)
     if args.json:
         print(json.dumps(result, indent=2))
         return

@@ -22,6 +22,8 @@ import argparse
 import json
 import time
 
+from record import add_record_arguments, row, write_record
+
 from floquet_breathers.model.params import LatticeParams
 from floquet_breathers.orbits import BreatherProblem, find_breather
 from floquet_breathers.stability.floquet import floquet_spectrum
@@ -37,10 +39,21 @@ def solve_and_analyze(problem: BreatherProblem):
     return time.perf_counter() - start, breather, spectrum
 
 
+def table_rows(report: dict) -> list[dict[str, str]]:
+    """The speed-table row: a dissipative breather found and analyzed."""
+    d, h = report["rows"]["dissipative"], report["rows"]["hamiltonian_baseline"]
+    return [row("dissipative breather (H,L,L), found + spectrum",
+                f"{d['ms']:.0f} ms ({d['verdict']})",
+                f"the Hamiltonian breather of the same lattice: {h['ms']:.0f} ms",
+                f"{report['ratio_to_hamiltonian']:.2f}x the time",
+                "< 50 ms: " + ("met" if report["target_met"] else "not met"))]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--repeat", type=int, default=5, help="timing repeats (min is kept)")
+    add_record_arguments(parser)
     args = parser.parse_args()
     damped = BreatherProblem.create(1.3, "1", mode="H,L,L",
                                     params=LatticeParams(**LATTICE, **DAMPED))
@@ -59,13 +72,15 @@ def main() -> None:
             rows[name]["dissipation"] = spectrum.dissipation.to_dict()
     ratio = rows["dissipative"]["ms"] / rows["hamiltonian_baseline"]["ms"]
     met = rows["dissipative"]["ms"] < 50 and rows["dissipative"]["converged"]
+    report = {"benchmark": "dissipative_breather", "rows": rows,
+              "ratio_to_hamiltonian": ratio, "target_met": met}
+    write_record("dissipative_breather", report, table_rows, args)
     if args.json:
-        print(json.dumps({"benchmark": "dissipative_breather", "rows": rows,
-                          "ratio_to_hamiltonian": ratio, "target_met": met}, indent=2))
+        print(json.dumps(report, indent=2))
         return
-    for name, row in rows.items():
-        print(f"{name:>22}: {row['ms']:7.1f} ms  {row['form']:>7} form, max |lambda| = "
-              f"{row['max_abs']:.9f}, {row['verdict']}")
+    for name, r in rows.items():
+        print(f"{name:>22}: {r['ms']:7.1f} ms  {r['form']:>7} form, max |lambda| = "
+              f"{r['max_abs']:.9f}, {r['verdict']}")
     print(f"dissipative / Hamiltonian: {ratio:.2f}x; target (< 50 ms):",
           "met" if met else "NOT met")
 

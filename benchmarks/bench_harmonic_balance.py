@@ -18,6 +18,7 @@ import math
 import time
 
 import numpy as np
+from record import add_record_arguments, row, write_record
 
 from floquet_breathers.model import LatticeParams
 from floquet_breathers.orbits import fourier_system as fsys
@@ -74,16 +75,31 @@ def shooting_baseline(m_b: int = 10) -> dict:
             "converged": result.status.converged, "residual": result.residual}
 
 
+def table_rows(report: dict) -> list[dict[str, str]]:
+    """The speed-table rows: the ratio-10 solve and its Newton linear solvers."""
+    ten = next(r for r in report["solves"] if r["ratio"] == 10 and r["mode"] == "default")
+    linear = report["linear_solvers_ratio_10"]
+    ring = min((v["wall_s"], k) for k, v in linear.items() if k != "dense")
+    shooting = report["shooting_ratio_10"]
+    return [row(f"ST breather N=16, ratio 10, K={ten['K']} ({ten['status']})",
+                f"{ten['wall_s']:.2f} s ({ring[1]} solver {ring[0]:.3f} s per Newton solve)",
+                f"dense LU {linear['dense']['wall_s']:.2f} s per solve; Newton shooting "
+                f"{shooting['wall_s']:.2f} s", f"{linear['dense']['wall_s'] / ring[0]:.0f}x "
+                "per solve")]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", action="store_true", help="print JSON only")
     parser.add_argument("--quick", action="store_true", help="skip ratio 30")
+    add_record_arguments(parser)
     args = parser.parse_args()
     solve_once(1, None)  # warm up numba caches and imports
     ratios = (1, 10, 20) if args.quick else (1, 10, 20, 30)
     rows = [solve_once(m_b, mode) for m_b in ratios for mode in (None, "auto")]
     report = {"solves": rows, "linear_solvers_ratio_10": linear_solvers(),
               "shooting_ratio_10": shooting_baseline()}
+    write_record("harmonic_balance", report, table_rows, args)
     if args.json:
         print(json.dumps(report, indent=2))
         return

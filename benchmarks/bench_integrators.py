@@ -26,6 +26,7 @@ import time
 import numpy as np
 from baselines import thread_scaling, v01_cantilever_evolve
 from numba import njit
+from record import add_record_arguments, row, write_record
 from scipy.integrate import solve_ivp
 
 from floquet_breathers.integrators import evolve, integrate
@@ -233,10 +234,50 @@ def threads_simulate(quick: bool) -> dict:
     return result
 
 
+def table_rows(report: dict) -> list[dict[str, str]]:
+    """The speed-table rows: (a) equal K accuracy, (b) site-steps/s, (c) two threads."""
+    a, b, c = (report[k] for k in ("a_keep_K_1e-9", "b_site_steps_per_second",
+                                   "c_threads_simulate_N1e5"))
+    ns = " / ".join(b)
+
+    def per_n(key: str, fmt: str) -> str:
+        return " / ".join(format(r[key], fmt) for r in b.values())
+
+    ours, dop, npl = a["ours_srkn14a"], a["scipy_DOP853"], a["numpy_leapfrog_extrapolated"]
+    minimal = [r["ours_over_minimal"] for r in b.values()]
+    return [
+        row(f"(a): N={a['N']}, t={a['t_final']:g}, K within {TARGET:g}",
+            f"srkn14a, dt={ours['dt']:.3g}: {ours['seconds']:.3f} s",
+            f"scipy DOP853, rtol {dop['rtol']:g}: {dop['seconds']:.2f} s",
+            f"{a['speedup_vs_DOP853']:.0f}x", ">= 100x: " + (
+                "met" if a["speedup_vs_DOP853"] >= 100 else "not met")),
+        row("same", "", f"numpy leapfrog (dt for {TARGET:g}, extrapolated): "
+            f"{npl['seconds']:.0f} s", f"{a['speedup_vs_numpy_leapfrog']:.1e}x"),
+        row(f"(b): site-steps/s, N={ns}", per_n("ours_leapfrog", ".1e"),
+            "minimal numba leapfrog " + per_n("minimal_numba_leapfrog", ".1e"),
+            " / ".join(f"{x:.2f}" for x in minimal),
+            "within 2x: " + ("met" if min(minimal) >= 0.5 else "not met")),
+        row("same, the one kernel of every model against the 0.1 cantilever-only kernel",
+            "cantilever", "0.1 kernel " + per_n("v01_cantilever_kernel", ".1e"),
+            per_n("ours_over_v01", ".2f")),
+        row("same, other models on that kernel (against the 0.1 cantilever kernel)",
+            " / ".join(OTHER_MODELS), "",
+            "; ".join(per_n(f"{name}_over_v01", ".2f") for name in OTHER_MODELS)),
+        row("same", "", "numpy leapfrog " + per_n("numpy_leapfrog", ".1e"),
+            " / ".join(f"{r['ours_over_numpy']:.0f}x" for r in b.values())),
+        row(f"(c): `simulate` N={c['N']:.0e}, {c['steps']} steps, 2 threads",
+            f"{c['seconds']['2']:.3f} s", f"1 thread {c['seconds']['1']:.3f} s",
+            f"{c['speedup']['2']:.2f}x", f"{c['target_speedup']}x: " + (
+                "met" if c["speedup"]["2"] >= c["target_speedup"] else "not met")
+            + ("; the machine was busy" if c["machine_busy"] else "")),
+    ]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--quick", action="store_true")
+    add_record_arguments(parser)
     args = parser.parse_args()
     warm_up()
     minimal_leapfrog(np.zeros(3), np.zeros(3), 0.1, 1, 1.0, 0.5, 2.0, 0.1, 0.1, np.ones(3),
@@ -266,6 +307,7 @@ def main() -> None:
         "b_site_steps_per_second": {str(n): site_steps_per_second(n) for n in (16, 160, 1600)},
         "c_threads_simulate_N1e5": threads_simulate(args.quick),
     }
+    write_record("integrators", report, table_rows, args)
     if args.json:
         print(json.dumps(report, indent=2))
         return
@@ -284,14 +326,14 @@ def main() -> None:
     print(f"    numpy leapfrog dt={dt_needed:.2g} (extrapolated): {numpy_s:.1f} s"
           f"  -> ours {a['speedup_vs_numpy_leapfrog']:.0f}x faster")
     print("(b) site-steps per second (leapfrog):")
-    for n, row in report["b_site_steps_per_second"].items():
-        print(f"    N={n:>5s}: ours {row['ours_leapfrog']:.3g}, minimal numba "
-              f"{row['minimal_numba_leapfrog']:.3g} (ratio {row['ours_over_minimal']:.2f}), "
-              f"0.1 kernel {row['v01_cantilever_kernel']:.3g} (ratio "
-              f"{row['ours_over_v01']:.2f}), numpy {row['numpy_leapfrog']:.3g} (ours "
-              f"{row['ours_over_numpy']:.0f}x)")
+    for n, site in report["b_site_steps_per_second"].items():
+        print(f"    N={n:>5s}: ours {site['ours_leapfrog']:.3g}, minimal numba "
+              f"{site['minimal_numba_leapfrog']:.3g} (ratio {site['ours_over_minimal']:.2f}), "
+              f"0.1 kernel {site['v01_cantilever_kernel']:.3g} (ratio "
+              f"{site['ours_over_v01']:.2f}), numpy {site['numpy_leapfrog']:.3g} (ours "
+              f"{site['ours_over_numpy']:.0f}x)")
         print("              other models / 0.1 cantilever kernel: " + ", ".join(
-            f"{name} {row[f'{name}_over_v01']:.2f}" for name in OTHER_MODELS))
+            f"{name} {site[f'{name}_over_v01']:.2f}" for name in OTHER_MODELS))
 
 
 if __name__ == "__main__":

@@ -34,6 +34,8 @@ from pathlib import Path
 import numpy as np
 import scipy.linalg
 from bench_monodromy import breather_state
+from record import add_record_arguments, write_record
+from record import row as table_row
 
 from floquet_breathers.integrators import evolve, monodromy
 from floquet_breathers.stability import default_steps, floquet_spectrum
@@ -87,6 +89,26 @@ def measure(n: int, with_dense: bool, with_krylov: bool) -> dict:
     return row
 
 
+def table_rows(report: dict) -> list[dict[str, str]]:
+    """The speed-table row: Krylov against the dense spectrum at every N measured."""
+    krylov = [r for r in report["rows"] if "krylov_s" in r]
+
+    def dense(r: dict) -> str:
+        if "dense_monodromy_s" in r:
+            return f"{r['dense_monodromy_s'] + r['dense_eig_s']:.1f} s ({r['N']})"
+        return f"~{r['dense_fit_s']:.0f} s ({r['N']}, fit)"
+
+    faster = [r for r in krylov if "dense_monodromy_s" in r
+              and r["dense_monodromy_s"] + r["dense_eig_s"] < r["krylov_s"]]
+    return [table_row(
+        f"Floquet spectrum of a single-site breather embedded in N sites (ratio "
+        f"{report['ratio']}, in phase, one core), Krylov against dense",
+        "Krylov: " + ", ".join(f"{r['krylov_s']:.1f} s ({r['N']})" for r in krylov),
+        "dense: " + ", ".join(dense(r) for r in krylov),
+        f"dense faster at {len(faster)} of the {len(krylov)} sizes measured both ways",
+        "see {doc}`guide/large`")]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", action="store_true")
@@ -96,6 +118,7 @@ def main() -> None:
     parser.add_argument("--plot", type=Path,
                         default=Path(__file__).resolve().parents[1] / "docs" / "figures"
                         / "cost_growth.png")
+    add_record_arguments(parser)
     args = parser.parse_args()
     krylov_sizes = [int(x) for x in args.krylov_sizes.split(",")]
     if args.quick:
@@ -125,6 +148,7 @@ def main() -> None:
               "load_average": os.getloadavg()[0]}
     plot(rows, mono, eig, args.plot)
     report["plot"] = str(args.plot)
+    write_record("krylov", report, table_rows, args)
     if args.json:
         print(json.dumps(report, indent=2))
         return

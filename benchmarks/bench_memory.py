@@ -24,6 +24,17 @@ import time
 from pathlib import Path
 
 import h5py
+from record import add_record_arguments, row, write_record
+
+
+def table_rows(report: dict) -> list[dict[str, str]]:
+    """The speed-table row: peak memory of the streamed run against holding the samples."""
+    return [row(f"`simulate` N={report['N']:.0e} to t={report['t_final']:g}, every sample "
+                f"saved every {report['sample_dt']:g} time units ({report['status']})",
+                f"peak RSS {report['peak_rss_MB']:.0f} MB, {report['file_MB'] / 1024:.1f} GB "
+                f"file, {report['wall_s']:.0f} s",
+                f"the samples in memory: {report['in_memory_samples_MB'] / 1024:.1f} GB", "",
+                f"< {report['target_MB']} MB: " + ("met" if report["met"] else "not met"))]
 
 
 def main() -> None:
@@ -34,6 +45,7 @@ def main() -> None:
     parser.add_argument("--sample-dt", type=float, default=10.0)
     parser.add_argument("--threads", type=int, default=0)
     parser.add_argument("--keep", action="store_true", help="keep the data file")
+    add_record_arguments(parser)
     args = parser.parse_args()
     exe = str(Path(sys.executable).with_name("floquet-breathers"))
     folder = Path(tempfile.mkdtemp(prefix="bench_memory."))
@@ -63,6 +75,7 @@ def main() -> None:
     if not args.keep:
         out.unlink()
         folder.rmdir()
+    write_record("memory", report, table_rows, args)
     if args.json:
         print(json.dumps(report, indent=2))
     else:

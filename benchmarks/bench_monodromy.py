@@ -36,6 +36,7 @@ import time
 
 import numpy as np
 from baselines import thread_scaling, variational_rhs
+from record import add_record_arguments, row, write_record
 from scipy.integrate import solve_ivp
 
 from floquet_breathers.integrators import monodromy, symplectic_form, symplecticity_error
@@ -181,6 +182,30 @@ def thread_case(repeat: int) -> dict:
     return result
 
 
+def table_rows(report: dict) -> list[dict[str, str]]:
+    """The speed-table rows: each case at equal accuracy, then two threads against one."""
+    out = []
+    for r in report["rows"]:
+        eq, sp = r["equal_accuracy"], r["scipy"]
+        seconds = sp["seconds_full_matrix"] / eq["speedup"]
+        fit = " (fit from " + "/".join(str(c) for c, _ in sp["measured"]) + " columns)" \
+            if sp["extrapolated"] else ""
+        target = 100 if r["N"] <= 16 else 60
+        out.append(row(f"{r['case']}, one period, equal accuracy ({eq['scipy_error']:.1e})",
+                       f"{seconds * 1e3:.1f} ms ({eq['ours_n_steps']} steps, error "
+                       f"{eq['ours_error']:.1e})",
+                       f"DOP853: {sp['seconds_full_matrix']:.2f} s{fit} (symplecticity "
+                       f"{sp['symplecticity_error']:.0e})", f"{eq['speedup']:.0f}x",
+                       f">= {target}x: " + ("met" if eq["speedup"] >= target else "not met")))
+    t = report["threads_N160"]
+    if t is not None:
+        out.append(row(f"same, N=160, 2 threads against 1 (default steps, {t['n_steps']})",
+                       f"{t['seconds']['2']:.3f} s", f"{t['seconds']['1']:.3f} s",
+                       f"{t['speedup']['2']:.2f}x", f"{t['target_speedup']}x: " + (
+                           "met" if t["speedup"]["2"] >= t["target_speedup"] else "not met")))
+    return out
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", action="store_true", help="print one JSON object")
@@ -188,15 +213,17 @@ def main() -> None:
     parser.add_argument("--columns", type=int, default=32,
                         help="scipy columns for N = 160 (time extrapolated to 2N)")
     parser.add_argument("--repeat", type=int, default=3, help="best of this many of our runs")
+    add_record_arguments(parser)
     args = parser.parse_args()
     rows = [run_case("N=16, wb/Omega=10", "10", 16, None, args.repeat)]
     threads = None
     if not args.quick:
         rows.append(run_case("N=160, wb/Omega=20", "20", 160, args.columns, args.repeat))
         threads = thread_case(args.repeat)
+    report = {"benchmark": "monodromy", "rows": rows, "threads_N160": threads}
+    write_record("monodromy", report, table_rows, args)
     if args.json:
-        print(json.dumps({"benchmark": "monodromy", "rows": rows, "threads_N160": threads},
-                         indent=2))
+        print(json.dumps(report, indent=2))
         return
     if threads is not None:
         print(f"N=160 monodromy (default steps {threads['n_steps']}): 1 thread "
@@ -204,24 +231,24 @@ def main() -> None:
               f"{threads['speedup']['2']:.2f}x (target 1.7x; load average before "
               f"{threads['load_average_before']:.2f}; spread {threads['spread']['1']:.2f} / "
               f"{threads['spread']['2']:.2f})")
-    for row in rows:
-        print(f"{row['case']}: T = {row['period']:.6g}")
-        for r in row["ours"]:
+    for case in rows:
+        print(f"{case['case']}: T = {case['period']:.6g}")
+        for r in case["ours"]:
             print(f"  ours  n = {r['n_steps']:6d} (dt {r['dt']:.4f}): {r['seconds'] * 1e3:9.2f} ms"
                   f"  error {r['error']:.2e}  symplecticity {r['symplecticity_error']:.1e}")
-        sp = row["scipy"]
+        sp = case["scipy"]
         runs = ", ".join(f"{t:.2f} s on {c} columns" for c, t in sp["measured"])
         note = f" (measured {runs}; fitted a + b columns at 2N)" if sp["extrapolated"] else ""
         print(f"  scipy DOP853: {sp['seconds_full_matrix']:.2f} s{note}  error {sp['error']:.2e}"
               f"  symplecticity {sp['symplecticity_error']:.1e}")
-        hp = row["half_period"]
+        hp = case["half_period"]
         print(f"  ours, half period + reversor (M = R M_h^-1 R M_h), n = {hp['n_steps']}: "
               f"{hp['seconds'] * 1e3:.2f} ms  error {hp['error']:.2e}  symplecticity "
               f"{hp['symplecticity_error']:.1e}  speed-up {hp['speedup']:.0f}x")
-        eq = row["equal_accuracy"]
+        eq = case["equal_accuracy"]
         print(f"  equal accuracy: ours n = {eq['ours_n_steps']} error {eq['ours_error']:.1e} vs "
               f"scipy {eq['scipy_error']:.1e}: speed-up {eq['speedup']:.0f}x "
-              f"(default steps: {row['speedup_default_steps']:.0f}x)")
+              f"(default steps: {case['speedup_default_steps']:.0f}x)")
 
 
 if __name__ == "__main__":

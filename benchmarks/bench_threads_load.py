@@ -35,6 +35,9 @@ import subprocess
 import sys
 from pathlib import Path
 
+from record import add_record_arguments, write_record
+from record import row as table_row
+
 #: Longest life of a hog process (it ends by itself even if this script is killed).
 HOG_SECONDS = 600
 TARGET_RATIO = 1.10
@@ -103,12 +106,32 @@ def cell(row: str, workload: str, hogs: int, repeat: int) -> dict:
     return result
 
 
+def table_rows(report: dict) -> list[dict[str, str]]:
+    """The speed-table row: 2 threads / 1 thread next to 0, 1, 2 CPU hogs, per row."""
+    cells = report["cells"]
+
+    def ratios(name: str, workload: str) -> str:
+        return " / ".join(f"{c['ratio_median']:.2f}" for c in cells
+                          if c["row"] == name and c["workload"] == workload)
+
+    ours = "; ".join(f"{w} ({steps} steps): {ratios('default', w)}"
+                     for w, steps in WORKLOADS.items() if ratios("default", w))
+    worst = report["worst_default_median_ratio"]
+    return [table_row(
+        "N=1e5, time of 2 threads / 1 thread next to 0 / 1 / 2 CPU hogs, median", ours,
+        "before (GNU OpenMP's default wait policy, no busy rule): "
+        + ratios("before", "short"), "",
+        f"<= {report['target_ratio']:.2f}: " + ("met" if worst <= report["target_ratio"]
+                                                 else f"not met (worst {worst:.2f})"))]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--quick", action="store_true")
     parser.add_argument("--child", nargs=3, metavar=("WORKLOAD", "REPEAT", "BUSY_RULE"),
                         help=argparse.SUPPRESS)
+    add_record_arguments(parser)
     args = parser.parse_args()
     if args.child:
         print(json.dumps(child(args.child[0], int(args.child[1]), args.child[2] == "1")))
@@ -129,9 +152,11 @@ def main() -> None:
                           f"{c['seconds']['2']:.3f} s, load before "
                           f"{c['load_average_before']:.1f})", flush=True)
     worst = max(c["ratio_median"] for c in cells if c["row"] == "default")
+    report = {"cells": cells, "worst_default_median_ratio": worst,
+              "target_ratio": TARGET_RATIO}
+    write_record("threads_load", report, table_rows, args)
     if args.json:
-        print(json.dumps({"cells": cells, "worst_default_median_ratio": worst,
-                          "target_ratio": TARGET_RATIO}, indent=2))
+        print(json.dumps(report, indent=2))
         return
     print(f"worst median ratio of the default: {worst:.2f} (target <= "
           f"{TARGET_RATIO:.2f}: {'met' if worst <= TARGET_RATIO else 'NOT met'})")

@@ -35,6 +35,7 @@ from pathlib import Path
 
 import numpy as np
 from baselines import shifted_newton_dop853
+from record import add_record_arguments, row, write_record
 
 from floquet_breathers.continuation import solve_traveling, traveling_spectrum
 from floquet_breathers.io import read_result, write_result
@@ -106,10 +107,34 @@ def matched(a: np.ndarray, b: np.ndarray) -> float:
     return float(cost[rows, cols].max())
 
 
+CASES = {"free": "traveling breather N=32 from the kicked seed, Newton to 1e-12 + spectrum "
+                 "of S_s M",
+         "surf_min": "same, surfing at the minimum (d2 = 0.4) from the d2 = 0.35 orbit"}
+
+
+def table_rows(report: dict) -> list[dict[str, str]]:
+    """The speed-table rows: each case (every dt_max) and the ``--search auto`` times."""
+    out = []
+    for r in report["rows"]:
+        ours = "; ".join(f"{o['seconds']:.3f} s at dt_max {o['dt_max']:g} (true defect "
+                         f"{o['true_defect']:.1e})" for o in r["ours"])
+        out.append(row(CASES[r["case"]], ours,
+                       f"same Newton, DOP853 variational equations rtol 1e-12: "
+                       f"{r['dop853_s']:.2f} s (true defect {r['dop853_true_defect']:.1e})",
+                       f"{r['equal_accuracy_speedup']:.0f}x at equal accuracy; "
+                       + " / ".join(f"{o['speedup']:.0f}x" for o in r["ours"]),
+                       ">= 30x: " + ("met" if r["target_met"] else "not met")))
+    out.append(row("same, `--search auto` search", "; ".join(
+        f"{a['case']}: {a['seconds']:.2f} s" + ("" if a["converged"] else " (not converged)")
+        for a in report["seed_auto"])))
+    return out
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--repeat", type=int, default=3, help="timing repeats (min is kept)")
+    add_record_arguments(parser)
     args = parser.parse_args()
     saved, made = seeds()
     rows = []
@@ -145,6 +170,7 @@ def main() -> None:
                       "converged": search.converged, "legs": [len(b) for b in search.legs]})
     report = {"benchmark": "traveling", "seed_file": str(SEEDS), "seeds_made_s": made,
               "rows": rows, "seed_auto": autos}
+    write_record("traveling", report, table_rows, args)
     if args.json:
         print(json.dumps(report, indent=2))
         return

@@ -10,6 +10,10 @@ quick reproduction when a results folder exists (``results/quick``, what
 ``FLOQUET_BREATHERS_GALLERY``): they are copied to ``docs/_gallery/`` (not committed).
 Without one it shows the small committed set in ``docs/figures/`` and says once how to
 make the rest.
+
+The speed table (``_speed_table.md``, included by ``speed.md``, not committed) is
+rendered here from the benchmarks' committed JSON records by
+``benchmarks/speed_table.py``.
 """
 
 from __future__ import annotations
@@ -37,7 +41,7 @@ numpydoc_class_members_toctree = False
 autodoc_member_order = "bysource"
 autodoc_typehints = "none"
 default_role = "code"
-exclude_patterns = ["_build", "figures/README.md", "_gallery"]
+exclude_patterns = ["_build", "figures/README.md", "_gallery", "_speed_table.md"]
 html_theme = "alabaster"
 # No links off the site in the footer.
 html_show_sphinx = False
@@ -93,4 +97,13 @@ def write_gallery() -> None:
         target.write_text(text)
 
 
+def write_speed_table() -> None:
+    """_speed_table.md (included by speed.md): the rows of the benchmarks' JSON records."""
+    sys.path.insert(0, str(HERE.parent / "benchmarks"))
+    from speed_table import write_fragment
+
+    write_fragment(HERE / "_speed_table.md")
+
+
 write_gallery()
+write_speed_table()
