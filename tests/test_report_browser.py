@@ -1,8 +1,12 @@
-"""The report page in a real browser: headless Chromium through chromedriver (selenium).
+"""The report page and the documentation's index in a real browser: headless Chromium
+through chromedriver (selenium).
 
-Checks that every image loads (naturalWidth > 0), that every local link and anchor
-resolves, that the console shows no errors, and saves a screenshot (the page of the
-synthetic results folder of ``synthetic_results``).
+Report: every image loads (naturalWidth > 0), every local link and anchor resolves, the
+console shows no errors, and a screenshot is saved (the page of the synthetic results
+folder of ``synthetic_results``).  Docs index (built by Sphinx here): loads without
+console errors with name resolution cut off, its maths is typeset by the bundled
+MathJax (output elements with glyphs, no LaTeX left as text, every script, style sheet
+and image a local file), and its table of contents links every guide page, all of which exist.
 Skipped, with the way to install it, when Chromium or chromedriver is missing
 (``bash scripts/setup-browser.sh`` as root, or ``apt-get install chromium
 chromium-driver``); CI installs it.
@@ -24,8 +28,8 @@ FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-
          "--window-size=1280,1600"]
 
 
-@pytest.fixture()
-def browser():
+def chromium(extra_flags: tuple[str, ...] = ()):
+    """A headless Chromium driver with a fresh profile (a generator: quits at the end)."""
     if CHROMIUM is None or DRIVER is None:
         pytest.fail("headless Chromium not installed: `bash scripts/test.sh --stage browser` "
                     "installs it (scripts/setup-browser.sh, apt-get as root)")
@@ -35,7 +39,7 @@ def browser():
     profile = tempfile.mkdtemp(prefix="chromium-profile-")
     options = webdriver.ChromeOptions()
     options.binary_location = CHROMIUM
-    for flag in FLAGS:
+    for flag in (*FLAGS, *extra_flags):
         options.add_argument(flag)
     options.add_argument(f"--user-data-dir={profile}")
     options.set_capability("goog:loggingPrefs", {"browser": "ALL"})
@@ -45,6 +49,11 @@ def browser():
     finally:
         driver.quit()
         shutil.rmtree(profile, ignore_errors=True)
+
+
+@pytest.fixture()
+def browser():
+    yield from chromium()
 
 
 def test_report_page_loads_every_image_and_link(browser, synthetic_results, tmp_path):
@@ -77,3 +86,71 @@ def test_report_page_loads_every_image_and_link(browser, synthetic_results, tmp_
     shot = tmp_path / "index.png"
     browser.save_screenshot(str(shot))
     assert shot.stat().st_size > 10_000
+
+
+# -- the documentation's index page ---------------------------------------------------------
+ROOT = Path(__file__).resolve().parents[1]
+#: Chromium resolves no host name: the docs must show everything from their own folder.
+OFFLINE = ("--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE localhost",)
+
+
+@pytest.fixture(scope="module")
+def built_docs(tmp_path_factory):
+    """The HTML of docs/ (Sphinx, warnings as errors), as scripts/build-docs.sh makes it."""
+    import subprocess
+    import sys
+
+    out = tmp_path_factory.mktemp("docs") / "html"
+    done = subprocess.run([sys.executable, "-m", "sphinx", "-W", "--keep-going", "-q", "-b",
+                           "html", str(ROOT / "docs"), str(out)], capture_output=True,
+                          text=True, timeout=900)
+    assert done.returncode == 0, done.stderr[-3000:]
+    return out
+
+
+@pytest.fixture()
+def offline_browser():
+    """The browser with name resolution cut off."""
+    yield from chromium(OFFLINE)
+
+
+def test_docs_index_renders_its_maths_offline_and_links_every_guide(offline_browser,
+                                                                      built_docs):
+    from selenium.webdriver.support.ui import WebDriverWait
+
+    driver = offline_browser
+    page = built_docs / "index.html"
+    driver.get(page.as_uri())
+    assert "floquet-breathers" in driver.title
+    # MathJax typesets after the page loads: wait until its output elements are there
+    WebDriverWait(driver, 120).until(lambda d: d.execute_script(
+        "return document.querySelectorAll('mjx-container').length > 0 && "
+        "!!(window.MathJax && MathJax.startup && MathJax.startup.promise);"))
+    driver.execute_async_script("MathJax.startup.promise.then(arguments[0]);")
+    maths = driver.execute_script(
+        "return Array.from(document.querySelectorAll('mjx-container')).map("
+        "m => [m.getBoundingClientRect().width, m.querySelectorAll('mjx-c').length]);")
+    assert maths and all(width > 50 and glyphs > 20 for width, glyphs in maths), maths
+    raw = driver.execute_script("return document.body.innerText;")
+    assert "\\ddot u_n" not in raw and "\\frac" not in raw  # no LaTeX left as text
+    # every script, style sheet and image comes from the build folder
+    resources = driver.execute_script(
+        "return Array.from(document.querySelectorAll('script[src], link[href], img[src]'))"
+        ".map(e => e.src || e.href);")
+    assert any("mathjax" in r for r in resources), resources
+    assert all(r.startswith("file://") for r in resources), resources
+    links = driver.execute_script(
+        "return Array.from(document.querySelectorAll('.toctree-wrapper a[href]'))"
+        ".map(a => a.href);")
+    targets = {Path(unquote(urlparse(h).path)) for h in links}
+    guides = sorted(p.stem for p in (built_docs / "guide").glob("*.html"))
+    assert guides and {built_docs / "guide" / f"{g}.html" for g in guides} <= targets
+    missing = [str(t) for t in targets if not t.exists()]
+    assert not missing, f"broken links of the index: {missing}"
+    errors = [e for e in driver.get_log("browser") if e["level"] == "SEVERE"]
+    assert not errors, f"console errors: {errors}"
+    # a guide page opened from the index loads its own maths too
+    driver.get((built_docs / "conventions.html").as_uri())
+    WebDriverWait(driver, 120).until(lambda d: d.execute_script(
+        "return document.querySelectorAll('mjx-container').length > 0;"))
+    assert not [e for e in driver.get_log("browser") if e["level"] == "SEVERE"]

@@ -156,7 +156,7 @@ def symplectic_form(dim: int) -> np.ndarray:
 
 
 def symplecticity_error(matrix: np.ndarray) -> float:
-    """max |M^T J M - J|."""
+    """``max |M^T J M - J|`` (0 for an exactly symplectic matrix)."""
     j = symplectic_form(matrix.shape[0])
     return float(np.max(np.abs(matrix.T @ j @ matrix - j)))
 

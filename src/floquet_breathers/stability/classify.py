@@ -51,7 +51,7 @@ class StabilityVerdict(Displayed):
     stability : str
         One of :data:`STABILITY_CLASSES`; the class of the most unstable multiplier.
     max_abs : float
-        max |lambda| over all multipliers.
+        ``max |lambda|`` over all multipliers.
     kinds : tuple of str
         Every instability class present (empty when stable).
     unstable : tuple of int

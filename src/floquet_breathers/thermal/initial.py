@@ -38,7 +38,7 @@ class InitialRecord:
         ``"breather+random-velocities"``.
     amplitude : float
         Half width ``a`` of the uniform draw in ``[-a, a]`` (after rescaling when
-        ``kinetic_energy`` is set: the largest |value| drawn).
+        ``kinetic_energy`` is set: the largest ``|value|`` drawn).
     kinetic_energy : float
         Mean kinetic energy per randomized site, ``<p_n^2/2>`` (NaN when not imposed).
     seed : int
