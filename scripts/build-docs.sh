@@ -3,6 +3,8 @@
 #   bash scripts/build-docs.sh            the gallery from results/quick when it exists
 #   bash scripts/build-docs.sh --gallery  first a quick reproduction into results/quick
 #                                         (when it is missing), for the full gallery
+# The speed page's table is rendered from the benchmarks' committed JSON records
+# (benchmarks/data/speed/*.json, by benchmarks/speed_table.py); nothing is measured here.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup-env.sh

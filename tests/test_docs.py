@@ -39,6 +39,20 @@ def test_docs_build_without_warnings(tmp_path):
         assert (out / f"{page}.html").exists(), page
     gallery = (out / "gallery.html").read_text()
     assert "fig_mod_spt.png" in gallery and "Not in this build" not in gallery
+    # with a quick reproduction at hand every registered figure shows; without, the page
+    # says how to make them
+    import os
+
+    from floquet_breathers.paper.registry import figure_specs
+
+    labels = list(figure_specs())
+    named = os.environ.get("FLOQUET_BREATHERS_GALLERY")
+    source = Path(named) if named else ROOT / "results" / "quick"
+    images = re.findall(r'<img [^>]*src="_images/[^"]+\.png"', gallery)
+    if all((source / f"{label}.png").exists() for label in labels):
+        assert len(images) == len(labels), (len(images), len(labels))
+    else:
+        assert "build-docs.sh --gallery" in gallery and 0 < len(images) < len(labels)
     # maths offline: the bundled MathJax, no script or style sheet from another host
     assert (out / "_static" / "mathjax" / "tex-chtml.js").exists()
     for page in out.rglob("*.html"):
