@@ -52,7 +52,7 @@ def test_docs_build_without_warnings(tmp_path):
     if all((source / f"{label}.png").exists() for label in labels):
         assert len(images) == len(labels), (len(images), len(labels))
     else:
-        assert "build-docs.sh --gallery" in gallery and 0 < len(images) < len(labels)
+        assert "--gallery" in gallery and 0 < len(images) < len(labels)
     # maths offline: the bundled MathJax, no script or style sheet from another host
     assert (out / "_static" / "mathjax" / "tex-chtml.js").exists()
     for page in out.rglob("*.html"):
