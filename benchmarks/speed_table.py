@@ -57,7 +57,7 @@ def provenance(record: dict[str, Any]) -> str:
     text = (f"- `bench_{record['benchmark']}`: {record['date']}, commit `{record['commit']}`, "
             f"{host['cpu']}, {host['cores']} cores")
     if host.get("load_average") is not None:
-        text += f", load average {host['load_average']} (1 min) at the record"
+        text += f", load average {host['load_average']} (1 min) when recorded"
     if record.get("command"):
         text += f"; `{cell(record['command'])}`"
     if record.get("source", "run") != "run":
