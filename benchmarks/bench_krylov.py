@@ -98,14 +98,14 @@ def table_rows(report: dict) -> list[dict[str, str]]:
             return f"{r['dense_monodromy_s'] + r['dense_eig_s']:.1f} s ({r['N']})"
         return f"~{r['dense_fit_s']:.0f} s ({r['N']}, fit)"
 
-    faster = [r for r in krylov if "dense_monodromy_s" in r
-              and r["dense_monodromy_s"] + r["dense_eig_s"] < r["krylov_s"]]
+    both = [r for r in krylov if "dense_monodromy_s" in r]
+    faster = [r for r in both if r["dense_monodromy_s"] + r["dense_eig_s"] < r["krylov_s"]]
     return [table_row(
         f"Floquet spectrum of a single-site breather embedded in N sites (ratio "
         f"{report['ratio']}, in phase, one core), Krylov against dense",
         "Krylov: " + ", ".join(f"{r['krylov_s']:.1f} s ({r['N']})" for r in krylov),
         "dense: " + ", ".join(dense(r) for r in krylov),
-        f"dense faster at {len(faster)} of the {len(krylov)} sizes measured both ways",
+        f"dense faster at {len(faster)} of the {len(both)} sizes measured both ways",
         "see {doc}`guide/large`")]
 
 
