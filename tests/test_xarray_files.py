@@ -171,23 +171,9 @@ def _synthetic_files(folder):
              "FigureData": save_figure_data(folder / "fig.h5", "fig_x",
                                             {"wb": np.linspace(0.9, 1, 3), "N": 12}),
              "SweepResult": save_result({"wb": 0.98, "max_abs": 1.0}, folder / "job.h5", "j"),
-             "ResponseCurve": response_curve().save(folder / "response.h5")}
+             "ResponseCurve": RESULTS["ResponseCurve"][0]().save(folder / "response.h5")}
     return paths
 
-
-def response_curve():
-    """A two-branch response curve with one fold, built without solving."""
-    from floquet_breathers.continuation.response import ResponseBranch, ResponseCurve
-    from floquet_breathers.model.params import LatticeParams
-
-    w = np.linspace(1.1, 1.3, 4)
-    fold = {"type": "fold", "value": 1.2, "amplitude": 0.5, "multipliers": [1 + 0j]}
-    uniform = ResponseBranch("uniform", "L,L,L", w, np.array([0.2, 0.3, 0.5, 0.4]),
-                             np.array([True, True, False, True]), np.full(4, 0.9), (fold,))
-    breather = ResponseBranch("breather H", "H,L,L", w[:2], np.array([0.6, 0.7]),
-                              np.array([True, False]), np.array([0.9, 1.1]))
-    params = LatticeParams(N=3, damping=0.05, drive_amplitude=0.1, drive_frequency=1.1)
-    return ResponseCurve(params, 1.1, 1.3, (uniform, breather), ("tongue not shaded",))
 
 
 def test_fb_load_returns_the_right_type_for_every_kind(written, tmp_path):
