@@ -4,7 +4,6 @@ Floquet stability at every point."""
 from __future__ import annotations
 
 import argparse
-import sys
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
@@ -26,13 +25,13 @@ from floquet_breathers.cli.common import (
     add_output_flag,
     add_quiet_arguments,
     add_spectrum_method_arguments,
+    cli_progress,
     flag_of,
     given,
     not_computed_as_null,
     notify,
     print_json,
     require_finite,
-    show_progress,
 )
 from floquet_breathers.continuation import (
     BAND_STOPS,
@@ -54,6 +53,7 @@ from floquet_breathers.continuation.parameter import parameter_value
 from floquet_breathers.integrators import DEFAULT_SCHEME, SCHEMES
 from floquet_breathers.io import ResultFileError
 from floquet_breathers.orbits import ShootingOptions
+from floquet_breathers.progress import Progress, task
 
 #: Flags of the continuation options -> how each sets a ContinuationOptions field.
 OPTION_FLAGS = ("step", "min_step", "max_step", "predictor", "stop_at_band", "max_background",
@@ -197,10 +197,9 @@ def _options(args: argparse.Namespace, stored: ContinuationOptions | None = None
     return stored.with_(**changes) if changes else stored
 
 
-def _progress(args: argparse.Namespace, known: Branch | None = None):
-    """Prints each new point on stderr (not those of a resumed branch)."""
-    if not show_progress(args):
-        return None
+def _point_hook(progress: Progress, known: Branch | None = None):
+    """The engine's per-point hook: counts each new point (not those of a resumed branch)
+    in the command's progress task and notes it above the bar (on a terminal only)."""
     seen: set[float] = set() if known is None else {p.value for p in known.points}
 
     def show(branch: Branch) -> None:
@@ -209,13 +208,14 @@ def _progress(args: argparse.Namespace, known: Branch | None = None):
                 continue
             seen.add(p.value)
             verdict = f"{p.stability}, max |lambda| = {p.max_abs:.8g}" if p.stability else ""
-            print(f"  {branch.parameter} = {p.value:.8g}: {p.iterations} Newton updates, "
-                  f"residual {p.residual:.1e}  {verdict}", file=sys.stderr, flush=True)
+            progress.advance(1)
+            progress.note(f"  {branch.parameter} = {p.value:.8g}: {p.iterations} Newton "
+                          f"updates, residual {p.residual:.1e}  {verdict}")
 
     return show
 
 
-def _resume(args: argparse.Namespace, stops: list[float]) -> Branch:
+def _resume(args: argparse.Namespace, stops: list[float], progress: Progress) -> Branch:
     if args.out is None or not args.out.is_file():
         raise CommandError("--resume needs --out pointing to an existing branch file")
     fixed = [flag_of(d) for d in PROBLEM_FLAGS if given(args, d)]
@@ -232,13 +232,13 @@ def _resume(args: argparse.Namespace, stops: list[float]) -> Branch:
     if args.plot is not None and not options.spectrum:
         raise CommandError("--plot needs the Floquet spectra: the branch was made with "
                            "--no-spectrum; drop --plot")
-    progress = _progress(args, branch)
+    hook = _point_hook(progress, branch)
     for stop in stops or [None]:
-        branch = resume_branch(branch, stop, options, path=args.out, progress=progress)
+        branch = resume_branch(branch, stop, options, path=args.out, progress=hook)
     return branch
 
 
-def _start(args: argparse.Namespace, stops: list[float]) -> Branch:
+def _start(args: argparse.Namespace, stops: list[float], progress: Progress) -> Branch:
     if args.out is not None and args.out.exists():
         raise CommandError(f"--out {args.out} exists; pass --resume to extend that branch "
                            "or choose another file")
@@ -256,16 +256,16 @@ def _start(args: argparse.Namespace, stops: list[float]) -> Branch:
     if lowest_wb > 0:
         check_breather_budget(args, lowest_wb, str(problem.ratio), problem.params.N)
     options = _options(args)
-    progress = _progress(args)
+    hook = _point_hook(progress)
     if len(stops) == 1:
         return continue_in_parameter(problem, args.vary, stops[0], options, seed=seed,
-                                     path=args.out, progress=progress)
+                                     path=args.out, progress=hook)
     lower, upper = sorted(stops)
     if not lower <= start <= upper:
         raise CommandError(f"with two --wb-stop values the start {start:g} must lie "
                            f"between them (got {lower:g}, {upper:g})")
     return continue_both_ways(problem, lower, upper, args.vary, options, seed=seed,
-                              path=args.out, progress=progress)
+                              path=args.out, progress=hook)
 
 
 def _event_source(args: argparse.Namespace, flag: str, text: str) -> tuple[Branch, int]:
@@ -299,7 +299,7 @@ def _event_source(args: argparse.Namespace, flag: str, text: str) -> tuple[Branc
     return branch, index
 
 
-def _switch(args: argparse.Namespace, stops: list[float]) -> Branch:
+def _switch(args: argparse.Namespace, stops: list[float], progress: Progress) -> Branch:
     from floquet_breathers.continuation.switching import SWITCHABLE, switch_branch
 
     source, index = _event_source(args, "--from-event", args.from_event)
@@ -312,7 +312,7 @@ def _switch(args: argparse.Namespace, stops: list[float]) -> Branch:
     options = _options(args).with_(predictor="arclength") if not given(
         args, "predictor") else _options(args)
     return switch_branch(source, index, stops[0], options, path=args.out,
-                         progress=_progress(args))
+                         progress=_point_hook(progress))
 
 
 def _track(args: argparse.Namespace, stops: list[float]) -> int:
@@ -350,12 +350,16 @@ def run_continue(args: argparse.Namespace) -> int:
     stops = args.stops or []
     if args.from_event is not None and args.track_event is not None:
         raise CommandError("give --from-event or --track-event, not both")
-    if args.track_event is not None:
-        return _track(args, stops)
-    if args.from_event is not None:
-        branch = _switch(args, stops)
-    else:
-        branch = _resume(args, stops) if args.resume else _start(args, stops)
+    # one task over the points of the path (a count: the end is a parameter value)
+    with task(cli_progress(args), None, f"continue in {args.vary}") as progress:
+        if args.track_event is not None:
+            return _track(args, stops)
+        if args.from_event is not None:
+            branch = _switch(args, stops, progress)
+        elif args.resume:
+            branch = _resume(args, stops, progress)
+        else:
+            branch = _start(args, stops, progress)
     states = {f"{branch.parameter} = {p.value:.8g}": {"u0": p.u0, "p0": p.p0} | (
         {"multipliers": p.multipliers, "max_abs": p.max_abs} if branch.options.spectrum
         else {}) for p in branch.points}

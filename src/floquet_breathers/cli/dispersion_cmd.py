@@ -21,12 +21,12 @@ from floquet_breathers.cli.common import (
     add_quiet_arguments,
     check_budget,
     check_memory,
+    cli_progress,
     notify,
     params_from_args,
     print_json,
     require_finite,
     seam_warning,
-    show_progress,
     warn,
 )
 from floquet_breathers.cli.streaming import (
@@ -130,7 +130,7 @@ def stream_thermal_run(args: argparse.Namespace, path, params, setup: ThermalSet
     if args.resume:
         notify(args, f"--resume: continuing {path} from t = {streamed.writer.last_time:.6g}")
     wall = time.perf_counter()
-    _, k_error, status = streamed.run(u0, p0, progress=show_progress(args))
+    _, k_error, status = streamed.run(u0, p0, progress=cli_progress(args))
     if status.startswith("blow-up"):
         kept = f"kept the samples before it in {path} with the status" if path else "no file"
         raise NumericalTrouble(f"{status}; {kept}")

@@ -11,10 +11,10 @@ from floquet_breathers.cli.common import (
     POSITIVE,
     CommandError,
     add_model_arguments,
+    cli_progress,
     params_from_args,
     require_breathers,
     require_finite,
-    show_progress,
 )
 from floquet_breathers.cli.sweeps import add_sweep_arguments, check_scheduler, finish_sweep
 from floquet_breathers.continuation import BAND_STOPS, ContinuationOptions
@@ -106,7 +106,7 @@ def run_panorama_cmd(args: argparse.Namespace) -> int:
     for m in spec.m_m:  # the longest common period of each ratio is at wb_min
         check_breather_budget(args, spec.wb_min, str(reduced_ratio(spec.m_b, m)), spec.params.N)
     panorama, report = run_panorama(spec, args.out, workers=args.workers,
-                                    scheduler=args.scheduler, progress=show_progress(args),
+                                    scheduler=args.scheduler, progress=cli_progress(args),
                                     retry_failed=not args.no_retry)
     require_finite(f"the panorama's branches in {args.out}", {"max_abs": panorama.max_abs},
                    "rerun the failing branches with a smaller --dt-max")

@@ -1,6 +1,6 @@
 """The command-line parser and its errors: :class:`Parser` (a bad flag ends in one
 line ``error: ...`` and exit code 2), :class:`CommandError`, :class:`NumericalTrouble`,
-the explicit-flag helpers and the quiet / progress flags."""
+the explicit-flag helpers and the quiet / progress flags (:func:`cli_progress`)."""
 
 from __future__ import annotations
 
@@ -9,6 +9,8 @@ import re
 import sys
 from collections.abc import Iterable
 from typing import Any
+
+from floquet_breathers.progress import Progress, terminal_progress
 
 
 # -- errors -----------------------------------------------------------------------------------
@@ -77,10 +79,12 @@ def add_quiet_arguments(parser: argparse.ArgumentParser, progress: bool = True) 
     ``--no-progress``; the same two spellings in every command."""
     group = parser.add_argument_group("messages")
     group.add_argument("--quiet", action="store_true",
-                       help="no notes and no progress on stderr (warnings and errors stay)")
+                       help="no notes and no progress on stderr (warnings and errors stay; "
+                            "default: notes shown)")
     if progress:
         group.add_argument("--no-progress", action="store_true",
-                           help="no progress bar / progress lines on stderr")
+                           help="no progress bar on stderr (default: a bar when stderr is a "
+                                "terminal, none in a pipe or file)")
 
 
 def show_progress(args: argparse.Namespace) -> bool:
@@ -89,5 +93,11 @@ def show_progress(args: argparse.Namespace) -> bool:
                 or getattr(args, "json", False))
 
 
-__all__ = ["CommandError", "NumericalTrouble", "Parser", "add_quiet_arguments", "explicit_dests",
-           "given", "notify", "show_progress", "warn"]
+def cli_progress(args: argparse.Namespace) -> Progress:
+    """The command's :class:`~floquet_breathers.progress.Progress`: bars on stderr when
+    :func:`show_progress` and stderr is a terminal, nothing otherwise."""
+    return terminal_progress(show_progress(args), sys.stderr)
+
+
+__all__ = ["CommandError", "NumericalTrouble", "Parser", "add_quiet_arguments", "cli_progress",
+           "explicit_dests", "given", "notify", "show_progress", "warn"]

@@ -21,12 +21,12 @@ from floquet_breathers.cli.common import (
     add_quiet_arguments,
     check_budget,
     check_memory,
+    cli_progress,
     given,
     params_from_args,
     print_json,
     require_finite,
     seam_warning,
-    show_progress,
     warn,
 )
 from floquet_breathers.cli.streaming import (
@@ -265,7 +265,7 @@ def run_simulate(args: argparse.Namespace) -> int:
     else:
         trajectory = integrate(params, u0, p0, t_final=t0 + args.t_final, dt=dt, t0=t0,
                                scheme=args.scheme, sample_every=sample_every,
-                               progress=show_progress(args), stop_on_blow_up=False)
+                               progress=cli_progress(args), stop_on_blow_up=False)
         with np.errstate(all="ignore"):
             trajectory = cut_at_blow_up(trajectory)
         trajectory.metadata.update(metadata)

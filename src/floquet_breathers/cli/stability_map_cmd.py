@@ -17,12 +17,12 @@ from floquet_breathers.cli.common import (
     POSITIVE,
     CommandError,
     add_model_arguments,
+    cli_progress,
     given,
     parse_number,
     require_breathers,
     require_finite,
     short,
-    show_progress,
 )
 from floquet_breathers.cli.sweeps import add_sweep_arguments, check_scheduler, finish_sweep
 from floquet_breathers.continuation import PARAMETERS, ContinuationError, ContinuationOptions
@@ -111,7 +111,7 @@ def run_stability_map_cmd(args: argparse.Namespace) -> int:
         min(second[0], problem.wb) if args.second == "wb" else problem.wb)
     check_breather_budget(args, lowest_wb, str(problem.ratio), problem.params.N)
     smap, report = run_stability_map(spec, args.out, workers=args.workers,
-                                     scheduler=args.scheduler, progress=show_progress(args),
+                                     scheduler=args.scheduler, progress=cli_progress(args),
                                      retry_failed=not args.no_retry)
     require_finite(f"the stability map's rows in {args.out}", {"max_abs": smap.max_abs},
                    "rerun the failing rows with a smaller --dt-max")

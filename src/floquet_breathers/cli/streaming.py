@@ -19,9 +19,9 @@ from floquet_breathers.cli.common import (
     POSITIVE,
     CommandError,
     Number,
+    cli_progress,
     given,
     notify,
-    show_progress,
     warn,
 )
 from floquet_breathers.integrators import StreamSummary, integrate_stream
@@ -368,7 +368,7 @@ def stream_run(args: argparse.Namespace, params: LatticeParams, u0: np.ndarray, 
     try:
         done: StreamSummary = integrate_stream(
             params, u0, p0, t_final, dt, sink, scheme=args.scheme, sample_every=sample_every,
-            t0=t0, progress=show_progress(args),
+            t0=t0, progress=cli_progress(args),
             resume=writer.state if (writer is not None and resumed is not None) else None)
     except KeyboardInterrupt as exc:  # Ctrl-C, and SIGTERM (main's Terminated)
         if writer is not None:

@@ -13,11 +13,11 @@ from floquet_breathers.cli.common import (
     add_model_arguments,
     add_output_flag,
     check_seed_state,
+    cli_progress,
     given,
     params_from_args,
     print_json,
     require_finite,
-    show_progress,
 )
 from floquet_breathers.cli.dispersion_cmd import (
     add_run_arguments,
@@ -129,7 +129,7 @@ def embedding_lattice(state, embed_n: int):
 def run_thermalize(args: argparse.Namespace) -> int:
     resumed = resumed_thermal_run(args, args.out) if args.resume else None
     setup = setup_from_args(args, therm_sample_dt=args.therm_sample_dt)
-    progress = show_progress(args)
+    progress = cli_progress(args)
     core = None
     if resumed is not None:
         params = resumed.params

@@ -24,7 +24,7 @@ import numbers
 import time as _time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, replace
-from typing import Any, Protocol
+from typing import Protocol
 
 import numpy as np
 
@@ -62,6 +62,7 @@ from floquet_breathers.integrators.tangent import (
 from floquet_breathers.integrators.threads import ThreadChooser, threads_for
 from floquet_breathers.integrators.trajectory import Trajectory
 from floquet_breathers.model.params import LatticeParams, require_params
+from floquet_breathers.progress import NO_PROGRESS, Progress, as_progress
 
 #: Largest relative K error of a run whose status is "ok" (above it: "inaccurate").
 K_ERROR_LIMIT = 1e-6
@@ -94,19 +95,11 @@ def _check_run(params: LatticeParams, t_final: float, dt: float, t0: float, samp
     return n_steps, (t_final - t0) / n_steps, n_samples
 
 
-def _progress_bar(progress: bool | Callable[[float], None], total: int, done: int) -> Any:
-    if progress is True:
-        from tqdm import tqdm
-
-        return tqdm(total=total, initial=done, unit="sample", desc="integrating", leave=False)
-    return None
-
-
 def _sample_loop(params: LatticeParams, chosen: Scheme, u: np.ndarray, p: np.ndarray,
                  energy: np.ndarray, t0: float, dt_used: float, sample_every: int, first: int,
                  n_samples: int, chunk: int, threads: int | None,
                  rows: Callable[[int, int], tuple[np.ndarray, np.ndarray, np.ndarray]],
-                 progress: bool | Callable[[float], None] = False
+                 progress: Progress | bool | None = False
                  ) -> Iterator[tuple[int, int, bool]]:
     """The one sampling loop of :func:`integrate` and :func:`integrate_stream`.
 
@@ -118,7 +111,8 @@ def _sample_loop(params: LatticeParams, chosen: Scheme, u: np.ndarray, p: np.nda
 
     With more than one thread a long run picks one thread or all of them as it goes
     (:class:`.threads.ThreadChooser`, timing throwaway copies of the state); calls are
-    cut at samples only, so the numbers do not depend on the choices.
+    cut at samples only, so the numbers do not depend on the choices.  ``progress``
+    counts the samples of a task "integrating" (:mod:`floquet_breathers.progress`).
     """
     c = Compiled.build(params, chosen)
     chooser = ThreadChooser(threads_for(params.N, threads=threads), params.N,
@@ -128,7 +122,9 @@ def _sample_loop(params: LatticeParams, chosen: Scheme, u: np.ndarray, p: np.nda
         run_state(u.copy(), p.copy(), energy.copy(), float(t0), dt_used, steps, c, count,
                    first_step=done * sample_every)
 
-    bar = _progress_bar(progress, n_samples, first)
+    bar = as_progress(progress)
+    bar.start(n_samples, "integrating")
+    bar.advance(first)
     done = first
     try:
         while done < n_samples:
@@ -146,22 +142,18 @@ def _sample_loop(params: LatticeParams, chosen: Scheme, u: np.ndarray, p: np.nda
                              first_step=done * sample_every)
             chooser.record(used, sample_every * got, _time.perf_counter() - began)
             start, done = done, done + got
-            if bar is not None:
-                bar.update(got)
-            elif callable(progress):
-                progress(done / n_samples)
+            bar.advance(got)
             yield start, got, got == todo
             if got < todo:
                 return
     finally:
         chooser.finish()
-        if bar is not None:
-            bar.close()
+        bar.close()
 
 
 def integrate(params: LatticeParams, u0, p0, t_final: float, dt: float,
               scheme: str | Scheme = DEFAULT_SCHEME, sample_every: int = 1, t0: float = 0.0,
-              progress: bool | Callable[[float], None] = False,
+              progress: Progress | bool | None = False,
               stop_on_blow_up: bool = True, k_error_limit: float = K_ERROR_LIMIT,
               threads: int | None = None) -> Trajectory:
     """Integrate from ``t0`` to ``t_final`` with step ``dt``, sampling every ``sample_every``.
@@ -176,7 +168,9 @@ def integrate(params: LatticeParams, u0, p0, t_final: float, dt: float,
     ``stop_on_blow_up`` is false, in which case the trajectory is cut there and
     ``Trajectory.status`` says so).  A ``dt`` beyond the scheme's linear stability limit
     is refused (:func:`check_dt`); a run whose relative K error exceeds
-    ``k_error_limit`` gets the status ``"inaccurate: ..."``.
+    ``k_error_limit`` gets the status ``"inaccurate: ..."``.  ``progress`` (a
+    :class:`~floquet_breathers.progress.Progress`, or True for a bar on stderr) counts
+    the samples.
 
     Parameters beyond ten: the user-facing entry; after the state and the grid every
     parameter is an independent run setting with a default (one per flag of
@@ -191,7 +185,9 @@ def integrate(params: LatticeParams, u0, p0, t_final: float, dt: float,
     e_out = np.empty(n_samples + 1)
     u_out[0], p_out[0], e_out[0] = u, p, 0.0
     energy = np.zeros(1)
-    chunk = max(1, min(n_samples, n_samples // 100 if (progress is True or callable(progress))
+    progress = as_progress(progress)
+    # with progress shown, a bar step every 1 % of the samples
+    chunk = max(1, min(n_samples, n_samples // 100 if progress is not NO_PROGRESS
                        else n_samples))
     written = 0
     wall = _time.perf_counter()
@@ -303,7 +299,7 @@ class SampleSink(Protocol):
 def integrate_stream(params: LatticeParams, u0, p0, t_final: float, dt: float,
                      sink: SampleSink, scheme: str | Scheme = DEFAULT_SCHEME,
                      sample_every: int = 1, t0: float = 0.0,
-                     progress: bool | Callable[[float], None] = False,
+                     progress: Progress | bool | None = False,
                      k_error_limit: float = K_ERROR_LIMIT, threads: int | None = None,
                      block_rows: int | None = None, resume: RunState | None = None,
                      block_bytes: int = 32 * 2**20) -> StreamSummary:

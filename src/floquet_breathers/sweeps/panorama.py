@@ -35,6 +35,7 @@ from floquet_breathers.io import read_result, write_result
 from floquet_breathers.model.params import LatticeParams
 from floquet_breathers.orbits import FAMILIES, BreatherProblem, FrequencyRatio, parse_coding
 from floquet_breathers.orbits.problem import Family
+from floquet_breathers.progress import Progress
 from floquet_breathers.sweeps.jobs import (
     Job,
     SweepError,
@@ -360,7 +361,7 @@ def read_spec_file(path: Path) -> dict[str, Any]:
 
 def run_panorama(spec: PanoramaSpec, out_dir: str | os.PathLike[str],
                  workers: int | None = None, scheduler: str | None = None,
-                 progress: bool = True, retry_failed: bool = True
+                 progress: Progress | bool | None = True, retry_failed: bool = True
                  ) -> tuple[Panorama, SweepReport]:
     """Run (or resume) the panorama's branches into ``out_dir`` and collect them.
 

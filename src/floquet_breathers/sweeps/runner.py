@@ -42,11 +42,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from tqdm import tqdm
-
 from floquet_breathers._repr import Displayed, number
 from floquet_breathers.integrators.threads import fork_is_safe, single_thread_worker
 from floquet_breathers.io import write_json_atomic
+from floquet_breathers.progress import Progress, as_progress
 from floquet_breathers.sweeps.jobs import (
     Job,
     SweepError,
@@ -292,7 +291,8 @@ def _manifest(out_dir: Path, jobs: list[Job], status: dict[str, str], backend: s
 
 
 def run_sweep(jobs: Iterable[Job], out_dir: str | os.PathLike[str], workers: int | None = None,
-              scheduler: str | None = None, progress: bool = True, retry_failed: bool = True,
+              scheduler: str | None = None, progress: Progress | bool | None = True,
+              retry_failed: bool = True,
               report: Callable[[JobOutcome], None] | None = None) -> SweepReport:
     """Run the unfinished jobs and save every result as soon as it arrives.
 
@@ -307,8 +307,9 @@ def run_sweep(jobs: Iterable[Job], out_dir: str | os.PathLike[str], workers: int
         Ignored with ``scheduler``.
     scheduler : str, optional
         Address of a Dask distributed scheduler; needs ``pip install "dask[distributed]"``.
-    progress : bool
-        Show a progress bar on stderr.
+    progress : Progress or bool
+        Count the finished jobs in a task "sweep" (:mod:`floquet_breathers.progress`;
+        True: a bar on stderr), with a note per failed job.
     retry_failed : bool
         Run again the jobs that failed in an earlier run (default); otherwise skip them.
     report : callable, optional
@@ -358,17 +359,17 @@ def run_sweep(jobs: Iterable[Job], out_dir: str | os.PathLike[str], workers: int
         stream = _inline(pending)
     else:
         stream = _process_pool(pending, min(n_workers, len(pending)))
-    bar = tqdm(total=len(pending), desc="sweep", unit="job", disable=not progress,
-               file=sys.stderr)
+    bar = as_progress(progress)
+    bar.start(len(pending), "sweep")
     try:
         for job, answer in stream:
             outcome = _record(out_dir, job, answer)
             outcomes.append(outcome)
             status[job.key] = outcome.status
             _manifest(out_dir, jobs, status, backend)
-            bar.update(1)
+            bar.advance(1)
             if outcome.status == "failed":
-                bar.write(f"job {job.key} failed: {outcome.message}")
+                bar.note(f"job {job.key} failed: {outcome.message}")
             if report is not None:
                 report(outcome)
     finally:

@@ -34,6 +34,7 @@ from floquet_breathers.continuation.parameter import (
 from floquet_breathers.io import read_result, write_result
 from floquet_breathers.model.params import LatticeParams
 from floquet_breathers.orbits import BreatherProblem
+from floquet_breathers.progress import Progress
 from floquet_breathers.sweeps.jobs import (
     Job,
     SweepError,
@@ -360,7 +361,7 @@ def read_spec_file(path: Path) -> dict[str, Any]:
 
 def run_stability_map(spec: StabilityMapSpec, out_dir: str | os.PathLike[str],
                       workers: int | None = None, scheduler: str | None = None,
-                      progress: bool = True, retry_failed: bool = True
+                      progress: Progress | bool | None = True, retry_failed: bool = True
                       ) -> tuple[StabilityMap, SweepReport]:
     """Run (or resume) the map's rows into ``out_dir`` and collect them; a folder holding
     a map with other settings is refused."""

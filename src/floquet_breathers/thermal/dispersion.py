@@ -17,6 +17,7 @@ import numpy as np
 
 from floquet_breathers._repr import Displayed, number
 from floquet_breathers.model.params import LatticeParams
+from floquet_breathers.progress import Progress
 from floquet_breathers.spectral.bands import first_order_bands
 from floquet_breathers.spectral.hill import floquet_bloch_bands
 from floquet_breathers.spectral.xtdft import (
@@ -171,7 +172,7 @@ def dispersion_experiment(params: LatticeParams, setup: ThermalSetup | None = No
                           theory: str = "first-order",
                           orders: Iterable[int] = DEFAULT_ORDERS,
                           w_range: tuple[float, float] | None = None,
-                          window: str | None = None, progress: bool = False,
+                          window: str | None = None, progress: Progress | bool | None = False,
                           run: ThermalRun | None = None) -> DispersionExperiment:
     """Run (or reuse ``run``) a thermalization, take the XTDFT, compare with the theory.
 

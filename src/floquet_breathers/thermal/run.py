@@ -31,6 +31,7 @@ from floquet_breathers.integrators.lattice_model import sampled_local_energies
 from floquet_breathers.io import ResultFileError, read_result, write_result
 from floquet_breathers.io.hdf5 import StoredRows, iterate_rows
 from floquet_breathers.model.params import LatticeParams
+from floquet_breathers.progress import Progress, as_progress, task
 from floquet_breathers.spectral.xtdft import (
     DispersionMap,
     XtdftAccumulator,
@@ -561,7 +562,7 @@ class _Collect:
 
 def run_phases(params: LatticeParams, u0: np.ndarray, p0: np.ndarray, setup: ThermalSetup,
                core: np.ndarray, therm_sink: Any, record_sink: Any, *,
-               progress: bool | Any = False, resume: tuple[str, Any] | None = None,
+               progress: Progress | bool | None = False, resume: tuple[str, Any] | None = None,
                ) -> tuple[Any, Any]:
     """Integrate the thermalization (into ``therm_sink``, e.g. a
     :class:`ParticipationPath`) and the record (into ``record_sink``) with
@@ -574,21 +575,28 @@ def run_phases(params: LatticeParams, u0: np.ndarray, p0: np.ndarray, setup: The
     thermalization ended early (a blow-up: its status says so).
     """
     therm, record = thermal_phases(setup)
-    first = None
-    start_u, start_p = u0, p0
-    if therm is not None and (resume is None or resume[0] == "therm"):
-        first = integrate_stream(params, u0, p0, therm.t_end, therm.dt, therm_sink,
-                                 scheme=setup.scheme, sample_every=therm.every,
-                                 progress=progress,
-                                 resume=resume[1] if resume is not None else None)
-        if first.status.startswith("blow-up"):
-            return first, None
-        start_u, start_p = first.state.u, first.state.p
-    second = integrate_stream(params, start_u, start_p, record.t_end, record.dt, record_sink,
-                              scheme=setup.scheme, sample_every=record.every, t0=record.t0,
-                              progress=progress,
-                              resume=resume[1] if resume is not None and resume[0] == "record"
-                              else None)
+    resumed_in_record = resume is not None and resume[0] == "record"
+    run_therm = therm is not None and not resumed_in_record
+    # one task over the phases, each phase's samples counted inside it
+    with task(as_progress(progress), 1 + run_therm, "thermalization" if run_therm
+              else "record") as bar:
+        first = None
+        start_u, start_p = u0, p0
+        if run_therm:
+            first = integrate_stream(params, u0, p0, therm.t_end, therm.dt, therm_sink,
+                                     scheme=setup.scheme, sample_every=therm.every,
+                                     progress=bar,
+                                     resume=resume[1] if resume is not None else None)
+            if first.status.startswith("blow-up"):
+                return first, None
+            start_u, start_p = first.state.u, first.state.p
+            bar.advance(1)
+            bar.relabel("record")
+        second = integrate_stream(params, start_u, start_p, record.t_end, record.dt,
+                                  record_sink, scheme=setup.scheme, sample_every=record.every,
+                                  t0=record.t0, progress=bar,
+                                  resume=resume[1] if resumed_in_record else None)
+        bar.advance(1)
     return first, second
 
 
@@ -604,7 +612,7 @@ def check_core(n: int, core: Any) -> np.ndarray:
 
 def run_from_state(params: LatticeParams, u0: Any, p0: Any, setup: ThermalSetup, *,
                    initial: InitialRecord | None = None, core: Any = None,
-                   progress: bool = False) -> ThermalRun:
+                   progress: Progress | bool | None = False) -> ThermalRun:
     """Thermalize from ``(u0, p0)`` at t = 0 for ``t_therm``, then record ``t_record``.
 
     The phases of :func:`thermal_phases` through :func:`run_phases` (the samples of
@@ -646,7 +654,7 @@ def run_from_state(params: LatticeParams, u0: Any, p0: Any, setup: ThermalSetup,
 def thermalize(params: LatticeParams, setup: ThermalSetup | None = None, *,
                init: str = "random-velocities", amplitude: float | None = 0.5,
                kinetic_energy: float | None = None, seed: int | None = 0,
-               progress: bool = False) -> ThermalRun:
+               progress: Progress | bool | None = False) -> ThermalRun:
     """A thermalization run from random positions or velocities (:func:`random_state`).
 
     For the linear lattice (``potential="linear"``) or a small-amplitude nonlinear one.
@@ -660,7 +668,7 @@ def thermalize(params: LatticeParams, setup: ThermalSetup | None = None, *,
 def noisy_breather(params: LatticeParams, u_breather: Any, p_breather: Any,
                    setup: ThermalSetup | None = None, *, core: int = 11,
                    kinetic_energy: float | None = None, amplitude: float | None = None,
-                   seed: int | None = 0, source: str = "", progress: bool = False
+                   seed: int | None = 0, source: str = "", progress: Progress | bool | None = False
                    ) -> ThermalRun:
     """A breather embedded at the centre of ``params.N`` sites in a noisy lattice.
 

@@ -27,6 +27,7 @@ from floquet_breathers.integrators import RunState, StreamSummary
 from floquet_breathers.integrators.stream import TrajectoryWriter
 from floquet_breathers.io.stream import Series
 from floquet_breathers.model.params import LatticeParams
+from floquet_breathers.progress import Progress
 from floquet_breathers.spectral.xtdft import XtdftAccumulator
 from floquet_breathers.thermal.initial import InitialRecord
 from floquet_breathers.thermal.observables import participation
@@ -157,7 +158,7 @@ class StreamedThermalRun:
         self.writer.write(block, state)
 
     # -- the run ---------------------------------------------------------------------------------
-    def run(self, u0: np.ndarray, p0: np.ndarray, progress: Any = False
+    def run(self, u0: np.ndarray, p0: np.ndarray, progress: Progress | bool | None = False
             ) -> tuple[StreamSummary, float, str]:
         """Integrate both phases (resuming where the file ends); returns (the last phase's
         summary, the largest relative K error of both, status).  A Ctrl-C or SIGTERM first
