@@ -15,6 +15,7 @@ import pty
 import sys
 import threading
 
+import numpy as np
 import pytest
 
 from floquet_breathers.cli.main import main
@@ -156,6 +157,111 @@ def test_simulate_bar_in_terminal_not_in_pipe():
     assert code == 0 and "integrating" in text and "/20" in text
     code, err = off_terminal(SIMULATE)
     assert code == 0 and "integrating" not in err
+
+
+def test_thermalize_bar_names_the_phases():
+    argv = ["thermalize", "--N", "8", "--t-therm", "10", "--t-record", "20", "--sample-dt",
+            "0.5", "--dt", "0.25"]
+    code, text = in_terminal(argv)
+    assert code == 0
+    assert "thermalization" in text and "integrating" in text and "/2" in text
+    code, err = off_terminal(argv)
+    assert code == 0 and "integrating" not in err and "thermalization" not in err
+    code, text = in_terminal(argv + ["--quiet"])
+    assert code == 0 and "integrating" not in text
+
+
+def test_breather_bar_names_its_steps():
+    argv = ["breather", "--N", "8"]
+    code, text = in_terminal(argv)
+    assert code == 0 and "breather: Newton" in text and "Floquet spectrum" in text
+    code, text = in_terminal(argv + ["--no-progress"])
+    assert code == 0 and "breather:" not in text
+
+
+def test_continue_counts_and_notes_points_only_on_a_terminal():
+    argv = ["continue", "--N", "8", "--wb-stop", "0.97", "--step", "0.005", "--no-spectrum"]
+    code, text = in_terminal(argv)
+    assert code == 0
+    assert "continue in wb" in text and "wb = 0.98: " in text and "Newton updates" in text
+    code, err = off_terminal(argv)
+    assert code == 0 and "continue in wb" not in err and "Newton updates" not in err
+    code, text = in_terminal(argv + ["--json"])
+    assert code == 0 and "Newton updates" not in text
+
+
+# -- the sweeps and reproduce --------------------------------------------------------------
+def square(x: float) -> dict:
+    return {"x": x, "square": x * x}
+
+
+def test_sweep_counts_jobs_and_notes_failures(tmp_path):
+    from floquet_breathers.sweeps import Job, run_sweep
+
+    recorder = Recorder()
+    jobs = [Job(f"sq{x}", square, {"x": x}) for x in (1.0, 2.0)]
+    jobs.append(Job("bad", square, {"x": "text"}))  # "text" * "text" fails
+    report = run_sweep(jobs, tmp_path, workers=0, progress=recorder)
+    assert not report.ok
+    assert recorder.calls[0] == ("start", 3, "sweep")
+    assert sum(c[1] for c in recorder.calls if c[0] == "advance") == 3
+    assert [c for c in recorder.calls if c[0] == "note" and "bad" in c[1]]
+    assert recorder.balanced()
+
+
+def _steps_compute(quick: bool, progress=None) -> dict:
+    with task(progress, 3, "panels") as panels:
+        for _ in range(3):
+            panels.advance(1)
+    return {"x": np.linspace(0.0, 1.0, 4)}
+
+
+def _plain_compute(quick: bool) -> dict:
+    return {"x": np.arange(3.0)}
+
+
+def _plot(data: dict):
+    from matplotlib.figure import Figure
+
+    fig = Figure()
+    fig.add_subplot().plot(data["x"])
+    return fig
+
+
+@pytest.fixture
+def two_figures(monkeypatch):
+    from floquet_breathers.paper import reproduce as rep
+    from floquet_breathers.paper.registry import FigureSpec
+
+    specs = {"fig_steps": FigureSpec("fig_steps", "steps", _steps_compute, _plot),
+             "fig_plain": FigureSpec("fig_plain", "plain", _plain_compute, _plot)}
+    monkeypatch.setattr(rep, "registered_specs", lambda: specs)
+    return rep
+
+
+def test_reproduce_counts_figures_and_hands_progress_to_the_compute(tmp_path, two_figures):
+    recorder = Recorder()
+    outcomes = two_figures.reproduce(tmp_path, quick=True, progress=recorder)
+    assert [o.status for o in outcomes] == ["made", "made"]
+    assert recorder.opened() == ["reproduce", "panels"]
+    assert recorder.calls[0] == ("start", 2, "reproduce")
+    assert ("relabel", "reproduce fig_steps") in recorder.calls
+    assert ("relabel", "reproduce fig_plain") in recorder.calls
+    inner = recorder.calls.index(("start", 3, "panels"))
+    assert recorder.calls[inner + 1:inner + 5] == [("advance", 1)] * 3 + [("close",)]
+    assert recorder.balanced()
+
+
+def test_reproduce_bar_in_terminal_only(tmp_path, two_figures):
+    argv = ["reproduce", "--quick", "--out", str(tmp_path / "a")]
+    code, text = in_terminal(argv)
+    assert code == 0
+    assert "reproduce fig_steps" in text and "panels" in text and "/2" in text
+    for extra in (["--no-progress"], ["--quiet"]):
+        code, text = in_terminal(argv[:-1] + [str(tmp_path / extra[0][2:]), *extra])
+        assert code == 0 and "reproduce fig_" not in text and "panels" not in text
+    code, err = off_terminal(argv[:-1] + [str(tmp_path / "pipe")])
+    assert code == 0 and "reproduce fig_" not in err
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -20,12 +20,14 @@ from floquet_breathers.cli.common import (
     add_phase_arguments,
     add_quiet_arguments,
     check_budget,
+    cli_progress,
     notify,
     parse_number,
     print_json,
     require_finite,
 )
 from floquet_breathers.model.params import PAPER_D0, PAPER_D2, PAPER_KAPPA
+from floquet_breathers.progress import task
 from floquet_breathers.spectral.bands import first_order_bands
 from floquet_breathers.spectral.hill import (
     FloquetBlochBands,
@@ -108,7 +110,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     out.add_argument("--save", action=_Renamed, nargs="?", help=argparse.SUPPRESS)
     out.add_argument("--table", action="store_true", help="print the table also with --plot")
     add_lock_arguments(parser)
-    add_quiet_arguments(parser, progress=False)
+    add_quiet_arguments(parser)
     parser.set_defaults(func=run_bands)
 
 
@@ -188,9 +190,10 @@ def run_bands(args: argparse.Namespace) -> int:
                                       omega0=args.omega0, branch=b) for b in branches}
     exact = None
     if args.theory in ("exact", "both"):
-        exact = floquet_bloch_bands(q, args.kappa, args.delta, args.Omega, args.h,
-                                    n_harmonics=args.harmonics, omega0=args.omega0,
-                                    phi=args.phi, epsilon=args.coupling_epsilon)
+        with task(cli_progress(args), None, "bands: exact Floquet-Bloch (Hill)"):
+            exact = floquet_bloch_bands(q, args.kappa, args.delta, args.Omega, args.h,
+                                        n_harmonics=args.harmonics, omega0=args.omega0,
+                                        phi=args.phi, epsilon=args.coupling_epsilon)
         require_finite("the exact bands", {"w": exact.quasi_frequencies,
                                            "weight": exact.visibility,
                                            "growth": exact.growth_rates},

@@ -22,6 +22,7 @@ from floquet_breathers.cli.common import (
     check_memory,
     check_output_path,
     check_seed_state,
+    cli_progress,
     given,
     nan_to_none,
     notify,
@@ -43,6 +44,7 @@ from floquet_breathers.orbits.damped_seeds import damped_seed
 from floquet_breathers.orbits.harmonic_balance import default_harmonics
 from floquet_breathers.orbits.problem import ProblemError, is_branch_coding, parse_branches
 from floquet_breathers.orbits.seeds import SeedError
+from floquet_breathers.progress import task
 
 #: Bytes per harmonic and squared site of the Fourier Newton solver (ring blocks).
 FOURIER_BYTES = 64
@@ -88,7 +90,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                     "<stem>_spectrum.h5")
     add_output_flag(parser, o, "--plot", "profile and multipliers (PNG)")
     add_lock_arguments(parser)
-    add_quiet_arguments(parser, progress=False)
+    add_quiet_arguments(parser)
     parser.set_defaults(func=run_breather)
 
 
@@ -276,22 +278,31 @@ def run_breather(args: argparse.Namespace) -> int:
             damped_seed(problem, options)
         except SeedError as exc:
             raise CommandError(f"--code: {exc}") from None
-    breather = find_breather_in_family(problem, method=args.method, seed=seed, form=args.form,
-                             options=options, continuation=args.continuation,
-                             n_harmonics=args.n_harmonics)
-    require_finite("the breather's state", {"u0": breather.u0, "p0": breather.p0},
-                   "try a smaller --dt-max or another seed")
-    spectrum = extended = None
-    if breather.converged and not args.no_spectrum:
-        spectrum = _spectrum(breather, extended=False, method=args.spectrum_method,
-                             count=args.multipliers)
-        if args.extended:
-            extended = _spectrum(breather, extended=True)
-        for which in (spectrum, extended):
-            if which is not None:
-                require_finite("the Floquet spectrum", {"multipliers": which.multipliers,
-                                                        "max_abs": which.max_abs},
-                               "try a smaller --dt-max")
+    # the solve and the spectra as the steps of one task
+    stages = 1 + (not args.no_spectrum) * (1 + bool(args.extended))
+    with task(cli_progress(args), stages, "breather: Newton") as steps:
+        breather = find_breather_in_family(problem, method=args.method, seed=seed,
+                                           form=args.form, options=options,
+                                           continuation=args.continuation,
+                                           n_harmonics=args.n_harmonics)
+        steps.advance(1)
+        require_finite("the breather's state", {"u0": breather.u0, "p0": breather.p0},
+                       "try a smaller --dt-max or another seed")
+        spectrum = extended = None
+        if breather.converged and not args.no_spectrum:
+            steps.relabel("breather: Floquet spectrum")
+            spectrum = _spectrum(breather, extended=False, method=args.spectrum_method,
+                                 count=args.multipliers)
+            steps.advance(1)
+            if args.extended:
+                steps.relabel("breather: extended spectrum")
+                extended = _spectrum(breather, extended=True)
+                steps.advance(1)
+            for which in (spectrum, extended):
+                if which is not None:
+                    require_finite("the Floquet spectrum", {"multipliers": which.multipliers,
+                                                            "max_abs": which.max_abs},
+                                   "try a smaller --dt-max")
     report = summary_dict(breather, spectrum, extended)
     if args.out is not None:
         breather.save(args.out)

@@ -50,6 +50,7 @@ from floquet_breathers.continuation.event_kinds import (
     level,
 )
 from floquet_breathers.continuation.parameter import parameter_value
+from floquet_breathers.continuation.point_progress import point_progress
 from floquet_breathers.integrators import DEFAULT_SCHEME, SCHEMES
 from floquet_breathers.io import ResultFileError
 from floquet_breathers.orbits import ShootingOptions
@@ -197,24 +198,6 @@ def _options(args: argparse.Namespace, stored: ContinuationOptions | None = None
     return stored.with_(**changes) if changes else stored
 
 
-def _point_hook(progress: Progress, known: Branch | None = None):
-    """The engine's per-point hook: counts each new point (not those of a resumed branch)
-    in the command's progress task and notes it above the bar (on a terminal only)."""
-    seen: set[float] = set() if known is None else {p.value for p in known.points}
-
-    def show(branch: Branch) -> None:
-        for p in branch.points:
-            if p.value in seen:
-                continue
-            seen.add(p.value)
-            verdict = f"{p.stability}, max |lambda| = {p.max_abs:.8g}" if p.stability else ""
-            progress.advance(1)
-            progress.note(f"  {branch.parameter} = {p.value:.8g}: {p.iterations} Newton "
-                          f"updates, residual {p.residual:.1e}  {verdict}")
-
-    return show
-
-
 def _resume(args: argparse.Namespace, stops: list[float], progress: Progress) -> Branch:
     if args.out is None or not args.out.is_file():
         raise CommandError("--resume needs --out pointing to an existing branch file")
@@ -232,7 +215,7 @@ def _resume(args: argparse.Namespace, stops: list[float], progress: Progress) ->
     if args.plot is not None and not options.spectrum:
         raise CommandError("--plot needs the Floquet spectra: the branch was made with "
                            "--no-spectrum; drop --plot")
-    hook = _point_hook(progress, branch)
+    hook = point_progress(progress, branch, notes=True)
     for stop in stops or [None]:
         branch = resume_branch(branch, stop, options, path=args.out, progress=hook)
     return branch
@@ -256,7 +239,7 @@ def _start(args: argparse.Namespace, stops: list[float], progress: Progress) -> 
     if lowest_wb > 0:
         check_breather_budget(args, lowest_wb, str(problem.ratio), problem.params.N)
     options = _options(args)
-    hook = _point_hook(progress)
+    hook = point_progress(progress, notes=True)
     if len(stops) == 1:
         return continue_in_parameter(problem, args.vary, stops[0], options, seed=seed,
                                      path=args.out, progress=hook)
@@ -312,7 +295,7 @@ def _switch(args: argparse.Namespace, stops: list[float], progress: Progress) ->
     options = _options(args).with_(predictor="arclength") if not given(
         args, "predictor") else _options(args)
     return switch_branch(source, index, stops[0], options, path=args.out,
-                         progress=_point_hook(progress))
+                         progress=point_progress(progress, notes=True))
 
 
 def _track(args: argparse.Namespace, stops: list[float]) -> int:

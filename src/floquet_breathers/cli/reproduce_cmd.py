@@ -8,8 +8,10 @@ from floquet_breathers.cli.common import (
     add_lock_arguments,
     add_output_flag,
     add_quiet_arguments,
+    cli_progress,
     print_json,
 )
+from floquet_breathers.progress import paused
 
 
 def _labels(text: str) -> list[str]:
@@ -47,7 +49,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--json", action="store_true", help="print the outcomes as one JSON "
                                                            "object")
     add_lock_arguments(parser)
-    add_quiet_arguments(parser, progress=False)
+    add_quiet_arguments(parser)
     parser.set_defaults(func=run)
 
 
@@ -60,16 +62,20 @@ def run(args: argparse.Namespace) -> int:
             print(f"{label:28s} {spec.title}")
         return 0
 
+    progress = cli_progress(args)
+
     def report(outcome):
         if args.json:
             return
-        if outcome.note:
-            print(f"{outcome.label:28s} {outcome.note}", flush=True)
-        print(f"{outcome.label:28s} {outcome.status:10.60s} {outcome.seconds:7.1f} s  "
-              f"{outcome.image_path}", flush=True)
+        with paused(progress):  # the bars (stderr) cleared while stdout gets the line
+            if outcome.note:
+                print(f"{outcome.label:28s} {outcome.note}", flush=True)
+            print(f"{outcome.label:28s} {outcome.status:10.60s} {outcome.seconds:7.1f} s  "
+                  f"{outcome.image_path}", flush=True)
 
     outcomes = reproduce(args.out, quick=args.quick, only=args.only, force=args.force,
-                         report=report, paper_convention=args.paper_convention)
+                         report=report, paper_convention=args.paper_convention,
+                         progress=progress)
     failed = [o for o in outcomes if o.status.startswith("failed")]
     if args.json:
         print_json({"out": str(args.out), "mode": "quick" if args.quick else "full",

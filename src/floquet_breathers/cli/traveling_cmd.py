@@ -18,6 +18,7 @@ from floquet_breathers.cli.common import (
     add_output_flag,
     add_quiet_arguments,
     check_memory,
+    cli_progress,
     not_computed_as_null,
     params_from_args,
     print_json,
@@ -38,6 +39,7 @@ from floquet_breathers.orbits import (
     load_orbit,
 )
 from floquet_breathers.orbits.traveling_problem import check_lemma1, ring_wavenumber
+from floquet_breathers.progress import task
 
 #: JSON entries that only a Floquet analysis fills.
 SPECTRUM_KEYS = ("max_abs_multiplier", "stability_tolerance", "symplecticity_error",
@@ -100,7 +102,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     add_output_flag(parser, o, "--out", "write the orbit (HDF5)")
     add_output_flag(parser, o, "--plot", "space-time, multipliers and resonant-line XTDFT (PNG)")
     add_lock_arguments(parser)
-    add_quiet_arguments(parser, progress=False)
+    add_quiet_arguments(parser)
     parser.set_defaults(func=run_traveling)
 
 
@@ -228,10 +230,19 @@ def run_traveling(args: argparse.Namespace) -> int:
     problem = problem_from_args(args)
     _check_solver_flags(args)
     options = ShootingOptions(dt_max=args.dt_max, scheme=args.scheme)
-    try:
-        orbit, info = _solve(problem, args, options)
-    except SeedSearchError as exc:
-        orbit, info = None, {"seed": args.search, "reason": str(exc)}
+    # the search and the spectrum as the steps of one task
+    with task(cli_progress(args), 1 + (not args.no_spectrum), "traveling: search") as steps:
+        try:
+            orbit, info = _solve(problem, args, options)
+        except SeedSearchError as exc:
+            orbit, info = None, {"seed": args.search, "reason": str(exc)}
+        steps.advance(1)
+        if orbit is not None and orbit.converged and not args.no_spectrum:
+            from floquet_breathers.continuation import traveling_spectrum
+
+            steps.relabel("traveling: spectrum of S_s M")
+            orbit = orbit.with_spectrum(traveling_spectrum(orbit))
+            steps.advance(1)
     if orbit is None:
         report = {"converged": False, "status": {"converged": False, "reason":
                                                  info.get("reason", "no orbit"), "advice": []},
@@ -242,10 +253,6 @@ def run_traveling(args: argparse.Namespace) -> int:
             print(f"NOT converged: {info.get('reason', 'no orbit')}")
         return 1
     converged = orbit.converged and orbit.problem.params == problem.params
-    if orbit.converged and not args.no_spectrum:
-        from floquet_breathers.continuation import traveling_spectrum
-
-        orbit = orbit.with_spectrum(traveling_spectrum(orbit))
     report = {**orbit.to_dict(), "converged": converged, "search": info}
     if not converged and orbit.converged:
         report["status"] = {"converged": False, "reason": info.get("reason", ""),

@@ -78,7 +78,8 @@ from floquet_breathers.continuation.parameter import (
 )
 from floquet_breathers.orbits import BreatherProblem
 
-Progress = Callable[[Branch], None]
+#: Called with the branch after each new point (a progress hook, a watch that stops early).
+PointHook = Callable[[Branch], None]
 PathLike = str | os.PathLike[str]
 Seed = Any
 
@@ -138,7 +139,7 @@ def _predict(anchor: BranchPoint, previous: BranchPoint | None, value: float,
 
 # -- one side of a branch ----------------------------------------------------------------------
 def _advance(branch: Branch, stop: float, save: Callable[[Branch], None] | None,
-             progress: Progress | None) -> Branch:
+             progress: PointHook | None) -> Branch:
     """Extend ``branch`` from its end on the side of ``stop`` until one of the stop
     conditions (module docstring); the end is recorded on the returned branch."""
     options = branch.options
@@ -235,7 +236,7 @@ def _finish(branch: Branch, path: PathLike | None) -> Branch:
 def continue_in_parameter(problem: Problem, parameter: str, stop: float,
                           options: ContinuationOptions | None = None,
                           seed: Seed = None,
-                          path: PathLike | None = None, progress: Progress | None = None
+                          path: PathLike | None = None, progress: PointHook | None = None
                           ) -> Branch:
     """Continue the orbit of ``problem`` in ``parameter`` up or down to ``stop``.
 
@@ -285,7 +286,7 @@ def continue_in_parameter(problem: Problem, parameter: str, stop: float,
 def continue_in_frequency(problem: BreatherProblem, wb_stop: float,
                           options: ContinuationOptions | None = None,
                           seed: Seed = None,
-                          path: PathLike | None = None, progress: Progress | None = None
+                          path: PathLike | None = None, progress: PointHook | None = None
                           ) -> Branch:
     """Continue in ``wb`` at the fixed ratio ``wb/Omega = m_b/m_m`` of ``problem`` (so
     ``Omega = wb m_m/m_b`` and ``T = 2 pi m_b / wb`` change along the branch) up or down
@@ -296,7 +297,7 @@ def continue_in_frequency(problem: BreatherProblem, wb_stop: float,
 def continue_both_ways(problem: Problem, lower: float, upper: float,
                        parameter: str = "wb", options: ContinuationOptions | None = None,
                        seed: Seed = None,
-                       path: PathLike | None = None, progress: Progress | None = None
+                       path: PathLike | None = None, progress: PointHook | None = None
                        ) -> Branch:
     """Continue from ``problem`` down to ``lower`` and then up to ``upper`` (one branch,
     both ends recorded); ``lower <= start <= upper`` is required."""
@@ -325,7 +326,7 @@ def continue_both_ways(problem: Problem, lower: float, upper: float,
 
 def resume_branch(branch: Branch | PathLike, stop: float | None = None,
                   options: ContinuationOptions | None = None, path: PathLike | None = None,
-                  progress: Progress | None = None) -> Branch:
+                  progress: PointHook | None = None) -> Branch:
     """Extend a saved or in-memory branch without recomputing its points.
 
     Parameters

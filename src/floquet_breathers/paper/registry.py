@@ -4,7 +4,11 @@ from the data.
 A module ``paper/figures/<name>.py`` defines ``SPEC = FigureSpec(...)``:
 
 * ``compute(quick: bool) -> dict[str, array or scalar]``: the numbers behind the figure
-  (``quick`` selects a smaller run that still shows the physics, for the Quickstart);
+  (``quick`` selects a smaller run that still shows the physics, for the Quickstart); a
+  long compute also takes ``work_dir`` (where partial results are kept) and/or
+  ``progress`` (a :class:`~floquet_breathers.progress.Progress` it reports its steps to:
+  panels, sweep jobs, branch points), which ``reproduce`` passes when the signature has
+  them;
 * ``plot(data) -> matplotlib.figure.Figure``: draws only from that dict.
 
 :func:`floquet_breathers.paper.reproduce.reproduce` saves each data dict to
@@ -61,7 +65,8 @@ class FigureSpec:
     title : str
         One line saying what it shows and with which parameters.
     compute : callable
-        ``compute(quick) -> dict`` of numpy arrays and scalars (str, int, float, bool).
+        ``compute(quick) -> dict`` of numpy arrays and scalars (str, int, float, bool);
+        optional keywords ``work_dir`` and ``progress`` (module docstring).
     plot : callable
         ``plot(data) -> matplotlib.figure.Figure``.
     paper_plot : callable or None

@@ -32,6 +32,7 @@ from floquet_breathers.paper.datafile import (
 )
 from floquet_breathers.paper.registry import FigureSpec, registered_specs
 from floquet_breathers.paper.report import write_report
+from floquet_breathers.progress import NO_PROGRESS, Progress, as_progress, task
 
 
 @dataclass(frozen=True)
@@ -56,9 +57,11 @@ def work_dir_of(out_dir: Path, label: str, quick: bool) -> Path:
 
 
 def make_figure(spec: FigureSpec, out_dir: Path, quick: bool, force: bool = False,
-                paper_convention: bool = False) -> FigureOutcome:
+                paper_convention: bool = False, progress: Progress = NO_PROGRESS
+                ) -> FigureOutcome:
     """Compute (unless a matching data file exists), save, and plot one figure (in the
-    paper's sign convention with ``paper_convention``, where the figure has one)."""
+    paper's sign convention with ``paper_convention``, where the figure has one); a
+    compute taking ``progress`` gets it."""
     data_path = out_dir / f"{spec.label}.h5"
     image_path = out_dir / f"{spec.label}.png"
     start = time.perf_counter()
@@ -74,6 +77,8 @@ def make_figure(spec: FigureSpec, out_dir: Path, quick: bool, force: bool = Fals
             if force and work.exists():
                 shutil.rmtree(work)
             kwargs["work_dir"] = work
+        if "progress" in inspect.signature(spec.compute).parameters:
+            kwargs["progress"] = progress
         save_figure_data(data_path, spec.label, spec.compute(quick, **kwargs), quick)
         status = "made"
     save_figure_files(spec, data_path, image_path, quick, paper_convention)
@@ -110,24 +115,32 @@ def save_figure_files(spec: FigureSpec, data_path: Path, image_path: Path, quick
 
 def reproduce(out_dir: str | Path, quick: bool = True, only: list[str] | None = None,
               force: bool = False, report: Callable[[FigureOutcome], None] | None = None,
-              paper_convention: bool = False) -> list[FigureOutcome]:
+              paper_convention: bool = False, progress: Progress | bool | None = None
+              ) -> list[FigureOutcome]:
     """Make every registered figure (or those in ``only``); a failure does not stop the
     rest.  ``paper_convention`` draws the figures whose sign convention differs from the
-    paper's (:attr:`FigureSpec.paper_plot`) in the paper's."""
+    paper's (:attr:`FigureSpec.paper_plot`) in the paper's.  ``progress`` counts the
+    figures in a task labelled with the current one, and gets each figure's own steps
+    inside it (:mod:`floquet_breathers.progress`)."""
     out_dir = Path(out_dir)
     specs = select_specs(only)
     out_dir.mkdir(parents=True, exist_ok=True)
     outcomes = []
-    for spec in specs.values():
-        start = time.perf_counter()
-        try:
-            outcome = make_figure(spec, out_dir, quick, force, paper_convention)
-        except Exception as exc:  # keep going: report which figure failed and why
-            outcome = FigureOutcome(spec.label, f"failed: {type(exc).__name__}: {exc}",
-                                    out_dir / f"{spec.label}.h5", out_dir / f"{spec.label}.png",
-                                    time.perf_counter() - start)
-        outcomes.append(outcome)
-        if report is not None:
-            report(outcome)
-    write_report(out_dir, quick)
+    with task(as_progress(progress), len(specs), "reproduce") as bar:
+        for spec in specs.values():
+            bar.relabel(f"reproduce {spec.label}")
+            start = time.perf_counter()
+            try:
+                outcome = make_figure(spec, out_dir, quick, force, paper_convention, bar)
+            except Exception as exc:  # keep going: report which figure failed and why
+                outcome = FigureOutcome(spec.label, f"failed: {type(exc).__name__}: {exc}",
+                                        out_dir / f"{spec.label}.h5",
+                                        out_dir / f"{spec.label}.png",
+                                        time.perf_counter() - start)
+            outcomes.append(outcome)
+            bar.advance(1)
+            if report is not None:
+                report(outcome)
+        bar.relabel("reproduce: the report")
+        write_report(out_dir, quick)
     return outcomes

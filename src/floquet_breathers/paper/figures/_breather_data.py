@@ -18,6 +18,7 @@ import numpy as np
 
 from floquet_breathers.integrators import Trajectory
 from floquet_breathers.orbits import Breather, BreatherProblem, find_breather
+from floquet_breathers.progress import Progress
 from floquet_breathers.spectral.xtdft import site_summed_spectrum
 from floquet_breathers.stability import FloquetSpectrum, floquet_spectrum
 from floquet_breathers.thermal import ThermalRun, ThermalSetup, noisy_breather
@@ -162,12 +163,15 @@ def trajectory_fields(trajectory: Trajectory, sites: np.ndarray, prefix: str = "
             f"{prefix}sites": np.asarray(sites), f"{prefix}H": trajectory.hamiltonian}
 
 
-def noisy_run(breather: Breather, setup: ThermalSetup, seed: int = SEED) -> ThermalRun:
+def noisy_run(breather: Breather, setup: ThermalSetup, seed: int = SEED,
+              progress: Progress | None = None) -> ThermalRun:
     """The breather embedded at the centre of N = 160 sites, random velocities outside
-    its core (paper App. ``app:thermal``, noisy systems)."""
+    its core (paper App. ``app:thermal``, noisy systems); ``progress`` counts the run's
+    samples."""
     return noisy_breather(breather.params.with_(N=N_BIG), breather.u0, breather.p0, setup,
                           core=CORE, kinetic_energy=NOISE_KE, seed=seed,
-                          source=f"exact breather wb/Omega = {breather.ratio}")
+                          source=f"exact breather wb/Omega = {breather.ratio}",
+                          progress=progress)
 
 
 def record_length(periods: int, period: float, sample_dt: float) -> float:

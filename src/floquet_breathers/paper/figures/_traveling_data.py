@@ -34,6 +34,7 @@ from floquet_breathers.continuation import solve_traveling
 from floquet_breathers.model.energy import local_energies, phonon_frequency
 from floquet_breathers.orbits import TravelingBreather, TravelingProblem
 from floquet_breathers.orbits.moving import comoving_frame
+from floquet_breathers.progress import Progress, task
 from floquet_breathers.spectral.bands import first_order_bands
 from floquet_breathers.spectral.resonant import (
     far_field,
@@ -195,8 +196,14 @@ def case_figure(label: str, case: str, head: str, what: str):
     :func:`case_orbit`, plot = the four panels with :func:`panel_title`."""
     from floquet_breathers.paper.registry import FigureSpec
 
-    def compute(quick: bool) -> dict[str, Any]:
-        return orbit_fields(case_orbit(case, quick), quick)
+    def compute(quick: bool, progress: Progress | None = None) -> dict[str, Any]:
+        with task(progress, 2, f"{case}: the orbit") as steps:
+            orbit = case_orbit(case, quick)
+            steps.advance(1)
+            steps.relabel(f"{case}: runs and spectra")
+            data = orbit_fields(orbit, quick)
+            steps.advance(1)
+        return data
 
     def plot(data: dict[str, Any]):
         from floquet_breathers.plotting.traveling import plot_traveling_panels

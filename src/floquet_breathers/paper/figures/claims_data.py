@@ -13,6 +13,7 @@ up to ``n = 40`` and the phonon background (Sec. 6), the harmonic-balance trunca
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -20,6 +21,7 @@ import numpy as np
 from floquet_breathers.paper.datafile import strings
 from floquet_breathers.paper.families import FAMILY_KEYS, FAMILY_N, WB
 from floquet_breathers.paper.registry import FigureSpec
+from floquet_breathers.progress import Progress, task
 
 #: Same orbit if the states agree to this (after a time shift and u -> -u).
 SAME_ORBIT_TOL = 1e-7
@@ -163,17 +165,22 @@ def band_theory_numbers() -> dict[str, Any]:
     return out
 
 
-def compute(quick: bool) -> dict[str, Any]:
+def compute(quick: bool, progress: Progress | None = None) -> dict[str, Any]:
     """Every number of :data:`floquet_breathers.paper.claims.CLAIMS` that no figure
-    holds (20 to 30 s quick; full adds the breathers n = 11..40 to the far list)."""
+    holds (20 to 30 s quick; full adds the breathers n = 11..40 to the far list);
+    ``progress`` counts the six groups of numbers."""
     data: dict[str, Any] = {"quick_ranges": bool(quick)}
-    data.update(lab_numbers())
-    data.update(family_table())
-    data.update(ratio_table("nt", list(range(1, 11)), ("in", "quad")))
     far = list(range(30, 35)) if quick else list(range(11, 41))
-    data.update(ratio_table("far", far, ("in",)))
-    data.update(harmonic_balance_numbers())
-    data.update(band_theory_numbers())
+    groups: list[tuple[str, Callable[[], dict[str, Any]]]] = [
+        ("lab units", lab_numbers), ("symmetric families", family_table),
+        ("n_T list", lambda: ratio_table("nt", list(range(1, 11)), ("in", "quad"))),
+        ("far ratios", lambda: ratio_table("far", far, ("in",))),
+        ("harmonic balance", harmonic_balance_numbers), ("band theory", band_theory_numbers)]
+    with task(progress, len(groups), "claims") as bar:
+        for name, numbers in groups:
+            bar.relabel(f"claims: {name}")
+            data.update(numbers())
+            bar.advance(1)
     return data
 
 

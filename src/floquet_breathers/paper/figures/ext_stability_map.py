@@ -24,10 +24,12 @@ from typing import Any
 import numpy as np
 
 from floquet_breathers.continuation import ContinuationOptions
+from floquet_breathers.continuation.point_progress import point_progress
 from floquet_breathers.continuation.two_parameter import continue_event
 from floquet_breathers.orbits import BreatherProblem
 from floquet_breathers.paper.registry import FigureSpec
 from floquet_breathers.plotting.style import styled
+from floquet_breathers.progress import Progress, task
 from floquet_breathers.sweeps.stability_map import (
     StabilityMapSpec,
     event_curves,
@@ -53,15 +55,18 @@ def map_spec(family: str, quick: bool) -> StabilityMapSpec:
                             ContinuationOptions(step=step, event_scope="changes"))
 
 
-def compute(quick: bool, work_dir: str | Path | None = None) -> dict[str, Any]:
-    """Both maps (rows kept in ``work_dir``) and the continued Krein-collision curve."""
+def compute(quick: bool, work_dir: str | Path | None = None,
+            progress: Progress | None = None) -> dict[str, Any]:
+    """Both maps (rows kept in ``work_dir``) and the continued Krein-collision curve;
+    ``progress`` counts each map's rows."""
     out: dict[str, Any] = {}
     for family in FAMILIES:
         where = (nullcontext(str(Path(work_dir) / family)) if work_dir is not None
                  else tempfile.TemporaryDirectory(prefix="stability_map_"))
         with where as folder:
             smap, report = run_stability_map(map_spec(family, quick), folder,
-                                             workers=0 if quick else None, progress=False)
+                                             workers=0 if quick else None,
+                                             progress=progress)
         if not report.ok:
             raise RuntimeError(f"stability map ({family}) failed: {report.summary()}")
         out[f"{family}_codes"] = smap.codes
@@ -82,8 +87,10 @@ def compute(quick: bool, work_dir: str | Path | None = None) -> dict[str, Any]:
     from floquet_breathers.continuation import continue_in_parameter
 
     top = BreatherProblem.create(0.965, "1/2", "in", "st", d2=float(d2[-1]))
-    branch = continue_in_parameter(top, "wb", float(wb[-1]),
-                                   ContinuationOptions(step=step, event_scope="changes"))
+    with task(progress, None, "onset branch") as bar:
+        branch = continue_in_parameter(top, "wb", float(wb[-1]),
+                                       ContinuationOptions(step=step, event_scope="changes"),
+                                       progress=point_progress(bar))
     onset = [e for e in branch.events if e.type == "krein-collision"]
     if onset:
         curve = continue_event(branch, onset[0], "d2", values=list(d2[::-1][1:]))

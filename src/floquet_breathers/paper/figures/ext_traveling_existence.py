@@ -35,10 +35,12 @@ from floquet_breathers.continuation import (
     continue_in_parameter,
     solve_traveling,
 )
+from floquet_breathers.continuation.point_progress import point_progress
 from floquet_breathers.model.params import PAPER_D2, PAPER_KAPPA
 from floquet_breathers.orbits import ShootingOptions
 from floquet_breathers.paper.figures._traveling_data import case_orbit, case_problem
 from floquet_breathers.paper.registry import FigureSpec
+from floquet_breathers.progress import Progress, task
 from floquet_breathers.stability import STABILITY_CLASSES, floquet_spectrum
 
 KAPPA_LEGS = ("free", "surf_min", "surf_max", "time")
@@ -109,22 +111,34 @@ def _time_max_start(quick: bool):
     return search.orbit if search.converged else None
 
 
-def compute(quick: bool) -> dict[str, Any]:
+def compute(quick: bool, progress: Progress | None = None) -> dict[str, Any]:
+    """Every leg's branch; ``progress`` counts the legs and each leg's points."""
     data: dict[str, Any] = {"paper_kappa": PAPER_KAPPA, "paper_d2": PAPER_D2, "quick": quick}
-    for name in KAPPA_LEGS:
-        orbit = case_orbit(name, quick)
-        branch = continue_in_parameter(orbit.problem, "kappa", PAPER_KAPPA, _options(quick),
-                                       seed=orbit)
-        data.update(_leg_fields(f"kappa_{name}", branch, "down"))
-    for name in D2_LEGS if not quick else ():  # the legs in d2: full runs only
-        orbit = _time_max_start(quick) if name == "time_max" else case_orbit(name, quick)
-        if orbit is None:
-            data[f"d2_{name}_end_code"] = "failed"
-            continue
-        branch = continue_both_ways(orbit.problem, 0.0, D2_STOP, "d2", _options(quick),
-                                    seed=orbit)
-        data.update(_leg_fields(f"d2_{name}", branch, "up"))
-        data[f"d2_{name}_down_code"] = branch.end("down").code if branch.end("down") else ""
+    d2_legs = D2_LEGS if not quick else ()  # the legs in d2: full runs only
+    with task(progress, len(KAPPA_LEGS) + len(d2_legs), "legs") as legs:
+        for name in KAPPA_LEGS:
+            legs.relabel(f"leg kappa {name}")
+            orbit = case_orbit(name, quick)
+            with task(legs, None, "points") as points:
+                branch = continue_in_parameter(orbit.problem, "kappa", PAPER_KAPPA,
+                                               _options(quick), seed=orbit,
+                                               progress=point_progress(points))
+            data.update(_leg_fields(f"kappa_{name}", branch, "down"))
+            legs.advance(1)
+        for name in d2_legs:
+            legs.relabel(f"leg d2 {name}")
+            orbit = _time_max_start(quick) if name == "time_max" else case_orbit(name, quick)
+            if orbit is None:
+                data[f"d2_{name}_end_code"] = "failed"
+                legs.advance(1)
+                continue
+            with task(legs, None, "points") as points:
+                branch = continue_both_ways(orbit.problem, 0.0, D2_STOP, "d2", _options(quick),
+                                            seed=orbit, progress=point_progress(points))
+            data.update(_leg_fields(f"d2_{name}", branch, "up"))
+            data[f"d2_{name}_down_code"] = (branch.end("down").code if branch.end("down")
+                                            else "")
+            legs.advance(1)
     return data
 
 

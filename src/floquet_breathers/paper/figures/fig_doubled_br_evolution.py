@@ -20,10 +20,11 @@ from floquet_breathers.paper.figures.fig_floquetbr_evolution import (
 )
 from floquet_breathers.paper.registry import FigureSpec
 from floquet_breathers.plotting.style import styled
+from floquet_breathers.progress import Progress
 
 
-def compute(quick: bool) -> dict[str, Any]:
-    return branch_data(evolution_branches("1/2", quick), "1/2")
+def compute(quick: bool, progress: Progress | None = None) -> dict[str, Any]:
+    return branch_data(evolution_branches("1/2", quick, progress), "1/2")
 
 
 @styled

@@ -18,21 +18,32 @@ from typing import Any
 import numpy as np
 
 from floquet_breathers.continuation import Branch, ContinuationOptions, continue_both_ways
+from floquet_breathers.continuation.point_progress import point_progress
 from floquet_breathers.orbits import BreatherProblem
 from floquet_breathers.paper.registry import FigureSpec
 from floquet_breathers.plotting.style import styled
+from floquet_breathers.progress import Progress, task
 from floquet_breathers.stability import floquet_spectrum
 
 WB_SEED, WB_MIN, WB_MAX = 0.98, 0.955, 1.03
 FAMILY_NAMES = {"in": "in phase", "quad": "in quadrature"}
 
 
-def evolution_branches(ratio: str, quick: bool) -> dict[str, Branch]:
-    """The in-phase and in-quadrature ST branches of ``ratio`` (paper parameters, N = 16)."""
+def evolution_branches(ratio: str, quick: bool, progress: Progress | None = None
+                       ) -> dict[str, Branch]:
+    """The in-phase and in-quadrature ST branches of ``ratio`` (paper parameters, N = 16);
+    ``progress`` counts the families and each branch's points."""
     options = ContinuationOptions(step=0.005 if quick else 0.0025)
-    return {fam: continue_both_ways(BreatherProblem.create(WB_SEED, ratio, fam, "st"),
-                                    WB_MIN, WB_MAX, options=options)
-            for fam in ("in", "quad")}
+    branches = {}
+    with task(progress, 2, "families") as families:
+        for fam in ("in", "quad"):
+            families.relabel(f"family {fam}")
+            with task(families, None, "points") as points:
+                branches[fam] = continue_both_ways(
+                    BreatherProblem.create(WB_SEED, ratio, fam, "st"), WB_MIN, WB_MAX,
+                    options=options, progress=point_progress(points))
+            families.advance(1)
+    return branches
 
 
 def lattice_max_abs(branch: Branch) -> np.ndarray:
@@ -116,8 +127,8 @@ def plot_evolution(data: dict[str, Any]):
     return fig
 
 
-def compute(quick: bool) -> dict[str, Any]:
-    return branch_data(evolution_branches("1", quick), "1")
+def compute(quick: bool, progress: Progress | None = None) -> dict[str, Any]:
+    return branch_data(evolution_branches("1", quick, progress), "1")
 
 
 @styled

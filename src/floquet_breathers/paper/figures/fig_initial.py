@@ -16,18 +16,19 @@ import numpy as np
 from floquet_breathers.model.params import linear_lattice
 from floquet_breathers.paper.registry import FigureSpec
 from floquet_breathers.plotting.style import new_figure, panel_letters, styled
+from floquet_breathers.progress import Progress
 from floquet_breathers.thermal import ThermalSetup
 from floquet_breathers.thermal.dispersion import dispersion_experiment
 
 MAX_ROWS = 800
 
 
-def compute(quick: bool) -> dict[str, Any]:
+def compute(quick: bool, progress: Progress | None = None) -> dict[str, Any]:
     params = linear_lattice(128, kappa=0.0052, delta=0.075, Omega=0.02, h=0.5)
     setup = (ThermalSetup(t_therm=500, t_record=3200, sample_dt=0.5, dt=0.2) if quick
              else ThermalSetup(t_therm=5000, t_record=5000, sample_dt=0.5, dt=0.2))
     ex = dispersion_experiment(params, setup, init="random-positions", amplitude=0.5, seed=0,
-                               theory="first-order")
+                               theory="first-order", progress=progress)
     stride = max(1, ex.run.times.size // MAX_ROWS)
     data = ex.figure_data()
     data["e_times"] = ex.run.times[::stride]

@@ -38,6 +38,7 @@ from floquet_breathers.paper.figures._breather_data import (
 )
 from floquet_breathers.paper.registry import FigureSpec
 from floquet_breathers.plotting.style import panel_letters, styled
+from floquet_breathers.progress import Progress
 from floquet_breathers.thermal import ThermalSetup
 
 RATIO = "35"
@@ -57,7 +58,7 @@ def far_alternation(u0: np.ndarray, coded: np.ndarray) -> float:
     return float(np.mean(u0[pairs] * np.roll(u0, -1)[pairs] < 0)) if pairs.any() else 0.0
 
 
-def compute(quick: bool) -> dict[str, Any]:
+def compute(quick: bool, progress: Progress | None = None) -> dict[str, Any]:
     breather = paper_breather(RATIO)
     spectrum = breather_spectrum(breather)
     params = breather.params
@@ -70,7 +71,7 @@ def compute(quick: bool) -> dict[str, Any]:
     setup = ThermalSetup(t_therm=100.0 if quick else 1000.0,
                          t_record=record_length(periods, breather.period, 0.5),
                          sample_dt=0.5, dt=0.05)
-    run = noisy_run(breather, setup)
+    run = noisy_run(breather, setup, progress=progress)
     n = run.record_samples()
     noisy_w, noisy_power = windowed_spectrum(run.u[:n], setup.sample_dt, run.params, W_RANGE)
     top = math.sqrt(params.omega0**2 + 4 * params.kappa)

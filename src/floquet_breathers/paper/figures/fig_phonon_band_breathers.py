@@ -26,6 +26,7 @@ import numpy as np
 from floquet_breathers.continuation import ContinuationOptions
 from floquet_breathers.paper.registry import FigureSpec
 from floquet_breathers.plotting.style import styled
+from floquet_breathers.progress import Progress
 from floquet_breathers.sweeps import PanoramaSpec, run_panorama
 
 
@@ -35,14 +36,15 @@ def spec(quick: bool) -> PanoramaSpec:
                                                     event_scope="changes"))
 
 
-def compute(quick: bool, work_dir: str | Path | None = None) -> dict[str, Any]:
+def compute(quick: bool, work_dir: str | Path | None = None,
+            progress: Progress | None = None) -> dict[str, Any]:
     """The panorama's points; its branch files go to ``work_dir`` (kept: a rerun skips the
-    finished branches) or to a temporary folder."""
+    finished branches) or to a temporary folder; ``progress`` counts the branches."""
     where = (nullcontext(str(work_dir)) if work_dir is not None
              else tempfile.TemporaryDirectory(prefix="panorama_"))
     with where as folder:
         panorama, report = run_panorama(spec(quick), folder, workers=0 if quick else None,
-                                        progress=False)
+                                        progress=progress)
     if not report.ok:
         raise RuntimeError("panorama jobs failed: " + report.summary())
     s = panorama.spec
