@@ -142,52 +142,41 @@ def test_bar_shows_label_count_and_nesting():
 
 
 # -- the commands ---------------------------------------------------------------------------
-SIMULATE = ["simulate", "--N", "8", "--t-final", "20", "--dt", "0.05"]
-
-
-@pytest.mark.parametrize("extra", [["--no-progress"], ["--quiet"], ["--json"]])
-def test_simulate_silent_with_flags(extra):
-    code, text = in_terminal(SIMULATE + extra)
-    assert code == 0
-    assert "integrating" not in text
-
-
-def test_simulate_bar_in_terminal_not_in_pipe():
-    code, text = in_terminal(SIMULATE)
-    assert code == 0 and "integrating" in text and "/20" in text
-    code, err = off_terminal(SIMULATE)
-    assert code == 0 and "integrating" not in err
-
-
-def test_thermalize_bar_names_the_phases():
-    argv = ["thermalize", "--N", "8", "--t-therm", "10", "--t-record", "20", "--sample-dt",
-            "0.5", "--dt", "0.25"]
+def bar_only_in_terminal(argv: list[str], shown: list[str],
+                         off_flags: tuple[str, ...] = ("--no-progress", "--quiet")) -> str:
+    """Run ``argv`` in a terminal (every text of ``shown`` must appear), off a terminal and
+    in a terminal with each of ``off_flags`` (none may appear); the terminal's text."""
     code, text = in_terminal(argv)
-    assert code == 0
-    assert "thermalization" in text and "integrating" in text and "/2" in text
+    assert code == 0 and all(s in text for s in shown), text
     code, err = off_terminal(argv)
-    assert code == 0 and "integrating" not in err and "thermalization" not in err
-    code, text = in_terminal(argv + ["--quiet"])
-    assert code == 0 and "integrating" not in text
+    assert code == 0 and not any(s in err for s in shown), err
+    for flag in off_flags:
+        code, quiet = in_terminal([*argv, flag])
+        assert code == 0 and not any(s in quiet for s in shown), (flag, quiet)
+    return text
 
 
-def test_breather_bar_names_its_steps():
-    argv = ["breather", "--N", "8"]
-    code, text = in_terminal(argv)
-    assert code == 0 and "breather: Newton" in text and "Floquet spectrum" in text
-    code, text = in_terminal(argv + ["--no-progress"])
-    assert code == 0 and "breather:" not in text
+def test_simulate_counts_samples():
+    bar_only_in_terminal(["simulate", "--N", "8", "--t-final", "20", "--dt", "0.05"],
+                         ["integrating", "/20"], ("--no-progress", "--quiet", "--json"))
+
+
+def test_thermalize_names_the_phases():
+    bar_only_in_terminal(["thermalize", "--N", "8", "--t-therm", "10", "--t-record", "20",
+                          "--sample-dt", "0.5", "--dt", "0.25"],
+                         ["thermalization", "integrating", "/2"])
+
+
+def test_breather_names_its_steps():
+    bar_only_in_terminal(["breather", "--N", "8"], ["breather: Newton", "Floquet spectrum"],
+                         ("--no-progress",))
 
 
 def test_continue_counts_and_notes_points_only_on_a_terminal():
-    argv = ["continue", "--N", "8", "--wb-stop", "0.97", "--step", "0.005", "--no-spectrum"]
-    code, text = in_terminal(argv)
-    assert code == 0
-    assert "continue in wb" in text and "wb = 0.98: " in text and "Newton updates" in text
-    code, err = off_terminal(argv)
-    assert code == 0 and "continue in wb" not in err and "Newton updates" not in err
-    code, text = in_terminal(argv + ["--json"])
-    assert code == 0 and "Newton updates" not in text
+    bar_only_in_terminal(["continue", "--N", "8", "--wb-stop", "0.97", "--step", "0.005",
+                          "--no-spectrum"],
+                         ["continue in wb", "wb = 0.98: ", "Newton updates"],
+                         ("--json",))
 
 
 # -- the sweeps and reproduce --------------------------------------------------------------
