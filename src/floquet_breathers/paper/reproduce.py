@@ -32,7 +32,7 @@ from floquet_breathers.paper.datafile import (
 )
 from floquet_breathers.paper.registry import FigureSpec, registered_specs
 from floquet_breathers.paper.report import write_report
-from floquet_breathers.progress import NO_PROGRESS, Progress, as_progress, task
+from floquet_breathers.progress import NO_PROGRESS, Progress, task
 
 
 @dataclass(frozen=True)
@@ -126,7 +126,7 @@ def reproduce(out_dir: str | Path, quick: bool = True, only: list[str] | None = 
     specs = select_specs(only)
     out_dir.mkdir(parents=True, exist_ok=True)
     outcomes = []
-    with task(as_progress(progress), len(specs), "reproduce") as bar:
+    with task(progress, len(specs), "reproduce") as bar:
         for spec in specs.values():
             bar.relabel(f"reproduce {spec.label}")
             start = time.perf_counter()

@@ -31,7 +31,7 @@ from floquet_breathers.integrators.lattice_model import sampled_local_energies
 from floquet_breathers.io import ResultFileError, read_result, write_result
 from floquet_breathers.io.hdf5 import StoredRows, iterate_rows
 from floquet_breathers.model.params import LatticeParams
-from floquet_breathers.progress import Progress, as_progress, task
+from floquet_breathers.progress import Progress, task
 from floquet_breathers.spectral.xtdft import (
     DispersionMap,
     XtdftAccumulator,
@@ -578,8 +578,8 @@ def run_phases(params: LatticeParams, u0: np.ndarray, p0: np.ndarray, setup: The
     resumed_in_record = resume is not None and resume[0] == "record"
     run_therm = therm is not None and not resumed_in_record
     # one task over the phases, each phase's samples counted inside it
-    with task(as_progress(progress), 1 + run_therm, "thermalization" if run_therm
-              else "record") as bar:
+    with task(progress, 2 if run_therm else 1,
+              "thermalization" if run_therm else "record") as bar:
         first = None
         start_u, start_p = u0, p0
         if run_therm:
