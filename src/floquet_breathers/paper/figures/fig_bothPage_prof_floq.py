@@ -26,6 +26,7 @@ from floquet_breathers.paper.figures._breather_data import (
 )
 from floquet_breathers.paper.registry import FigureSpec
 from floquet_breathers.plotting.style import panel_letters, styled
+from floquet_breathers.progress import Progress, task
 
 RATIO = "10"
 MODES = {"in_": ("page-in", +1, "unstable"), "anti_": ("page-anti", -1, "stable")}
@@ -39,17 +40,21 @@ def bond_symmetry_defect(u0: np.ndarray, first: int, sign: int) -> float:
     return float(np.max(np.abs(u0[(first - k) % n] - sign * u0[(first + 1 + k) % n])))
 
 
-def compute(quick: bool) -> dict[str, Any]:
+def compute(quick: bool, progress: Progress | None = None) -> dict[str, Any]:
+    """Both modes' breathers and spectra; ``progress`` counts the modes."""
     data: dict[str, Any] = {}
-    for prefix, (mode, sign, claim) in MODES.items():
-        breather = paper_breather(RATIO, mode=mode)
-        spectrum = breather_spectrum(breather)
-        first = int(breather.problem.sites[0])
-        data.update(breather_fields(breather, prefix))
-        data.update(spectrum_fields(spectrum, prefix))
-        data.update({f"{prefix}paper_claim": claim,
-                     f"{prefix}bond_defect": bond_symmetry_defect(breather.u0, first, sign),
-                     f"{prefix}first_site": first})
+    with task(progress, len(MODES), "modes") as modes:
+        for prefix, (mode, sign, claim) in MODES.items():
+            modes.relabel(f"mode {mode}")
+            breather = paper_breather(RATIO, mode=mode)
+            spectrum = breather_spectrum(breather)
+            first = int(breather.problem.sites[0])
+            data.update(breather_fields(breather, prefix))
+            data.update(spectrum_fields(spectrum, prefix))
+            data.update({f"{prefix}paper_claim": claim,
+                         f"{prefix}bond_defect": bond_symmetry_defect(breather.u0, first, sign),
+                         f"{prefix}first_site": first})
+            modes.advance(1)
     return flat(data)
 
 
