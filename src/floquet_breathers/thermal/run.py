@@ -575,14 +575,14 @@ def run_phases(params: LatticeParams, u0: np.ndarray, p0: np.ndarray, setup: The
     thermalization ended early (a blow-up: its status says so).
     """
     therm, record = thermal_phases(setup)
-    resumed_in_record = resume is not None and resume[0] == "record"
-    run_therm = therm is not None and not resumed_in_record
+    in_therm = resume is None or resume[0] == "therm"
+    run_therm = therm is not None and in_therm
     # one task over the phases, each phase's samples counted inside it
     with task(progress, 2 if run_therm else 1,
               "thermalization" if run_therm else "record") as bar:
         first = None
         start_u, start_p = u0, p0
-        if run_therm:
+        if therm is not None and in_therm:
             first = integrate_stream(params, u0, p0, therm.t_end, therm.dt, therm_sink,
                                      scheme=setup.scheme, sample_every=therm.every,
                                      progress=bar,
@@ -595,7 +595,8 @@ def run_phases(params: LatticeParams, u0: np.ndarray, p0: np.ndarray, setup: The
         second = integrate_stream(params, start_u, start_p, record.t_end, record.dt,
                                   record_sink, scheme=setup.scheme, sample_every=record.every,
                                   t0=record.t0, progress=bar,
-                                  resume=resume[1] if resumed_in_record else None)
+                                  resume=resume[1] if resume is not None and
+                                  resume[0] == "record" else None)
         bar.advance(1)
     return first, second
 
