@@ -198,6 +198,16 @@ def test_sweep_counts_jobs_and_notes_failures(tmp_path):
     assert recorder.balanced()
 
 
+def test_panorama_counts_its_branches(tmp_path):
+    argv = ["panorama", "--mb", "10", "--mm", "10", "--family", "in", "--wb-seed", "0.98",
+            "--wb-min", "0.975", "--wb-max", "0.985", "--step", "0.005", "--workers", "0",
+            "--out"]
+    code, text = in_terminal([*argv, str(tmp_path / "tty")])
+    assert code == 0 and "sweep" in text and "0/1" in text
+    code, err = off_terminal([*argv, str(tmp_path / "pipe")])
+    assert code == 0 and "sweep" not in err
+
+
 def _steps_compute(quick: bool, progress=None) -> dict:
     with task(progress, 3, "panels") as panels:
         for _ in range(3):
@@ -225,6 +235,9 @@ def two_figures(monkeypatch):
     specs = {"fig_steps": FigureSpec("fig_steps", "steps", _steps_compute, _plot),
              "fig_plain": FigureSpec("fig_plain", "plain", _plain_compute, _plot)}
     monkeypatch.setattr(rep, "registered_specs", lambda: specs)
+    # drawing and the report are not under test here (tests/test_reproduce.py)
+    monkeypatch.setattr(rep, "write_report", lambda *args: None)
+    monkeypatch.setattr(rep, "save_figure_files", lambda *args: None)
     return rep
 
 

@@ -63,10 +63,9 @@ def compute(quick: bool, work_dir: str | Path | None = None,
     for family in FAMILIES:
         where = (nullcontext(str(Path(work_dir) / family)) if work_dir is not None
                  else tempfile.TemporaryDirectory(prefix="stability_map_"))
-        with where as folder:
+        with where as folder, task(progress, None, f"map {family}") as rows:
             smap, report = run_stability_map(map_spec(family, quick), folder,
-                                             workers=0 if quick else None,
-                                             progress=progress)
+                                             workers=0 if quick else None, progress=rows)
         if not report.ok:
             raise RuntimeError(f"stability map ({family}) failed: {report.summary()}")
         out[f"{family}_codes"] = smap.codes
