@@ -172,6 +172,14 @@ def test_breather_names_its_steps():
                          ("--no-progress",))
 
 
+@pytest.mark.slow  # three traveling solves (about 4 s each)
+def test_traveling_names_its_steps():
+    bar_only_in_terminal(["traveling", "--N", "32", "--kappa", "0.1", "--d2", "0", "--h",
+                          "2pi/32", "--step", "1", "--mb", "9", "--mm", "0", "--TF",
+                          "57.84785"],
+                         ["traveling: search", "spectrum of S_s M"], ("--no-progress",))
+
+
 def test_continue_counts_and_notes_points_only_on_a_terminal():
     bar_only_in_terminal(["continue", "--N", "8", "--wb-stop", "0.97", "--step", "0.005",
                           "--no-spectrum"],
