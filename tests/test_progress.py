@@ -141,6 +141,24 @@ def test_bar_shows_label_count_and_nesting():
     assert "a finished point" in text
 
 
+def test_integrate_counts_every_sample_once():
+    from floquet_breathers.integrators import integrate
+    from floquet_breathers.model.params import LatticeParams
+
+    params = LatticeParams(N=8)
+    u0 = np.linspace(-0.1, 0.1, 8)
+    recorder = Recorder()
+    run = integrate(params, u0, np.zeros(8), t_final=10.0, dt=0.05, sample_every=2,
+                    progress=recorder)
+    samples = run.times.size - 1
+    assert recorder.calls[0] == ("start", samples, "integrating")
+    assert sum(c[1] for c in recorder.calls if c[0] == "advance") == samples
+    assert len([c for c in recorder.calls if c[0] == "advance"]) > 10  # steps, not one jump
+    assert recorder.balanced()
+    plain = integrate(params, u0, np.zeros(8), t_final=10.0, dt=0.05, sample_every=2)
+    assert np.array_equal(plain.u, run.u)  # progress changes no number
+
+
 # -- the commands ---------------------------------------------------------------------------
 def bar_only_in_terminal(argv: list[str], shown: list[str],
                          off_flags: tuple[str, ...] = ("--no-progress", "--quiet")) -> str:
