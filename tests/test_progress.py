@@ -9,10 +9,13 @@ text that reached the terminal is read back from the master side.  The runs are 
 from __future__ import annotations
 
 import contextlib
+import fcntl
 import io
 import os
 import pty
+import struct
 import sys
+import termios
 import threading
 
 import numpy as np
@@ -125,6 +128,23 @@ def test_terminal_progress_only_on_a_terminal():
         assert isinstance(terminal_progress(True, tty), BarProgress)
         assert terminal_progress(False, tty) is NO_PROGRESS
     os.close(master)
+
+
+@pytest.mark.parametrize("size", [None, (30, 100)])
+def test_bar_on_a_terminal_with_and_without_a_size(size):
+    master, slave = pty.openpty()
+    if size is not None:  # rows, columns (a terminal window); a bare pty reports 0 x 0
+        fcntl.ioctl(slave, termios.TIOCSWINSZ, struct.pack("HHHH", *size, 0, 0))
+    with open(slave, "w", buffering=1, closefd=True) as tty:
+        bar = terminal_progress(True, tty)
+        with task(bar, 4, "sized bar") as p:
+            p.advance(1)
+        tty.write("end\n")
+    text = b""
+    while b"end" not in text:
+        text += os.read(master, 65536)
+    os.close(master)
+    assert b"sized bar" in text and b"0/4" in text
 
 
 def test_bar_shows_label_count_and_nesting():

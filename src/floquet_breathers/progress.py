@@ -87,10 +87,9 @@ class BarProgress:
     def start(self, total: int | None, label: str) -> None:
         from tqdm import tqdm
 
-        columns, lines = _size(self.stream)
         self._bars.append(tqdm(total=total, desc=label, file=self.stream, leave=False,
-                               position=len(self._bars), mininterval=0.2, ncols=columns,
-                               nrows=lines))
+                               position=len(self._bars), mininterval=0.2,
+                               **_size(self.stream)))
 
     def advance(self, n: int = 1) -> None:
         if self._bars:
@@ -117,15 +116,17 @@ class BarProgress:
         return tqdm.external_write_mode(file=self.stream)
 
 
-def _size(stream: TextIO) -> tuple[int | None, int | None]:
-    """The terminal's (columns, lines), 80 x 24 for a terminal of no size (a bare
-    pseudo-terminal, on which tqdm would draw nothing); (None, None), tqdm decides, for
-    other streams."""
+def _size(stream: TextIO) -> dict[str, Any]:
+    """tqdm's size settings for ``stream``: follow the terminal's width as it changes, or
+    80 x 24 for a terminal that reports no size (a bare pseudo-terminal, on which tqdm
+    would draw nothing); nothing for other streams (tqdm decides)."""
     try:
         size = os.get_terminal_size(stream.fileno())
     except (AttributeError, OSError, ValueError, io.UnsupportedOperation):
-        return None, None
-    return size.columns if size.columns > 0 else 80, size.lines if size.lines > 0 else 24
+        return {}
+    if size.columns > 0 and size.lines > 0:
+        return {"dynamic_ncols": True}
+    return {"ncols": 80, "nrows": 24}
 
 
 def as_progress(progress: Progress | bool | None) -> Progress:
