@@ -147,6 +147,19 @@ def test_bar_on_a_terminal_with_and_without_a_size(size):
     assert b"sized bar" in text and b"0/4" in text
 
 
+def test_outer_bars_redrawn_as_the_inner_one_advances():
+    out = io.StringIO()
+    bar = BarProgress(out, tick_seconds=0)  # every advance redraws the outer bars too
+    bar.start(3, "outer")
+    bar.start(None, "inner")
+    before = out.getvalue()
+    bar.advance(1)
+    redrawn = out.getvalue()[len(before):]
+    assert "outer" in redrawn and "inner" in redrawn
+    bar.close()
+    bar.close()
+
+
 def test_bar_shows_label_count_and_nesting():
     out = io.StringIO()
     bar = BarProgress(out)

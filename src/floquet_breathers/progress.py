@@ -19,6 +19,7 @@ from __future__ import annotations
 import io
 import os
 import sys
+import time
 from collections.abc import Iterator
 from contextlib import contextmanager, nullcontext
 from typing import Any, Protocol, TextIO, runtime_checkable
@@ -73,12 +74,17 @@ class BarProgress:
 
     Each bar shows its label, ``i/n`` (or a count when the total is unknown), the
     elapsed time and, with a total, an estimate of the time left.  Bars are removed when
-    their task closes; notes print above them.
+    their task closes; notes print above them.  A bar redraws when its own task advances;
+    the outer bars are redrawn with it at most every ``tick_seconds`` (:meth:`tick`), so
+    their elapsed times stay live while an inner task moves.  No thread is used (sweeps
+    fork worker processes while bars are open).
     """
 
-    def __init__(self, stream: TextIO | None = None) -> None:
+    def __init__(self, stream: TextIO | None = None, tick_seconds: float = 1.0) -> None:
         self._stream = stream
         self._bars: list[Any] = []
+        self._tick_seconds = tick_seconds
+        self._ticked = time.monotonic()
 
     @property
     def stream(self) -> TextIO:
@@ -94,6 +100,8 @@ class BarProgress:
     def advance(self, n: int = 1) -> None:
         if self._bars:
             self._bars[-1].update(n)
+            if len(self._bars) > 1 and time.monotonic() - self._ticked >= self._tick_seconds:
+                self.tick()
 
     def relabel(self, label: str) -> None:
         if self._bars:
@@ -107,6 +115,12 @@ class BarProgress:
     def close(self) -> None:
         if self._bars:
             self._bars.pop().close()
+
+    def tick(self) -> None:
+        """Redraw every open bar (their elapsed times)."""
+        self._ticked = time.monotonic()
+        for bar in self._bars:
+            bar.refresh()
 
     def paused(self) -> Any:
         """A context in which other output (stdout) may be printed: the bars are cleared
