@@ -41,7 +41,7 @@ SOURCE = Path(__file__).resolve().parents[1] / "src" / PACKAGE
 #: Layers from the lowest; one entry is one rank (names sharing a rank may import each
 #: other).  The package root is above all of them (:data:`ROOT_RANK`).
 LAYERS: tuple[tuple[str, ...], ...] = (
-    ("_version", "_repr"),
+    ("_version", "_repr", "progress"),
     ("io",),
     ("model",),
     ("integrators",),

@@ -103,7 +103,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     out.add_argument("--save", action=_Renamed, nargs="?", help=argparse.SUPPRESS)
     out.add_argument("--table", action="store_true", help="print the table also with --plot")
     add_lock_arguments(parser)
-    add_quiet_arguments(parser, progress=False)
+    add_quiet_arguments(parser)
     parser.set_defaults(func="bands_cmd:run_bands")
 
 

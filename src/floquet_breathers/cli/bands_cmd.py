@@ -11,6 +11,7 @@ import numpy as np
 from floquet_breathers.cli.common import (
     CommandError,
     check_budget,
+    cli_progress,
     notify,
     parse_number,
     print_json,
@@ -18,6 +19,7 @@ from floquet_breathers.cli.common import (
 )
 from floquet_breathers.cli.dissipation_flags import damping_of
 from floquet_breathers.model.params import LatticeParams, ParameterError
+from floquet_breathers.progress import task
 from floquet_breathers.spectral.bands import first_order_bands
 from floquet_breathers.spectral.damped_tongues import DampedTongues, damped_tongues
 from floquet_breathers.spectral.hill import (
@@ -132,10 +134,11 @@ def run_bands(args: argparse.Namespace) -> int:
                                       omega0=args.omega0, branch=b) for b in branches}
     exact = None
     if args.theory in ("exact", "both"):
-        exact = floquet_bloch_bands(q, args.kappa, args.delta, args.Omega, args.h,
-                                    n_harmonics=args.harmonics, omega0=args.omega0,
-                                    phi=args.phi, epsilon=args.coupling_epsilon,
-                                    damping=gamma)
+        with task(cli_progress(args), None, "bands: exact Floquet-Bloch (Hill)"):
+            exact = floquet_bloch_bands(q, args.kappa, args.delta, args.Omega, args.h,
+                                        n_harmonics=args.harmonics, omega0=args.omega0,
+                                        phi=args.phi, epsilon=args.coupling_epsilon,
+                                        damping=gamma)
         require_finite("the exact bands", {"w": exact.quasi_frequencies,
                                            "weight": exact.visibility,
                                            "growth": exact.growth_rates},

@@ -107,7 +107,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                     "<stem>_spectrum.h5")
     add_output_flag(parser, o, "--plot", "profile and multipliers (PNG)")
     add_lock_arguments(parser)
-    add_quiet_arguments(parser, progress=False)
+    add_quiet_arguments(parser)
     parser.set_defaults(func="breather_cmd:run_breather")
 
 

@@ -41,6 +41,8 @@ import sys
 from collections.abc import Callable, Iterable
 from typing import Any
 
+from floquet_breathers.progress import Progress, terminal_progress
+
 
 # -- errors -----------------------------------------------------------------------------------
 class CommandError(Exception):
@@ -161,10 +163,12 @@ def add_quiet_arguments(parser: argparse.ArgumentParser, progress: bool = True) 
     ``--no-progress``; the same two spellings in every command."""
     group = parser.add_argument_group("messages")
     group.add_argument("--quiet", action="store_true",
-                       help="no notes and no progress on stderr (warnings and errors stay)")
+                       help="no notes and no progress on stderr (warnings and errors stay; "
+                            "default: notes shown)")
     if progress:
         group.add_argument("--no-progress", action="store_true",
-                           help="no progress bar / progress lines on stderr")
+                           help="no progress bar on stderr (default: a bar when stderr is a "
+                                "terminal, none in a pipe or file)")
 
 
 def show_progress(args: argparse.Namespace) -> bool:
@@ -173,6 +177,12 @@ def show_progress(args: argparse.Namespace) -> bool:
                 or getattr(args, "json", False))
 
 
+def cli_progress(args: argparse.Namespace) -> Progress:
+    """The command's :class:`~floquet_breathers.progress.Progress`: bars on stderr when
+    :func:`show_progress` and stderr is a terminal, nothing otherwise."""
+    return terminal_progress(show_progress(args), sys.stderr)
+
+
 __all__ = ["CommandError", "HelpFormatter", "NumericalTrouble", "Parser", "add_quiet_arguments",
-           "explicit_dests", "given", "notify", "resolve_command", "show_progress",
-           "shown_default", "shows_default", "warn"]
+           "cli_progress", "explicit_dests", "given", "notify", "resolve_command",
+           "show_progress", "shown_default", "shows_default", "warn"]

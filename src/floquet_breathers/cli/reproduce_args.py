@@ -44,7 +44,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--json", action="store_true", help="print the outcomes as one JSON "
                                                            "object")
     add_lock_arguments(parser)
-    add_quiet_arguments(parser, progress=False)
+    add_quiet_arguments(parser)
     parser.set_defaults(func="reproduce_cmd:run")
 
 

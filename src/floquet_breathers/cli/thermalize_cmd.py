@@ -8,11 +8,11 @@ import math
 from floquet_breathers.cli.common import (
     CommandError,
     check_seed_state,
+    cli_progress,
     given,
     params_from_args,
     print_json,
     require_finite,
-    show_progress,
 )
 from floquet_breathers.cli.dispersion_cmd import (
     check_thermal_run,
@@ -98,7 +98,7 @@ def run_thermalize(args: argparse.Namespace) -> int:
     seed = resumed.setup.noise_seed if resumed is not None else args.seed
     setup = setup_from_args(args, therm_sample_dt=args.therm_sample_dt,
                             **_bath_fields(args, seed))
-    progress = show_progress(args)
+    progress = cli_progress(args)
     core = None
     if resumed is not None:
         params = resumed.params

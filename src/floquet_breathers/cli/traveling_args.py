@@ -78,7 +78,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     add_output_flag(parser, o, "--out", "write the orbit (HDF5)")
     add_output_flag(parser, o, "--plot", "space-time, multipliers and resonant-line XTDFT (PNG)")
     add_lock_arguments(parser)
-    add_quiet_arguments(parser, progress=False)
+    add_quiet_arguments(parser)
     parser.set_defaults(func="traveling_cmd:run_traveling")
 
 

@@ -92,11 +92,6 @@ def check_parameter(name: str, problem: Problem | None = None) -> str:
                 "damping given per site cannot be continued as one gamma; give one damping "
                 "value for every site")
         return name
-    if name in DISSIPATIVE_FIELDS:
-        raise ContinuationError(
-            f"{name} is a parameter of damped or driven lattices; give the problem a damping "
-            "(gamma > 0) or a drive (A, omega_d) first, or continue in one of "
-            f"{', '.join(allowed)}")
     if isinstance(problem, TravelingProblem):
         if name in ("Omega", "omega_i", "wb"):
             raise ContinuationError(
@@ -106,6 +101,11 @@ def check_parameter(name: str, problem: Problem | None = None) -> str:
             raise ContinuationError(
                 "h cannot be continued on the ring: it must stay 2 pi j/N for the shift "
                 "symmetry; set another j in a new problem instead")
+    if name in DISSIPATIVE_FIELDS:
+        raise ContinuationError(
+            f"{name} is a parameter of damped or driven lattices; give the problem a damping "
+            "(gamma > 0) or a drive (A, omega_d) first, or continue in one of "
+            f"{', '.join(allowed)}")
     if name == "Omega":
         raise ContinuationError(
             "Omega cannot be continued on its own: it is set by wb and the ratio "
