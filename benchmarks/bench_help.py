@@ -7,6 +7,8 @@ Also the interpreter's start plus ``import numpy`` and plus the kernels
 arguments were parsed ahead of the numerics.  CPU time (user + system of the child,
 ``os.wait4``), best of ``--repeat``, so a loaded machine changes the ratios little.
 
+Target: every ``--help`` under 1 s (here its CPU time).
+
 Run: ``.venv/bin/python benchmarks/bench_help.py [--json] [--repeat R]`` (about a minute).
 """
 
@@ -18,7 +20,14 @@ import os
 import subprocess
 import sys
 
+from record import add_record_arguments, row, write_record
+
 from floquet_breathers.cli.main import COMMAND_MODULES, command_name
+
+BARE = "baseline: python -c pass"
+NUMPY = "python -c 'import numpy'"
+#: CPU seconds every ``--help`` must stay under.
+TARGET_S = 1.0
 
 
 def cpu_seconds(argv: list[str]) -> float:
@@ -34,24 +43,54 @@ def best_of(repeat: int, argv: list[str]) -> float:
     return min(cpu_seconds(argv) for _ in range(repeat))
 
 
+def table_rows(figures: dict) -> list[dict[str, str]]:
+    """The speed-table rows: the top-level help and version, every command's help (the
+    slowest named), and the import of the kernels that help no longer pays."""
+    cpu, ratio = figures["cpu_s"], figures["ratio_to_bare_start"]
+    base = f"bare start (python -c pass): {1e3 * cpu[BARE]:.0f} ms"
+    commands = {k: v for k, v in cpu.items() if k.endswith(" --help") and k != "--help"}
+    slowest = max(commands, key=commands.get)
+    fastest = min(commands, key=commands.get)
+    helps = [cpu["--help"], *commands.values()]
+
+    def met(seconds: list[float]) -> str:
+        return f"< {TARGET_S:g} s: " + ("met" if max(seconds) < TARGET_S else "not met")
+
+    return [row("CPU time of floquet-breathers --help / --version",
+                f"{1e3 * cpu['--help']:.0f} ms / {1e3 * cpu['--version']:.0f} ms", base,
+                f"{ratio['--help']:.1f}x / {ratio['--version']:.1f}x", met([cpu["--help"]])),
+            row(f"CPU time of COMMAND --help, {len(commands)} commands",
+                f"{1e3 * commands[fastest]:.0f} to {1e3 * commands[slowest]:.0f} ms "
+                f"(slowest: {slowest.removesuffix(' --help')})", base,
+                f"{ratio[fastest]:.1f}x to {ratio[slowest]:.1f}x", met(helps)),
+            row("CPU time of import numpy / of the kernels (what --help paid before "
+                "parsing came first)",
+                f"{1e3 * cpu[NUMPY]:.0f} ms / {1e3 * cpu['import the kernels']:.0f} ms", base,
+                f"{ratio[NUMPY]:.1f}x / {ratio['import the kernels']:.1f}x", "")]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--repeat", type=int, default=5)
+    add_record_arguments(parser)
     args = parser.parse_args()
+    load_before = os.getloadavg()[0]
     python = [sys.executable]
     cli = [*python, "-m", "floquet_breathers.cli.main"]
-    runs = {"baseline: python -c pass": [*python, "-c", "pass"],
-            "python -c 'import numpy'": [*python, "-c", "import numpy"],
+    runs = {BARE: [*python, "-c", "pass"],
+            NUMPY: [*python, "-c", "import numpy"],
             "import the kernels": [*python, "-c", "import floquet_breathers.integrators"],
             "--version": [*cli, "--version"], "--help": [*cli, "--help"]}
     runs.update({f"{command_name(m)} --help": [*cli, command_name(m), "--help"]
                  for m in COMMAND_MODULES})
     seconds = {name: best_of(args.repeat, argv) for name, argv in runs.items()}
-    base = max(seconds["baseline: python -c pass"], 1e-3)
+    base = max(seconds[BARE], 1e-3)
     ratios = {name: value / base for name, value in seconds.items()}
+    figures = {"cpu_s": seconds, "ratio_to_bare_start": ratios}
+    write_record("help", figures, table_rows, args, load_before)
     if args.json:
-        print(json.dumps({"cpu_s": seconds, "ratio_to_bare_start": ratios}, indent=2))
+        print(json.dumps(figures, indent=2))
         return
     print(f"{'run':32s} {'CPU s':>8s} {'x bare start':>13s}")
     for name in runs:
