@@ -25,6 +25,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
 import time
 from pathlib import Path
@@ -39,6 +40,7 @@ from auto_helpers import (  # noqa: E402
     auto_missing,
     continue_in_frequency,
 )
+from record import add_record_arguments, row, write_record  # noqa: E402
 
 from floquet_breathers.model.params import LatticeParams  # noqa: E402
 from floquet_breathers.orbits.damped_seeds import (  # noqa: E402
@@ -92,10 +94,25 @@ def package_per_point(params: LatticeParams, start: tuple[float, float],
     return {"package_points": len(omegas), "package_per_point_s": seconds / len(omegas)}
 
 
+def table_rows(figures: dict) -> list[dict[str, str]]:
+    """The speed-table row: CPU per point of the package against AUTO-07p's."""
+    return [row(f"CPU per point of a dissipative branch (damped driven oscillator, gamma = "
+                f"{GAMMA}, A = {AMPLITUDE}, omega_d {START} to {END}): Newton shooting + "
+                "Floquet spectrum, natural continuation on AUTO's frequencies",
+                f"{1e3 * figures['package_per_point_s']:.3g} ms "
+                f"({figures['package_points']} points)",
+                f"AUTO-07p collocation (60 x 4) with multipliers: "
+                f"{1e3 * figures['auto_per_point_s']:.3g} ms ({figures['auto_points']} "
+                f"points, + {figures['auto_fixed_s']:.2g} s fixed)",
+                f"{figures['ratio_package_to_auto']:.2g}x (package / AUTO)", "report the ratio")]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", action="store_true")
+    add_record_arguments(parser)
     args = parser.parse_args()
+    load_before = os.getloadavg()[0]
     missing = auto_missing()
     if missing is not None:
         print(f"skipped: {missing}")
@@ -106,17 +123,18 @@ def main() -> None:
     start = (first.u0, first.p0)
     # warm the package's compiled kernels outside the timing
     package_per_point(params, start, [START])
-    row = auto_per_point(params, start)
-    row.update(package_per_point(params, start, row.pop("low_branch")))
-    row["ratio_package_to_auto"] = row["package_per_point_s"] / row["auto_per_point_s"]
+    out = auto_per_point(params, start)
+    out.update(package_per_point(params, start, out.pop("low_branch")))
+    out["ratio_package_to_auto"] = out["package_per_point_s"] / out["auto_per_point_s"]
+    write_record("auto_ratio", out, table_rows, args, load_before)
     if args.json:
-        print(json.dumps(row, indent=2))
+        print(json.dumps(out, indent=2))
         return
-    print(f"AUTO-07p: {row['auto_points']} points, {1e3 * row['auto_per_point_s']:.3g} ms CPU "
-          f"per point (+ {row['auto_fixed_s']:.2g} s fixed: build, start)")
-    print(f"package:  {row['package_points']} points, "
-          f"{1e3 * row['package_per_point_s']:.3g} ms CPU per point (shooting + spectrum)")
-    print(f"ratio package / AUTO per point: {row['ratio_package_to_auto']:.3g}")
+    print(f"AUTO-07p: {out['auto_points']} points, {1e3 * out['auto_per_point_s']:.3g} ms CPU "
+          f"per point (+ {out['auto_fixed_s']:.2g} s fixed: build, start)")
+    print(f"package:  {out['package_points']} points, "
+          f"{1e3 * out['package_per_point_s']:.3g} ms CPU per point (shooting + spectrum)")
+    print(f"ratio package / AUTO per point: {out['ratio_package_to_auto']:.3g}")
 
 
 if __name__ == "__main__":

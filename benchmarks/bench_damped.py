@@ -5,9 +5,10 @@ lattice (modulated cantilever chain) at each N, for the Hamiltonian lattice (the
 baseline), the damped one (``gamma = 0.01``: the exact damping flow in every drift) and
 the damped, driven one (``+ A cos(omega_d t)`` in every kick) and the damped, chirped one
 (the drive's phase the integral of a swept ``omega(t)``, ``simulate --chirp``).  The
-machine may be loaded by other work, so the four are timed interleaved, several repeats
-each, and the median of the per-repeat ratios is reported (target: damped >= 0.9 of the
-Hamiltonian kernel).
+machine may be loaded by other work, so each call is timed in CPU time of this process
+(``time.process_time``; one kernel thread), the four are timed interleaved, several
+repeats each, and the median of the per-repeat ratios is reported (target: damped >= 0.9
+of the Hamiltonian kernel).
 
 Run: ``.venv/bin/python benchmarks/bench_damped.py [--json] [--repeats R]``
 (about half a minute).
@@ -41,11 +42,11 @@ def lattices(n: int) -> dict[str, LatticeParams]:
 
 
 def timed(params: LatticeParams, u0: np.ndarray, steps: int) -> float:
-    """Site-steps per second of one serial ``evolve`` call."""
-    start = time.perf_counter()
+    """Site-steps per CPU second of one serial ``evolve`` call."""
+    start = time.process_time()
     evolve(params, u0, np.zeros(params.N), 0.0, steps * 0.05, steps, scheme="leapfrog",
            threads=1)
-    return params.N * steps / (time.perf_counter() - start)
+    return params.N * steps / (time.process_time() - start)
 
 
 def measure(n: int, repeats: int) -> dict:
@@ -66,16 +67,21 @@ def measure(n: int, repeats: int) -> dict:
 
 
 def table_rows(rows: list[dict]) -> list[dict[str, str]]:
-    """The speed-table row: damped (and driven) kernel against the Hamiltonian one."""
+    """The speed-table row: the damped, damped and driven, and damped and chirped kernels
+    against the Hamiltonian one."""
     ns = " / ".join(str(r["N"]) for r in rows)
     damped = [r["damped_ratio"] for r in rows]
-    return [row(f"site-steps/s of the damped kernel (gamma = 0.01) / damped and driven, "
-                f"N={ns}, leapfrog, interleaved, median",
-                "damped " + " / ".join(f"{x:.2f}" for x in damped) + "; driven "
-                + " / ".join(f"{r['damped_driven_ratio']:.2f}" for r in rows),
+
+    def ratios(name: str) -> str:
+        return " / ".join(f"{r[f'{name}_ratio']:.2f}" for r in rows)
+
+    return [row(f"site-steps per CPU s of the damped kernel (gamma = 0.01) / damped and driven / "
+                f"+ chirp, N={ns}, leapfrog, interleaved, median",
+                f"damped {ratios('damped')}; driven {ratios('damped_driven')}; "
+                f"+ chirp {ratios('damped_chirped')}",
                 "the Hamiltonian kernel " + " / ".join(
                     f"{r['hamiltonian_site_steps_per_s']:.1e}" for r in rows),
-                " / ".join(f"{x:.2f}" for x in damped),
+                ratios("damped"),
                 "damped >= 0.9: " + ("met" if min(damped) >= 0.9 else "not met"))]
 
 

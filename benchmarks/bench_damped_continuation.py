@@ -21,9 +21,11 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import time
 
 import numpy as np
+from record import add_record_arguments, row, write_record
 
 from floquet_breathers.continuation import ContinuationOptions, continue_in_parameter
 from floquet_breathers.model.params import LatticeParams
@@ -53,27 +55,58 @@ def single_oscillator() -> tuple[BreatherProblem, tuple]:
     return problem, (np.array([low.u0, 0.0, 0.0]), np.array([low.p0, 0.0, 0.0]))
 
 
+def table_rows(figures: dict) -> list[dict[str, str]]:
+    """The speed-table rows: the single oscillator round its folds, and the dissipative
+    breather against the Hamiltonian branch of the same lattice."""
+    cases = figures["cases"]
+    base = cases["hamiltonian"]
+
+    def ours(case: dict) -> str:
+        events = ", ".join(case["events"]) or "no events"
+        return (f"{case['ms_per_point']:.0f} ms CPU ({case['points']} points, "
+                f"{case['newton_per_point']:.1f} Newton each; {events})")
+
+    hamiltonian = (f"Sievers-Takeno N=16 in wb 1.3 to 1.5, undamped: "
+                   f"{base['ms_per_point']:.0f} ms CPU ({base['points']} points)")
+    one = cases["N=1"]
+    return [row("per continuation point, damped driven phi4 oscillator (gamma = 0.05, "
+                "A = 0.1), omega_d 1.0 to 1.8 round both folds, arclength, events + spectrum",
+                ours(one), hamiltonian,
+                f"{one['ms_per_point'] / base['ms_per_point']:.2f}x", ""),
+            row("per continuation point, dissipative breather H, N=16 (kappa = 0.01), "
+                "omega_d 1.3 to 1.5, arclength, events + spectrum",
+                ours(cases["N=16"]), hamiltonian,
+                f"{figures['ratio_N16_to_hamiltonian']:.2f}x", "")]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", action="store_true", help="print one JSON object")
+    add_record_arguments(parser)
     args = parser.parse_args()
+    load_before = os.getloadavg()[0]
     lattice = LatticeParams(N=16, kappa=0.01, **HARD)
     single, seed = single_oscillator()
     breather = BreatherProblem.create(1.3, "1", mode="H", params=lattice.with_(
         drive_frequency=1.3, **DAMPED))
     hamiltonian = BreatherProblem.create(1.3, "1", mode="st", params=lattice)
-    continue_in_parameter(single, "drive_frequency", 1.1, OPTIONS, seed=seed)  # compile
+    # compile (or load from numba's cache) every case's kernels outside the timing
+    continue_in_parameter(single, "drive_frequency", 1.1, OPTIONS, seed=seed)
+    continue_in_parameter(breather, "drive_frequency", 1.35, OPTIONS)
+    continue_in_parameter(hamiltonian, "wb", 1.35, OPTIONS)
     rows = {"N=1": timed(single, "drive_frequency", 1.8, seed),
             "N=16": timed(breather, "drive_frequency", 1.5),
             "hamiltonian": timed(hamiltonian, "wb", 1.5)}
     ratio = rows["N=16"]["ms_per_point"] / rows["hamiltonian"]["ms_per_point"]
+    figures = {"cases": rows, "ratio_N16_to_hamiltonian": ratio}
+    write_record("damped_continuation", figures, table_rows, args, load_before)
     if args.json:
-        print(json.dumps({"cases": rows, "ratio_N16_to_hamiltonian": ratio}, indent=2))
+        print(json.dumps(figures, indent=2))
         return
-    for name, row in rows.items():
-        print(f"{name:12s} {row['points']:4d} points  {row['ms_per_point']:8.1f} ms CPU/point  "
-              f"{row['newton_per_point']:.2f} Newton/point  stop {row['stop']}  events "
-              f"{', '.join(row['events']) or '-'}")
+    for name, case in rows.items():
+        print(f"{name:12s} {case['points']:4d} points  {case['ms_per_point']:8.1f} ms CPU/point  "
+              f"{case['newton_per_point']:.2f} Newton/point  stop {case['stop']}  events "
+              f"{', '.join(case['events']) or '-'}")
     print(f"dissipative N = 16 / Hamiltonian N = 16 per point: {ratio:.2f}x")
 
 
