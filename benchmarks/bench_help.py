@@ -56,14 +56,14 @@ def table_rows(figures: dict) -> list[dict[str, str]]:
     def met(seconds: list[float]) -> str:
         return f"< {TARGET_S:g} s: " + ("met" if max(seconds) < TARGET_S else "not met")
 
-    return [row("CPU time of floquet-breathers --help / --version",
+    return [row("CPU time of `floquet-breathers --help` / `--version`",
                 f"{1e3 * cpu['--help']:.0f} ms / {1e3 * cpu['--version']:.0f} ms", base,
                 f"{ratio['--help']:.1f}x / {ratio['--version']:.1f}x", met([cpu["--help"]])),
-            row(f"CPU time of COMMAND --help, {len(commands)} commands",
+            row(f"CPU time of `COMMAND --help`, {len(commands)} commands",
                 f"{1e3 * commands[fastest]:.0f} to {1e3 * commands[slowest]:.0f} ms "
                 f"(slowest: {slowest.removesuffix(' --help')})", base,
                 f"{ratio[fastest]:.1f}x to {ratio[slowest]:.1f}x", met(helps)),
-            row("CPU time of import numpy / of the kernels (what --help paid before "
+            row("CPU time of `import numpy` / of the kernels (what `--help` paid before "
                 "parsing came first)",
                 f"{1e3 * cpu[NUMPY]:.0f} ms / {1e3 * cpu['import the kernels']:.0f} ms", base,
                 f"{ratio[NUMPY]:.1f}x / {ratio['import the kernels']:.1f}x", "")]
