@@ -12,8 +12,9 @@ every event kind and the dense spectrum at every point):
   without damping and drive, continued in ``wb`` (ratio 1) from 1.3 to 1.5 with the same
   steps, in the same run.
 
-CPU time (``time.process_time``) per accepted point, Newton updates per point and the
-ratio of the N = 16 dissipative branch to the baseline.  Run:
+CPU time (``time.process_time``) per accepted point, every case's kernels compiled by a
+short branch first, Newton updates per point and the ratio of the N = 16 dissipative
+branch to the baseline.  Run:
 ``.venv/bin/python benchmarks/bench_damped_continuation.py [--json]`` (about 20 s of CPU).
 """
 
@@ -71,8 +72,7 @@ def table_rows(figures: dict) -> list[dict[str, str]]:
     one = cases["N=1"]
     return [row("per continuation point, damped driven phi4 oscillator (gamma = 0.05, "
                 "A = 0.1), omega_d 1.0 to 1.8 round both folds, arclength, events + spectrum",
-                ours(one), hamiltonian,
-                f"{one['ms_per_point'] / base['ms_per_point']:.2f}x", ""),
+                ours(one), "-", "", ""),
             row("per continuation point, dissipative breather H, N=16 (kappa = 0.01), "
                 "omega_d 1.3 to 1.5, arclength, events + spectrum",
                 ours(cases["N=16"]), hamiltonian,
