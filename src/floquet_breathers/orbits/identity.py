@@ -42,6 +42,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from floquet_breathers.model.observables import participation as site_participation
 from floquet_breathers.orbits.problem import BreatherProblem
 
 #: The seed proves identity only while its error bound is below this fraction of A_0.
@@ -102,10 +103,12 @@ def amplitudes(problem: BreatherProblem, u0: np.ndarray, p0: np.ndarray) -> np.n
 
 def participation(a: np.ndarray) -> float:
     """Participation number ``P = (sum a_n^2)^2 / sum a_n^4`` of site amplitudes ``a``
-    (1 for one excited site, N for a uniform state)."""
-    a2 = np.asarray(a, float) ** 2
-    den = float(np.sum(a2 * a2))
-    return float(np.sum(a2)) ** 2 / den if den > 0 else math.nan
+    (1 for one excited site, N for a uniform state; nan for no amplitude).
+
+    :func:`floquet_breathers.model.observables.participation` of the weights ``a_n^2``.
+    """
+    p = float(site_participation(np.asarray(a, float) ** 2))
+    return p if p > 0 else math.nan
 
 
 def band_gap(problem: BreatherProblem) -> float:

@@ -10,6 +10,10 @@
 * Core and wing amplitudes over a sampled run: the largest ``|u_n|`` overall and at ring
   distance ``>= N/3`` from the centre (the wing of a breather whose line crosses a phonon
   band, paper Sec. 4.A), and the energy participation ``P = (sum e)^2 / sum e^2``.
+
+The participation and the energy centre are those of
+:mod:`floquet_breathers.model.observables` (one implementation for the orbits, stability
+and thermal layers, in the lowest of them: ``orbits/`` cannot import ``thermal/``).
 """
 
 from __future__ import annotations
@@ -18,6 +22,9 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+
+from floquet_breathers.model import observables as _observables
+from floquet_breathers.model.observables import participation
 
 #: Far sites for the wing: ring distance >= WING_DISTANCE * N from the energy centre.
 WING_DISTANCE = 1.0 / 3.0
@@ -38,18 +45,14 @@ def shift_states(y: ArrayLike, step: int) -> NDArray[np.float64]:
 
 
 def energy_centre(energies: ArrayLike, unwrap: bool = True) -> NDArray[np.float64]:
-    """Circular mean position of the local energies (last axis: sites), in sites.
+    """Energy centre on the ring (last axis: sites), in sites, unwrapped in time by default.
 
-    For a sequence of samples (leading axis: time) the result is unwrapped so that a
-    breather crossing the seam keeps moving continuously.
+    :func:`floquet_breathers.model.observables.energy_centre` with ``periodic=True``:
+    ``X = N/(2 pi) arg sum_n e_n exp(2 pi i n / N)``.  For a sequence of samples (leading
+    axis: time) the result is unwrapped so that a breather crossing the seam keeps moving
+    continuously.
     """
-    e = np.asarray(energies, dtype=float)
-    n = e.shape[-1]
-    z = np.sum(e * np.exp(2j * np.pi * np.arange(n) / n), axis=-1)
-    angle = np.angle(z)
-    if unwrap and angle.ndim:
-        angle = np.unwrap(angle)
-    return angle * n / (2 * np.pi)
+    return _observables.energy_centre(energies, periodic=True, unwrap=unwrap)
 
 
 def ring_distance(n_sites: int, centre: ArrayLike) -> NDArray[np.float64]:
@@ -57,13 +60,6 @@ def ring_distance(n_sites: int, centre: ArrayLike) -> NDArray[np.float64]:
     c = np.asarray(centre, dtype=float)
     offset = np.arange(n_sites) - c[..., None]
     return np.abs((offset + n_sites / 2) % n_sites - n_sites / 2)
-
-
-def participation(energies: ArrayLike) -> NDArray[np.float64]:
-    """``(sum_n e_n)^2 / sum_n e_n^2`` along the last axis (1 for one site, N for uniform)."""
-    e = np.asarray(energies, dtype=float)
-    total = np.sum(e * e, axis=-1)
-    return np.divide(np.sum(e, axis=-1) ** 2, total, out=np.zeros_like(total), where=total > 0)
 
 
 def comoving_frame(values: ArrayLike, times: ArrayLike, velocity: float) -> NDArray[np.float64]:

@@ -4,7 +4,7 @@ For an eigenvector ``(xi, eta)`` restricted to the lattice sites the weight of s
 is ``w_n = (|xi_n|^2 + |eta_n|^2) / sum_m (|xi_m|^2 + |eta_m|^2)``.  Two measures:
 
 * participation number ``P = 1 / sum_n w_n^2`` (1 for one site, ``2N/3`` for a
-  standing phonon, ``N`` for a running one);
+  standing phonon, ``N`` for a running one; :mod:`floquet_breathers.model.observables`);
 * centre weight ``W_c = sum_{|n - c| <= r} w_n`` (periodic distance), the fraction of
   the weight within ``r`` sites of the breather centre ``c``.
 
@@ -16,6 +16,8 @@ from __future__ import annotations
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+
+from floquet_breathers.model.observables import participation
 
 
 def site_weights(vectors: ArrayLike, n_sites: int) -> NDArray[np.float64]:
@@ -39,10 +41,13 @@ def site_weights(vectors: ArrayLike, n_sites: int) -> NDArray[np.float64]:
 
 
 def participation_numbers(weights: NDArray) -> NDArray[np.float64]:
-    """``P = 1 / sum_n w_n^2`` per column (0 for a vector with no weight on the sites,
-    e.g. the pure-E eigenvector of the extended system)."""
-    total = np.sum(weights**2, axis=0)
-    return np.divide(1.0, total, out=np.zeros_like(total), where=total > 0)
+    """``P = (sum_n w_n)^2 / sum_n w_n^2`` per column, ``1 / sum_n w_n^2`` for the
+    normalized weights of :func:`site_weights` (0 for a vector with no weight on the sites,
+    e.g. the pure-E eigenvector of the extended system).
+
+    :func:`floquet_breathers.model.observables.participation` over the sites (axis 0).
+    """
+    return participation(weights, axis=0)
 
 
 def center_weights(weights: NDArray, center: int, radius: int) -> NDArray[np.float64]:
@@ -68,11 +73,11 @@ def localization(vectors: ArrayLike, n_sites: int, center: int | None, radius: i
     heaviest site.
     """
     w = site_weights(vectors, n_sites)
-    participation = participation_numbers(w)
+    numbers = participation_numbers(w)
     if center is None:
         centre_w = np.array([center_weights(w[:, [j]], int(np.argmax(w[:, j])), radius)[0]
                              for j in range(w.shape[1])])
     else:
         centre_w = center_weights(w, center, radius)
-    localized = (participation <= max(2.0, n_sites / 4.0)) & (centre_w >= 0.5)
-    return participation, centre_w, localized
+    localized = (numbers <= max(2.0, n_sites / 4.0)) & (centre_w >= 0.5)
+    return numbers, centre_w, localized

@@ -1,5 +1,9 @@
 """Thermalization diagnostics: participation, local-energy distribution, goodness of fit.
 
+The participation and the energy centre are computed by
+:mod:`floquet_breathers.model.observables` (their one implementation, in the lowest layer
+that uses them); here they check the data first and raise :class:`ThermalDataError`.
+
 Paper App. ``app:thermal``.  In approximate thermal equilibrium the local energies
 follow the exponential (Boltzmann) density
 
@@ -17,7 +21,6 @@ tested as ``e - e_c ~ Exp(mu)``.
 
 from __future__ import annotations
 
-import functools
 import inspect
 import math
 from dataclasses import dataclass
@@ -25,6 +28,8 @@ from typing import Any
 
 import numpy as np
 from scipy import stats
+
+from floquet_breathers.model import observables as _observables
 
 TEST_METHODS = ("ks", "chi2")
 
@@ -49,45 +54,32 @@ def _energies(e: Any) -> np.ndarray:
 
 
 def participation(e: Any) -> np.ndarray:
-    """P = (sum_n e_n)^2 / sum_n e_n^2 over the last axis (sites).
+    """P = (sum_n e_n)^2 / sum_n e_n^2 over the last axis (sites), checked.
 
-    1 when all energy is on one site, N when it is spread evenly; N/2 on average for
-    exponentially distributed e_n.
+    :func:`floquet_breathers.model.observables.participation` of local energies: 1 when
+    all energy is on one site, N when it is spread evenly; N/2 on average for
+    exponentially distributed e_n.  Raises :class:`ThermalDataError` for energies that
+    are empty, non-finite or all zero.
     """
     e = _energies(e)
-    square = np.sum(e * e, axis=-1)
-    if np.any(square == 0):
+    if np.any(np.sum(e * e, axis=-1) == 0):
         raise ThermalDataError("participation of a state with no energy is undefined")
-    return np.sum(e, axis=-1) ** 2 / square
+    return _observables.participation(e)
 
 
 def energy_centre(e: Any, periodic: bool = True) -> np.ndarray:
-    """Energy centre over the last axis (sites), in site units.
+    """Energy centre over the last axis (sites), in site units, checked.
 
-    On a ring the circular mean ``N/(2 pi) arg sum_n e_n exp(2 pi i n/N)`` (in ``[0, N)``,
-    continuous across the seam between sites N - 1 and 0); on an open chain
-    ``sum_n n e_n / sum_n e_n``.
+    :func:`floquet_breathers.model.observables.energy_centre`: on a ring the circular
+    mean ``N/(2 pi) arg sum_n e_n exp(2 pi i n/N)`` (in ``[0, N)``, continuous across the
+    seam between sites N - 1 and 0); on an open chain ``sum_n n e_n / sum_n e_n``.
+    Raises :class:`ThermalDataError` for energies that are empty or non-finite, and on
+    an open chain for a state with no energy.
     """
     e = _energies(e)
-    n_sites = e.shape[-1]
-    sites = np.arange(n_sites)
-    if not periodic:
-        total = np.sum(e, axis=-1)
-        if np.any(total == 0):
-            raise ThermalDataError("the energy centre of a state with no energy is undefined")
-        return np.sum(e * sites, axis=-1) / total
-    cos_q, sin_q = _ring_phases(n_sites)
-    # arg of sum_n e_n exp(2 pi i n/N); plain sums, not BLAS (whose threads would fight
-    # the kernels' threads in a threaded run)
-    angle = np.arctan2(np.sum(e * sin_q, axis=-1), np.sum(e * cos_q, axis=-1))
-    return np.mod(angle * n_sites / (2 * np.pi), n_sites)
-
-
-@functools.lru_cache(maxsize=8)
-def _ring_phases(n_sites: int) -> tuple[np.ndarray, np.ndarray]:
-    """``cos(2 pi n/N)``, ``sin(2 pi n/N)`` (cached: a running observable of long runs)."""
-    angle = 2 * np.pi * np.arange(n_sites) / n_sites
-    return np.cos(angle), np.sin(angle)
+    if not periodic and np.any(np.sum(e, axis=-1) == 0):
+        raise ThermalDataError("the energy centre of a state with no energy is undefined")
+    return _observables.energy_centre(e, periodic=periodic)
 
 
 def temperature(p: Any) -> float:
