@@ -297,11 +297,353 @@ def _site_force(un, left, right, cos_alpha_n, sin_alpha_n, cos_beta_l, sin_beta_
     return force + f_right - f_own_left, dv + ks_right * 0.5 * r_right * r_right
 
 
-def _evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt, n_steps, kick, drift,
-                    stage_time, fsal, model, steps_per_sample, u_out, p_out, e_out,
-                    first_step):
+@njit(cache=KERNEL_CACHE, inline="always")
+def _stage_phases(omega, omega_d, driven, t):
+    """``(cos, sin)`` of ``Omega t`` and of ``omega_d t`` (the latter ``(1, 0)`` without a
+    drive): the time dependence of one kick."""
+    c_d = 1.0
+    s_d = 0.0
+    if driven:
+        c_d = math.cos(omega_d * t)
+        s_d = math.sin(omega_d * t)
+    return math.cos(omega * t), math.sin(omega * t), c_d, s_d
+
+
+@njit(cache=KERNEL_CACHE, inline="always")
+def _state_stage(state, model, blocks, flows, stage):
+    """One stage of the state alone, block by block: the kick ``p += w dt (F + D)``,
+    ``E -= w dt (Omega dV/dt / Omega + omega_d dV_d/dt / omega_d)``, then the drift (the
+    exact damped flow of the module docstring, ``E`` taking the energy lost).
+
+    ``state = (u, p, energy)``; ``model`` the module's tuple; ``blocks = (block_start,
+    ghost_left, ghost_right, block_dvdt, block_drive, block_loss)``: the blocks' first
+    sites (and N) and their work arrays; ``flows = (shift, decay, loss, uniform, damped,
+    driven, simple_bonds)`` (:func:`damping_flows` and the lattice's flags); ``stage =
+    (i, w, wk, wd, c_om, s_om, c_d, s_d)``: the stage's index, kick weight ``w`` and
+    ``wk = w dt``, drift ``wd = drift_i dt``, and the phases of :func:`_stage_phases`.
+    Inlined: the block loop is the threaded twin's ``prange``.
+    """
+    u, p, energy = state
+    (kind, coef, a, c, b0, b1, omega, cos_alpha, sin_alpha, kappa, eps, alpha3, beta4,
+     boundary, cos_beta, sin_beta, user_value, user_slope, user_curvature, gamma, drive_cos,
+     drive_sin, omega_d) = model
+    user = (user_value, user_slope, user_curvature)
+    block_start, ghost_left, ghost_right, block_dvdt, block_drive, block_loss = blocks
+    shift, decay, loss, uniform, damped, driven, simple_bonds = flows
+    i, w, wk, wd, c_om, s_om, c_d, s_d = stage
+    n_sites = u.shape[0]
+    n_blocks = block_dvdt.shape[0]
+    one = np.uint64(1)
+    dvdt = 0.0
+    if w != 0.0 and not simple_bonds and boundary == FIXED:
+        # the wall bond left of site 0 is not the right bond of any site
+        r_wall = u[0]
+        _, _, ks_wall, _ = _bond_terms(
+            r_wall, kappa, eps, alpha3, beta4, cos_beta[0], sin_beta[0], c_om, s_om)
+        dvdt += ks_wall * 0.5 * r_wall * r_wall
+    # the neighbours of each block's end sites before this stage: other blocks
+    # drift while this one is kicked
+    for b in range(1, n_blocks):
+        ghost_left[b] = u[block_start[b] - one]
+        ghost_right[b - 1] = u[block_start[b]]
+    # the lattice ends: the ring's other end, a clamped 0, or the site itself
+    # at a free end (a bond of zero stretch), as in _neighbours
+    ghost_left[0] = (u[n_sites - 1] if boundary == PERIODIC
+                     else 0.0 if boundary == FIXED else u[0])
+    ghost_right[n_blocks - 1] = (u[0] if boundary == PERIODIC
+                                 else 0.0 if boundary == FIXED else u[n_sites - 1])
+    for b in prange(n_blocks):
+        # the kicks of the block's sites, then their drifts.  Written out here:
+        # a helper taking the arrays costs reference counting per call, more
+        # than a small lattice's whole stage.  Unsigned indices spare every
+        # array access its negative-index check (15 % of the loop).
+        lo = block_start[b]
+        hi = block_start[b + 1]
+        last = hi - one
+        block_sum = 0.0
+        drive_sum = 0.0
+        loss_sum = 0.0
+        if wk != 0.0:
+            # the first site, the inner sites (no end logic), the last site
+            right = u[lo + one] if last > lo else ghost_right[b]
+            force, dv = _site_force(
+                u[lo], ghost_left[b], right, cos_alpha[lo], sin_alpha[lo],
+                cos_beta[lo], sin_beta[lo], cos_beta[lo + one], sin_beta[lo + one],
+                c_om, s_om, simple_bonds, kind, coef, a, c, b0, b1, user, kappa, eps,
+                alpha3, beta4)
+            p[lo] += wk * force
+            block_sum += dv
+            if simple_bonds:  # its own loop: no bond phases to load
+                for n in range(lo + one, last):
+                    force, dv = _site_force(
+                        u[n], u[n - one], u[n + one], cos_alpha[n], sin_alpha[n], 1.0,
+                        0.0, 1.0, 0.0, c_om, s_om, True, kind, coef, a, c, b0, b1,
+                        user, kappa, eps, alpha3, beta4)
+                    p[n] += wk * force
+                    block_sum += dv
+            else:
+                for n in range(lo + one, last):
+                    force, dv = _site_force(
+                        u[n], u[n - one], u[n + one], cos_alpha[n], sin_alpha[n],
+                        cos_beta[n], sin_beta[n], cos_beta[n + one],
+                        sin_beta[n + one], c_om, s_om, False, kind, coef, a, c, b0,
+                        b1, user, kappa, eps, alpha3, beta4)
+                    p[n] += wk * force
+                    block_sum += dv
+            if last > lo:
+                force, dv = _site_force(
+                    u[last], u[last - one], ghost_right[b], cos_alpha[last],
+                    sin_alpha[last], cos_beta[last], sin_beta[last], cos_beta[hi],
+                    sin_beta[hi], c_om, s_om, simple_bonds, kind, coef, a, c, b0, b1,
+                    user, kappa, eps, alpha3, beta4)
+                p[last] += wk * force
+                block_sum += dv
+            if driven:
+                # the drive's kick in a pass of its own, so that the loops
+                # above stay those of a lattice without a drive (a test per
+                # site there cost 5-10 % of the undriven kernel)
+                for n in range(lo, hi):
+                    drive_force, dv_d = _drive_terms(0.0, u[n], drive_cos[n],
+                                                     drive_sin[n], c_d, s_d)
+                    p[n] += wk * drive_force
+                    drive_sum += dv_d
+        if wd != 0.0:
+            if uniform:  # the exact damped drift (module docstring)
+                shift_i = shift[i, 0]
+                decay_i = decay[i, 0]
+                # the sum of p^2 in two interleaved halves: two short
+                # dependency chains instead of one long one
+                even = 0.0
+                odd = 0.0
+                pairs_end = lo + ((hi - lo) // np.uint64(2)) * np.uint64(2)
+                for n in range(lo, pairs_end, 2):
+                    p0 = p[n]
+                    p1 = p[n + one]
+                    u[n] += shift_i * p0
+                    u[n + one] += shift_i * p1
+                    p[n] = p0 * decay_i
+                    p[n + one] = p1 * decay_i
+                    even += p0 * p0
+                    odd += p1 * p1
+                if pairs_end < hi:
+                    pn = p[pairs_end]
+                    u[pairs_end] += shift_i * pn
+                    p[pairs_end] = pn * decay_i
+                    even += pn * pn
+                loss_sum = loss[i, 0] * (even + odd)
+            elif damped:
+                for n in range(lo, hi):
+                    pn = p[n]
+                    u[n] += shift[i, n] * pn
+                    p[n] = pn * decay[i, n]
+                    loss_sum += loss[i, n] * pn * pn
+            else:
+                for n in range(lo, hi):
+                    u[n] += wd * p[n]
+        block_dvdt[b] = block_sum
+        block_drive[b] = drive_sum
+        block_loss[b] = loss_sum
+    if w != 0.0:
+        for b in range(n_blocks):
+            dvdt += block_dvdt[b]
+        energy[0] -= wk * omega * dvdt
+        if driven:
+            drive_total = 0.0
+            for b in range(n_blocks):
+                drive_total += block_drive[b]
+            energy[0] -= wk * omega_d * drive_total
+    if wd != 0.0 and damped:
+        loss_total = 0.0
+        for b in range(n_blocks):
+            loss_total += block_loss[b]
+        energy[0] += loss_total
+
+
+@njit(cache=KERNEL_CACHE, inline="always")
+def _tangent_kick(state, tangent, model, flags, stage):
+    """One kick of the state with its tangent columns, in one pass over the sites:
+    ``p += wk (F + D)``, ``dp += wk (d(F + D)/du) du`` (the state before the kick), and
+    for the extended system the t and E rows with ``d2V/(du_n dt)`` and ``d2V/dt2``;
+    ``E -= wk dV/dt``.
+
+    ``state = (u, p, energy)``; ``tangent = (du, dp, dt_row, de_row, extended)``;
+    ``flags = (simple_bonds, driven)``; ``stage = (wk, c_om, s_om, c_d, s_d)``.
+    General bonds roll from the left bond of a site to its right bond, so each is
+    evaluated once.
+    """
+    u, p, energy = state
+    du, dp, dt_row, de_row, extended = tangent
+    (kind, coef, a, c, b0, b1, omega, cos_alpha, sin_alpha, kappa, eps, alpha3, beta4,
+     boundary, cos_beta, sin_beta, user_value, user_slope, user_curvature, gamma, drive_cos,
+     drive_sin, omega_d) = model
+    user = (user_value, user_slope, user_curvature)
+    simple_bonds, driven = flags
+    wk, c_om, s_om, c_d, s_d = stage
+    n_sites = u.shape[0]
+    m = du.shape[1]
+    dvdt = 0.0
+    d2v_dt2 = 0.0
+    drive_sum = 0.0
+    drive_d2 = 0.0
+    if not simple_bonds and boundary == FIXED:
+        # the wall bond left of site 0 is not the right bond of any site
+        r_wall = u[0]
+        _, _, ks_wall, kc_wall = _bond_terms(
+            r_wall, kappa, eps, alpha3, beta4, cos_beta[0], sin_beta[0], c_om,
+            s_om)
+        dvdt += ks_wall * 0.5 * r_wall * r_wall
+        d2v_dt2 -= kc_wall * 0.5 * r_wall * r_wall
+    # the bond left of site 0 (zero stretch at a free end), rolled along
+    left0, _ = _neighbours(u, 0, n_sites, boundary)
+    r_left = u[0] - left0
+    f_left, k_left, ks_left, _ = _bond_terms(
+        r_left, kappa, eps, alpha3, beta4, cos_beta[0], sin_beta[0], c_om,
+        s_om)
+    for n in range(n_sites):
+        un = u[n]
+        left, right = _neighbours(u, n, n_sites, boundary)
+        cos_th = cos_alpha[n] * c_om + sin_alpha[n] * s_om
+        sin_th = sin_alpha[n] * c_om - cos_alpha[n] * s_om
+        force, dv, curv, mixed, d2v = _onsite_terms(kind, coef, un, cos_th,
+                                                    sin_th, a, c, b0, b1, user)
+        r_right = right - un
+        f_right, k_right, ks_right, kc_right = _bond_terms(
+            r_right, kappa, eps, alpha3, beta4, cos_beta[n + 1], sin_beta[n + 1],
+            c_om, s_om)
+        total = force + f_right - f_left
+        drive_mixed = 0.0
+        if driven:
+            total, dv_d = _drive_terms(total, un, drive_cos[n], drive_sin[n],
+                                       c_d, s_d)
+            drive_sum += dv_d
+            drive_d2 += omega_d * omega_d * un * (drive_cos[n] * c_d
+                                                  - drive_sin[n] * s_d)
+            drive_mixed = omega_d * (drive_cos[n] * s_d + drive_sin[n] * c_d)
+        p[n] += wk * total
+        dvdt += dv + ks_right * 0.5 * r_right * r_right
+        # a free end has no bond (its ghost bond's stiffness must not
+        # count); a clamped end's neighbour does not move
+        k_l = 0.0 if (n == 0 and boundary == FREE) else k_left
+        k_r = 0.0 if (n + 1 == n_sites and boundary == FREE) else k_right
+        diag = -curv - k_l - k_r
+        il = n - 1 if n > 0 else n_sites - 1
+        ir = n + 1 if n + 1 < n_sites else 0
+        nl = k_l if (n > 0 or boundary == PERIODIC) else 0.0
+        nr = k_r if (n + 1 < n_sites or boundary == PERIODIC) else 0.0
+        if nl == nr:  # e.g. the harmonic ring: one product less per column
+            for j in range(m):
+                dp[n, j] += wk * (diag * du[n, j] + nl * (du[il, j] + du[ir, j]))
+        else:
+            for j in range(m):
+                dp[n, j] += wk * (diag * du[n, j] + nl * du[il, j]
+                                  + nr * du[ir, j])
+        if extended:
+            # d2V/(du_n dt) / Omega: on-site part - ks_right r_right
+            # + ks_left r_left
+            mixed_n = omega * (mixed - ks_right * r_right + ks_left * r_left)
+            if driven:
+                mixed_n += drive_mixed
+            for j in range(m):
+                dp[n, j] -= wk * mixed_n * dt_row[j]
+                de_row[j] -= wk * mixed_n * du[n, j]
+            d2v_dt2 += d2v - kc_right * 0.5 * r_right * r_right
+        f_left = f_right
+        k_left = k_right
+        ks_left = ks_right
+        r_left = r_right
+    if extended:
+        for j in range(m):
+            de_row[j] -= wk * omega * omega * d2v_dt2 * dt_row[j]
+        if driven:
+            for j in range(m):
+                de_row[j] -= wk * drive_d2 * dt_row[j]
+    energy[0] -= wk * omega * dvdt
+    if driven:
+        energy[0] -= wk * omega_d * drive_sum
+
+
+@njit(cache=KERNEL_CACHE, inline="always")
+def _tangent_drift(state, tangent, flows, i, wd):
+    """Drift ``i`` (``wd = drift_i dt``) of the state with its tangent columns, with the
+    momenta after the preceding kick: ``u += wd p``, ``du += wd dp``, or the exact damped
+    flow with its Jacobian ``[[1, shift], [0, decay]]`` per site (``E`` and its row
+    taking the energy lost).  ``flows = (shift, decay, loss, damped)``."""
+    u, p, energy = state
+    du, dp, dt_row, de_row, extended = tangent
+    shift, decay, loss, damped = flows
+    n_sites = u.shape[0]
+    m = du.shape[1]
+    if damped:
+        lost = 0.0
+        for n in range(n_sites):
+            pn = p[n]
+            s_n = shift[i, n]
+            e_n = decay[i, n]
+            u[n] += s_n * pn
+            p[n] = pn * e_n
+            lost += loss[i, n] * pn * pn
+            for j in range(m):
+                du[n, j] += s_n * dp[n, j]
+                if extended:
+                    de_row[j] += 2.0 * loss[i, n] * pn * dp[n, j]
+                dp[n, j] *= e_n
+        energy[0] += lost
+    else:
+        for n in range(n_sites):
+            u[n] += wd * p[n]
+            for j in range(m):
+                du[n, j] += wd * dp[n, j]
+
+
+@njit(cache=KERNEL_CACHE, inline="always")
+def _store_sample(state, u_out, p_out, e_out, row):
+    """The state into row ``row`` of the sample buffers; whether it is finite."""
+    u, p, energy = state
+    finite = math.isfinite(energy[0])
+    for n in range(u.shape[0]):
+        u_out[row, n] = u[n]
+        p_out[row, n] = p[n]
+        if not (math.isfinite(u[n]) and math.isfinite(p[n])):
+            finite = False
+    e_out[row] = energy[0]
+    return finite
+
+
+@njit(cache=KERNEL_CACHE, inline="always")
+def _state_blocks(n_sites, m):
+    """``(block_start, ghost_left, ghost_right, block_dvdt, block_drive, block_loss)`` of
+    the state alone (:func:`_state_stage`): contiguous blocks of sites fixed by N only
+    (so the threaded and serial kernels add dV/dt in the same order); one block with
+    tangent columns."""
+    n_blocks = max(1, n_sites // STATE_BLOCK_SITES) if m == 0 else 1
+    block_start = np.empty(n_blocks + 1, np.uint64)
+    for b in range(n_blocks + 1):
+        block_start[b] = (b * n_sites) // n_blocks
+    return (block_start, np.empty(n_blocks), np.empty(n_blocks), np.empty(n_blocks),
+            np.empty(n_blocks), np.empty(n_blocks))
+
+
+def _evolve_tangent(state, tangent, steps, scheme, model, sampling):
     """Advance the state and its tangent columns together (in place); ``du`` with no
     columns advances the state alone.  Returns the number of samples written.
+
+    Parameters
+    ----------
+    state : tuple
+        ``(u, p, energy)``: the state (N each) and ``E`` (length 1), updated in place.
+    tangent : tuple
+        ``(du, dp, dt_row, de_row, extended)``: the tangent columns (module docstring;
+        ``du`` N x 0 for the state alone) and whether they are those of the extended
+        system.
+    steps : tuple
+        ``(t0, dt, n_steps, first_step)``: ``n_steps`` steps of ``dt``, ``first_step``
+        steps already taken from ``t0``.
+    scheme : tuple
+        ``(kick, drift, stage_time, fsal)`` (:meth:`.schemes.Scheme.arrays`).
+    model : tuple
+        The lattice (:data:`MODEL_FIELDS`).
+    sampling : tuple
+        ``(steps_per_sample, u_out, p_out, e_out)``; ``steps_per_sample = 0`` for none.
 
     Samples: with ``steps_per_sample > 0`` the state after every ``steps_per_sample``
     steps goes into row ``j`` of ``u_out``, ``p_out``, ``e_out`` (the state at
@@ -309,39 +651,43 @@ def _evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt, n_st
     merged across a sample, so every sample is a complete step, and the run stops at the
     first sample that is not finite.
 
-    A step is the composition of kicks and drifts of the scheme (``kick``, ``drift``,
-    ``stage_time``: :meth:`.schemes.Scheme.arrays`).  Stage times are computed from the
-    step index, ``t = t0 + (first_step + k + c_i) dt``, so no round-off accumulates in
-    ``t`` and a run cut at samples into calls (``first_step`` the steps already taken:
-    streamed, checkpointed, resumed) takes exactly the steps of an uncut one.  With
-    ``fsal`` the last kick of a step is merged with the first kick of the next one.
+    A step is the composition of kicks and drifts of the scheme.  Stage times are computed
+    from the step index, ``t = t0 + (first_step + k + c_i) dt``, so no round-off
+    accumulates in ``t`` and a run cut at samples into calls (streamed, checkpointed,
+    resumed) takes exactly the steps of an uncut one.  With ``fsal`` the last kick of a
+    step is merged with the first kick of the next one.
 
     The state alone goes in blocks of :data:`STATE_BLOCK_SITES` contiguous sites (one
     block below twice that): a stage kicks a block's sites (:func:`_site_force`) and then
-    drifts them, in one pass; the neighbours of the block's two end sites are read,
-    before the stage, into ghost values (with the lattice ends' ghosts of
+    drifts them, in one pass (:func:`_state_stage`); the neighbours of the block's two end
+    sites are read, before the stage, into ghost values (with the lattice ends' ghosts of
     :func:`_neighbours`), since the next block may drift first.  The blocks' ``dV/dt``
     sums are added in block order, so the result depends on N only, not on the threads.
 
     With tangent columns, a kick (``p += w F(u, t)``, ``E -= w dV/dt``) leaves u
-    unchanged, so the state and the tangent update share one pass over the sites;
-    general bonds roll from the left bond of a site to its right bond, so each is
-    evaluated once.  The tangent update of every kick uses the state before that kick,
-    and that of every drift the momenta after the preceding kick, so the tangent is the
-    exact derivative of the numerical map.  ``d2V/(du_n dt)`` and ``d2V/dt2`` enter only
-    the extended system's t and E rows.  (The loops are written out here rather than
-    called: passing the arrays to a helper costs reference counting per call, more than
-    a small lattice's whole kick.)
+    unchanged, so the state and the tangent update share one pass over the sites
+    (:func:`_tangent_kick`); a drift is :func:`_tangent_drift`.  The tangent update of
+    every kick uses the state before that kick, and that of every drift the momenta after
+    the preceding kick, so the tangent is the exact derivative of the numerical map.
+    ``d2V/(du_n dt)`` and ``d2V/dt2`` enter only the extended system's t and E rows.  The
+    stages' helpers are inlined (a call taking the arrays costs reference counting, more
+    than a small lattice's whole kick).
 
     Compiled twice (:func:`evolve_tangent` and :func:`evolve_tangent_threaded`): the
     state alone's blocks are a ``prange`` loop, run on all numba threads by the threaded
     twin (one fork and join per stage) and as a plain loop by the serial one; the two
     give identical numbers.
     """
-    (kind, coef, a, c, b0, b1, omega, cos_alpha, sin_alpha, kappa, eps, alpha3, beta4,
-     boundary, cos_beta, sin_beta, user_value, user_slope, user_curvature, gamma, drive_cos,
-     drive_sin, omega_d) = model
-    user = (user_value, user_slope, user_curvature)
+    # whole tuples unpacked, never indexed: with the sample buffers taken by index here and
+    # unpacked again in the inlined helper, the threaded twin lost the writes to them
+    # (numba 0.68)
+    u, _, _ = state
+    du, _, _, _, _ = tangent
+    t0, dt, n_steps, first_step = steps
+    kick, drift, stage_time, fsal = scheme
+    steps_per_sample, u_out, p_out, e_out = sampling
+    (_, _, _, _, _, _, omega, _, _, _, eps, alpha3, beta4, _, _, _, _, _, _, gamma, drive_cos,
+     _, omega_d) = model
     n_sites = u.shape[0]
     m = du.shape[1]
     n_stages = kick.shape[0]
@@ -353,18 +699,9 @@ def _evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt, n_st
         if gamma[n] != gamma[0]:
             uniform = False
     simple_bonds = eps == 0.0 and alpha3 == 0.0 and beta4 == 0.0
-    # the state alone: contiguous blocks of sites, fixed by N only (so the threaded and
-    # serial kernels add dV/dt in the same order)
-    n_blocks = max(1, n_sites // STATE_BLOCK_SITES) if m == 0 else 1
-    block_start = np.empty(n_blocks + 1, np.uint64)
-    for b in range(n_blocks + 1):
-        block_start[b] = (b * n_sites) // n_blocks
-    one = np.uint64(1)
-    ghost_left = np.empty(n_blocks)
-    ghost_right = np.empty(n_blocks)
-    block_dvdt = np.empty(n_blocks)
-    block_drive = np.empty(n_blocks)
-    block_loss = np.empty(n_blocks)
+    blocks = _state_blocks(n_sites, m)
+    state_flows = (shift, decay, loss, uniform, damped, driven, simple_bonds)
+    tangent_flows = (shift, decay, loss, damped)
     written = 0
     for k in range(n_steps):
         # FSAL merges the last kick of step k with the first of step k + 1, except where a
@@ -385,247 +722,20 @@ def _evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt, n_st
             s_d = 0.0
             if w != 0.0:
                 t = t0 + (first_step + k + stage_time[i]) * dt
-                c_om = math.cos(omega * t)
-                s_om = math.sin(omega * t)
-                if driven:
-                    c_d = math.cos(omega_d * t)
-                    s_d = math.sin(omega_d * t)
+                c_om, s_om, c_d, s_d = _stage_phases(omega, omega_d, driven, t)
             wk = w * dt
             wd = drift[i] * dt
             if m == 0 and (w != 0.0 or wd != 0.0):  # the state alone, block by block
-                dvdt = 0.0
-                if w != 0.0 and not simple_bonds and boundary == FIXED:
-                    # the wall bond left of site 0 is not the right bond of any site
-                    r_wall = u[0]
-                    _, _, ks_wall, _ = _bond_terms(
-                        r_wall, kappa, eps, alpha3, beta4, cos_beta[0], sin_beta[0], c_om, s_om)
-                    dvdt += ks_wall * 0.5 * r_wall * r_wall
-                # the neighbours of each block's end sites before this stage: other blocks
-                # drift while this one is kicked
-                for b in range(1, n_blocks):
-                    ghost_left[b] = u[block_start[b] - one]
-                    ghost_right[b - 1] = u[block_start[b]]
-                # the lattice ends: the ring's other end, a clamped 0, or the site itself
-                # at a free end (a bond of zero stretch), as in _neighbours
-                ghost_left[0] = (u[n_sites - 1] if boundary == PERIODIC
-                                 else 0.0 if boundary == FIXED else u[0])
-                ghost_right[n_blocks - 1] = (u[0] if boundary == PERIODIC
-                                             else 0.0 if boundary == FIXED else u[n_sites - 1])
-                for b in prange(n_blocks):
-                    # the kicks of the block's sites, then their drifts.  Written out here:
-                    # a helper taking the arrays costs reference counting per call, more
-                    # than a small lattice's whole stage.  Unsigned indices spare every
-                    # array access its negative-index check (15 % of the loop).
-                    lo = block_start[b]
-                    hi = block_start[b + 1]
-                    last = hi - one
-                    block_sum = 0.0
-                    drive_sum = 0.0
-                    loss_sum = 0.0
-                    if wk != 0.0:
-                        # the first site, the inner sites (no end logic), the last site
-                        right = u[lo + one] if last > lo else ghost_right[b]
-                        force, dv = _site_force(
-                            u[lo], ghost_left[b], right, cos_alpha[lo], sin_alpha[lo],
-                            cos_beta[lo], sin_beta[lo], cos_beta[lo + one], sin_beta[lo + one],
-                            c_om, s_om, simple_bonds, kind, coef, a, c, b0, b1, user, kappa, eps,
-                            alpha3, beta4)
-                        p[lo] += wk * force
-                        block_sum += dv
-                        if simple_bonds:  # its own loop: no bond phases to load
-                            for n in range(lo + one, last):
-                                force, dv = _site_force(
-                                    u[n], u[n - one], u[n + one], cos_alpha[n], sin_alpha[n], 1.0,
-                                    0.0, 1.0, 0.0, c_om, s_om, True, kind, coef, a, c, b0, b1,
-                                    user, kappa, eps, alpha3, beta4)
-                                p[n] += wk * force
-                                block_sum += dv
-                        else:
-                            for n in range(lo + one, last):
-                                force, dv = _site_force(
-                                    u[n], u[n - one], u[n + one], cos_alpha[n], sin_alpha[n],
-                                    cos_beta[n], sin_beta[n], cos_beta[n + one],
-                                    sin_beta[n + one], c_om, s_om, False, kind, coef, a, c, b0,
-                                    b1, user, kappa, eps, alpha3, beta4)
-                                p[n] += wk * force
-                                block_sum += dv
-                        if last > lo:
-                            force, dv = _site_force(
-                                u[last], u[last - one], ghost_right[b], cos_alpha[last],
-                                sin_alpha[last], cos_beta[last], sin_beta[last], cos_beta[hi],
-                                sin_beta[hi], c_om, s_om, simple_bonds, kind, coef, a, c, b0, b1,
-                                user, kappa, eps, alpha3, beta4)
-                            p[last] += wk * force
-                            block_sum += dv
-                        if driven:
-                            # the drive's kick in a pass of its own, so that the loops
-                            # above stay those of a lattice without a drive (a test per
-                            # site there cost 5-10 % of the undriven kernel)
-                            for n in range(lo, hi):
-                                drive_force, dv_d = _drive_terms(0.0, u[n], drive_cos[n],
-                                                                 drive_sin[n], c_d, s_d)
-                                p[n] += wk * drive_force
-                                drive_sum += dv_d
-                    if wd != 0.0:
-                        if uniform:  # the exact damped drift (module docstring)
-                            shift_i = shift[i, 0]
-                            decay_i = decay[i, 0]
-                            # the sum of p^2 in two interleaved halves: two short
-                            # dependency chains instead of one long one
-                            even = 0.0
-                            odd = 0.0
-                            pairs_end = lo + ((hi - lo) // np.uint64(2)) * np.uint64(2)
-                            for n in range(lo, pairs_end, 2):
-                                p0 = p[n]
-                                p1 = p[n + one]
-                                u[n] += shift_i * p0
-                                u[n + one] += shift_i * p1
-                                p[n] = p0 * decay_i
-                                p[n + one] = p1 * decay_i
-                                even += p0 * p0
-                                odd += p1 * p1
-                            if pairs_end < hi:
-                                pn = p[pairs_end]
-                                u[pairs_end] += shift_i * pn
-                                p[pairs_end] = pn * decay_i
-                                even += pn * pn
-                            loss_sum = loss[i, 0] * (even + odd)
-                        elif damped:
-                            for n in range(lo, hi):
-                                pn = p[n]
-                                u[n] += shift[i, n] * pn
-                                p[n] = pn * decay[i, n]
-                                loss_sum += loss[i, n] * pn * pn
-                        else:
-                            for n in range(lo, hi):
-                                u[n] += wd * p[n]
-                    block_dvdt[b] = block_sum
-                    block_drive[b] = drive_sum
-                    block_loss[b] = loss_sum
-                if w != 0.0:
-                    for b in range(n_blocks):
-                        dvdt += block_dvdt[b]
-                    energy[0] -= wk * omega * dvdt
-                    if driven:
-                        drive_total = 0.0
-                        for b in range(n_blocks):
-                            drive_total += block_drive[b]
-                        energy[0] -= wk * omega_d * drive_total
-                if wd != 0.0 and damped:
-                    loss_total = 0.0
-                    for b in range(n_blocks):
-                        loss_total += block_loss[b]
-                    energy[0] += loss_total
+                _state_stage(state, model, blocks, state_flows,
+                             (i, w, wk, wd, c_om, s_om, c_d, s_d))
             elif m > 0:  # the state and its tangent columns
                 if w != 0.0:
-                    dvdt = 0.0
-                    d2v_dt2 = 0.0
-                    drive_sum = 0.0
-                    drive_d2 = 0.0
-                    if not simple_bonds and boundary == FIXED:
-                        # the wall bond left of site 0 is not the right bond of any site
-                        r_wall = u[0]
-                        _, _, ks_wall, kc_wall = _bond_terms(
-                            r_wall, kappa, eps, alpha3, beta4, cos_beta[0], sin_beta[0], c_om,
-                            s_om)
-                        dvdt += ks_wall * 0.5 * r_wall * r_wall
-                        d2v_dt2 -= kc_wall * 0.5 * r_wall * r_wall
-                    # the bond left of site 0 (zero stretch at a free end), rolled along
-                    left0, _ = _neighbours(u, 0, n_sites, boundary)
-                    r_left = u[0] - left0
-                    f_left, k_left, ks_left, _ = _bond_terms(
-                        r_left, kappa, eps, alpha3, beta4, cos_beta[0], sin_beta[0], c_om,
-                        s_om)
-                    for n in range(n_sites):
-                        un = u[n]
-                        left, right = _neighbours(u, n, n_sites, boundary)
-                        cos_th = cos_alpha[n] * c_om + sin_alpha[n] * s_om
-                        sin_th = sin_alpha[n] * c_om - cos_alpha[n] * s_om
-                        force, dv, curv, mixed, d2v = _onsite_terms(kind, coef, un, cos_th,
-                                                                    sin_th, a, c, b0, b1, user)
-                        r_right = right - un
-                        f_right, k_right, ks_right, kc_right = _bond_terms(
-                            r_right, kappa, eps, alpha3, beta4, cos_beta[n + 1], sin_beta[n + 1],
-                            c_om, s_om)
-                        total = force + f_right - f_left
-                        drive_mixed = 0.0
-                        if driven:
-                            total, dv_d = _drive_terms(total, un, drive_cos[n], drive_sin[n],
-                                                       c_d, s_d)
-                            drive_sum += dv_d
-                            drive_d2 += omega_d * omega_d * un * (drive_cos[n] * c_d
-                                                                  - drive_sin[n] * s_d)
-                            drive_mixed = omega_d * (drive_cos[n] * s_d + drive_sin[n] * c_d)
-                        p[n] += wk * total
-                        dvdt += dv + ks_right * 0.5 * r_right * r_right
-                        # a free end has no bond (its ghost bond's stiffness must not
-                        # count); a clamped end's neighbour does not move
-                        k_l = 0.0 if (n == 0 and boundary == FREE) else k_left
-                        k_r = 0.0 if (n + 1 == n_sites and boundary == FREE) else k_right
-                        diag = -curv - k_l - k_r
-                        il = n - 1 if n > 0 else n_sites - 1
-                        ir = n + 1 if n + 1 < n_sites else 0
-                        nl = k_l if (n > 0 or boundary == PERIODIC) else 0.0
-                        nr = k_r if (n + 1 < n_sites or boundary == PERIODIC) else 0.0
-                        if nl == nr:  # e.g. the harmonic ring: one product less per column
-                            for j in range(m):
-                                dp[n, j] += wk * (diag * du[n, j] + nl * (du[il, j] + du[ir, j]))
-                        else:
-                            for j in range(m):
-                                dp[n, j] += wk * (diag * du[n, j] + nl * du[il, j]
-                                                  + nr * du[ir, j])
-                        if extended:
-                            # d2V/(du_n dt) / Omega: on-site part - ks_right r_right
-                            # + ks_left r_left
-                            mixed_n = omega * (mixed - ks_right * r_right + ks_left * r_left)
-                            if driven:
-                                mixed_n += drive_mixed
-                            for j in range(m):
-                                dp[n, j] -= wk * mixed_n * dt_row[j]
-                                de_row[j] -= wk * mixed_n * du[n, j]
-                            d2v_dt2 += d2v - kc_right * 0.5 * r_right * r_right
-                        f_left = f_right
-                        k_left = k_right
-                        ks_left = ks_right
-                        r_left = r_right
-                    if extended:
-                        for j in range(m):
-                            de_row[j] -= wk * omega * omega * d2v_dt2 * dt_row[j]
-                        if driven:
-                            for j in range(m):
-                                de_row[j] -= wk * drive_d2 * dt_row[j]
-                    energy[0] -= wk * omega * dvdt
-                    if driven:
-                        energy[0] -= wk * omega_d * drive_sum
-                if wd != 0.0 and damped:
-                    # the exact damped drift; its Jacobian [[1, shift], [0, decay]] per site
-                    lost = 0.0
-                    for n in range(n_sites):
-                        pn = p[n]
-                        s_n = shift[i, n]
-                        e_n = decay[i, n]
-                        u[n] += s_n * pn
-                        p[n] = pn * e_n
-                        lost += loss[i, n] * pn * pn
-                        for j in range(m):
-                            du[n, j] += s_n * dp[n, j]
-                            if extended:
-                                de_row[j] += 2.0 * loss[i, n] * pn * dp[n, j]
-                            dp[n, j] *= e_n
-                    energy[0] += lost
-                elif wd != 0.0:
-                    for n in range(n_sites):
-                        u[n] += wd * p[n]
-                        for j in range(m):
-                            du[n, j] += wd * dp[n, j]
+                    _tangent_kick(state, tangent, model, (simple_bonds, driven),
+                                  (wk, c_om, s_om, c_d, s_d))
+                if wd != 0.0:
+                    _tangent_drift(state, tangent, tangent_flows, i, wd)
         if steps_per_sample > 0 and (k + 1) % steps_per_sample == 0:
-            finite = math.isfinite(energy[0])
-            for n in range(n_sites):
-                u_out[written, n] = u[n]
-                p_out[written, n] = p[n]
-                if not (math.isfinite(u[n]) and math.isfinite(p[n])):
-                    finite = False
-            e_out[written] = energy[0]
+            finite = _store_sample(state, u_out, p_out, e_out, written)
             written += 1
             if not finite:
                 return written
@@ -652,21 +762,22 @@ evolve_tangent_threaded = njit(cache=KERNEL_CACHE, parallel=True)(
 #: Empty sample buffers (no sampling).
 NO_SAMPLES = np.empty((0, 0))
 NO_ENERGIES = np.empty(0)
+#: The ``sampling`` argument of :func:`evolve_tangent` for a run without samples.
+NO_SAMPLING = (0, NO_SAMPLES, NO_SAMPLES, NO_ENERGIES)
 
 
 @njit(cache=KERNEL_CACHE, parallel=True)
-def evolve_tangent_blocks(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt, n_steps, kick,
-                          drift, stage_time, fsal, model, n_blocks):
-    """:func:`evolve_tangent` with the tangent columns split into ``n_blocks`` blocks run
-    on the numba threads.
+def evolve_tangent_blocks(state, tangent, steps, scheme, model, n_blocks):
+    """:func:`evolve_tangent` (its ``state``, ``tangent``, ``steps``, ``scheme`` and
+    ``model``, no samples) with the tangent columns split into ``n_blocks`` blocks run on
+    the numba threads.
 
     Every block advances its own copy of the state with its columns (the state's work is
     repeated per block, a small price when each block holds many columns), so no thread
     waits for another; the copies are identical, and the first is the returned state.
-
-    Parameters beyond ten: a numba kernel takes flat arrays and scalars (the scheme's
-    tables, the model tuple), not option objects.
     """
+    u, p, energy = state
+    du, dp, dt_row, de_row, extended = tangent
     m = du.shape[1]
     n_blocks = max(1, min(n_blocks, m))
     n_sites = u.shape[0]
@@ -684,8 +795,8 @@ def evolve_tangent_blocks(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt
         dtb = dt_row[j0:j1].copy()
         deb = de_row[j0:j1].copy()
         no_samples = np.empty((0, 0))  # (module constants would be read-only here)
-        evolve_tangent(ub, pb, eb, dub, dpb, dtb, deb, extended, t0, dt, n_steps, kick, drift,
-                       stage_time, fsal, model, 0, no_samples, no_samples, np.empty(0), 0)
+        evolve_tangent((ub, pb, eb), (dub, dpb, dtb, deb, extended), steps, scheme, model,
+                       (0, no_samples, no_samples, np.empty(0)))
         du[:, j0:j1] = dub
         dp[:, j0:j1] = dpb
         dt_row[j0:j1] = dtb
@@ -897,17 +1008,19 @@ def warm_up(threaded: bool = False) -> None:
     none = np.empty((3, 0))
     row = np.empty(0)
     out = np.zeros((1, 3))
-    evolve_tangent(u, p, e, none, none, row, row, False, 0.0, 0.1, 1, k, d, c, True, model, 1,
-                   out, out.copy(), np.zeros(1), 0)
-    evolve_tangent(u, p, e, np.eye(3), np.zeros((3, 3)), np.zeros(3), np.zeros(3), True, 0.0,
-                   0.1, 1, k, d, c, True, model, 0, NO_SAMPLES, NO_SAMPLES, NO_ENERGIES, 0)
+    scheme = (k, d, c, True)
+    steps = (0.0, 0.1, 1, 0)
+    evolve_tangent((u, p, e), (none, none, row, row, False), steps, scheme, model,
+                   (1, out, out.copy(), np.zeros(1)))
+    evolve_tangent((u, p, e), (np.eye(3), np.zeros((3, 3)), np.zeros(3), np.zeros(3), True),
+                   steps, scheme, model, NO_SAMPLING)
     sample_energies(out, out, np.zeros(1), model, out.copy(), True)
     if threaded:
-        evolve_tangent_threaded(u, p, e, none, none, row, row, False, 0.0, 0.1, 1, k, d, c, True,
-                                model, 0, NO_SAMPLES, NO_SAMPLES, NO_ENERGIES, 0)
+        evolve_tangent_threaded((u, p, e), (none, none, row, row, False), steps, scheme, model,
+                                NO_SAMPLING)
         sample_energies_threaded(out, out, np.zeros(1), model, out.copy(), True)
-        evolve_tangent_blocks(u, p, e, np.eye(3), np.zeros((3, 3)), np.zeros(3), np.zeros(3),
-                              True, 0.0, 0.1, 1, k, d, c, True, model, 2)
+        evolve_tangent_blocks((u, p, e), (np.eye(3), np.zeros((3, 3)), np.zeros(3),
+                                          np.zeros(3), True), steps, scheme, model, 2)
 
 
 def _uncached_kernels() -> types.SimpleNamespace:

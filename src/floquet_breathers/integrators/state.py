@@ -40,6 +40,11 @@ class Compiled:
     fsal: bool
     model: tuple
 
+    @property
+    def scheme(self) -> tuple:
+        """``(kick, drift, stage_time, fsal)``: the ``scheme`` argument of the kernels."""
+        return (self.kick, self.drift, self.stage_time, self.fsal)
+
     @classmethod
     def build(cls, params: LatticeParams, scheme: Scheme) -> Compiled:
         kick, drift, stage_time = scheme.arrays()
@@ -106,9 +111,9 @@ def run_state(u: np.ndarray, p: np.ndarray, energy: np.ndarray, t0: float, dt: f
     if used > 1:
         apply_threads(used)
         kernel = compiled.evolve_tangent_threaded
-    return int(kernel(u, p, energy, none, none, row, row, False, t0, dt, n_steps, c.kick,
-                      c.drift, c.stage_time, c.fsal, c.model, steps_per_sample, u_out, p_out,
-                      e_out, int(first_step)))
+    return int(kernel((u, p, energy), (none, none, row, row, False),
+                      (t0, dt, n_steps, int(first_step)), c.scheme, c.model,
+                      (steps_per_sample, u_out, p_out, e_out)))
 
 
 __all__ = ["Compiled", "IntegrationBlowUp", "blow_up_advice", "checked_state", "evolve",

@@ -58,15 +58,14 @@ def propagate_tangent(params: LatticeParams, u0, p0, t0: float, duration: float,
     used = threads_for(n, m, threads)
     compiled = kernels.for_model(c.model)
     if used == 1:
-        compiled.evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, float(t0),
-                                duration / n_steps, int(n_steps), c.kick, c.drift,
-                                c.stage_time, c.fsal, c.model, 0, kernels.NO_SAMPLES,
-                                kernels.NO_SAMPLES, kernels.NO_ENERGIES, 0)
+        compiled.evolve_tangent((u, p, energy), (du, dp, dt_row, de_row, extended),
+                                (float(t0), duration / n_steps, int(n_steps), 0), c.scheme,
+                                c.model, kernels.NO_SAMPLING)
     else:
         apply_threads(used)
-        compiled.evolve_tangent_blocks(u, p, energy, du, dp, dt_row, de_row, extended,
-                                       float(t0), duration / n_steps, int(n_steps), c.kick,
-                                       c.drift, c.stage_time, c.fsal, c.model, used)
+        compiled.evolve_tangent_blocks((u, p, energy), (du, dp, dt_row, de_row, extended),
+                                       (float(t0), duration / n_steps, int(n_steps), 0),
+                                       c.scheme, c.model, used)
     if extended:
         out = np.vstack([du, dt_row[None, :], dp, de_row[None, :]])
     else:
