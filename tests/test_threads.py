@@ -239,7 +239,7 @@ def test_a_specialized_user_potential_runs_on_kernels_kept_out_of_the_disk_cache
     from numba import njit
 
     from floquet_breathers.integrators import kernels
-    from floquet_breathers.integrators.lattice_model import kernel_model
+    from floquet_breathers.integrators.lattice_model import kernel_user
     from floquet_breathers.model.potentials import UserPotential
 
     value = njit(lambda u: 0.5 * u * u + 0.25 * u**4)
@@ -250,9 +250,9 @@ def test_a_specialized_user_potential_runs_on_kernels_kept_out_of_the_disk_cache
     user = lattice.with_(potential=UserPotential(value, slope, curvature, label="quartic"))
     pointers = lattice.with_(potential=UserPotential(value, slope, curvature,
                                                      label="quartic", specialize=False))
-    assert kernels.for_model(kernel_model(user)) is kernels.UNCACHED
-    assert kernels.for_model(kernel_model(lattice)) is kernels
-    assert kernels.for_model(kernel_model(pointers)) is kernels
+    assert kernels.for_model(kernel_user(user)) is kernels.UNCACHED
+    assert kernels.for_model(kernel_user(lattice)) is kernels
+    assert kernels.for_model(kernel_user(pointers)) is kernels
     for name in ("evolve_tangent", "evolve_tangent_threaded", "evolve_tangent_blocks",
                  "record_curvatures", "sample_energies", "sample_energies_threaded"):
         assert type(getattr(kernels.UNCACHED, name)._cache).__name__ == "NullCache", name

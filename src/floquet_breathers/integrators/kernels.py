@@ -27,8 +27,14 @@ the energy the damping takes in that stage; it is added to ``E``, so ``K = H + E
 with the drive's potential) is the conserved energy balance of a damped, driven run too.
 With ``gamma`` and ``drive_cos`` empty the kernels run the Hamiltonian arithmetic unchanged.
 
-All of it travels in one tuple ``model`` (built by ``integrators.api``), see
-:data:`MODEL_FIELDS`.  ``cos_alpha``, ``sin_alpha`` (sites) and ``cos_beta``,
+The numbers and arrays travel in one tuple ``model`` (built by
+:func:`.lattice_model.kernel_model`, see :data:`MODEL_FIELDS`), the user potential's
+functions in a second one, ``user`` (:data:`USER_FIELDS`, :func:`.lattice_model.kernel_user`).
+Kept apart for the cost of a call: numba's dispatcher types a tuple of numbers and arrays
+in C from a fingerprint, but one that holds a function in Python, element by element
+(measured under load: 150-180 us a call for the 23 entries with the functions inside,
+about 1 us for the numbers and arrays alone, some tens of us for the three functions).
+``cos_alpha``, ``sin_alpha`` (sites) and ``cos_beta``,
 ``sin_beta`` (bonds, ``N + 1`` entries: entry ``n`` is the bond left of site ``n``, entry
 ``n + 1`` the bond right of it; on a ring entries 0 and N are the same bond) are
 precomputed once per run, so a kick costs one ``cos`` / ``sin`` of ``Omega t``.
@@ -82,15 +88,21 @@ BOUNDARY_CODES = {"periodic": PERIODIC, "free": FREE, "fixed": FIXED}
 
 #: Order of the entries of the ``model`` tuple taken by every kernel.
 MODEL_FIELDS = ("kind", "coef", "a", "c", "b0", "b1", "omega", "cos_alpha", "sin_alpha",
-                "kappa", "eps", "alpha3", "beta4", "boundary", "cos_beta", "sin_beta",
-                "user_value", "user_slope", "user_curvature", "gamma", "drive_cos", "drive_sin",
-                "omega_d")
+                "kappa", "eps", "alpha3", "beta4", "boundary", "cos_beta", "sin_beta", "gamma",
+                "drive_cos", "drive_sin", "omega_d")
+
+#: Order of the entries of the ``user`` tuple taken by every kernel beside ``model``.
+USER_FIELDS = ("user_value", "user_slope", "user_curvature")
 
 
 @cfunc("float64(float64)", cache=KERNEL_CACHE)
 def no_user_function(x):  # pragma: no cover - a placeholder, never called by the kernels
     """Placeholder for the user-potential slots of built-in potentials."""
     return 0.0
+
+
+#: The ``user`` tuple of a built-in potential.
+NO_USER = (no_user_function, no_user_function, no_user_function)
 
 
 # Minimax coefficients of sin and cos on [-pi/4, pi/4] (the fdlibm kernels __kernel_sin,
@@ -297,333 +309,7 @@ def _site_force(un, left, right, cos_alpha_n, sin_alpha_n, cos_beta_l, sin_beta_
     return force + f_right - f_own_left, dv + ks_right * 0.5 * r_right * r_right
 
 
-@njit(cache=KERNEL_CACHE, inline="always")
-def _stage_phases(omega, omega_d, driven, t):
-    """``(cos, sin)`` of ``Omega t`` and of ``omega_d t`` (the latter ``(1, 0)`` without a
-    drive): the time dependence of one kick."""
-    c_d = 1.0
-    s_d = 0.0
-    if driven:
-        c_d = math.cos(omega_d * t)
-        s_d = math.sin(omega_d * t)
-    return math.cos(omega * t), math.sin(omega * t), c_d, s_d
-
-
-@njit(cache=KERNEL_CACHE, inline="always")
-def _state_stage(state, model, blocks, flows, stage):
-    """One stage of the state alone, block by block: the kick ``p += w dt (F + D)``,
-    ``E -= w dt (Omega dV/dt / Omega + omega_d dV_d/dt / omega_d)``, then the drift (the
-    exact damped flow of the module docstring, ``E`` taking the energy lost).
-
-    ``state = (u, p, energy)``; ``model`` the module's tuple; ``blocks = (block_start,
-    ghost_left, ghost_right, block_dvdt, block_drive, block_loss)``: the blocks' first
-    sites (and N) and their work arrays; ``flows = (shift, decay, loss, uniform, damped,
-    driven, simple_bonds)`` (:func:`damping_flows` and the lattice's flags); ``stage =
-    (i, w, wk, wd, c_om, s_om, c_d, s_d)``: the stage's index, kick weight ``w`` and
-    ``wk = w dt``, drift ``wd = drift_i dt``, and the phases of :func:`_stage_phases`.
-    Inlined: the block loop is the threaded twin's ``prange``.
-    """
-    u, p, energy = state
-    (kind, coef, a, c, b0, b1, omega, cos_alpha, sin_alpha, kappa, eps, alpha3, beta4,
-     boundary, cos_beta, sin_beta, user_value, user_slope, user_curvature, gamma, drive_cos,
-     drive_sin, omega_d) = model
-    user = (user_value, user_slope, user_curvature)
-    block_start, ghost_left, ghost_right, block_dvdt, block_drive, block_loss = blocks
-    shift, decay, loss, uniform, damped, driven, simple_bonds = flows
-    i, w, wk, wd, c_om, s_om, c_d, s_d = stage
-    n_sites = u.shape[0]
-    n_blocks = block_dvdt.shape[0]
-    one = np.uint64(1)
-    dvdt = 0.0
-    if w != 0.0 and not simple_bonds and boundary == FIXED:
-        # the wall bond left of site 0 is not the right bond of any site
-        r_wall = u[0]
-        _, _, ks_wall, _ = _bond_terms(
-            r_wall, kappa, eps, alpha3, beta4, cos_beta[0], sin_beta[0], c_om, s_om)
-        dvdt += ks_wall * 0.5 * r_wall * r_wall
-    # the neighbours of each block's end sites before this stage: other blocks
-    # drift while this one is kicked
-    for b in range(1, n_blocks):
-        ghost_left[b] = u[block_start[b] - one]
-        ghost_right[b - 1] = u[block_start[b]]
-    # the lattice ends: the ring's other end, a clamped 0, or the site itself
-    # at a free end (a bond of zero stretch), as in _neighbours
-    ghost_left[0] = (u[n_sites - 1] if boundary == PERIODIC
-                     else 0.0 if boundary == FIXED else u[0])
-    ghost_right[n_blocks - 1] = (u[0] if boundary == PERIODIC
-                                 else 0.0 if boundary == FIXED else u[n_sites - 1])
-    for b in prange(n_blocks):
-        # the kicks of the block's sites, then their drifts.  Written out here:
-        # a helper taking the arrays costs reference counting per call, more
-        # than a small lattice's whole stage.  Unsigned indices spare every
-        # array access its negative-index check (15 % of the loop).
-        lo = block_start[b]
-        hi = block_start[b + 1]
-        last = hi - one
-        block_sum = 0.0
-        drive_sum = 0.0
-        loss_sum = 0.0
-        if wk != 0.0:
-            # the first site, the inner sites (no end logic), the last site
-            right = u[lo + one] if last > lo else ghost_right[b]
-            force, dv = _site_force(
-                u[lo], ghost_left[b], right, cos_alpha[lo], sin_alpha[lo],
-                cos_beta[lo], sin_beta[lo], cos_beta[lo + one], sin_beta[lo + one],
-                c_om, s_om, simple_bonds, kind, coef, a, c, b0, b1, user, kappa, eps,
-                alpha3, beta4)
-            p[lo] += wk * force
-            block_sum += dv
-            if simple_bonds:  # its own loop: no bond phases to load
-                for n in range(lo + one, last):
-                    force, dv = _site_force(
-                        u[n], u[n - one], u[n + one], cos_alpha[n], sin_alpha[n], 1.0,
-                        0.0, 1.0, 0.0, c_om, s_om, True, kind, coef, a, c, b0, b1,
-                        user, kappa, eps, alpha3, beta4)
-                    p[n] += wk * force
-                    block_sum += dv
-            else:
-                for n in range(lo + one, last):
-                    force, dv = _site_force(
-                        u[n], u[n - one], u[n + one], cos_alpha[n], sin_alpha[n],
-                        cos_beta[n], sin_beta[n], cos_beta[n + one],
-                        sin_beta[n + one], c_om, s_om, False, kind, coef, a, c, b0,
-                        b1, user, kappa, eps, alpha3, beta4)
-                    p[n] += wk * force
-                    block_sum += dv
-            if last > lo:
-                force, dv = _site_force(
-                    u[last], u[last - one], ghost_right[b], cos_alpha[last],
-                    sin_alpha[last], cos_beta[last], sin_beta[last], cos_beta[hi],
-                    sin_beta[hi], c_om, s_om, simple_bonds, kind, coef, a, c, b0, b1,
-                    user, kappa, eps, alpha3, beta4)
-                p[last] += wk * force
-                block_sum += dv
-            if driven:
-                # the drive's kick in a pass of its own, so that the loops
-                # above stay those of a lattice without a drive (a test per
-                # site there cost 5-10 % of the undriven kernel)
-                for n in range(lo, hi):
-                    drive_force, dv_d = _drive_terms(0.0, u[n], drive_cos[n],
-                                                     drive_sin[n], c_d, s_d)
-                    p[n] += wk * drive_force
-                    drive_sum += dv_d
-        if wd != 0.0:
-            if uniform:  # the exact damped drift (module docstring)
-                shift_i = shift[i, 0]
-                decay_i = decay[i, 0]
-                # the sum of p^2 in two interleaved halves: two short
-                # dependency chains instead of one long one
-                even = 0.0
-                odd = 0.0
-                pairs_end = lo + ((hi - lo) // np.uint64(2)) * np.uint64(2)
-                for n in range(lo, pairs_end, 2):
-                    p0 = p[n]
-                    p1 = p[n + one]
-                    u[n] += shift_i * p0
-                    u[n + one] += shift_i * p1
-                    p[n] = p0 * decay_i
-                    p[n + one] = p1 * decay_i
-                    even += p0 * p0
-                    odd += p1 * p1
-                if pairs_end < hi:
-                    pn = p[pairs_end]
-                    u[pairs_end] += shift_i * pn
-                    p[pairs_end] = pn * decay_i
-                    even += pn * pn
-                loss_sum = loss[i, 0] * (even + odd)
-            elif damped:
-                for n in range(lo, hi):
-                    pn = p[n]
-                    u[n] += shift[i, n] * pn
-                    p[n] = pn * decay[i, n]
-                    loss_sum += loss[i, n] * pn * pn
-            else:
-                for n in range(lo, hi):
-                    u[n] += wd * p[n]
-        block_dvdt[b] = block_sum
-        block_drive[b] = drive_sum
-        block_loss[b] = loss_sum
-    if w != 0.0:
-        for b in range(n_blocks):
-            dvdt += block_dvdt[b]
-        energy[0] -= wk * omega * dvdt
-        if driven:
-            drive_total = 0.0
-            for b in range(n_blocks):
-                drive_total += block_drive[b]
-            energy[0] -= wk * omega_d * drive_total
-    if wd != 0.0 and damped:
-        loss_total = 0.0
-        for b in range(n_blocks):
-            loss_total += block_loss[b]
-        energy[0] += loss_total
-
-
-@njit(cache=KERNEL_CACHE, inline="always")
-def _tangent_kick(state, tangent, model, flags, stage):
-    """One kick of the state with its tangent columns, in one pass over the sites:
-    ``p += wk (F + D)``, ``dp += wk (d(F + D)/du) du`` (the state before the kick), and
-    for the extended system the t and E rows with ``d2V/(du_n dt)`` and ``d2V/dt2``;
-    ``E -= wk dV/dt``.
-
-    ``state = (u, p, energy)``; ``tangent = (du, dp, dt_row, de_row, extended)``;
-    ``flags = (simple_bonds, driven)``; ``stage = (wk, c_om, s_om, c_d, s_d)``.
-    General bonds roll from the left bond of a site to its right bond, so each is
-    evaluated once.
-    """
-    u, p, energy = state
-    du, dp, dt_row, de_row, extended = tangent
-    (kind, coef, a, c, b0, b1, omega, cos_alpha, sin_alpha, kappa, eps, alpha3, beta4,
-     boundary, cos_beta, sin_beta, user_value, user_slope, user_curvature, gamma, drive_cos,
-     drive_sin, omega_d) = model
-    user = (user_value, user_slope, user_curvature)
-    simple_bonds, driven = flags
-    wk, c_om, s_om, c_d, s_d = stage
-    n_sites = u.shape[0]
-    m = du.shape[1]
-    dvdt = 0.0
-    d2v_dt2 = 0.0
-    drive_sum = 0.0
-    drive_d2 = 0.0
-    if not simple_bonds and boundary == FIXED:
-        # the wall bond left of site 0 is not the right bond of any site
-        r_wall = u[0]
-        _, _, ks_wall, kc_wall = _bond_terms(
-            r_wall, kappa, eps, alpha3, beta4, cos_beta[0], sin_beta[0], c_om,
-            s_om)
-        dvdt += ks_wall * 0.5 * r_wall * r_wall
-        d2v_dt2 -= kc_wall * 0.5 * r_wall * r_wall
-    # the bond left of site 0 (zero stretch at a free end), rolled along
-    left0, _ = _neighbours(u, 0, n_sites, boundary)
-    r_left = u[0] - left0
-    f_left, k_left, ks_left, _ = _bond_terms(
-        r_left, kappa, eps, alpha3, beta4, cos_beta[0], sin_beta[0], c_om,
-        s_om)
-    for n in range(n_sites):
-        un = u[n]
-        left, right = _neighbours(u, n, n_sites, boundary)
-        cos_th = cos_alpha[n] * c_om + sin_alpha[n] * s_om
-        sin_th = sin_alpha[n] * c_om - cos_alpha[n] * s_om
-        force, dv, curv, mixed, d2v = _onsite_terms(kind, coef, un, cos_th,
-                                                    sin_th, a, c, b0, b1, user)
-        r_right = right - un
-        f_right, k_right, ks_right, kc_right = _bond_terms(
-            r_right, kappa, eps, alpha3, beta4, cos_beta[n + 1], sin_beta[n + 1],
-            c_om, s_om)
-        total = force + f_right - f_left
-        drive_mixed = 0.0
-        if driven:
-            total, dv_d = _drive_terms(total, un, drive_cos[n], drive_sin[n],
-                                       c_d, s_d)
-            drive_sum += dv_d
-            drive_d2 += omega_d * omega_d * un * (drive_cos[n] * c_d
-                                                  - drive_sin[n] * s_d)
-            drive_mixed = omega_d * (drive_cos[n] * s_d + drive_sin[n] * c_d)
-        p[n] += wk * total
-        dvdt += dv + ks_right * 0.5 * r_right * r_right
-        # a free end has no bond (its ghost bond's stiffness must not
-        # count); a clamped end's neighbour does not move
-        k_l = 0.0 if (n == 0 and boundary == FREE) else k_left
-        k_r = 0.0 if (n + 1 == n_sites and boundary == FREE) else k_right
-        diag = -curv - k_l - k_r
-        il = n - 1 if n > 0 else n_sites - 1
-        ir = n + 1 if n + 1 < n_sites else 0
-        nl = k_l if (n > 0 or boundary == PERIODIC) else 0.0
-        nr = k_r if (n + 1 < n_sites or boundary == PERIODIC) else 0.0
-        if nl == nr:  # e.g. the harmonic ring: one product less per column
-            for j in range(m):
-                dp[n, j] += wk * (diag * du[n, j] + nl * (du[il, j] + du[ir, j]))
-        else:
-            for j in range(m):
-                dp[n, j] += wk * (diag * du[n, j] + nl * du[il, j]
-                                  + nr * du[ir, j])
-        if extended:
-            # d2V/(du_n dt) / Omega: on-site part - ks_right r_right
-            # + ks_left r_left
-            mixed_n = omega * (mixed - ks_right * r_right + ks_left * r_left)
-            if driven:
-                mixed_n += drive_mixed
-            for j in range(m):
-                dp[n, j] -= wk * mixed_n * dt_row[j]
-                de_row[j] -= wk * mixed_n * du[n, j]
-            d2v_dt2 += d2v - kc_right * 0.5 * r_right * r_right
-        f_left = f_right
-        k_left = k_right
-        ks_left = ks_right
-        r_left = r_right
-    if extended:
-        for j in range(m):
-            de_row[j] -= wk * omega * omega * d2v_dt2 * dt_row[j]
-        if driven:
-            for j in range(m):
-                de_row[j] -= wk * drive_d2 * dt_row[j]
-    energy[0] -= wk * omega * dvdt
-    if driven:
-        energy[0] -= wk * omega_d * drive_sum
-
-
-@njit(cache=KERNEL_CACHE, inline="always")
-def _tangent_drift(state, tangent, flows, i, wd):
-    """Drift ``i`` (``wd = drift_i dt``) of the state with its tangent columns, with the
-    momenta after the preceding kick: ``u += wd p``, ``du += wd dp``, or the exact damped
-    flow with its Jacobian ``[[1, shift], [0, decay]]`` per site (``E`` and its row
-    taking the energy lost).  ``flows = (shift, decay, loss, damped)``."""
-    u, p, energy = state
-    du, dp, dt_row, de_row, extended = tangent
-    shift, decay, loss, damped = flows
-    n_sites = u.shape[0]
-    m = du.shape[1]
-    if damped:
-        lost = 0.0
-        for n in range(n_sites):
-            pn = p[n]
-            s_n = shift[i, n]
-            e_n = decay[i, n]
-            u[n] += s_n * pn
-            p[n] = pn * e_n
-            lost += loss[i, n] * pn * pn
-            for j in range(m):
-                du[n, j] += s_n * dp[n, j]
-                if extended:
-                    de_row[j] += 2.0 * loss[i, n] * pn * dp[n, j]
-                dp[n, j] *= e_n
-        energy[0] += lost
-    else:
-        for n in range(n_sites):
-            u[n] += wd * p[n]
-            for j in range(m):
-                du[n, j] += wd * dp[n, j]
-
-
-@njit(cache=KERNEL_CACHE, inline="always")
-def _store_sample(state, u_out, p_out, e_out, row):
-    """The state into row ``row`` of the sample buffers; whether it is finite."""
-    u, p, energy = state
-    finite = math.isfinite(energy[0])
-    for n in range(u.shape[0]):
-        u_out[row, n] = u[n]
-        p_out[row, n] = p[n]
-        if not (math.isfinite(u[n]) and math.isfinite(p[n])):
-            finite = False
-    e_out[row] = energy[0]
-    return finite
-
-
-@njit(cache=KERNEL_CACHE, inline="always")
-def _state_blocks(n_sites, m):
-    """``(block_start, ghost_left, ghost_right, block_dvdt, block_drive, block_loss)`` of
-    the state alone (:func:`_state_stage`): contiguous blocks of sites fixed by N only
-    (so the threaded and serial kernels add dV/dt in the same order); one block with
-    tangent columns."""
-    n_blocks = max(1, n_sites // STATE_BLOCK_SITES) if m == 0 else 1
-    block_start = np.empty(n_blocks + 1, np.uint64)
-    for b in range(n_blocks + 1):
-        block_start[b] = (b * n_sites) // n_blocks
-    return (block_start, np.empty(n_blocks), np.empty(n_blocks), np.empty(n_blocks),
-            np.empty(n_blocks), np.empty(n_blocks))
-
-
-def _evolve_tangent(state, tangent, steps, scheme, model, sampling):
+def _evolve_tangent(state, tangent, steps, scheme, model, user, sampling):
     """Advance the state and its tangent columns together (in place); ``du`` with no
     columns advances the state alone.  Returns the number of samples written.
 
@@ -642,8 +328,10 @@ def _evolve_tangent(state, tangent, steps, scheme, model, sampling):
         ``(kick, drift, stage_time, fsal)`` (:meth:`.schemes.Scheme.arrays`).
     model : tuple
         The lattice (:data:`MODEL_FIELDS`).
+    user : tuple
+        A user potential's functions (:data:`USER_FIELDS`; :data:`NO_USER` otherwise).
     sampling : tuple
-        ``(steps_per_sample, u_out, p_out, e_out)``; ``steps_per_sample = 0`` for none.
+        ``(steps_per_sample, u_out, p_out, e_out)`` (:data:`NO_SAMPLING` for none).
 
     Samples: with ``steps_per_sample > 0`` the state after every ``steps_per_sample``
     steps goes into row ``j`` of ``u_out``, ``p_out``, ``e_out`` (the state at
@@ -651,43 +339,46 @@ def _evolve_tangent(state, tangent, steps, scheme, model, sampling):
     merged across a sample, so every sample is a complete step, and the run stops at the
     first sample that is not finite.
 
-    A step is the composition of kicks and drifts of the scheme.  Stage times are computed
-    from the step index, ``t = t0 + (first_step + k + c_i) dt``, so no round-off
-    accumulates in ``t`` and a run cut at samples into calls (streamed, checkpointed,
-    resumed) takes exactly the steps of an uncut one.  With ``fsal`` the last kick of a
-    step is merged with the first kick of the next one.
+    A step is the composition of kicks and drifts of the scheme (``kick``, ``drift``,
+    ``stage_time``: :meth:`.schemes.Scheme.arrays`).  Stage times are computed from the
+    step index, ``t = t0 + (first_step + k + c_i) dt``, so no round-off accumulates in
+    ``t`` and a run cut at samples into calls (``first_step`` the steps already taken:
+    streamed, checkpointed, resumed) takes exactly the steps of an uncut one.  With
+    ``fsal`` the last kick of a step is merged with the first kick of the next one.
 
     The state alone goes in blocks of :data:`STATE_BLOCK_SITES` contiguous sites (one
     block below twice that): a stage kicks a block's sites (:func:`_site_force`) and then
-    drifts them, in one pass (:func:`_state_stage`); the neighbours of the block's two end
-    sites are read, before the stage, into ghost values (with the lattice ends' ghosts of
+    drifts them, in one pass; the neighbours of the block's two end sites are read,
+    before the stage, into ghost values (with the lattice ends' ghosts of
     :func:`_neighbours`), since the next block may drift first.  The blocks' ``dV/dt``
     sums are added in block order, so the result depends on N only, not on the threads.
 
     With tangent columns, a kick (``p += w F(u, t)``, ``E -= w dV/dt``) leaves u
-    unchanged, so the state and the tangent update share one pass over the sites
-    (:func:`_tangent_kick`); a drift is :func:`_tangent_drift`.  The tangent update of
-    every kick uses the state before that kick, and that of every drift the momenta after
-    the preceding kick, so the tangent is the exact derivative of the numerical map.
-    ``d2V/(du_n dt)`` and ``d2V/dt2`` enter only the extended system's t and E rows.  The
-    stages' helpers are inlined (a call taking the arrays costs reference counting, more
-    than a small lattice's whole kick).
+    unchanged, so the state and the tangent update share one pass over the sites;
+    general bonds roll from the left bond of a site to its right bond, so each is
+    evaluated once.  The tangent update of every kick uses the state before that kick,
+    and that of every drift the momenta after the preceding kick, so the tangent is the
+    exact derivative of the numerical map.  ``d2V/(du_n dt)`` and ``d2V/dt2`` enter only
+    the extended system's t and E rows.
+
+    The stages are written out in this one function, not split into helpers: a helper
+    taking the arrays costs reference counting per call, more than a small lattice's
+    whole kick, and helpers inlined with the tuples made the loops slower (measured at
+    N = 16: 30 % with tangent columns, 80 % for the state alone).  The arguments are
+    tuples, one per job, so that the dispatcher types them in C (module docstring).
 
     Compiled twice (:func:`evolve_tangent` and :func:`evolve_tangent_threaded`): the
     state alone's blocks are a ``prange`` loop, run on all numba threads by the threaded
     twin (one fork and join per stage) and as a plain loop by the serial one; the two
     give identical numbers.
     """
-    # whole tuples unpacked, never indexed: with the sample buffers taken by index here and
-    # unpacked again in the inlined helper, the threaded twin lost the writes to them
-    # (numba 0.68)
-    u, _, _ = state
-    du, _, _, _, _ = tangent
+    u, p, energy = state
+    du, dp, dt_row, de_row, extended = tangent
     t0, dt, n_steps, first_step = steps
     kick, drift, stage_time, fsal = scheme
     steps_per_sample, u_out, p_out, e_out = sampling
-    (_, _, _, _, _, _, omega, _, _, _, eps, alpha3, beta4, _, _, _, _, _, _, gamma, drive_cos,
-     _, omega_d) = model
+    (kind, coef, a, c, b0, b1, omega, cos_alpha, sin_alpha, kappa, eps, alpha3, beta4,
+     boundary, cos_beta, sin_beta, gamma, drive_cos, drive_sin, omega_d) = model
     n_sites = u.shape[0]
     m = du.shape[1]
     n_stages = kick.shape[0]
@@ -699,9 +390,18 @@ def _evolve_tangent(state, tangent, steps, scheme, model, sampling):
         if gamma[n] != gamma[0]:
             uniform = False
     simple_bonds = eps == 0.0 and alpha3 == 0.0 and beta4 == 0.0
-    blocks = _state_blocks(n_sites, m)
-    state_flows = (shift, decay, loss, uniform, damped, driven, simple_bonds)
-    tangent_flows = (shift, decay, loss, damped)
+    # the state alone: contiguous blocks of sites, fixed by N only (so the threaded and
+    # serial kernels add dV/dt in the same order)
+    n_blocks = max(1, n_sites // STATE_BLOCK_SITES) if m == 0 else 1
+    block_start = np.empty(n_blocks + 1, np.uint64)
+    for b in range(n_blocks + 1):
+        block_start[b] = (b * n_sites) // n_blocks
+    one = np.uint64(1)
+    ghost_left = np.empty(n_blocks)
+    ghost_right = np.empty(n_blocks)
+    block_dvdt = np.empty(n_blocks)
+    block_drive = np.empty(n_blocks)
+    block_loss = np.empty(n_blocks)
     written = 0
     for k in range(n_steps):
         # FSAL merges the last kick of step k with the first of step k + 1, except where a
@@ -722,20 +422,247 @@ def _evolve_tangent(state, tangent, steps, scheme, model, sampling):
             s_d = 0.0
             if w != 0.0:
                 t = t0 + (first_step + k + stage_time[i]) * dt
-                c_om, s_om, c_d, s_d = _stage_phases(omega, omega_d, driven, t)
+                c_om = math.cos(omega * t)
+                s_om = math.sin(omega * t)
+                if driven:
+                    c_d = math.cos(omega_d * t)
+                    s_d = math.sin(omega_d * t)
             wk = w * dt
             wd = drift[i] * dt
             if m == 0 and (w != 0.0 or wd != 0.0):  # the state alone, block by block
-                _state_stage(state, model, blocks, state_flows,
-                             (i, w, wk, wd, c_om, s_om, c_d, s_d))
+                dvdt = 0.0
+                if w != 0.0 and not simple_bonds and boundary == FIXED:
+                    # the wall bond left of site 0 is not the right bond of any site
+                    r_wall = u[0]
+                    _, _, ks_wall, _ = _bond_terms(
+                        r_wall, kappa, eps, alpha3, beta4, cos_beta[0], sin_beta[0], c_om, s_om)
+                    dvdt += ks_wall * 0.5 * r_wall * r_wall
+                # the neighbours of each block's end sites before this stage: other blocks
+                # drift while this one is kicked
+                for b in range(1, n_blocks):
+                    ghost_left[b] = u[block_start[b] - one]
+                    ghost_right[b - 1] = u[block_start[b]]
+                # the lattice ends: the ring's other end, a clamped 0, or the site itself
+                # at a free end (a bond of zero stretch), as in _neighbours
+                ghost_left[0] = (u[n_sites - 1] if boundary == PERIODIC
+                                 else 0.0 if boundary == FIXED else u[0])
+                ghost_right[n_blocks - 1] = (u[0] if boundary == PERIODIC
+                                             else 0.0 if boundary == FIXED else u[n_sites - 1])
+                for b in prange(n_blocks):
+                    # the kicks of the block's sites, then their drifts.  Written out here:
+                    # a helper taking the arrays costs reference counting per call, more
+                    # than a small lattice's whole stage.  Unsigned indices spare every
+                    # array access its negative-index check (15 % of the loop).
+                    lo = block_start[b]
+                    hi = block_start[b + 1]
+                    last = hi - one
+                    block_sum = 0.0
+                    drive_sum = 0.0
+                    loss_sum = 0.0
+                    if wk != 0.0:
+                        # the first site, the inner sites (no end logic), the last site
+                        right = u[lo + one] if last > lo else ghost_right[b]
+                        force, dv = _site_force(
+                            u[lo], ghost_left[b], right, cos_alpha[lo], sin_alpha[lo],
+                            cos_beta[lo], sin_beta[lo], cos_beta[lo + one], sin_beta[lo + one],
+                            c_om, s_om, simple_bonds, kind, coef, a, c, b0, b1, user, kappa, eps,
+                            alpha3, beta4)
+                        p[lo] += wk * force
+                        block_sum += dv
+                        if simple_bonds:  # its own loop: no bond phases to load
+                            for n in range(lo + one, last):
+                                force, dv = _site_force(
+                                    u[n], u[n - one], u[n + one], cos_alpha[n], sin_alpha[n], 1.0,
+                                    0.0, 1.0, 0.0, c_om, s_om, True, kind, coef, a, c, b0, b1,
+                                    user, kappa, eps, alpha3, beta4)
+                                p[n] += wk * force
+                                block_sum += dv
+                        else:
+                            for n in range(lo + one, last):
+                                force, dv = _site_force(
+                                    u[n], u[n - one], u[n + one], cos_alpha[n], sin_alpha[n],
+                                    cos_beta[n], sin_beta[n], cos_beta[n + one],
+                                    sin_beta[n + one], c_om, s_om, False, kind, coef, a, c, b0,
+                                    b1, user, kappa, eps, alpha3, beta4)
+                                p[n] += wk * force
+                                block_sum += dv
+                        if last > lo:
+                            force, dv = _site_force(
+                                u[last], u[last - one], ghost_right[b], cos_alpha[last],
+                                sin_alpha[last], cos_beta[last], sin_beta[last], cos_beta[hi],
+                                sin_beta[hi], c_om, s_om, simple_bonds, kind, coef, a, c, b0, b1,
+                                user, kappa, eps, alpha3, beta4)
+                            p[last] += wk * force
+                            block_sum += dv
+                        if driven:
+                            # the drive's kick in a pass of its own, so that the loops
+                            # above stay those of a lattice without a drive (a test per
+                            # site there cost 5-10 % of the undriven kernel)
+                            for n in range(lo, hi):
+                                drive_force, dv_d = _drive_terms(0.0, u[n], drive_cos[n],
+                                                                 drive_sin[n], c_d, s_d)
+                                p[n] += wk * drive_force
+                                drive_sum += dv_d
+                    if wd != 0.0:
+                        if uniform:  # the exact damped drift (module docstring)
+                            shift_i = shift[i, 0]
+                            decay_i = decay[i, 0]
+                            # the sum of p^2 in two interleaved halves: two short
+                            # dependency chains instead of one long one
+                            even = 0.0
+                            odd = 0.0
+                            pairs_end = lo + ((hi - lo) // np.uint64(2)) * np.uint64(2)
+                            for n in range(lo, pairs_end, 2):
+                                p0 = p[n]
+                                p1 = p[n + one]
+                                u[n] += shift_i * p0
+                                u[n + one] += shift_i * p1
+                                p[n] = p0 * decay_i
+                                p[n + one] = p1 * decay_i
+                                even += p0 * p0
+                                odd += p1 * p1
+                            if pairs_end < hi:
+                                pn = p[pairs_end]
+                                u[pairs_end] += shift_i * pn
+                                p[pairs_end] = pn * decay_i
+                                even += pn * pn
+                            loss_sum = loss[i, 0] * (even + odd)
+                        elif damped:
+                            for n in range(lo, hi):
+                                pn = p[n]
+                                u[n] += shift[i, n] * pn
+                                p[n] = pn * decay[i, n]
+                                loss_sum += loss[i, n] * pn * pn
+                        else:
+                            for n in range(lo, hi):
+                                u[n] += wd * p[n]
+                    block_dvdt[b] = block_sum
+                    block_drive[b] = drive_sum
+                    block_loss[b] = loss_sum
+                if w != 0.0:
+                    for b in range(n_blocks):
+                        dvdt += block_dvdt[b]
+                    energy[0] -= wk * omega * dvdt
+                    if driven:
+                        drive_total = 0.0
+                        for b in range(n_blocks):
+                            drive_total += block_drive[b]
+                        energy[0] -= wk * omega_d * drive_total
+                if wd != 0.0 and damped:
+                    loss_total = 0.0
+                    for b in range(n_blocks):
+                        loss_total += block_loss[b]
+                    energy[0] += loss_total
             elif m > 0:  # the state and its tangent columns
                 if w != 0.0:
-                    _tangent_kick(state, tangent, model, (simple_bonds, driven),
-                                  (wk, c_om, s_om, c_d, s_d))
-                if wd != 0.0:
-                    _tangent_drift(state, tangent, tangent_flows, i, wd)
+                    dvdt = 0.0
+                    d2v_dt2 = 0.0
+                    drive_sum = 0.0
+                    drive_d2 = 0.0
+                    if not simple_bonds and boundary == FIXED:
+                        # the wall bond left of site 0 is not the right bond of any site
+                        r_wall = u[0]
+                        _, _, ks_wall, kc_wall = _bond_terms(
+                            r_wall, kappa, eps, alpha3, beta4, cos_beta[0], sin_beta[0], c_om,
+                            s_om)
+                        dvdt += ks_wall * 0.5 * r_wall * r_wall
+                        d2v_dt2 -= kc_wall * 0.5 * r_wall * r_wall
+                    # the bond left of site 0 (zero stretch at a free end), rolled along
+                    left0, _ = _neighbours(u, 0, n_sites, boundary)
+                    r_left = u[0] - left0
+                    f_left, k_left, ks_left, _ = _bond_terms(
+                        r_left, kappa, eps, alpha3, beta4, cos_beta[0], sin_beta[0], c_om,
+                        s_om)
+                    for n in range(n_sites):
+                        un = u[n]
+                        left, right = _neighbours(u, n, n_sites, boundary)
+                        cos_th = cos_alpha[n] * c_om + sin_alpha[n] * s_om
+                        sin_th = sin_alpha[n] * c_om - cos_alpha[n] * s_om
+                        force, dv, curv, mixed, d2v = _onsite_terms(kind, coef, un, cos_th,
+                                                                    sin_th, a, c, b0, b1, user)
+                        r_right = right - un
+                        f_right, k_right, ks_right, kc_right = _bond_terms(
+                            r_right, kappa, eps, alpha3, beta4, cos_beta[n + 1], sin_beta[n + 1],
+                            c_om, s_om)
+                        total = force + f_right - f_left
+                        drive_mixed = 0.0
+                        if driven:
+                            total, dv_d = _drive_terms(total, un, drive_cos[n], drive_sin[n],
+                                                       c_d, s_d)
+                            drive_sum += dv_d
+                            drive_d2 += omega_d * omega_d * un * (drive_cos[n] * c_d
+                                                                  - drive_sin[n] * s_d)
+                            drive_mixed = omega_d * (drive_cos[n] * s_d + drive_sin[n] * c_d)
+                        p[n] += wk * total
+                        dvdt += dv + ks_right * 0.5 * r_right * r_right
+                        # a free end has no bond (its ghost bond's stiffness must not
+                        # count); a clamped end's neighbour does not move
+                        k_l = 0.0 if (n == 0 and boundary == FREE) else k_left
+                        k_r = 0.0 if (n + 1 == n_sites and boundary == FREE) else k_right
+                        diag = -curv - k_l - k_r
+                        il = n - 1 if n > 0 else n_sites - 1
+                        ir = n + 1 if n + 1 < n_sites else 0
+                        nl = k_l if (n > 0 or boundary == PERIODIC) else 0.0
+                        nr = k_r if (n + 1 < n_sites or boundary == PERIODIC) else 0.0
+                        if nl == nr:  # e.g. the harmonic ring: one product less per column
+                            for j in range(m):
+                                dp[n, j] += wk * (diag * du[n, j] + nl * (du[il, j] + du[ir, j]))
+                        else:
+                            for j in range(m):
+                                dp[n, j] += wk * (diag * du[n, j] + nl * du[il, j]
+                                                  + nr * du[ir, j])
+                        if extended:
+                            # d2V/(du_n dt) / Omega: on-site part - ks_right r_right
+                            # + ks_left r_left
+                            mixed_n = omega * (mixed - ks_right * r_right + ks_left * r_left)
+                            if driven:
+                                mixed_n += drive_mixed
+                            for j in range(m):
+                                dp[n, j] -= wk * mixed_n * dt_row[j]
+                                de_row[j] -= wk * mixed_n * du[n, j]
+                            d2v_dt2 += d2v - kc_right * 0.5 * r_right * r_right
+                        f_left = f_right
+                        k_left = k_right
+                        ks_left = ks_right
+                        r_left = r_right
+                    if extended:
+                        for j in range(m):
+                            de_row[j] -= wk * omega * omega * d2v_dt2 * dt_row[j]
+                        if driven:
+                            for j in range(m):
+                                de_row[j] -= wk * drive_d2 * dt_row[j]
+                    energy[0] -= wk * omega * dvdt
+                    if driven:
+                        energy[0] -= wk * omega_d * drive_sum
+                if wd != 0.0 and damped:
+                    # the exact damped drift; its Jacobian [[1, shift], [0, decay]] per site
+                    lost = 0.0
+                    for n in range(n_sites):
+                        pn = p[n]
+                        s_n = shift[i, n]
+                        e_n = decay[i, n]
+                        u[n] += s_n * pn
+                        p[n] = pn * e_n
+                        lost += loss[i, n] * pn * pn
+                        for j in range(m):
+                            du[n, j] += s_n * dp[n, j]
+                            if extended:
+                                de_row[j] += 2.0 * loss[i, n] * pn * dp[n, j]
+                            dp[n, j] *= e_n
+                    energy[0] += lost
+                elif wd != 0.0:
+                    for n in range(n_sites):
+                        u[n] += wd * p[n]
+                        for j in range(m):
+                            du[n, j] += wd * dp[n, j]
         if steps_per_sample > 0 and (k + 1) % steps_per_sample == 0:
-            finite = _store_sample(state, u_out, p_out, e_out, written)
+            finite = math.isfinite(energy[0])
+            for n in range(n_sites):
+                u_out[written, n] = u[n]
+                p_out[written, n] = p[n]
+                if not (math.isfinite(u[n]) and math.isfinite(p[n])):
+                    finite = False
+            e_out[written] = energy[0]
             written += 1
             if not finite:
                 return written
@@ -767,9 +694,9 @@ NO_SAMPLING = (0, NO_SAMPLES, NO_SAMPLES, NO_ENERGIES)
 
 
 @njit(cache=KERNEL_CACHE, parallel=True)
-def evolve_tangent_blocks(state, tangent, steps, scheme, model, n_blocks):
+def evolve_tangent_blocks(state, tangent, steps, scheme, model, user, n_blocks):
     """:func:`evolve_tangent` (its ``state``, ``tangent``, ``steps``, ``scheme`` and
-    ``model``, no samples) with the tangent columns split into ``n_blocks`` blocks run on
+    ``model``, ``user``, no samples) with the tangent columns split into ``n_blocks`` blocks run on
     the numba threads.
 
     Every block advances its own copy of the state with its columns (the state's work is
@@ -796,7 +723,7 @@ def evolve_tangent_blocks(state, tangent, steps, scheme, model, n_blocks):
         deb = de_row[j0:j1].copy()
         no_samples = np.empty((0, 0))  # (module constants would be read-only here)
         evolve_tangent((ub, pb, eb), (dub, dpb, dtb, deb, extended), steps, scheme, model,
-                       (0, no_samples, no_samples, np.empty(0)))
+                       user, (0, no_samples, no_samples, np.empty(0)))
         du[:, j0:j1] = dub
         dp[:, j0:j1] = dpb
         dt_row[j0:j1] = dtb
@@ -818,7 +745,7 @@ def _bond_energy(r, kappa, eps, alpha3, beta4, cos_beta_b, sin_beta_b, c_om, s_o
     return r * r * (0.5 * k + r * (alpha3 / 3.0 + beta4 * r / 4.0))
 
 
-def _sample_energies(u, p, times, model, local, want_local):
+def _sample_energies(u, p, times, model, user, local, want_local):
     """H at every sample (returned, shape ``(S,)``) and, with ``want_local``, the local
     energies into ``local`` (S x N):
 
@@ -832,8 +759,8 @@ def _sample_energies(u, p, times, model, local, want_local):
     is accurate for any N.
     """
     (kind, coef, a, c, b0, b1, omega, cos_alpha, sin_alpha, kappa, eps, alpha3, beta4,
-     boundary, cos_beta, sin_beta, user_value, user_slope, user_curvature, gamma, drive_cos,
-     drive_sin, omega_d) = model
+     boundary, cos_beta, sin_beta, gamma, drive_cos, drive_sin, omega_d) = model
+    user_value, user_slope, user_curvature = user
     driven = drive_cos.shape[0] > 0
     n_samples = u.shape[0]
     n_sites = u.shape[1]
@@ -894,7 +821,7 @@ def _stage_weight(kick, i, k, n_steps, fsal):
 
 @njit(cache=KERNEL_CACHE)
 def record_curvatures(u, p, energy, t0, dt, n_steps, kick, drift, stage_time, fsal, model,
-                      curvatures):
+                      user, curvatures):
     """Advance the state like :func:`evolve_tangent` and store, at every kick, the on-site
     curvature ``d2V_n/du_n^2`` of every site (row ``r`` of ``curvatures`` for the ``r``-th
     kick), so that :func:`replay_tangent` can move tangent columns along the same orbit
@@ -906,8 +833,7 @@ def record_curvatures(u, p, energy, t0, dt, n_steps, kick, drift, stage_time, fs
     tables, the model tuple), not option objects.
     """
     (kind, coef, a, c, b0, b1, omega, cos_alpha, sin_alpha, kappa, eps, alpha3, beta4,
-     boundary, cos_beta, sin_beta, user_value, user_slope, user_curvature, _, _, _, _) = model
-    user = (user_value, user_slope, user_curvature)
+     boundary, cos_beta, sin_beta, _, _, _, _) = model
     n_sites = u.shape[0]
     row = 0
     for k in range(n_steps):
@@ -987,12 +913,13 @@ def replay_tangent(curvatures, du, dp, dt, n_steps, kick, drift, fsal, kappa, bo
 
 
 def test_model(n_sites: int = 3, kind: int = KIND_CANTILEVER) -> tuple:
-    """A small valid ``model`` tuple (for compiling the kernels and for tests)."""
+    """A small valid ``model`` tuple (for compiling the kernels and for tests; the
+    ``user`` tuple of its built-in shape is :data:`NO_USER`)."""
     ones = np.ones(n_sites)
     zeros = np.zeros(n_sites)
     return (kind, np.array([4.0, 0.5]), 1.0, 0.0, 1.0, 0.5, 0.1, ones, zeros, 0.1, 0.0, 0.0,
-            0.0, PERIODIC, np.ones(n_sites + 1), np.zeros(n_sites + 1), no_user_function,
-            no_user_function, no_user_function, np.empty(0), np.empty(0), np.empty(0), 0.0)
+            0.0, PERIODIC, np.ones(n_sites + 1), np.zeros(n_sites + 1), np.empty(0),
+            np.empty(0), np.empty(0), 0.0)
 
 
 def warm_up(threaded: bool = False) -> None:
@@ -1010,23 +937,23 @@ def warm_up(threaded: bool = False) -> None:
     out = np.zeros((1, 3))
     scheme = (k, d, c, True)
     steps = (0.0, 0.1, 1, 0)
-    evolve_tangent((u, p, e), (none, none, row, row, False), steps, scheme, model,
+    evolve_tangent((u, p, e), (none, none, row, row, False), steps, scheme, model, NO_USER,
                    (1, out, out.copy(), np.zeros(1)))
     evolve_tangent((u, p, e), (np.eye(3), np.zeros((3, 3)), np.zeros(3), np.zeros(3), True),
-                   steps, scheme, model, NO_SAMPLING)
-    sample_energies(out, out, np.zeros(1), model, out.copy(), True)
+                   steps, scheme, model, NO_USER, NO_SAMPLING)
+    sample_energies(out, out, np.zeros(1), model, NO_USER, out.copy(), True)
     if threaded:
         evolve_tangent_threaded((u, p, e), (none, none, row, row, False), steps, scheme, model,
-                                NO_SAMPLING)
-        sample_energies_threaded(out, out, np.zeros(1), model, out.copy(), True)
+                                NO_USER, NO_SAMPLING)
+        sample_energies_threaded(out, out, np.zeros(1), model, NO_USER, out.copy(), True)
         evolve_tangent_blocks((u, p, e), (np.eye(3), np.zeros((3, 3)), np.zeros(3),
-                                          np.zeros(3), True), steps, scheme, model, 2)
+                                          np.zeros(3), True), steps, scheme, model, NO_USER, 2)
 
 
 def _uncached_kernels() -> types.SimpleNamespace:
     """The kernels again, compiled without numba's on-disk cache.
 
-    A specialized user potential puts njit dispatchers in the model tuple: a kernel is
+    A specialized user potential puts njit dispatchers in the user tuple: a kernel is
     then compiled for these very functions, once per process, and the cache could not
     serve another process anyway.  Written to the cache, such entries pile up, and an
     entry of another process whose functions sat at the same address is taken for a
@@ -1052,9 +979,8 @@ def _uncached_kernels() -> types.SimpleNamespace:
 UNCACHED = _uncached_kernels()
 
 
-def for_model(model: tuple) -> Any:
-    """The kernels to run ``model`` with: this module's (cached on disk), or
-    :data:`UNCACHED` when the model holds njit dispatchers (a specialized user
-    potential, compiled once per process)."""
-    return UNCACHED if isinstance(model[MODEL_FIELDS.index("user_value")], Dispatcher) \
-        else sys.modules[__name__]
+def for_model(user: tuple) -> Any:
+    """The kernels to run a lattice whose ``user`` tuple is ``user`` with: this module's
+    (cached on disk), or :data:`UNCACHED` when it holds njit dispatchers (a specialized
+    user potential, compiled once per process)."""
+    return UNCACHED if isinstance(user[0], Dispatcher) else sys.modules[__name__]

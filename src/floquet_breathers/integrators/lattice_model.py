@@ -23,7 +23,8 @@ from floquet_breathers.model.potentials import UserPotential
 
 @lru_cache(maxsize=4)
 def kernel_model(params: LatticeParams) -> tuple:
-    """The ``model`` tuple of :mod:`.kernels` (its ``MODEL_FIELDS``) for ``params``.
+    """The ``model`` tuple of :mod:`.kernels` (its ``MODEL_FIELDS``) for ``params``; the
+    potential's functions are :func:`kernel_user`.
 
     Cached for the last four lattices (the site and bond phases cost 4 ms at N = 10^5,
     and hold 32 N bytes); the kernels only read its arrays.
@@ -35,16 +36,21 @@ def kernel_model(params: LatticeParams) -> tuple:
     beta = params.h * (np.arange(-1, params.N) + 0.5) + params.phi
     if params.is_periodic:
         beta[0] = beta[params.N]  # the bond left of site 0 is bond N - 1
-    if isinstance(shape, UserPotential):
-        user = shape.kernel_functions
-    else:
-        user = (kernels.no_user_function,) * 3
     return (int(shape.kernel_kind), np.asarray(shape.kernel_coefficients, dtype=np.float64),
             float(a), float(c), float(b0), float(b1), float(params.Omega), np.cos(alpha),
             np.sin(alpha), float(params.kappa), float(params.coupling_epsilon),
             float(params.coupling_alpha), float(params.coupling_beta),
-            kernels.BOUNDARY_CODES[params.boundary], np.cos(beta), np.sin(beta), *user,
+            kernels.BOUNDARY_CODES[params.boundary], np.cos(beta), np.sin(beta),
             *dissipation_fields(params))
+
+
+def kernel_user(params: LatticeParams) -> tuple:
+    """The ``user`` tuple of :mod:`.kernels` (its ``USER_FIELDS``): a user potential's
+    compiled ``G, G', G''``, or :data:`.kernels.NO_USER` for a built-in shape."""
+    shape = params.onsite
+    if isinstance(shape, UserPotential):
+        return tuple(shape.kernel_functions)
+    return kernels.NO_USER
 
 
 def dissipation_fields(params: LatticeParams) -> tuple:
@@ -86,12 +92,13 @@ def _evaluate(params: LatticeParams, times, u, p, local: bool, threads: int | No
     out = np.empty(u2.shape) if local else np.empty((0, 0))
     used = min(threads_for(params.N * u2.shape[0], threads=threads), u2.shape[0])
     model = kernel_model(params)
-    compiled = kernels.for_model(model)
+    user = kernel_user(params)
+    compiled = kernels.for_model(user)
     kernel = compiled.sample_energies
     if used > 1:
         apply_threads(used)
         kernel = compiled.sample_energies_threaded
-    total = kernel(u2, p2, t, model, out, local)
+    total = kernel(u2, p2, t, model, user, out, local)
     if u.ndim == 1:
         return out.reshape(-1), total.reshape(())
     return out, total
@@ -117,4 +124,5 @@ def sampled_local_energies(params: LatticeParams, times, u, p, threads: int | No
     return _evaluate(params, times, u, p, True, threads)
 
 
-__all__ = ["energy_scale", "kernel_model", "sampled_hamiltonian", "sampled_local_energies"]
+__all__ = ["energy_scale", "kernel_model", "kernel_user", "sampled_hamiltonian",
+           "sampled_local_energies"]

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from floquet_breathers.integrators import kernels
-from floquet_breathers.integrators.lattice_model import kernel_model
+from floquet_breathers.integrators.lattice_model import kernel_model, kernel_user
 from floquet_breathers.integrators.schemes import DEFAULT_SCHEME, Scheme, get_scheme
 from floquet_breathers.integrators.steps import check_steps
 from floquet_breathers.integrators.threads import apply as apply_threads
@@ -39,6 +39,7 @@ class Compiled:
     stage_time: np.ndarray
     fsal: bool
     model: tuple
+    user: tuple
 
     @property
     def scheme(self) -> tuple:
@@ -48,7 +49,8 @@ class Compiled:
     @classmethod
     def build(cls, params: LatticeParams, scheme: Scheme) -> Compiled:
         kick, drift, stage_time = scheme.arrays()
-        return cls(kick, drift, stage_time, scheme.first_same_as_last, kernel_model(params))
+        return cls(kick, drift, stage_time, scheme.first_same_as_last, kernel_model(params),
+                   kernel_user(params))
 
 
 def checked_state(params: LatticeParams, u0: np.ndarray, p0: np.ndarray
@@ -106,13 +108,13 @@ def run_state(u: np.ndarray, p: np.ndarray, energy: np.ndarray, t0: float, dt: f
     """
     none = np.empty((u.shape[0], 0))
     row = np.empty(0)
-    compiled = kernels.for_model(c.model)
+    compiled = kernels.for_model(c.user)
     kernel = compiled.evolve_tangent
     if used > 1:
         apply_threads(used)
         kernel = compiled.evolve_tangent_threaded
     return int(kernel((u, p, energy), (none, none, row, row, False),
-                      (t0, dt, n_steps, int(first_step)), c.scheme, c.model,
+                      (t0, dt, n_steps, int(first_step)), c.scheme, c.model, c.user,
                       (steps_per_sample, u_out, p_out, e_out)))
 
 

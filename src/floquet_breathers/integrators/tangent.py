@@ -56,16 +56,16 @@ def propagate_tangent(params: LatticeParams, u0, p0, t0: float, duration: float,
     c = Compiled.build(params, get_scheme(scheme))
     energy = np.zeros(1)
     used = threads_for(n, m, threads)
-    compiled = kernels.for_model(c.model)
+    compiled = kernels.for_model(c.user)
     if used == 1:
         compiled.evolve_tangent((u, p, energy), (du, dp, dt_row, de_row, extended),
                                 (float(t0), duration / n_steps, int(n_steps), 0), c.scheme,
-                                c.model, kernels.NO_SAMPLING)
+                                c.model, c.user, kernels.NO_SAMPLING)
     else:
         apply_threads(used)
         compiled.evolve_tangent_blocks((u, p, energy), (du, dp, dt_row, de_row, extended),
                                        (float(t0), duration / n_steps, int(n_steps), 0),
-                                       c.scheme, c.model, used)
+                                       c.scheme, c.model, c.user, used)
     if extended:
         out = np.vstack([du, dt_row[None, :], dp, de_row[None, :]])
     else:
@@ -129,9 +129,9 @@ def record_orbit(params: LatticeParams, u0, p0, t0: float, duration: float, n_st
     u, p = checked_state(params, u0, p0)
     energy = np.zeros(1)
     curvatures = np.empty((rows, params.N))
-    used = kernels.for_model(c.model).record_curvatures(
+    used = kernels.for_model(c.user).record_curvatures(
         u, p, energy, float(t0), duration / n_steps, int(n_steps), c.kick, c.drift,
-        c.stage_time, c.fsal, c.model, curvatures)
+        c.stage_time, c.fsal, c.model, c.user, curvatures)
     return RecordedOrbit(params, chosen, float(duration), int(n_steps), curvatures[:used], u, p,
                          float(energy[0]))
 
