@@ -183,18 +183,6 @@ def iterate_rows(datasets: Sequence[Any], step: int, stop: int | None = None
             yield a, [np.asarray(source[a:b]) for source in sources]
 
 
-def read_datasets(path: str | os.PathLike[str], names: Sequence[str]) -> dict[str, np.ndarray]:
-    """The datasets ``names`` of a result file (and nothing else of it)."""
-    try:
-        with h5py.File(path, "r") as handle:
-            missing = [name for name in names if name not in handle]
-            if missing:
-                raise ResultFileError(f"{path}: holds no {', '.join(missing)}")
-            return {name: handle[name][()] for name in names}
-    except OSError as exc:
-        raise ResultFileError(f"{path}: not an HDF5 result file ({exc})") from exc
-
-
 def open_result(path: str | os.PathLike[str]) -> h5py.File:
     """The result file ``path`` opened for reading (:class:`ResultFileError` when it is
     missing or not HDF5)."""

@@ -58,18 +58,6 @@ class LockHolder:
         except (ValueError, KeyError, TypeError):
             return None
 
-    def alive(self) -> bool | None:
-        """True/False for a holder on this host; None when it runs elsewhere."""
-        if self.host != socket.gethostname():
-            return None
-        try:
-            os.kill(self.pid, 0)
-        except ProcessLookupError:
-            return False
-        except PermissionError:
-            return True
-        return True
-
 
 class LockBusy(RuntimeError):
     """Another live process holds the lock of the output."""
