@@ -31,8 +31,14 @@ the energy the damping takes in that stage; it is added to ``E``, so ``K = H + E
 with the drive's potential) is the conserved energy balance of a damped, driven run too.
 With ``gamma`` and ``drive_cos`` empty the kernels run the Hamiltonian arithmetic unchanged.
 
-All of it travels in one tuple ``model`` (built by ``integrators.api``), see
-:data:`MODEL_FIELDS`.  ``cos_alpha``, ``sin_alpha`` (sites) and ``cos_beta``,
+The numbers and arrays travel in one tuple ``model`` (built by
+:func:`.lattice_model.kernel_model`, see :data:`MODEL_FIELDS`), the user potential's
+functions in a second one, ``user`` (:data:`USER_FIELDS`, :func:`.lattice_model.kernel_user`).
+Kept apart for the cost of a call: numba's dispatcher types a tuple of numbers and arrays
+in C from a fingerprint, but one that holds a function in Python, element by element
+(measured under load: 150-180 us a call for the 23 entries with the functions inside,
+about 1 us for the numbers and arrays alone, some tens of us for the three functions).
+``cos_alpha``, ``sin_alpha`` (sites) and ``cos_beta``,
 ``sin_beta`` (bonds, ``N + 1`` entries: entry ``n`` is the bond left of site ``n``, entry
 ``n + 1`` the bond right of it; on a ring entries 0 and N are the same bond) are
 precomputed once per run, so a kick costs one ``cos`` / ``sin`` of ``Omega t``.
@@ -87,9 +93,11 @@ BOUNDARY_CODES = {"periodic": PERIODIC, "free": FREE, "fixed": FIXED}
 
 #: Order of the entries of the ``model`` tuple taken by every kernel.
 MODEL_FIELDS = ("kind", "coef", "a", "c", "b0", "b1", "omega", "cos_alpha", "sin_alpha",
-                "kappa", "eps", "alpha3", "beta4", "boundary", "cos_beta", "sin_beta",
-                "user_value", "user_slope", "user_curvature", "gamma", "drive_cos", "drive_sin",
-                "omega_d", "chirp")
+                "kappa", "eps", "alpha3", "beta4", "boundary", "cos_beta", "sin_beta", "gamma",
+                "drive_cos", "drive_sin", "omega_d", "chirp")
+
+#: Order of the entries of the ``user`` tuple taken by every kernel beside ``model``.
+USER_FIELDS = ("user_value", "user_slope", "user_curvature")
 
 
 #: The chirp's phase integral, inlined into the kernels (one implementation with the model's).
@@ -108,6 +116,10 @@ def drive_phase(t, omega_d, chirp):
 def no_user_function(x):  # pragma: no cover - a placeholder, never called by the kernels
     """Placeholder for the user-potential slots of built-in potentials."""
     return 0.0
+
+
+#: The ``user`` tuple of a built-in potential.
+NO_USER = (no_user_function, no_user_function, no_user_function)
 
 
 # Minimax coefficients of sin and cos on [-pi/4, pi/4] (the fdlibm kernels __kernel_sin,
@@ -314,11 +326,29 @@ def _site_force(un, left, right, cos_alpha_n, sin_alpha_n, cos_beta_l, sin_beta_
     return force + f_right - f_own_left, dv + ks_right * 0.5 * r_right * r_right
 
 
-def _evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt, n_steps, kick, drift,
-                    stage_time, fsal, model, steps_per_sample, u_out, p_out, e_out,
-                    first_step):
+def _evolve_tangent(state, tangent, steps, scheme, model, user, sampling):
     """Advance the state and its tangent columns together (in place); ``du`` with no
     columns advances the state alone.  Returns the number of samples written.
+
+    Parameters
+    ----------
+    state : tuple
+        ``(u, p, energy)``: the state (N each) and ``E`` (length 1), updated in place.
+    tangent : tuple
+        ``(du, dp, dt_row, de_row, extended)``: the tangent columns (module docstring;
+        ``du`` N x 0 for the state alone) and whether they are those of the extended
+        system.
+    steps : tuple
+        ``(t0, dt, n_steps, first_step)``: ``n_steps`` steps of ``dt``, ``first_step``
+        steps already taken from ``t0``.
+    scheme : tuple
+        ``(kick, drift, stage_time, fsal)`` (:meth:`.schemes.Scheme.arrays`).
+    model : tuple
+        The lattice (:data:`MODEL_FIELDS`).
+    user : tuple
+        A user potential's functions (:data:`USER_FIELDS`; :data:`NO_USER` otherwise).
+    sampling : tuple
+        ``(steps_per_sample, u_out, p_out, e_out)`` (:data:`NO_SAMPLING` for none).
 
     Samples: with ``steps_per_sample > 0`` the state after every ``steps_per_sample``
     steps goes into row ``j`` of ``u_out``, ``p_out``, ``e_out`` (the state at
@@ -346,19 +376,26 @@ def _evolve_tangent(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt, n_st
     evaluated once.  The tangent update of every kick uses the state before that kick,
     and that of every drift the momenta after the preceding kick, so the tangent is the
     exact derivative of the numerical map.  ``d2V/(du_n dt)`` and ``d2V/dt2`` enter only
-    the extended system's t and E rows.  (The loops are written out here rather than
-    called: passing the arrays to a helper costs reference counting per call, more than
-    a small lattice's whole kick.)
+    the extended system's t and E rows.
+
+    The stages are written out in this one function, not split into helpers: a helper
+    taking the arrays costs reference counting per call, more than a small lattice's
+    whole kick, and helpers inlined with the tuples made the loops slower (measured at
+    N = 16: 30 % with tangent columns, 80 % for the state alone).  The arguments are
+    tuples, one per job, so that the dispatcher types them in C (module docstring).
 
     Compiled twice (:func:`evolve_tangent` and :func:`evolve_tangent_threaded`): the
     state alone's blocks are a ``prange`` loop, run on all numba threads by the threaded
     twin (one fork and join per stage) and as a plain loop by the serial one; the two
     give identical numbers.
     """
+    u, p, energy = state
+    du, dp, dt_row, de_row, extended = tangent
+    t0, dt, n_steps, first_step = steps
+    kick, drift, stage_time, fsal = scheme
+    steps_per_sample, u_out, p_out, e_out = sampling
     (kind, coef, a, c, b0, b1, omega, cos_alpha, sin_alpha, kappa, eps, alpha3, beta4,
-     boundary, cos_beta, sin_beta, user_value, user_slope, user_curvature, gamma, drive_cos,
-     drive_sin, omega_d, chirp) = model
-    user = (user_value, user_slope, user_curvature)
+     boundary, cos_beta, sin_beta, gamma, drive_cos, drive_sin, omega_d, chirp) = model
     n_sites = u.shape[0]
     m = du.shape[1]
     n_stages = kick.shape[0]
@@ -671,21 +708,22 @@ evolve_tangent_threaded = njit(cache=KERNEL_CACHE, parallel=True)(
 #: Empty sample buffers (no sampling).
 NO_SAMPLES = np.empty((0, 0))
 NO_ENERGIES = np.empty(0)
+#: The ``sampling`` argument of :func:`evolve_tangent` for a run without samples.
+NO_SAMPLING = (0, NO_SAMPLES, NO_SAMPLES, NO_ENERGIES)
 
 
 @njit(cache=KERNEL_CACHE, parallel=True)
-def evolve_tangent_blocks(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt, n_steps, kick,
-                          drift, stage_time, fsal, model, n_blocks):
-    """:func:`evolve_tangent` with the tangent columns split into ``n_blocks`` blocks run
-    on the numba threads.
+def evolve_tangent_blocks(state, tangent, steps, scheme, model, user, n_blocks):
+    """:func:`evolve_tangent` (its ``state``, ``tangent``, ``steps``, ``scheme`` and
+    ``model``, ``user``, no samples) with the tangent columns split into ``n_blocks`` blocks run on
+    the numba threads.
 
     Every block advances its own copy of the state with its columns (the state's work is
     repeated per block, a small price when each block holds many columns), so no thread
     waits for another; the copies are identical, and the first is the returned state.
-
-    Parameters beyond ten: a numba kernel takes flat arrays and scalars (the scheme's
-    tables, the model tuple), not option objects.
     """
+    u, p, energy = state
+    du, dp, dt_row, de_row, extended = tangent
     m = du.shape[1]
     n_blocks = max(1, min(n_blocks, m))
     n_sites = u.shape[0]
@@ -703,8 +741,8 @@ def evolve_tangent_blocks(u, p, energy, du, dp, dt_row, de_row, extended, t0, dt
         dtb = dt_row[j0:j1].copy()
         deb = de_row[j0:j1].copy()
         no_samples = np.empty((0, 0))  # (module constants would be read-only here)
-        evolve_tangent(ub, pb, eb, dub, dpb, dtb, deb, extended, t0, dt, n_steps, kick, drift,
-                       stage_time, fsal, model, 0, no_samples, no_samples, np.empty(0), 0)
+        evolve_tangent((ub, pb, eb), (dub, dpb, dtb, deb, extended), steps, scheme, model,
+                       user, (0, no_samples, no_samples, np.empty(0)))
         du[:, j0:j1] = dub
         dp[:, j0:j1] = dpb
         dt_row[j0:j1] = dtb
@@ -726,7 +764,7 @@ def _bond_energy(r, kappa, eps, alpha3, beta4, cos_beta_b, sin_beta_b, c_om, s_o
     return r * r * (0.5 * k + r * (alpha3 / 3.0 + beta4 * r / 4.0))
 
 
-def _sample_energies(u, p, times, model, local, want_local):
+def _sample_energies(u, p, times, model, user, local, want_local):
     """H at every sample (returned, shape ``(S,)``) and, with ``want_local``, the local
     energies into ``local`` (S x N):
 
@@ -740,8 +778,8 @@ def _sample_energies(u, p, times, model, local, want_local):
     is accurate for any N.
     """
     (kind, coef, a, c, b0, b1, omega, cos_alpha, sin_alpha, kappa, eps, alpha3, beta4,
-     boundary, cos_beta, sin_beta, user_value, user_slope, user_curvature, gamma, drive_cos,
-     drive_sin, omega_d, chirp) = model
+     boundary, cos_beta, sin_beta, gamma, drive_cos, drive_sin, omega_d, chirp) = model
+    user_value, user_slope, user_curvature = user
     driven = drive_cos.shape[0] > 0
     n_samples = u.shape[0]
     n_sites = u.shape[1]
@@ -803,7 +841,7 @@ def _stage_weight(kick, i, k, n_steps, fsal):
 
 @njit(cache=KERNEL_CACHE)
 def record_curvatures(u, p, energy, t0, dt, n_steps, kick, drift, stage_time, fsal, model,
-                      curvatures):
+                      user, curvatures):
     """Advance the state like :func:`evolve_tangent` and store, at every kick, the on-site
     curvature ``d2V_n/du_n^2`` of every site (row ``r`` of ``curvatures`` for the ``r``-th
     kick), so that :func:`replay_tangent` can move tangent columns along the same orbit
@@ -815,8 +853,7 @@ def record_curvatures(u, p, energy, t0, dt, n_steps, kick, drift, stage_time, fs
     tables, the model tuple), not option objects.
     """
     (kind, coef, a, c, b0, b1, omega, cos_alpha, sin_alpha, kappa, eps, alpha3, beta4,
-     boundary, cos_beta, sin_beta, user_value, user_slope, user_curvature, _, _, _, _, _) = model
-    user = (user_value, user_slope, user_curvature)
+     boundary, cos_beta, sin_beta, _, _, _, _, _) = model
     n_sites = u.shape[0]
     row = 0
     for k in range(n_steps):
@@ -896,12 +933,13 @@ def replay_tangent(curvatures, du, dp, dt, n_steps, kick, drift, fsal, kappa, bo
 
 
 def test_model(n_sites: int = 3, kind: int = KIND_CANTILEVER) -> tuple:
-    """A small valid ``model`` tuple (for compiling the kernels and for tests)."""
+    """A small valid ``model`` tuple (for compiling the kernels and for tests; the
+    ``user`` tuple of its built-in shape is :data:`NO_USER`)."""
     ones = np.ones(n_sites)
     zeros = np.zeros(n_sites)
     return (kind, np.array([4.0, 0.5]), 1.0, 0.0, 1.0, 0.5, 0.1, ones, zeros, 0.1, 0.0, 0.0,
-            0.0, PERIODIC, np.ones(n_sites + 1), np.zeros(n_sites + 1), no_user_function,
-            no_user_function, no_user_function, np.empty(0), np.empty(0), np.empty(0), 0.0)
+            0.0, PERIODIC, np.ones(n_sites + 1), np.zeros(n_sites + 1), np.empty(0),
+            np.empty(0), np.empty(0), 0.0)
 
 
 def warm_up(threaded: bool = False) -> None:
@@ -917,23 +955,25 @@ def warm_up(threaded: bool = False) -> None:
     none = np.empty((3, 0))
     row = np.empty(0)
     out = np.zeros((1, 3))
-    evolve_tangent(u, p, e, none, none, row, row, False, 0.0, 0.1, 1, k, d, c, True, model, 1,
-                   out, out.copy(), np.zeros(1), 0)
-    evolve_tangent(u, p, e, np.eye(3), np.zeros((3, 3)), np.zeros(3), np.zeros(3), True, 0.0,
-                   0.1, 1, k, d, c, True, model, 0, NO_SAMPLES, NO_SAMPLES, NO_ENERGIES, 0)
-    sample_energies(out, out, np.zeros(1), model, out.copy(), True)
+    scheme = (k, d, c, True)
+    steps = (0.0, 0.1, 1, 0)
+    evolve_tangent((u, p, e), (none, none, row, row, False), steps, scheme, model, NO_USER,
+                   (1, out, out.copy(), np.zeros(1)))
+    evolve_tangent((u, p, e), (np.eye(3), np.zeros((3, 3)), np.zeros(3), np.zeros(3), True),
+                   steps, scheme, model, NO_USER, NO_SAMPLING)
+    sample_energies(out, out, np.zeros(1), model, NO_USER, out.copy(), True)
     if threaded:
-        evolve_tangent_threaded(u, p, e, none, none, row, row, False, 0.0, 0.1, 1, k, d, c, True,
-                                model, 0, NO_SAMPLES, NO_SAMPLES, NO_ENERGIES, 0)
-        sample_energies_threaded(out, out, np.zeros(1), model, out.copy(), True)
-        evolve_tangent_blocks(u, p, e, np.eye(3), np.zeros((3, 3)), np.zeros(3), np.zeros(3),
-                              True, 0.0, 0.1, 1, k, d, c, True, model, 2)
+        evolve_tangent_threaded((u, p, e), (none, none, row, row, False), steps, scheme, model,
+                                NO_USER, NO_SAMPLING)
+        sample_energies_threaded(out, out, np.zeros(1), model, NO_USER, out.copy(), True)
+        evolve_tangent_blocks((u, p, e), (np.eye(3), np.zeros((3, 3)), np.zeros(3),
+                                          np.zeros(3), True), steps, scheme, model, NO_USER, 2)
 
 
 def _uncached_kernels() -> types.SimpleNamespace:
     """The kernels again, compiled without numba's on-disk cache.
 
-    A specialized user potential puts njit dispatchers in the model tuple: a kernel is
+    A specialized user potential puts njit dispatchers in the user tuple: a kernel is
     then compiled for these very functions, once per process, and the cache could not
     serve another process anyway.  Written to the cache, such entries pile up, and an
     entry of another process whose functions sat at the same address is taken for a
@@ -959,9 +999,8 @@ def _uncached_kernels() -> types.SimpleNamespace:
 UNCACHED = _uncached_kernels()
 
 
-def for_model(model: tuple) -> Any:
-    """The kernels to run ``model`` with: this module's (cached on disk), or
-    :data:`UNCACHED` when the model holds njit dispatchers (a specialized user
-    potential, compiled once per process)."""
-    return UNCACHED if isinstance(model[MODEL_FIELDS.index("user_value")], Dispatcher) \
-        else sys.modules[__name__]
+def for_model(user: tuple) -> Any:
+    """The kernels to run a lattice whose ``user`` tuple is ``user`` with: this module's
+    (cached on disk), or :data:`UNCACHED` when it holds njit dispatchers (a specialized
+    user potential, compiled once per process)."""
+    return UNCACHED if isinstance(user[0], Dispatcher) else sys.modules[__name__]

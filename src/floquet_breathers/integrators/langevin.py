@@ -134,12 +134,10 @@ def gaussian_noise(seed, stream, step, n_sites):
 
 
 @njit(cache=KERNEL_CACHE, inline="always")
-def _forces(u, t, model, n_sites, force):
+def _forces(u, t, model, user, n_sites, force):
     """``force = F(u, t)``; returns ``sum_n dV_n/dt / Omega`` (the E update's factor)."""
     (kind, coef, a, c, b0, b1, omega, cos_alpha, sin_alpha, kappa, eps, alpha3, beta4,
-     boundary, cos_beta, sin_beta, user_value, user_slope, user_curvature, _, _, _, _,
-     _) = model
-    user = (user_value, user_slope, user_curvature)
+     boundary, cos_beta, sin_beta, _, _, _, _, _) = model
     c_om = math.cos(omega * t)
     s_om = math.sin(omega * t)
     simple = eps == 0.0 and alpha3 == 0.0 and beta4 == 0.0
@@ -171,7 +169,7 @@ def _drift_bath_drift(u, p, n, z, half, decay, spread):
 
 
 @njit(cache=KERNEL_CACHE)
-def baoab(u, p, energy, t0, dt, n_steps, model, friction, temperature, seed, stream,
+def baoab(u, p, energy, t0, dt, n_steps, model, user, friction, temperature, seed, stream,
           steps_per_sample, u_out, p_out, e_out, first_step):
     """``n_steps`` BAOAB steps in place (module docstring); returns the samples written.
 
@@ -182,7 +180,7 @@ def baoab(u, p, energy, t0, dt, n_steps, model, friction, temperature, seed, str
     non-finite sample.
 
     Parameters beyond ten: a numba kernel takes the flat state, sample buffers and the
-    model tuple, not option objects.
+    model and user tuples (:mod:`.kernels`), not option objects.
     """
     n_sites = u.shape[0]
     omega = model[6]
@@ -194,7 +192,7 @@ def baoab(u, p, energy, t0, dt, n_steps, model, friction, temperature, seed, str
     force = np.empty(n_sites)
     # the closing B of a step and the opening B of the next take the same F(u, t): one
     # force evaluation per step
-    dvdt = _forces(u, t0 + first_step * dt, model, n_sites, force)
+    dvdt = _forces(u, t0 + first_step * dt, model, user, n_sites, force)
     for k in range(n_steps):
         step = first_step + k
         t = t0 + step * dt
@@ -209,7 +207,7 @@ def baoab(u, p, energy, t0, dt, n_steps, model, friction, temperature, seed, str
             if 2 * m + 1 < n_sites:
                 heat += _drift_bath_drift(u, p, 2 * m + 1, z1, half, decay, spread)
         energy[0] -= heat  # the bath's share, so that K = H + E balances
-        dvdt = _forces(u, t + dt, model, n_sites, force)
+        dvdt = _forces(u, t + dt, model, user, n_sites, force)
         for n in range(n_sites):
             p[n] += half * force[n]
         energy[0] -= half * omega * dvdt

@@ -15,7 +15,7 @@ import numpy as np
 
 from floquet_breathers.integrators import kernels
 from floquet_breathers.integrators.langevin import Thermostat, baoab
-from floquet_breathers.integrators.lattice_model import kernel_model
+from floquet_breathers.integrators.lattice_model import kernel_model, kernel_user
 from floquet_breathers.integrators.schemes import DEFAULT_SCHEME, Scheme, get_scheme
 from floquet_breathers.integrators.steps import check_steps
 from floquet_breathers.integrators.threads import apply as apply_threads
@@ -41,7 +41,13 @@ class Compiled:
     stage_time: np.ndarray
     fsal: bool
     model: tuple
+    user: tuple
     thermostat: Thermostat | None = None
+
+    @property
+    def scheme(self) -> tuple:
+        """``(kick, drift, stage_time, fsal)``: the ``scheme`` argument of the kernels."""
+        return (self.kick, self.drift, self.stage_time, self.fsal)
 
     @classmethod
     def build(cls, params: LatticeParams, scheme: Scheme,
@@ -50,7 +56,7 @@ class Compiled:
         if thermostat is not None:
             thermostat.check_lattice(params)
         return cls(kick, drift, stage_time, scheme.first_same_as_last, kernel_model(params),
-                   thermostat)
+                   kernel_user(params), thermostat)
 
 
 def checked_state(params: LatticeParams, u0: np.ndarray, p0: np.ndarray
@@ -108,19 +114,19 @@ def run_state(u: np.ndarray, p: np.ndarray, energy: np.ndarray, t0: float, dt: f
     """
     if c.thermostat is not None:  # serial: the noise loop is cheap next to the forces
         bath = c.thermostat
-        return int(baoab(u, p, energy, t0, dt, n_steps, c.model, bath.friction,
+        return int(baoab(u, p, energy, t0, dt, n_steps, c.model, c.user, bath.friction,
                          bath.temperature, bath.seed, bath.stream, steps_per_sample, u_out,
                          p_out, e_out, int(first_step)))
     none = np.empty((u.shape[0], 0))
     row = np.empty(0)
-    compiled = kernels.for_model(c.model)
+    compiled = kernels.for_model(c.user)
     kernel = compiled.evolve_tangent
     if used > 1:
         apply_threads(used)
         kernel = compiled.evolve_tangent_threaded
-    return int(kernel(u, p, energy, none, none, row, row, False, t0, dt, n_steps, c.kick,
-                      c.drift, c.stage_time, c.fsal, c.model, steps_per_sample, u_out, p_out,
-                      e_out, int(first_step)))
+    return int(kernel((u, p, energy), (none, none, row, row, False),
+                      (t0, dt, n_steps, int(first_step)), c.scheme, c.model, c.user,
+                      (steps_per_sample, u_out, p_out, e_out)))
 
 
 __all__ = ["Compiled", "IntegrationBlowUp", "blow_up_advice", "checked_state", "evolve",
