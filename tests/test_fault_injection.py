@@ -1,11 +1,15 @@
-"""Fault injection (heavy group): 100+ ``kill -9`` of ``simulate --out`` and 4 of
-``thermalize --out`` at random moments after the first committed checkpoint, a third of
-them the instant a checkpoint is being written.  Every killed run must resume to a file
-bit-identical to the uninterrupted one, or be refused cleanly (exit 2, one line); none
-may be silently wrong.  A kill after the run's end but before its journal is removed
-leaves a journal that ``--resume`` completes (the result written from it, exit 2 with
-"nothing left to resume"); that result is compared too.  The random delays are
-seeded; the tally is printed."""
+"""Fault injection (heavy group): ``kill -9`` of ``simulate --out`` and of ``thermalize
+--out`` after the first committed checkpoint, of three kinds: at a random committed
+checkpoint, the instant a checkpoint is being written (a third of them), and after the
+run's end but before its journal is removed (every twelfth: a journal that ``--resume``
+completes, the result written from it, exit 2 with "nothing left to resume").  Every
+killed run must resume to a file bit-identical to the uninterrupted one, or be refused
+cleanly (exit 2, one line); none may be silently wrong, and every kind must occur.  The
+kill points are seeded; the tally is printed.
+
+The number of kills of ``simulate`` is ``FLOQUET_BREATHERS_TEST_KILLS`` (default 36, the
+CI campaign; 102 or more for a longer one); ``thermalize`` gets a twenty-fifth of it, at
+least 3."""
 
 from __future__ import annotations
 
@@ -28,6 +32,7 @@ from kill_helpers import (
 )
 
 from floquet_breathers.io.journal import Journal, journal_path
+from floquet_breathers.io.stream import OPEN_STATUSES
 
 pytestmark = pytest.mark.slow
 
@@ -37,7 +42,12 @@ SIMULATE = ["simulate", "--N", "64", "--kappa", "0.1", "--Omega", "0.05", "--h",
 THERMALIZE = ["thermalize", "--N", "128", "--t-therm", "12000", "--t-record", "200", "--dt",
               "0.1", "--sample-dt", "1", "--no-progress", "--checkpoint-every", "0.01",
               "--threads", "1"]
-KILLS, THERMAL_KILLS = 102, 4
+#: Kills of simulate (environment FLOQUET_BREATHERS_TEST_KILLS) and of thermalize.
+KILLS = int(os.environ.get("FLOQUET_BREATHERS_TEST_KILLS", "36"))
+THERMAL_KILLS = max(3, KILLS // 25)
+#: The kinds of kill, by the kill's index (:func:`_kind`).
+IN_WRITE, AT_END, AT_RANDOM = ("inside a checkpoint write", "after the run's end",
+                               "at a random checkpoint")
 
 
 def _same(a: dict[str, np.ndarray], b: dict[str, np.ndarray]) -> bool:
@@ -55,14 +65,36 @@ def _writing(out: Path) -> bool:
         return False
 
 
+def _kind(index: int) -> str:
+    """The kind of the kill number ``index``: every third inside a write, every twelfth
+    after the run's end, the others at a random checkpoint (so 3 kills hold each kind)."""
+    return IN_WRITE if index % 3 == 0 else AT_END if index % 12 == 1 else AT_RANDOM
+
+
+def _run_ended(out: Path) -> bool:
+    """True once the journal's newest checkpoint carries the run's final status (the run
+    has ended; its result is being assembled, the journal not yet removed)."""
+    try:
+        segments = Journal.read(journal_path(out)).segments
+        return bool(segments) and not str(
+            segments[-1]["file_attrs"].get("run_status", "running")).startswith(OPEN_STATUSES)
+    except (OSError, ValueError, KeyError):
+        return False
+
+
 def _kill_once(args: list[str], out: Path, rng: np.random.Generator, span: int,
-               in_write: bool) -> str:
-    """Start, kill -9 (at a random committed checkpoint, or the instant a
-    checkpoint is written), resume; the outcome."""
+               kind: str) -> str:
+    """Start, kill -9 (at a random committed checkpoint, the instant a checkpoint is
+    written, or after the run's final checkpoint), resume; the outcome."""
     pid = start_command([*args, "--out", str(out)])
     if not wait_for_segments(out, pid, 1):
         return "ended"
-    if in_write:
+    if kind == AT_END:
+        while not _run_ended(out):
+            if ended(pid) is not None:
+                return "ended"
+            await_exit([pid], 0.002)
+    elif kind == IN_WRITE:
         target = committed_segments(out) + int(rng.integers(0, 4))
         while not (committed_segments(out) >= target and _writing(out)):
             if ended(pid) is not None:
@@ -103,15 +135,15 @@ def _campaign(args: list[str], folder: Path, kills: int, seed: int) -> collectio
     killed = 0
     while killed < kills:
         out = folder / f"cut{killed}.h5"
-        in_write = killed % 3 == 0
-        outcome = _kill_once(args, out, rng, span, in_write)
+        kind = _kind(killed)
+        outcome = _kill_once(args, out, rng, span, kind)
         if outcome == "ended":
             tally["ended before the kill"] += 1
+            assert tally["ended before the kill"] <= 10 * kills, "the kills never land"
             shutil.rmtree(journal_path(out), ignore_errors=True)
             out.unlink(missing_ok=True)
             continue
         killed += 1
-        kind = "inside a checkpoint write" if in_write else "at a random checkpoint"
         if outcome == "refused" and not out.exists():
             tally[f"refused cleanly ({kind})"] += 1
         elif outcome == "refused":  # e.g. "already complete": the result is in place
@@ -127,19 +159,24 @@ def _campaign(args: list[str], folder: Path, kills: int, seed: int) -> collectio
     return tally
 
 
-def _report(name: str, tally: collections.Counter) -> None:
+def _report(name: str, tally: collections.Counter, kills: int) -> None:
+    """Print the tally; no silently wrong result, every kill counted, each kind as often
+    as :func:`_kind` plans it."""
     print(f"\n{name}: " + "; ".join(f"{k}: {v}" for k, v in sorted(tally.items())))
     assert not [k for k in tally if k.startswith("SILENTLY")], tally
+    assert sum(v for k, v in tally.items() if k != "ended before the kill") == kills
+    for kind in (IN_WRITE, AT_END, AT_RANDOM):
+        planned = sum(_kind(i) == kind for i in range(kills))
+        assert sum(v for k, v in tally.items() if f"({kind}" in k) == planned, (kind, tally)
+    # a kill after the run's end leaves a whole journal: --resume writes the result from it
+    assert tally[f"completed bit-identical ({AT_END})"] >= 1, tally
 
 
-def test_a_hundred_kills_of_simulate_resume_bit_identical_or_refuse(tmp_path):
+def test_kills_of_simulate_resume_bit_identical_or_refuse(tmp_path):
     tally = _campaign(SIMULATE, tmp_path, KILLS, seed=17)
-    _report("simulate --out", tally)
-    assert sum(v for k, v in tally.items() if k != "ended before the kill") == KILLS
-    assert sum(v for k, v in tally.items() if "inside a checkpoint write" in k) >= KILLS // 3
+    _report("simulate --out", tally, KILLS)
 
 
 def test_kills_of_thermalize_resume_bit_identical_or_refuse(tmp_path):
     tally = _campaign(THERMALIZE, tmp_path, THERMAL_KILLS, seed=18)
-    _report("thermalize --out", tally)
-    assert sum(v for k, v in tally.items() if k != "ended before the kill") == THERMAL_KILLS
+    _report("thermalize --out", tally, THERMAL_KILLS)
