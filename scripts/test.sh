@@ -2,8 +2,12 @@
 # Set up the environment and run the tests, by kind (markers: pyproject.toml; the kind of
 # each file: tests/conftest.py).
 #   bash scripts/test.sh               the unit and physics tests (the default stage)
-#   bash scripts/test.sh --all         every stage, one after the other
+#   bash scripts/test.sh --all         every stage (what .ci/run runs): unit, then slow faults
+#                                      app docs in one pytest run on two workers, then
+#                                      threads browser in one run on one worker
 #   bash scripts/test.sh --stage NAME  one stage: unit slow faults app threads docs browser
+#   bash scripts/test.sh --stage A,B   several stages in one pytest run (threads and browser
+#                                      join only each other: they run on one worker)
 #   bash scripts/test.sh --slow        the stages unit and slow
 # Further arguments go to pytest (e.g. -k, -x).  Kernels run on one thread per test worker
 # (tests/conftest.py), except in the threads stage.
@@ -12,26 +16,48 @@ cd "$(dirname "$0")/.."
 bash scripts/setup-env.sh
 
 STAGES=(unit slow faults app threads docs browser)
+# --all: these run one after the other; a comma joins stages into one pytest run (one
+# collection per worker, and no worker idles at the end of each stage)
+GROUPS_OF_ALL=(unit slow,faults,app,docs threads,browser)
 
-# stage NAME [pytest arguments...]: run one stage; exit code 5 (no test collected) counts
-# as success only when the caller narrowed the selection (a -k, a path ...): every stage
-# holds tests, so an empty one on its own means its marker was lost.
+# stage NAME[,NAME...] [pytest arguments...]: run one stage, or several in one pytest run;
+# exit code 5 (no test collected) counts as success only when the caller narrowed the
+# selection (a -k, a path ...): every stage holds tests, so an empty one on its own means
+# its marker was lost.
 stage() {
-  local name=$1 workers=2
+  local name=$1 workers=2 kind
   shift
-  local select=()
-  case "$name" in
-    unit) ;;  # pyproject's addopts: the unmarked tests
-    slow | faults | app | docs) select=(-m "$name") ;;
-    threads) select=(-m threads); workers=0 ;;  # they start threads of their own
-    browser)
-      select=(-m browser); workers=0
-      bash scripts/setup-browser.sh ;;  # headless Chromium for the report's browser test
-    *) echo "unknown stage '$name': use one of ${STAGES[*]}" >&2; return 2 ;;
-  esac
+  local select=() marks=() kinds=()
+  IFS=, read -ra kinds <<< "$name"
+  for kind in "${kinds[@]}"; do
+    case "$kind" in
+      unit)  # the unmarked tests (pyproject's addopts)
+        marks+=("not ($(IFS='|'; echo "${STAGES[*]:1}" | sed 's/|/ or /g'))") ;;
+      slow | faults | app | docs) marks+=("$kind") ;;
+      threads | browser)  # threads start threads of their own; one browser test
+        marks+=("$kind"); workers=0 ;;
+      *) echo "unknown stage '$kind': use one of ${STAGES[*]}" >&2; return 2 ;;
+    esac
+  done
+  if [ "$workers" = 0 ] && [[ ",$name," =~ ,(unit|slow|faults|app|docs), ]]; then
+    echo "stages threads and browser run on one worker: join them only with each other" >&2
+    return 2
+  fi
+  if [ "$name" != unit ]; then
+    select=(-m "$(IFS='|'; echo "${marks[*]}" | sed 's/|/ or /g')")
+  fi
+  if [[ ",$name," == *,browser,* ]]; then
+    bash scripts/setup-browser.sh  # headless Chromium for the report's browser test
+  fi
   echo "== stage $name" >&2
   local code=0
-  .venv/bin/python -m pytest -n "$workers" -q "${select[@]}" "$@" || code=$?
+  local dist=()
+  if [ "$workers" != 0 ] && [ "$name" != unit ]; then
+    # tests of one xdist_group share a worker (and its fixtures); the longest tests first
+    # (tests/conftest.py), in that order
+    dist=(--dist loadgroup --no-loadscope-reorder)
+  fi
+  .venv/bin/python -m pytest -n "$workers" "${dist[@]}" -q "${select[@]}" "$@" || code=$?
   if [ "$code" = 5 ] && [ "$#" -gt 0 ]; then
     echo "== stage $name: no test matches the selection" >&2
     code=0
@@ -43,7 +69,7 @@ case "${1:-}" in
   --all)
     shift
     failed=()
-    for name in "${STAGES[@]}"; do
+    for name in "${GROUPS_OF_ALL[@]}"; do
       stage "$name" "$@" || failed+=("$name")
     done
     if [ "${#failed[@]}" -gt 0 ]; then

@@ -49,11 +49,30 @@ KIND_OF_FILE = {
 USER_THREADS = os.environ.get(THREADS_VARIABLE)
 
 
+#: The tests of a minute and more (file::name), run first: test workers take tests in
+#: collection order, so a long test started last would leave the other worker idle
+#: (longest first; scripts/test.sh keeps the order with ``--no-loadscope-reorder``).
+LONGEST_FIRST = (
+    "test_report.py::test_quick_reproduction_is_complete_and_agrees",
+    "test_fault_injection.py::test_kills_of_simulate_resume_bit_identical_or_refuse",
+    "test_cli_faults.py::test_reproduce_killed_inside_the_panorama_resumes_its_branches",
+    "test_docs.py::test_docs_build_without_warnings",
+    "test_mypy.py::test_public_api_type_checks",
+)
+
+
+def _rank(item) -> int:
+    """Position of ``item`` in :data:`LONGEST_FIRST` (after them: every other test)."""
+    name = f"{item.path.name}::{getattr(item, 'originalname', item.name)}"
+    return LONGEST_FIRST.index(name) if name in LONGEST_FIRST else len(LONGEST_FIRST)
+
+
 def pytest_collection_modifyitems(config, items):
     for item in items:
         kind = KIND_OF_FILE.get(item.path.name)
         if kind is not None:
             item.add_marker(kind)
+    items.sort(key=_rank)  # stable: the others keep their order
 
 
 @pytest.fixture(autouse=True)
