@@ -44,7 +44,12 @@ stage() {
     return 2
   fi
   if [ "$name" != unit ]; then
-    select=(-m "$(IFS='|'; echo "${marks[*]}" | sed 's/|/ or /g')")
+    local expression
+    expression="$(IFS='|'; echo "${marks[*]}" | sed 's/|/ or /g')"
+    # a test of two kinds, one of them threads or browser, runs only in that stage (on one
+    # worker), not a second time beside another worker
+    [ "$workers" = 0 ] || expression="($expression) and not (threads or browser)"
+    select=(-m "$expression")
   fi
   if [[ ",$name," == *,browser,* ]]; then
     bash scripts/setup-browser.sh  # headless Chromium for the report's browser test
@@ -65,25 +70,30 @@ stage() {
   return "$code"
 }
 
-case "${1:-}" in
-  --all)
-    shift
-    failed=()
-    for name in "${GROUPS_OF_ALL[@]}"; do
-      stage "$name" "$@" || failed+=("$name")
-    done
-    if [ "${#failed[@]}" -gt 0 ]; then
-      echo "failed stages: ${failed[*]}" >&2
-      exit 1
-    fi ;;
-  --stage)
-    [ "$#" -ge 2 ] || { echo "--stage needs a name: ${STAGES[*]}" >&2; exit 2; }
-    name=$2
-    shift 2
-    stage "$name" "$@" ;;
-  --slow)
-    shift
-    stage unit "$@" && stage slow "$@" ;;
-  *)
-    stage unit "$@" ;;
-esac
+main() {
+  case "${1:-}" in
+    --all)
+      shift
+      failed=()
+      for name in "${GROUPS_OF_ALL[@]}"; do
+        stage "$name" "$@" || failed+=("$name")
+      done
+      if [ "${#failed[@]}" -gt 0 ]; then
+        echo "failed stages: ${failed[*]}" >&2
+        exit 1
+      fi ;;
+    --stage)
+      [ "$#" -ge 2 ] || { echo "--stage needs a name: ${STAGES[*]}" >&2; exit 2; }
+      name=$2
+      shift 2
+      stage "$name" "$@" ;;
+    --slow)
+      shift
+      stage unit "$@" && stage slow "$@" ;;
+    *)
+      stage unit "$@" ;;
+  esac
+}
+
+# one line, read whole before it runs: a test.sh changed during a run does not break it
+main "$@"; exit $?

@@ -51,11 +51,17 @@ USER_THREADS = os.environ.get(THREADS_VARIABLE)
 
 #: The tests of a minute and more (file::name), run first: test workers take tests in
 #: collection order, so a long test started last would leave the other worker idle
-#: (longest first; scripts/test.sh keeps the order with ``--no-loadscope-reorder``).
+#: (longest first; scripts/test.sh keeps the order with ``--no-loadscope-reorder``).  Each
+#: worker is handed two tests at the start (the first and third, the second and fourth),
+#: so the third is a shorter one: it waits for the longest.
 LONGEST_FIRST = (
     "test_report.py::test_quick_reproduction_is_complete_and_agrees",
-    "test_fault_injection.py::test_kills_of_simulate_resume_bit_identical_or_refuse",
     "test_cli_faults.py::test_reproduce_killed_inside_the_panorama_resumes_its_branches",
+    "test_fault_injection.py::test_kills_of_simulate_resume_bit_identical_or_refuse",
+    "test_continuation_krylov.py::test_krylov_branch_has_the_dense_classes",
+    "test_traveling_existence.py::"
+    "test_arclength_finds_the_unmodulated_familys_fold_and_natural_steps_jump_it",
+    "test_models.py::test_user_potential_gives_the_same_dynamics_as_the_built_in_one",
     "test_docs.py::test_docs_build_without_warnings",
     "test_mypy.py::test_public_api_type_checks",
 )

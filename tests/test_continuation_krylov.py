@@ -1,5 +1,9 @@
-"""continue --spectrum-method krylov along a short branch of a breather in N = 200 sites
-gives the stability classes of the dense path; krylov with events is refused."""
+"""continue --spectrum-method krylov along a short branch of a breather in N = 100 sites
+gives the stability classes of the dense path; krylov with events is refused.
+
+N = 100 (200 multipliers) keeps the Krylov path what it is at large N, a few dominant
+multipliers of a much larger monodromy, at a quarter of the dense cost of N = 200: a
+Krylov step that missed the largest multiplier or mis-classed a point still fails."""
 
 from __future__ import annotations
 
@@ -9,7 +13,7 @@ import pytest
 
 from floquet_breathers.cli.main import main
 
-ARGS = ["continue", "--N", "200", "--ratio", "10", "--wb-start", "0.98", "--wb-stop", "0.975",
+ARGS = ["continue", "--N", "100", "--ratio", "10", "--wb-start", "0.98", "--wb-stop", "0.975",
         "--step", "0.0025", "--no-events", "--json", "--no-progress", "--quiet"]
 
 
