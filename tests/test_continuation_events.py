@@ -132,12 +132,27 @@ def test_fold_agrees_with_amplitude_parametrized_newton_and_the_isolated_oscilla
 
 # -- events on a branch ----------------------------------------------------------------------
 @pytest.fixture(scope="module")
-def half_branches():
-    """wb/Omega = 1/2 in phase, from 0.965 to 0.99 at two steps."""
+def half_branch():
+    """wb/Omega = 1/2 in phase, from 0.965 to 0.99 at step 0.005."""
     problem = fb.BreatherProblem.create(0.965, "1/2", "in")
-    coarse = continue_in_parameter(problem, "wb", 0.99, ContinuationOptions(step=0.005))
-    fine = continue_in_parameter(problem, "wb", 0.99, ContinuationOptions(step=0.0025))
-    return coarse, fine
+    return continue_in_parameter(problem, "wb", 0.99, ContinuationOptions(step=0.005))
+
+
+@pytest.fixture(scope="module")
+def half_branches(half_branch):
+    """The same branch at two steps, 0.005 and 0.0025 (the finer one made only for the
+    slow test that compares them)."""
+    problem = fb.BreatherProblem.create(0.965, "1/2", "in")
+    return half_branch, continue_in_parameter(problem, "wb", 0.99,
+                                              ContinuationOptions(step=0.0025))
+
+
+@pytest.fixture(scope="module")
+def onset_branch():
+    """wb/Omega = 1/2 in phase (N = 16), from 0.965 to 0.975 at step 0.0025: the branch
+    of the first Krein collision, for the Hill band edge and the two-parameter tests."""
+    problem = fb.BreatherProblem.create(0.965, "1/2", "in", N=16)
+    return continue_in_parameter(problem, "wb", 0.975, ContinuationOptions(step=0.0025))
 
 
 def _census_at(branch: Branch, value: float):
@@ -208,7 +223,8 @@ def _hill_edge_angle(problem: fb.BreatherProblem, stiffness: float) -> float:
 
 
 @pytest.mark.slow
-def test_krein_collision_sits_at_the_hill_band_edge():
+@pytest.mark.xdist_group("onset_branch")
+def test_krein_collision_sits_at_the_hill_band_edge(onset_branch):
     """The internal mode of the wb/Omega = 1/2 in-phase family leaves the unit circle where
     its multiplier meets the band edge of the lattice at rest: the exact edge of the Hill
     equation (its q = 0 mode, integrated independently by DOP853), not the unmodulated
@@ -217,7 +233,8 @@ def test_krein_collision_sits_at_the_hill_band_edge():
     offsets = []
     for n in (16, 32):
         problem = fb.BreatherProblem.create(0.965, "1/2", "in", N=n)
-        branch = continue_in_parameter(problem, "wb", 0.975, ContinuationOptions(step=0.0025))
+        branch = onset_branch if n == 16 else continue_in_parameter(
+            problem, "wb", 0.975, ContinuationOptions(step=0.0025))
         event = next(e for e in branch.events if e.type == "krein-collision")
         at = problem.with_(wb=event.value)
         theta = abs(float(np.angle(event.multipliers[0])))
@@ -273,8 +290,8 @@ def test_period_doubled_family(doubling_branch):
     assert 3.0 < ds1 / ds2 < 5.0
 
 
-def test_symmetry_breaking_switch_gives_an_asymmetric_family(half_branches):
-    coarse, _ = half_branches
+def test_symmetry_breaking_switch_gives_an_asymmetric_family(half_branch):
+    coarse = half_branch
     index = next(i for i, e in enumerate(coarse.events)
                  if e.type == "real" and "symmetry-breaking" in e.detail)
     event = coarse.events[index]
@@ -299,10 +316,11 @@ def test_symmetry_breaking_switch_gives_an_asymmetric_family(half_branches):
 
 # -- two-parameter continuation ------------------------------------------------------------
 @pytest.mark.slow
-def test_two_parameter_curve_passes_through_one_parameter_events(tmp_path):
+@pytest.mark.xdist_group("onset_branch")
+def test_two_parameter_curve_passes_through_one_parameter_events(onset_branch, tmp_path):
     options = ContinuationOptions(step=0.0025)
     problem = fb.BreatherProblem.create(0.965, "1/2", "in")
-    branch = continue_in_parameter(problem, "wb", 0.975, options)
+    branch = onset_branch
     index = next(i for i, e in enumerate(branch.events) if e.type == "krein-collision")
     curve = continue_event(branch, index, "d2", stop=0.62, step=0.04)
     assert curve.end["code"] == "end"
