@@ -13,6 +13,7 @@ import time
 from pathlib import Path
 
 import pytest
+from kill_helpers import FAILSAFE_SECONDS
 
 from floquet_breathers.continuation import Branch
 from floquet_breathers.io import LockBusy, OutputLock, write_result
@@ -23,7 +24,8 @@ CONTINUE = ["continue", "--ratio", "10/3", "--wb-start", "0.98", "--wb-stop", "0
             "--wb-stop", "1.0", "--step", "0.0005", "--no-progress"]
 
 
-def _wait_for_lock(path: Path, proc: subprocess.Popen, timeout: float = 60) -> dict:
+def _wait_for_lock(path: Path, proc: subprocess.Popen,
+                   timeout: float = FAILSAFE_SECONDS) -> dict:
     end = time.monotonic() + timeout
     while time.monotonic() < end:
         try:
@@ -49,13 +51,13 @@ def test_second_writer_refuses_with_the_holders_pid_and_a_waiting_one_loses_noth
                               "--json"], cwd=tmp_path, stdout=subprocess.PIPE,
                              stderr=subprocess.PIPE, text=True)
     second = subprocess.run([EXE, *CONTINUE, "--out", "b.h5"], cwd=tmp_path,
-                            capture_output=True, text=True, timeout=60)
+                            capture_output=True, text=True, timeout=FAILSAFE_SECONDS)
     assert first.poll() is None, "the first writer ended too early for this test"
     assert second.returncode == 2
     assert f"PID {first.pid}" in second.stderr and "--wait-lock" in second.stderr
     assert second.stderr.count("\n") == 1
-    assert first.wait(timeout=300) == 0
-    out, err = third.communicate(timeout=300)
+    assert first.wait(timeout=FAILSAFE_SECONDS) == 0
+    out, err = third.communicate(timeout=FAILSAFE_SECONDS)
     third = subprocess.CompletedProcess(third.args, third.returncode, out, err)
     assert third.returncode == 0, third.stderr
     assert f"waiting for PID {first.pid}" in third.stderr
@@ -74,9 +76,9 @@ def test_two_panoramas_into_one_folder_the_second_refuses(tmp_path):
                              stderr=subprocess.DEVNULL)
     _wait_for_lock(tmp_path / "pan" / "panorama.json.lock", first)
     second = subprocess.run([EXE, *args], cwd=tmp_path, capture_output=True, text=True,
-                            timeout=60)
+                            timeout=FAILSAFE_SECONDS)
     assert second.returncode == 2 and f"PID {first.pid}" in second.stderr
-    assert first.wait(timeout=300) == 0
+    assert first.wait(timeout=FAILSAFE_SECONDS) == 0
     assert json.loads((tmp_path / "pan" / "sweep.json").read_text())["jobs"]
 
 
@@ -148,7 +150,7 @@ def test_result_files_follow_the_umask_also_when_overwriting(tmp_path, umask):
             f"write_json_atomic({str(tmp_path / 'r.json')!r}, {{'a': 1}})")
     (tmp_path / "r.h5").write_bytes(b"")
     os.chmod(tmp_path / "r.h5", 0o600)  # the old file's mode does not carry over
-    subprocess.run([sys.executable, "-c", code], check=True, timeout=60)
+    subprocess.run([sys.executable, "-c", code], check=True, timeout=FAILSAFE_SECONDS)
     for name in ("r.h5", "r.json"):
         assert stat.S_IMODE((tmp_path / name).stat().st_mode) == 0o666 & ~umask
 
