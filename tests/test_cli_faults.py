@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from kill_helpers import await_exit, datasets
+from kill_helpers import FAILSAFE_SECONDS, await_exit, datasets
 
 from floquet_breathers.continuation import Branch
 from floquet_breathers.sweeps import Panorama
@@ -26,21 +26,31 @@ from floquet_breathers.sweeps import Panorama
 EXE = str(Path(sys.executable).with_name("floquet-breathers"))
 
 
+def _default_sigint() -> None:
+    """In the child: Ctrl-C acts, also when the tests run with SIGINT ignored (a
+    background job of a script, whose children inherit the ignored signal)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def start(argv: list[str], cwd: Path, name: str) -> tuple[subprocess.Popen, Path]:
     """The command in the background, its stderr to ``<cwd>/<name>.err``."""
     err = cwd / f"{name}.err"
     with open(cwd / f"{name}.out", "w") as out, open(err, "w") as errf:
-        proc = subprocess.Popen([EXE, *argv], cwd=cwd, stdout=out, stderr=errf)
+        proc = subprocess.Popen([EXE, *argv], cwd=cwd, stdout=out, stderr=errf,
+                                preexec_fn=_default_sigint)
     return proc, err
 
 
-def run(argv: list[str], cwd: Path, timeout: float = 300) -> subprocess.CompletedProcess:
+def run(argv: list[str], cwd: Path,
+        timeout: float = FAILSAFE_SECONDS) -> subprocess.CompletedProcess:
     return subprocess.run([EXE, *argv], cwd=cwd, capture_output=True, text=True,
                           timeout=timeout)
 
 
-def wait_until(condition: Callable[[], bool], proc: subprocess.Popen, timeout: float = 120,
-               what: str = "") -> None:
+def wait_until(condition: Callable[[], bool], proc: subprocess.Popen,
+               timeout: float = FAILSAFE_SECONDS, what: str = "") -> None:
+    """Wait until ``condition()`` holds (the command's end first fails the test); the
+    timeout is a failsafe only, far beyond a run on a loaded machine."""
     end = time.monotonic() + timeout
     while time.monotonic() < end:
         if condition():
@@ -131,7 +141,7 @@ def test_ctrl_c_prints_one_line_exits_130_and_keeps_the_branch(tmp_path):
     proc, err = start([*CONTINUE, "--step", "0.0001", "--out", "b.h5"], tmp_path, "b")
     wait_until(lambda: branch_points(tmp_path / "b.h5") >= 3, proc, what="3 points")
     proc.send_signal(signal.SIGINT)
-    assert proc.wait(timeout=30) == 130
+    assert proc.wait(timeout=FAILSAFE_SECONDS) == 130
     text = err.read_text()
     assert "Traceback" not in text
     assert text.strip().splitlines()[-1] == "interrupted; kept b.h5"
@@ -165,7 +175,7 @@ def test_panorama_killed_and_terminated_keeps_every_finished_branch(tmp_path):
     wait_until(lambda: len(_branch_files(out)) >= len(first) + 2, proc,
                what="two more branches")
     proc.send_signal(signal.SIGTERM)
-    assert proc.wait(timeout=30) == 143
+    assert proc.wait(timeout=FAILSAFE_SECONDS) == 143
     assert "terminated; kept" in err.read_text()
     assert_no_process_left(str(out))
     second = _branch_files(out)
@@ -214,7 +224,7 @@ def test_reproduce_killed_inside_the_panorama_resumes_its_branches(tmp_path):
     args = ["reproduce", "--quick", "--only", "fig_phonon_band_breathers"]
     work = tmp_path / "cut" / "fig_phonon_band_breathers" / "quick"
     proc, _ = start([*args, "--out", "cut"], tmp_path, "cut")
-    wait_until(lambda: len(list(work.glob("mb10_*.h5"))) >= 10, proc, timeout=300,
+    wait_until(lambda: len(list(work.glob("mb10_*.h5"))) >= 10, proc,
                what="10 branches of the panorama")
     proc.send_signal(signal.SIGKILL)
     proc.wait(timeout=10)
