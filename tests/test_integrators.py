@@ -206,3 +206,17 @@ def test_blow_up_reports_time_and_advice():
         integrate(params, np.full(4, 1e-3), np.zeros(4), t_final=1e5, dt=0.05,
                   sample_every=100)
     assert 0 < info.value.time < 1e5
+
+
+def test_model_tuples_have_every_field_of_the_kernels():
+    """The kernels unpack ``model`` by position: the tuple of a lattice and the small one
+    that compiles them (warm_up) must both carry every field of MODEL_FIELDS, in order."""
+    from floquet_breathers.integrators import kernels
+    from floquet_breathers.integrators.lattice_model import kernel_model
+
+    chirped = LatticeParams(N=4, damping=0.05, drive_amplitude=0.1, drive_frequency=1.2,
+                            drive_chirp=(1.2, 1.4, 1e-3, 0.0, 0.0))
+    for model in (kernels.test_model(), kernel_model(LatticeParams(N=4)), kernel_model(chirped)):
+        assert len(model) == len(kernels.MODEL_FIELDS)
+    chirp = kernel_model(chirped)[kernels.MODEL_FIELDS.index("chirp")]
+    assert chirp.shape == (5,)

@@ -939,7 +939,7 @@ def test_model(n_sites: int = 3, kind: int = KIND_CANTILEVER) -> tuple:
     zeros = np.zeros(n_sites)
     return (kind, np.array([4.0, 0.5]), 1.0, 0.0, 1.0, 0.5, 0.1, ones, zeros, 0.1, 0.0, 0.0,
             0.0, PERIODIC, np.ones(n_sites + 1), np.zeros(n_sites + 1), np.empty(0),
-            np.empty(0), np.empty(0), 0.0)
+            np.empty(0), np.empty(0), 0.0, np.empty(0))
 
 
 def warm_up(threaded: bool = False) -> None:
