@@ -5,6 +5,7 @@ the uniform response and the breather branches against the drive frequency
 from __future__ import annotations
 
 import argparse
+from dataclasses import replace
 from typing import Any
 
 from floquet_breathers.cli import dissipation_flags, response_args
@@ -59,6 +60,13 @@ def run_response(args: argparse.Namespace) -> int:
     options = ContinuationOptions(step=args.step, predictor="arclength",
                                   shooting=ShootingOptions(dt_max=args.dt_max))
     curve = response_curves(params, args.lower, args.upper, codes, options)
+    tongue = None
+    if params.is_modulated:
+        from floquet_breathers.plotting.response import parametric_tongue, tongue_intervals
+
+        spans, note = tongue_intervals(params, args.lower, args.upper)
+        curve = replace(curve, notes=(*curve.notes, note))
+        tongue = parametric_tongue if spans else None
     require_finite("the response curves", {b.label: {"amplitude": b.amplitude,
                                                      "max_abs": b.max_abs}
                                            for b in curve.branches},
@@ -71,7 +79,7 @@ def run_response(args: argparse.Namespace) -> int:
     if args.plot is not None:
         from floquet_breathers.plotting.response import plot_response
 
-        fig = plot_response(curve)
+        fig = plot_response(curve, tongue=tongue)
         args.plot.parent.mkdir(parents=True, exist_ok=True)
         fig.savefig(args.plot, dpi=150)
         files["plot"] = str(args.plot)

@@ -19,9 +19,12 @@ Each point carries its **amplitude**, ``max_t |u_c(t)|`` of the centre site over
 symmetry-breaking branch points of the uniform response -, period doubling,
 Neimark-Sacker; :mod:`.dissipative_census`).
 
-The zero state's parametric instability tongue (a modulated lattice) is shaded by
-:func:`floquet_breathers.plotting.response.plot_response` when a tongue function is given
-(the hook ``tongue``); the spectral layer has no damped Hill tongue function yet.
+With a parametric modulation, ``Omega`` is tied to the drive by the ratio
+:data:`RATIO` (``omega_d / Omega = wb / Omega``), so the zero state's parametric
+instability tongues of the damped Hill problem map onto ranges of ``omega_d``; they are
+shaded by :func:`floquet_breathers.plotting.response.plot_response` (its ``tongue``:
+:func:`floquet_breathers.plotting.response.parametric_tongue`).  Without a modulation the
+curve's notes say that there is no tongue.
 """
 
 from __future__ import annotations
@@ -50,6 +53,9 @@ KIND = "ResponseCurve"
 PARAMETER = "drive_frequency"
 #: The amplitude of every point.
 MEASURE = "max_t |u_c(t)| of the centre site over one period"
+#: ``wb / Omega`` of every response problem: ``wb = omega_d`` and, with the modulation on,
+#: ``Omega = omega_d`` (the primary resonance).
+RATIO = "1"
 #: Event types marked on a response curve (the attractor change coincides with one).
 MARKED = ("fold", "real", "period-doubling", "neimark-sacker")
 
@@ -247,7 +253,7 @@ def response_problem(params: LatticeParams, omega_d: float, code: str) -> Breath
         raise ContinuationError("a frequency response needs an additive drive: give "
                                 "drive_amplitude != 0")
     lattice = params.with_(drive_frequency=float(omega_d), Omega=0.0)
-    return BreatherProblem.create(float(omega_d), "1", mode=code, params=lattice)
+    return BreatherProblem.create(float(omega_d), RATIO, mode=code, params=lattice)
 
 
 def response_curves(params: LatticeParams, lower: float, upper: float,
@@ -299,12 +305,12 @@ def response_curves(params: LatticeParams, lower: float, upper: float,
             notes.append(f"breather {code}: no seed at omega_d = {middle:.6g} ({exc})")
             continue
         branches.append(ResponseBranch.from_branch(f"breather {code}", branch))
-    if params.is_modulated:
-        notes.append("zero-state tongue not shaded: the spectral layer has no damped Hill "
-                     "tongue function yet (hook: plot_response(tongue=...))")
+    if not params.is_modulated:
+        notes.append("no parametric tongue: the lattice is not modulated, its zero state "
+                     "has no parametric instability")
     return ResponseCurve(params.with_(drive_frequency=lower), float(lower), float(upper),
                          tuple(branches), tuple(notes))
 
 
-__all__ = ["KIND", "MARKED", "MEASURE", "ResponseBranch", "ResponseCurve", "centre_peak",
+__all__ = ["KIND", "MARKED", "MEASURE", "RATIO", "ResponseBranch", "ResponseCurve", "centre_peak",
            "response_curves", "response_problem"]
