@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 from scipy.integrate import solve_ivp
 
 from floquet_breathers.continuation.response import ResponseCurve, response_curves
@@ -73,3 +74,81 @@ def test_the_response_plot_shades_the_tongue_and_an_unmodulated_curve_says_none(
     assert any("no parametric tongue" in n for n in plain.notes)
     spans, note = tongue_intervals(driven(), 1.0, 1.8)
     assert spans == [] and "not modulated" in note
+
+
+# -- the ext_ figures of damped driven lattices --------------------------------------------------
+def test_parametric_existence_shapes_in_a_tiny_grid(monkeypatch):
+    from floquet_breathers.paper.figures import ext_parametric_existence as fig
+
+    monkeypatch.setattr(fig, "grids", lambda quick: (np.array([1.94, 2.0]),
+                                                     np.array([0.01]), 3))
+    monkeypatch.setattr(fig, "N", 4)
+    data = fig.compute(True)
+    assert data["codes"].shape == data["max_abs"].shape == (1, 2)
+    assert data["tongue_gamma"].shape == data["tongue_Omega_lo"].shape == (4,)
+    # the tongue closes at its tip, the damping threshold gamma_c ~ delta / (2 omega_lin)
+    assert data["tongue_Omega_lo"][-1] == data["tongue_Omega_hi"][-1]
+    assert data["gamma_threshold"] == pytest.approx(data["delta"] / 2, rel=0.05)
+    assert data["codes"][0, 1] != 2  # inside the tongue the rest sites are unstable
+
+
+def test_chirp_experiment_shapes_in_a_fast_sweep(monkeypatch):
+    from floquet_breathers.paper.figures import ext_chirp_experiment as fig
+
+    fast = fig.chirped(True)[0].with_(N=3, drive_chirp=(fig.START, fig.END, 0.02, 0.0, 1.0))
+    monkeypatch.setattr(fig, "chirped", lambda quick: (fast, 0.02))
+    data = fig.compute(True)
+    assert data["energies"].shape == (data["times"].size, 3)
+    assert data["drive_frequency"].max() == pytest.approx(fig.END, abs=1e-3)
+    assert fig.START < data["fold_low"] < fig.INSIDE < data["fold_high"] < fig.END
+
+
+@pytest.fixture(scope="module")
+def quick_data():
+    from floquet_breathers.paper.registry import figure_specs
+
+    specs = figure_specs()
+    return {label: specs[label].compute(True) for label in
+            ("ext_damped_response", "ext_parametric_existence", "ext_chirp_experiment")}
+
+
+@pytest.mark.app
+def test_damped_response_figure_has_the_s_curve_and_the_breather_inside_it(quick_data):
+    from floquet_breathers.paper.figures.ext_damped_response import SPEC, unflatten
+
+    data = quick_data["ext_damped_response"]
+    uniform, breather = unflatten(data).branches
+    folds = sorted(e["value"] for e in uniform.events if e["type"] == "fold")
+    assert len(folds) == 2 and uniform.stable.any() and not uniform.stable.all()
+    assert folds[0] - 0.02 < breather.values.min() < breather.values.max() < folds[1] + 0.02
+    fig = SPEC.plot(data)
+    styles = {line.get_linestyle() for line in fig.axes[0].lines if line.get_xdata().size > 1}
+    assert {"-", "--"} <= styles
+    assert "units" in fig.axes[0].get_xlabel() and fig.axes[0].get_legend() is not None
+
+
+@pytest.mark.app
+def test_parametric_attractors_lie_outside_the_zero_state_tongue(quick_data):
+    from floquet_breathers.paper.figures.ext_parametric_existence import SPEC
+
+    data = quick_data["ext_parametric_existence"]
+    Omega, gamma, codes = data["Omega"], data["gamma"], data["codes"]  # noqa: N806
+    assert (codes == 2).any() and (codes == 1).any()
+    for i, j in zip(*np.nonzero(codes == 2), strict=True):
+        if gamma[i] < data["gamma_threshold"]:
+            lo = np.interp(gamma[i], data["tongue_gamma"], data["tongue_Omega_lo"])
+            hi = np.interp(gamma[i], data["tongue_gamma"], data["tongue_Omega_hi"])
+            assert not lo < Omega[j] < hi  # the zero background is unstable inside
+    assert SPEC.plot(data).axes[0].get_legend() is not None
+
+
+@pytest.mark.app
+def test_the_chirp_hysteresis_loop_encloses_the_bistable_range(quick_data):
+    from floquet_breathers.paper.figures.ext_chirp_experiment import SPEC
+
+    data = quick_data["ext_chirp_experiment"]
+    # a finite sweep rate delays each jump past the fold where its branch ends
+    assert data["jump_down"] < data["fold_low"] < data["fold_high"] < data["jump_up"]
+    assert data["jump_up"] - data["fold_high"] < 0.1
+    assert data["fold_low"] - data["jump_down"] < 0.1
+    assert SPEC.plot(data).legends

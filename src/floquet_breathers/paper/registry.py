@@ -49,6 +49,10 @@ FIGURE_MODULES: list[str] = [
     "ext_traveling_existence",
     # beyond the paper: located events and stability maps
     "ext_stability_map",
+    # beyond the paper: damped driven lattices
+    "ext_damped_response",
+    "ext_parametric_existence",
+    "ext_chirp_experiment",
 ]
 #: Data producers, run after the figures (``claims_data``: label ``claims``, ``claims.h5``).
 DATA_MODULES: list[str] = ["claims_data"]

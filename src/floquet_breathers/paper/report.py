@@ -180,7 +180,34 @@ CONTINUATION_NOTES: tuple[FigureNote, ...] = (
                (("step in wb", "step"), ("events (in phase)", "in_events"),
                 ("events (quadrature)", "quad_events"))),
 )
-NOTES = NOTES + TRAVELING_NOTES + CONTINUATION_NOTES
+#: Figures beyond the paper: damped driven lattices.
+DAMPED_NOTES: tuple[FigureNote, ...] = (
+    FigureNote("ext_damped_response", "Beyond the paper: the frequency response of a damped "
+               "driven hard lattice (V = u^2/2 + u^4/4, uniform drive A cos(omega_d t)): the "
+               "uniform response round both folds of its S-shaped curve and the breather H "
+               "(centre site on the high branch, the others low) inside the bistable range; "
+               "attractors solid, unstable dashed, folds and branch points (+1) marked.", (),
+               (("N", "N"), ("kappa", "kappa"), ("gamma", "gamma"), ("A", "A")),
+               (("arclength step", "step"),)),
+    FigureNote("ext_parametric_existence", "Beyond the paper: a grid of attempts at the "
+               "parametrically sustained period-doubled breather P,0,0 (wb/Omega = 1/2, no "
+               "additive drive) in the (Omega, gamma) plane, each an attractor, unstable or "
+               "none (no seed, no convergence or not localized), with the edge of the zero "
+               "state's first damped Hill tongue at the lattice's depth (a grid, not a "
+               "continued bifurcation curve).", (),
+               (("N", "N"), ("kappa", "kappa"), ("delta", "delta"), ("wb/Omega", "ratio")),
+               (("tongue threshold gamma_c", "gamma_threshold"),)),
+    FigureNote("ext_chirp_experiment", "Beyond the paper: an up-and-down chirped drive "
+               "(simulate --chirp START:END:RATE --sweep return) on the damped driven hard "
+               "lattice started at rest: drive frequency and mean energy above, local energy "
+               "against site and time below; the single oscillator's folds as horizontal "
+               "lines and the frequencies of the energy jumps marked.", (),
+               (("N", "N"), ("kappa", "kappa"), ("gamma", "gamma"), ("A", "A")),
+               (("sweep rate", "rate"), ("dt", "dt"), ("upper fold", "fold_high"),
+                ("lower fold", "fold_low"), ("jump up at", "jump_up"),
+                ("jump down at", "jump_down"))),
+)
+NOTES = NOTES + TRAVELING_NOTES + CONTINUATION_NOTES + DAMPED_NOTES
 NOTE_BY_LABEL = {note.label: note for note in NOTES}
 CLAIM_BY_ID = {claim.id: claim for claim in CLAIMS}
 
