@@ -15,6 +15,7 @@ from scipy.integrate import solve_ivp
 
 from floquet_breathers.continuation.response import ResponseCurve, response_curves
 from floquet_breathers.model.params import LatticeParams
+from floquet_breathers.paper.claims import AGREES
 from floquet_breathers.plotting.response import (
     parametric_tongue,
     plot_response,
@@ -103,6 +104,12 @@ def test_chirp_experiment_shapes_in_a_fast_sweep(monkeypatch):
     assert fig.START < data["fold_low"] < fig.INSIDE < data["fold_high"] < fig.END
 
 
+def claim(claim_id: str):
+    from floquet_breathers.paper.claims import CLAIMS
+
+    return next(c for c in CLAIMS if c.id == claim_id)
+
+
 @pytest.fixture(scope="module")
 def quick_data():
     from floquet_breathers.paper.registry import figure_specs
@@ -125,6 +132,7 @@ def test_damped_response_figure_has_the_s_curve_and_the_breather_inside_it(quick
     styles = {line.get_linestyle() for line in fig.axes[0].lines if line.get_xdata().size > 1}
     assert {"-", "--"} <= styles
     assert "units" in fig.axes[0].get_xlabel() and fig.axes[0].get_legend() is not None
+    assert claim("D-response").evaluate(data).status == AGREES
 
 
 @pytest.mark.app
@@ -140,6 +148,7 @@ def test_parametric_attractors_lie_outside_the_zero_state_tongue(quick_data):
             hi = np.interp(gamma[i], data["tongue_gamma"], data["tongue_Omega_hi"])
             assert not lo < Omega[j] < hi  # the zero background is unstable inside
     assert SPEC.plot(data).axes[0].get_legend() is not None
+    assert claim("D-parametric").evaluate(data).status == AGREES
 
 
 @pytest.mark.app
@@ -152,3 +161,20 @@ def test_the_chirp_hysteresis_loop_encloses_the_bistable_range(quick_data):
     assert data["jump_up"] - data["fold_high"] < 0.1
     assert data["fold_low"] - data["jump_down"] < 0.1
     assert SPEC.plot(data).legends
+    assert claim("D-chirp").evaluate(data).status == AGREES
+
+
+@pytest.mark.slow
+def test_the_tongue_edges_are_the_period_doublings_of_a_weakly_driven_response():
+    # with Omega = omega_d, the small driven response loses stability through -1 where the
+    # zero state does: at the edges of the shaded tongue (to O(A^2) and the tongue grid)
+    from floquet_breathers.continuation import ContinuationOptions
+
+    lattice = driven(kappa=0.01, delta=0.15, drive_amplitude=0.02, drive_frequency=1.7)
+    curve = response_curves(lattice, 1.7, 2.3, (), ContinuationOptions(
+        step=0.05, predictor="arclength"))
+    (lo, hi), = tongue_intervals(lattice, 1.7, 2.3)[0]
+    doublings = sorted(e["value"] for e in curve.branches[0].events
+                       if e["type"] == "period-doubling")
+    assert doublings[0] == pytest.approx(lo, abs=2e-3)
+    assert doublings[-1] == pytest.approx(hi, abs=2e-3)

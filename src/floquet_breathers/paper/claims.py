@@ -597,6 +597,53 @@ def _doubled_map(d: Mapping[str, Any]) -> Finding:
                    "near the band" + window)
 
 
+def _response_breather(d: Mapping[str, Any]) -> Finding:
+    """ext_damped_response: the breather H lives inside the uniform bistable range."""
+    owner, types = np.asarray(d["branch"], int), text(d["event_type"])
+    e_owner, values = np.asarray(d["event_branch"], int), np.asarray(d["omega_d"], float)
+    folds = sorted(float(v) for v, t, b in zip(d["event_omega_d"], types, e_owner,
+                                               strict=True) if t == "fold" and b == 0)
+    breather = values[owner == 1]
+    if len(folds) != 2 or breather.size == 0:
+        return Finding(DIFFERS, f"{len(folds)} folds of the uniform response, "
+                       f"{breather.size} breather points")
+    ok = folds[0] - 0.02 < breather.min() and breather.max() < folds[1] + 0.02
+    return Finding(AGREES if ok else DIFFERS,
+                   f"breather H on omega_d {breather.min():.4f} .. {breather.max():.4f}, "
+                   f"folds at {folds[0]:.4f} and {folds[1]:.4f}",
+                   "no paper statement: the breather's high site exists only where the "
+                   "single oscillator is bistable (within 0.02 of the folds)")
+
+
+def _parametric_outside(d: Mapping[str, Any]) -> Finding:
+    """ext_parametric_existence: P,0,0 attracts only outside the zero state's tongue."""
+    om, gam, codes = (np.asarray(d[k], float) for k in ("Omega", "gamma", "codes"))
+    tg, lo, hi = (np.asarray(d[k], float) for k in ("tongue_gamma", "tongue_Omega_lo",
+                                                    "tongue_Omega_hi"))
+    inside = []
+    for i, j in zip(*np.nonzero(codes == 2), strict=True):
+        if gam[i] < float(d["gamma_threshold"]):  # below the tip: the tongue's edges
+            inside.append(np.interp(gam[i], tg, lo) < om[j] < np.interp(gam[i], tg, hi))
+    n_attr = int(np.count_nonzero(codes == 2))
+    ok = n_attr > 0 and not any(inside)
+    return Finding(AGREES if ok else DIFFERS,
+                   f"{n_attr} attractors, {sum(inside)} of them inside the tongue",
+                   "no paper statement: inside the zero state's tongue the rest sites of "
+                   "P,0,0 are unstable, so an attractor lies outside it")
+
+
+def _chirp_hysteresis(d: Mapping[str, Any]) -> Finding:
+    """ext_chirp_experiment: the jumps of an up-and-down chirp enclose the bistable range."""
+    up, down = float(d["jump_up"]), float(d["jump_down"])
+    low, high = float(d["fold_low"]), float(d["fold_high"])
+    ok = down < low < high < up and up - high < 0.1 and low - down < 0.1
+    return Finding(AGREES if ok else DIFFERS,
+                   f"jumps at {down:.4f} (down) and {up:.4f} (up), folds {low:.4f}, "
+                   f"{high:.4f}",
+                   "no paper statement: a finite sweep rate delays each jump past the fold "
+                   "where its branch ends (within 0.1)")
+
+
 REPRO = "floquet-breathers reproduce --only"
 EXAMPLE = "python examples/paper_breathers.py"
 
@@ -747,6 +794,15 @@ CLAIMS: tuple[Claim, ...] = (
     Claim("C2-multiples", "App. C.2", "'frequencies multiples of w0 lead to the divergence of "
           "the system'", "claims", "floquet-breathers bands --kappa 0.1 --delta 0.075 --Omega 3",
           _tongues),
+    Claim("D-response", "beyond the paper (damped)", "a breather of the damped driven lattice "
+          "(one site high, the others low) exists between the folds of the uniform response",
+          "ext_damped_response", f"{REPRO} ext_damped_response", _response_breather),
+    Claim("D-parametric", "beyond the paper (damped)", "the parametrically sustained breather "
+          "P,0,0 attracts only outside the zero state's damped tongue",
+          "ext_parametric_existence", f"{REPRO} ext_parametric_existence", _parametric_outside),
+    Claim("D-chirp", "beyond the paper (damped)", "an up-and-down chirp jumps past the folds "
+          "of the response curve (the hysteresis loop encloses the bistable range)",
+          "ext_chirp_experiment", f"{REPRO} ext_chirp_experiment", _chirp_hysteresis),
 )
 
 

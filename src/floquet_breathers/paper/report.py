@@ -186,7 +186,8 @@ DAMPED_NOTES: tuple[FigureNote, ...] = (
                "driven hard lattice (V = u^2/2 + u^4/4, uniform drive A cos(omega_d t)): the "
                "uniform response round both folds of its S-shaped curve and the breather H "
                "(centre site on the high branch, the others low) inside the bistable range; "
-               "attractors solid, unstable dashed, folds and branch points (+1) marked.", (),
+               "attractors solid, unstable dashed, folds and branch points (+1) marked.",
+               ("D-response",),
                (("N", "N"), ("kappa", "kappa"), ("gamma", "gamma"), ("A", "A")),
                (("arclength step", "step"),)),
     FigureNote("ext_parametric_existence", "Beyond the paper: a grid of attempts at the "
@@ -194,14 +195,14 @@ DAMPED_NOTES: tuple[FigureNote, ...] = (
                "additive drive) in the (Omega, gamma) plane, each an attractor, unstable or "
                "none (no seed, no convergence or not localized), with the edge of the zero "
                "state's first damped Hill tongue at the lattice's depth (a grid, not a "
-               "continued bifurcation curve).", (),
+               "continued bifurcation curve).", ("D-parametric",),
                (("N", "N"), ("kappa", "kappa"), ("delta", "delta"), ("wb/Omega", "ratio")),
                (("tongue threshold gamma_c", "gamma_threshold"),)),
     FigureNote("ext_chirp_experiment", "Beyond the paper: an up-and-down chirped drive "
                "(simulate --chirp START:END:RATE --sweep return) on the damped driven hard "
                "lattice started at rest: drive frequency and mean energy above, local energy "
                "against site and time below; the single oscillator's folds as horizontal "
-               "lines and the frequencies of the energy jumps marked.", (),
+               "lines and the frequencies of the energy jumps marked.", ("D-chirp",),
                (("N", "N"), ("kappa", "kappa"), ("gamma", "gamma"), ("A", "A")),
                (("sweep rate", "rate"), ("dt", "dt"), ("upper fold", "fold_high"),
                 ("lower fold", "fold_low"), ("jump up at", "jump_up"),

@@ -125,10 +125,11 @@ def plot(data: dict[str, Any]):
         ax = fig.subplots()
         Omega, gamma = np.asarray(data["Omega"]), np.asarray(data["gamma"])  # noqa: N806
         codes = np.asarray(data["codes"], int)
-        styles = {0: dict(marker="x", color="0.6", ms=3.5, ls="none"),
-                  1: dict(marker="o", mfc="none", color=OKABE_ITO["vermillion"], ms=4,
+        ms = max(1.8, min(4.0, 52.0 / Omega.size))  # markers that do not overlap
+        styles = {0: dict(marker="x", color="0.6", ms=0.85 * ms, ls="none"),
+                  1: dict(marker="o", mfc="none", color=OKABE_ITO["vermillion"], ms=ms,
                           ls="none"),
-                  2: dict(marker="o", color=OKABE_ITO["blue"], ms=4, ls="none")}
+                  2: dict(marker="o", color=OKABE_ITO["blue"], ms=ms, ls="none")}
         labels = {0: "none", 1: f"{data['code']} unstable", 2: f"{data['code']} attractor"}
         handles = []
         for k, style in styles.items():
