@@ -147,7 +147,7 @@ def test_parametric_attractors_lie_outside_the_zero_state_tongue(quick_data):
             lo = np.interp(gamma[i], data["tongue_gamma"], data["tongue_Omega_lo"])
             hi = np.interp(gamma[i], data["tongue_gamma"], data["tongue_Omega_hi"])
             assert not lo < Omega[j] < hi  # the zero background is unstable inside
-    assert SPEC.plot(data).axes[0].get_legend() is not None
+    assert SPEC.plot(data).legends
     assert claim("D-parametric").evaluate(data).status == AGREES
 
 

@@ -121,7 +121,7 @@ def plot(data: dict[str, Any]):
 
     @styled
     def draw():
-        fig = new_figure("column", 3.0)
+        fig = new_figure("column", 3.3)
         ax = fig.subplots()
         Omega, gamma = np.asarray(data["Omega"]), np.asarray(data["gamma"])  # noqa: N806
         codes = np.asarray(data["codes"], int)
@@ -148,8 +148,9 @@ def plot(data: dict[str, Any]):
         ax.set_ylabel(r"damping $\gamma$")
         ax.set_title(rf"N = {int(data['N'])}, $\kappa$ = {float(data['kappa']):g}, "
                      rf"$\delta$ = {float(data['delta']):.4g}, $\omega_b/\Omega$ = 1/2")
-        ax.legend(handles=handles, fontsize=7, frameon=False, loc="upper right")
-        ax.set_ylim(0, float(gamma.max()) * 1.35)
+        fig.legend(handles=handles, fontsize=7, frameon=False, loc="outside lower center",
+                   ncol=2)
+        ax.set_ylim(0, float(gamma.max()) * 1.08)
         return fig
 
     return draw()
