@@ -111,12 +111,17 @@ def claim(claim_id: str):
 
 
 @pytest.fixture(scope="module")
-def quick_data():
+def quick_data(tmp_path_factory):
+    """label -> the quick data, written to its file and read back (what the plot gets)."""
+    from floquet_breathers.paper.datafile import load_figure_data, save_figure_data
     from floquet_breathers.paper.registry import figure_specs
 
+    out = tmp_path_factory.mktemp("damped_figures")
     specs = figure_specs()
-    return {label: specs[label].compute(True) for label in
-            ("ext_damped_response", "ext_parametric_existence", "ext_chirp_experiment")}
+    return {label: load_figure_data(save_figure_data(out / f"{label}.h5", label,
+                                                     specs[label].compute(True)))
+            for label in ("ext_damped_response", "ext_parametric_existence",
+                          "ext_chirp_experiment")}
 
 
 @pytest.mark.app
