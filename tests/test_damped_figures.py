@@ -170,15 +170,25 @@ def test_the_chirp_hysteresis_loop_encloses_the_bistable_range(quick_data):
 
 
 @pytest.mark.slow
-def test_the_tongue_edges_are_the_period_doublings_of_a_weakly_driven_response():
+def test_the_tongue_edges_are_the_period_doublings_of_a_weakly_driven_response(capsys,
+                                                                                tmp_path):
     # with Omega = omega_d, the small driven response loses stability through -1 where the
-    # zero state does: at the edges of the shaded tongue (to O(A^2) and the tongue grid)
-    from floquet_breathers.continuation import ContinuationOptions
+    # zero state does: at the edges of the shaded tongue (to O(A^2) and the tongue grid);
+    # the command prints where it shades and records it in the curve's notes
+    import json
 
-    lattice = driven(kappa=0.01, delta=0.15, drive_amplitude=0.02, drive_frequency=1.7)
-    curve = response_curves(lattice, 1.7, 2.3, (), ContinuationOptions(
-        step=0.05, predictor="arclength"))
-    (lo, hi), = tongue_intervals(lattice, 1.7, 2.3)[0]
+    from floquet_breathers.cli.main import main
+
+    out, plot = tmp_path / "r.h5", tmp_path / "r.png"
+    code = main(["response", "--N", "3", "--kappa", "0.01", "--potential", "phi4(beta=1.0)",
+                 "--delta", "0.15", "--damping", str(GAMMA), "--drive-amplitude", "0.02",
+                 "--from", "1.7", "--to", "2.3", "--step", "0.05", "--no-breathers",
+                 "--out", str(out), "--plot", str(plot), "--json", "--quiet"])
+    report = json.loads(capsys.readouterr().out)
+    assert code == 0 and plot.exists()
+    curve = ResponseCurve.load(out)
+    (lo, hi), = tongue_intervals(curve.params, 1.7, 2.3)[0]
+    assert any("parametrically unstable (shaded)" in n for n in report["notes"])
     doublings = sorted(e["value"] for e in curve.branches[0].events
                        if e["type"] == "period-doubling")
     assert doublings[0] == pytest.approx(lo, abs=2e-3)
