@@ -126,10 +126,10 @@ def quick_data(tmp_path_factory):
 
 @pytest.mark.app
 def test_damped_response_figure_has_the_s_curve_and_the_breather_inside_it(quick_data):
-    from floquet_breathers.paper.figures.ext_damped_response import SPEC, unflatten
+    from floquet_breathers.paper.figures.ext_damped_response import SPEC, curve_of
 
     data = quick_data["ext_damped_response"]
-    uniform, breather = unflatten(data).branches
+    uniform, breather = curve_of(data).branches
     folds = sorted(e["value"] for e in uniform.events if e["type"] == "fold")
     assert len(folds) == 2 and uniform.stable.any() and not uniform.stable.all()
     assert folds[0] - 0.02 < breather.values.min() < breather.values.max() < folds[1] + 0.02

@@ -32,6 +32,7 @@ from __future__ import annotations
 import json
 import math
 import os
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -185,10 +186,11 @@ class ResponseCurve:
         rows += [("note", n) for n in self.notes]
         return html_table("ResponseCurve", rows)
 
-    def save(self, path: str | os.PathLike[str]) -> Path:
-        """Write the curve atomically to an HDF5 file (``kind = "ResponseCurve"``): every
-        point along ``point`` with ``drive_frequency`` as its coordinate and its
-        ``branch`` index, every event along ``event``."""
+    def to_arrays(self) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
+        """The curve as flat arrays (every point with its ``drive_frequency``, ``branch``
+        index ..., every event as ``event_*``) and scalar attributes (the range, the
+        branches' labels, codings, stop reasons and events as JSON, the notes), the form
+        of :meth:`save` and of a figure's data file; :meth:`from_arrays` reads it back."""
         arrays: dict[str, np.ndarray] = {
             PARAMETER: _cat([b.values for b in self.branches]),
             "amplitude": _cat([b.amplitude for b in self.branches]),
@@ -210,6 +212,13 @@ class ResponseCurve:
         attrs = {"lower": float(self.lower), "upper": float(self.upper),
                  "measure": MEASURE, "branches_json": json.dumps(meta),
                  "notes_json": json.dumps(list(self.notes))}
+        return arrays, attrs
+
+    def save(self, path: str | os.PathLike[str]) -> Path:
+        """Write the curve atomically to an HDF5 file (``kind = "ResponseCurve"``): every
+        point along ``point`` with ``drive_frequency`` as its coordinate and its
+        ``branch`` index, every event along ``event`` (:meth:`to_arrays`)."""
+        arrays, attrs = self.to_arrays()
         dims = {name: "event" if name.startswith("event_") else "point" for name in arrays}
         return write_result(path, KIND, arrays=arrays, parameters=self.params.to_dict(),
                             extra_attrs=attrs, dims=dims, coordinates={PARAMETER: None})
@@ -218,6 +227,12 @@ class ResponseCurve:
     def load(cls, path: str | os.PathLike[str]) -> ResponseCurve:
         """Read a file written by :meth:`save`."""
         arrays, parameters, attrs = read_result(path, KIND)
+        return cls.from_arrays(LatticeParams.from_dict(parameters), arrays, attrs)
+
+    @classmethod
+    def from_arrays(cls, params: LatticeParams, arrays: Mapping[str, Any],
+                    attrs: Mapping[str, Any]) -> ResponseCurve:
+        """The curve of :meth:`to_arrays` (one mapping may hold both) on lattice ``params``."""
         meta = json.loads(str(attrs["branches_json"]))
         owner = np.asarray(arrays["branch"], int)
         branches = []
@@ -230,8 +245,7 @@ class ResponseCurve:
                 np.asarray(arrays["amplitude"], float)[sel],
                 np.asarray(arrays["stable"], bool)[sel],
                 np.asarray(arrays["max_abs"], float)[sel], events, m["stop_reason"]))
-        return cls(LatticeParams.from_dict(parameters), float(attrs["lower"]),
-                   float(attrs["upper"]), tuple(branches),
+        return cls(params, float(attrs["lower"]), float(attrs["upper"]), tuple(branches),
                    tuple(json.loads(str(attrs["notes_json"]))))
 
 

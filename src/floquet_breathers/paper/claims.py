@@ -600,8 +600,9 @@ def _doubled_map(d: Mapping[str, Any]) -> Finding:
 def _response_breather(d: Mapping[str, Any]) -> Finding:
     """ext_damped_response: the breather H lives inside the uniform bistable range."""
     owner, types = np.asarray(d["branch"], int), text(d["event_type"])
-    e_owner, values = np.asarray(d["event_branch"], int), np.asarray(d["omega_d"], float)
-    folds = sorted(float(v) for v, t, b in zip(d["event_omega_d"], types, e_owner,
+    e_owner = np.asarray(d["event_branch"], int)
+    values = np.asarray(d["drive_frequency"], float)
+    folds = sorted(float(v) for v, t, b in zip(d["event_value"], types, e_owner,
                                                strict=True) if t == "fold" and b == 0)
     breather = values[owner == 1]
     if len(folds) != 2 or breather.size == 0:

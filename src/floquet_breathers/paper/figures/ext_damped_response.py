@@ -21,14 +21,9 @@ from typing import Any
 import numpy as np
 
 from floquet_breathers.continuation import ContinuationOptions
-from floquet_breathers.continuation.response import (
-    ResponseBranch,
-    ResponseCurve,
-    response_curves,
-)
+from floquet_breathers.continuation.response import ResponseCurve, response_curves
 from floquet_breathers.model.params import LatticeParams
 from floquet_breathers.orbits import ShootingOptions
-from floquet_breathers.paper.datafile import strings, text
 from floquet_breathers.paper.registry import FigureSpec
 from floquet_breathers.progress import Progress, task
 
@@ -44,45 +39,10 @@ def lattice(quick: bool) -> LatticeParams:
     return LatticeParams(N=3 if quick else 5, drive_frequency=LOWER, **LATTICE)
 
 
-def flatten(curve: ResponseCurve) -> dict[str, Any]:
-    """A response curve as the arrays and scalars of a figure data file."""
-    branches = curve.branches
-    events = [(i, e) for i, b in enumerate(branches) for e in b.events]
-    return {
-        "omega_d": np.concatenate([b.values for b in branches]),
-        "amplitude": np.concatenate([b.amplitude for b in branches]),
-        "stable": np.concatenate([b.stable for b in branches]).astype(np.int8),
-        "max_abs": np.concatenate([b.max_abs for b in branches]),
-        "branch": np.concatenate([np.full(b.values.size, i) for i, b in enumerate(branches)]),
-        "labels": strings([b.label for b in branches]),
-        "codes": strings([b.code for b in branches]),
-        "event_branch": np.array([i for i, _ in events], int),
-        "event_type": strings([e["type"] for _, e in events]),
-        "event_omega_d": np.array([e["value"] for _, e in events], float),
-        "event_amplitude": np.array([e["amplitude"] for _, e in events], float),
-        "lower": curve.lower, "upper": curve.upper,
-        "params_json": json.dumps(curve.params.to_dict()),
-        "notes": " | ".join(curve.notes)}
-
-
-def unflatten(data: dict[str, Any]) -> ResponseCurve:
-    """The :class:`ResponseCurve` of :func:`flatten` (without multipliers and stop reasons)."""
-    owner = np.asarray(data["branch"], int)
-    e_owner = np.asarray(data["event_branch"], int)
-    types = text(data["event_type"]) if e_owner.size else []
-    branches = []
-    for i, (label, code) in enumerate(zip(text(data["labels"]), text(data["codes"]),
-                                          strict=True)):
-        sel = owner == i
-        events = tuple({"type": types[k], "value": float(data["event_omega_d"][k]),
-                        "amplitude": float(data["event_amplitude"][k]), "multipliers": []}
-                       for k in np.flatnonzero(e_owner == i))
-        branches.append(ResponseBranch(label, code, np.asarray(data["omega_d"], float)[sel],
-                                       np.asarray(data["amplitude"], float)[sel],
-                                       np.asarray(data["stable"], bool)[sel],
-                                       np.asarray(data["max_abs"], float)[sel], events))
+def curve_of(data: dict[str, Any]) -> ResponseCurve:
+    """The response curve held by a data dict of :func:`compute` (or its file)."""
     params = LatticeParams.from_dict(json.loads(str(data["params_json"])))
-    return ResponseCurve(params, float(data["lower"]), float(data["upper"]), tuple(branches))
+    return ResponseCurve.from_arrays(params, data, data)
 
 
 def compute(quick: bool, progress: Progress | None = None) -> dict[str, Any]:
@@ -94,8 +54,9 @@ def compute(quick: bool, progress: Progress | None = None) -> dict[str, Any]:
         bar.advance()
     if len(curve.branches) < 1 + len(CODES):
         raise RuntimeError(f"response curves incomplete: {'; '.join(curve.notes)}")
-    out = flatten(curve)
+    arrays, attrs = curve.to_arrays()
     p = curve.params
+    out: dict[str, Any] = {**arrays, **attrs, "params_json": json.dumps(p.to_dict())}
     out.update({"N": p.N, "kappa": p.kappa, "gamma": float(np.mean(p.gamma)),
                 "A": p.drive_amplitude, "step": options.step})
     return out
@@ -104,7 +65,7 @@ def compute(quick: bool, progress: Progress | None = None) -> dict[str, Any]:
 def plot(data: dict[str, Any]):
     from floquet_breathers.plotting.response import plot_response
 
-    curve = unflatten(data)
+    curve = curve_of(data)
     fig = plot_response(curve, title=(
         rf"hard lattice, N = {int(data['N'])}, $\kappa$ = {float(data['kappa']):g}, "
         rf"$\gamma$ = {float(data['gamma']):g}, A = {float(data['A']):g}"))
