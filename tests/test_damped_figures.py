@@ -93,6 +93,18 @@ def test_parametric_existence_shapes_in_a_tiny_grid(monkeypatch):
     assert data["codes"][0, 1] != 2  # inside the tongue the rest sites are unstable
 
 
+def test_damped_response_shapes_on_a_short_range(monkeypatch):
+    from floquet_breathers.paper.figures import ext_damped_response as fig
+
+    monkeypatch.setattr(fig, "CODES", ())
+    monkeypatch.setattr(fig, "UPPER", 1.15)  # below the lower fold: one plain branch
+    data = fig.compute(True)
+    points = data["drive_frequency"].size
+    assert points > 1 and data["amplitude"].shape == data["stable"].shape == (points,)
+    (uniform,) = fig.curve_of(data).branches
+    assert uniform.values[0] == pytest.approx(1.0) and uniform.stable.all()
+
+
 def test_chirp_experiment_shapes_in_a_fast_sweep(monkeypatch):
     from floquet_breathers.paper.figures import ext_chirp_experiment as fig
 
