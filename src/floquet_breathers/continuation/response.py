@@ -19,9 +19,12 @@ Each point carries its **amplitude**, ``max_t |u_c(t)|`` of the centre site over
 symmetry-breaking branch points of the uniform response -, period doubling,
 Neimark-Sacker; :mod:`.dissipative_census`).
 
-The zero state's parametric instability tongue (a modulated lattice) is shaded by
-:func:`floquet_breathers.plotting.response.plot_response` when a tongue function is given
-(the hook ``tongue``); the spectral layer has no damped Hill tongue function yet.
+With a parametric modulation, ``Omega`` is tied to the drive by the ratio
+:data:`RATIO` (``omega_d / Omega = wb / Omega``), so the zero state's parametric
+instability tongues of the damped Hill problem map onto ranges of ``omega_d``; they are
+shaded by :func:`floquet_breathers.plotting.response.plot_response` (its ``tongue``:
+:func:`floquet_breathers.plotting.response.parametric_tongue`).  Without a modulation the
+curve's notes say that there is no tongue.
 """
 
 from __future__ import annotations
@@ -29,6 +32,7 @@ from __future__ import annotations
 import json
 import math
 import os
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -50,6 +54,9 @@ KIND = "ResponseCurve"
 PARAMETER = "drive_frequency"
 #: The amplitude of every point.
 MEASURE = "max_t |u_c(t)| of the centre site over one period"
+#: ``wb / Omega`` of every response problem: ``wb = omega_d`` and, with the modulation on,
+#: ``Omega = omega_d`` (the primary resonance).
+RATIO = "1"
 #: Event types marked on a response curve (the attractor change coincides with one).
 MARKED = ("fold", "real", "period-doubling", "neimark-sacker")
 
@@ -179,10 +186,11 @@ class ResponseCurve:
         rows += [("note", n) for n in self.notes]
         return html_table("ResponseCurve", rows)
 
-    def save(self, path: str | os.PathLike[str]) -> Path:
-        """Write the curve atomically to an HDF5 file (``kind = "ResponseCurve"``): every
-        point along ``point`` with ``drive_frequency`` as its coordinate and its
-        ``branch`` index, every event along ``event``."""
+    def to_arrays(self) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
+        """The curve as flat arrays (every point with its ``drive_frequency``, ``branch``
+        index ..., every event as ``event_*``) and scalar attributes (the range, the
+        branches' labels, codings, stop reasons and events as JSON, the notes), the form
+        of :meth:`save` and of a figure's data file; :meth:`from_arrays` reads it back."""
         arrays: dict[str, np.ndarray] = {
             PARAMETER: _cat([b.values for b in self.branches]),
             "amplitude": _cat([b.amplitude for b in self.branches]),
@@ -204,6 +212,13 @@ class ResponseCurve:
         attrs = {"lower": float(self.lower), "upper": float(self.upper),
                  "measure": MEASURE, "branches_json": json.dumps(meta),
                  "notes_json": json.dumps(list(self.notes))}
+        return arrays, attrs
+
+    def save(self, path: str | os.PathLike[str]) -> Path:
+        """Write the curve atomically to an HDF5 file (``kind = "ResponseCurve"``): every
+        point along ``point`` with ``drive_frequency`` as its coordinate and its
+        ``branch`` index, every event along ``event`` (:meth:`to_arrays`)."""
+        arrays, attrs = self.to_arrays()
         dims = {name: "event" if name.startswith("event_") else "point" for name in arrays}
         return write_result(path, KIND, arrays=arrays, parameters=self.params.to_dict(),
                             extra_attrs=attrs, dims=dims, coordinates={PARAMETER: None})
@@ -212,6 +227,12 @@ class ResponseCurve:
     def load(cls, path: str | os.PathLike[str]) -> ResponseCurve:
         """Read a file written by :meth:`save`."""
         arrays, parameters, attrs = read_result(path, KIND)
+        return cls.from_arrays(LatticeParams.from_dict(parameters), arrays, attrs)
+
+    @classmethod
+    def from_arrays(cls, params: LatticeParams, arrays: Mapping[str, Any],
+                    attrs: Mapping[str, Any]) -> ResponseCurve:
+        """The curve of :meth:`to_arrays` (one mapping may hold both) on lattice ``params``."""
         meta = json.loads(str(attrs["branches_json"]))
         owner = np.asarray(arrays["branch"], int)
         branches = []
@@ -224,8 +245,7 @@ class ResponseCurve:
                 np.asarray(arrays["amplitude"], float)[sel],
                 np.asarray(arrays["stable"], bool)[sel],
                 np.asarray(arrays["max_abs"], float)[sel], events, m["stop_reason"]))
-        return cls(LatticeParams.from_dict(parameters), float(attrs["lower"]),
-                   float(attrs["upper"]), tuple(branches),
+        return cls(params, float(attrs["lower"]), float(attrs["upper"]), tuple(branches),
                    tuple(json.loads(str(attrs["notes_json"]))))
 
 
@@ -247,7 +267,7 @@ def response_problem(params: LatticeParams, omega_d: float, code: str) -> Breath
         raise ContinuationError("a frequency response needs an additive drive: give "
                                 "drive_amplitude != 0")
     lattice = params.with_(drive_frequency=float(omega_d), Omega=0.0)
-    return BreatherProblem.create(float(omega_d), "1", mode=code, params=lattice)
+    return BreatherProblem.create(float(omega_d), RATIO, mode=code, params=lattice)
 
 
 def response_curves(params: LatticeParams, lower: float, upper: float,
@@ -299,12 +319,12 @@ def response_curves(params: LatticeParams, lower: float, upper: float,
             notes.append(f"breather {code}: no seed at omega_d = {middle:.6g} ({exc})")
             continue
         branches.append(ResponseBranch.from_branch(f"breather {code}", branch))
-    if params.is_modulated:
-        notes.append("zero-state tongue not shaded: the spectral layer has no damped Hill "
-                     "tongue function yet (hook: plot_response(tongue=...))")
+    if not params.is_modulated:
+        notes.append("no parametric tongue: the lattice is not modulated, its zero state "
+                     "has no parametric instability")
     return ResponseCurve(params.with_(drive_frequency=lower), float(lower), float(upper),
                          tuple(branches), tuple(notes))
 
 
-__all__ = ["KIND", "MARKED", "MEASURE", "ResponseBranch", "ResponseCurve", "centre_peak",
+__all__ = ["KIND", "MARKED", "MEASURE", "RATIO", "ResponseBranch", "ResponseCurve", "centre_peak",
            "response_curves", "response_problem"]
