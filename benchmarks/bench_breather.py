@@ -12,7 +12,9 @@ Case: N = 16, wb = 0.98, paper parameters, in phase, wb/Omega = 10 and 10/3.
   rtol 1e-12 cannot reach our 1e-13), then the full-period monodromy (2N columns) and
   its eigenvalues.
 
-Prints the times and their ratios (target: >= 50x, < 50 ms per breather with spectrum).
+Times are CPU seconds of this process (both sides run on one thread; wall time on a shared
+machine measures the others too).  Prints the times and their ratios (target: >= 50x,
+< 50 ms per breather with spectrum).
 Run: ``.venv/bin/python benchmarks/bench_breather.py [--json] [--repeat 5]`` (about
 10 s, mostly the scipy baseline).
 """
@@ -35,18 +37,18 @@ RATIOS = ("10", "10/3")
 
 
 def ours_end_to_end(problem: BreatherProblem):
-    start = time.perf_counter()
+    start = time.process_time()
     b = find_breather(problem)
     spec = floquet_spectrum(b.params, b.u0, b.p0, 0.0, b.period, b.n_steps, symmetry="in")
-    return time.perf_counter() - start, b, spec
+    return time.process_time() - start, b, spec
 
 
 def ours_from_seed(problem: BreatherProblem, seed):
-    start = time.perf_counter()
+    start = time.process_time()
     res = newton_shooting(problem, *seed)
     spec = floquet_spectrum(problem.params, res.u0, res.p0, 0.0, problem.period, res.n_steps,
                             symmetry="in")
-    return time.perf_counter() - start, res, spec
+    return time.process_time() - start, res, spec
 
 
 def _flow(params, u0, p0, t_end, tangent):
@@ -58,7 +60,7 @@ def scipy_from_seed(problem: BreatherProblem, seed, tol=1e-11, max_iter=20):
     params = problem.params
     n = params.N
     half = 0.5 * problem.period
-    start = time.perf_counter()
+    start = time.process_time()
     x = seed[0].copy()
     residual = np.inf
     for _ in range(max_iter):
@@ -69,7 +71,7 @@ def scipy_from_seed(problem: BreatherProblem, seed, tol=1e-11, max_iter=20):
         x = x - np.linalg.solve(mat[n:], p)
     _, _, monodromy = _flow(params, x, np.zeros(n), problem.period, np.eye(2 * n))
     multipliers = np.linalg.eigvals(monodromy)
-    return time.perf_counter() - start, x, residual, multipliers
+    return time.process_time() - start, x, residual, multipliers
 
 
 def table_rows(report: dict) -> list[dict[str, str]]:

@@ -11,7 +11,7 @@ Case: N = 16, hard phi4 sites (beta = 1), kappa = 0.01, no parametric modulation
   the same wb and ratio (anticontinuous seed, reduced symmetric shooting) and its spectrum,
   timed in the same run.
 
-Prints both times and their ratio (target: < 50 ms for the dissipative breather with its
+Times are CPU seconds of this process, best of ``--repeat``.  Prints both times and their ratio (target: < 50 ms for the dissipative breather with its
 spectrum).  Run: ``.venv/bin/python benchmarks/bench_dissipative_breather.py [--json]
 [--repeat 5]`` (a few seconds).
 """
@@ -33,10 +33,12 @@ DAMPED = dict(damping=0.05, drive_amplitude=0.1, drive_frequency=1.3)
 
 
 def solve_and_analyze(problem: BreatherProblem):
-    start = time.perf_counter()
+    # CPU time of this process (the kernels run on one thread at N = 16): the machine may
+    # be shared, and wall time then measures the others too
+    start = time.process_time()
     breather = find_breather(problem)
     spectrum = floquet_spectrum(breather)
-    return time.perf_counter() - start, breather, spectrum
+    return time.process_time() - start, breather, spectrum
 
 
 def table_rows(report: dict) -> list[dict[str, str]]:

@@ -286,8 +286,8 @@ def test_the_summary_of_a_damped_breather_names_damping_drives_and_coding():
     breather = find_breather(problem)
     text = breather.summary()
     assert text.startswith("breather P,0,0 (damped)")
-    assert "gamma = 0.02, Q = 50" in text and "parametric drive delta, Omega" in text
-    assert f"T = {problem.period:.6g}" in text and "attractor verdict" in text
+    assert "gamma = 0.02, Q = 50" in text and "parametric drive: delta = " in text
+    assert f"T = {problem.period:.6g}" in text and "floquet_spectrum(breather).dissipation" in text
     # its far sites respond to the modulation: no phonon background to report
     assert breather.background().is_phonobreather and "phonon background" not in text
     assert "wb/Omega = 1/2" in text and "Omega = " not in text.splitlines()[0]
@@ -296,7 +296,7 @@ def test_the_summary_of_a_damped_breather_names_damping_drives_and_coding():
     html = breather._repr_html_()
     assert "branch coding" in html and "Q = 50" in html and "background" not in html
     driven = find_breather(hard_driven_problem())
-    assert "additive drive A, omega_d = 0.1, 1.3 (uniform)" in driven.summary()
+    assert "additive drive: A = 0.1, omega_d = 1.3 (uniform)" in driven.summary()
     assert "parametric" not in driven.summary() and "omega_d=1.3" in repr(driven)
     hamiltonian = find_breather(BreatherProblem.create(0.98, "10", N=8))
     assert "(in)" in hamiltonian.summary() and "gamma" not in repr(hamiltonian)

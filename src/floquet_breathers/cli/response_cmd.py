@@ -12,6 +12,7 @@ from floquet_breathers.cli import dissipation_flags, response_args
 from floquet_breathers.cli.breather_cmd import check_breather_budget
 from floquet_breathers.cli.common import (
     CommandError,
+    cli_progress,
     given,
     notify,
     params_from_args,
@@ -59,7 +60,8 @@ def run_response(args: argparse.Namespace) -> int:
     params, codes = _checked(args)
     options = ContinuationOptions(step=args.step, predictor="arclength",
                                   shooting=ShootingOptions(dt_max=args.dt_max))
-    curve = response_curves(params, args.lower, args.upper, codes, options)
+    curve = response_curves(params, args.lower, args.upper, codes, options,
+                            progress=cli_progress(args))
     tongue = None
     if params.is_modulated:
         from floquet_breathers.plotting.response import parametric_tongue, tongue_intervals

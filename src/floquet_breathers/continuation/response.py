@@ -43,12 +43,14 @@ from floquet_breathers._repr import html_table, number, short_repr
 from floquet_breathers.continuation.branch import Branch
 from floquet_breathers.continuation.engine import continue_both_ways, continue_in_parameter
 from floquet_breathers.continuation.options import ContinuationError, ContinuationOptions
+from floquet_breathers.continuation.point_progress import point_progress
 from floquet_breathers.io import read_result, write_result
 from floquet_breathers.model.params import LatticeParams
 from floquet_breathers.orbits import BreatherProblem
 from floquet_breathers.orbits.damped_seeds import oscillator_responses, single_site_params
 from floquet_breathers.orbits.problem import is_branch_coding, parse_branches
 from floquet_breathers.orbits.seeds import SeedError
+from floquet_breathers.progress import Progress, task
 
 KIND = "ResponseCurve"
 PARAMETER = "drive_frequency"
@@ -272,7 +274,8 @@ def response_problem(params: LatticeParams, omega_d: float, code: str) -> Breath
 
 def response_curves(params: LatticeParams, lower: float, upper: float,
                     codes: tuple[str, ...] = ("H",), options: ContinuationOptions | None = None,
-                    uniform: bool = True) -> ResponseCurve:
+                    uniform: bool = True, progress: Progress | bool | None = None
+                    ) -> ResponseCurve:
     """The uniform response and the breather branches of ``codes`` on ``[lower, upper]``
     (module docstring).
 
@@ -288,6 +291,8 @@ def response_curves(params: LatticeParams, lower: float, upper: float,
         Default: arclength steps of 0.05 with every event kind.
     uniform : bool
         Compute the uniform response (needed to place the breathers' start).
+    progress : Progress or bool, optional
+        Reports each branch as a task counting its points (:mod:`floquet_breathers.progress`).
     """
     if not (0 < lower < upper and math.isfinite(upper)):
         raise ContinuationError(f"the range of omega_d must be 0 < lower < upper, got "
@@ -302,8 +307,10 @@ def response_curves(params: LatticeParams, lower: float, upper: float,
                                      lower, options.shooting)
         for name in [r.branch for r in start if r.branch in ("L", "H")]:
             code = ",".join([name] * n)
-            branch = continue_in_parameter(response_problem(params, lower, code),
-                                           PARAMETER, upper, options)
+            with task(progress, None, f"response: uniform {name}") as bar:
+                branch = continue_in_parameter(response_problem(params, lower, code),
+                                               PARAMETER, upper, options,
+                                               progress=point_progress(bar))
             branches.append(ResponseBranch.from_branch(f"uniform {name}", branch))
             folds += [e.value for e in branch.events if e.type == "fold"]
     for code in codes:
@@ -314,7 +321,9 @@ def response_curves(params: LatticeParams, lower: float, upper: float,
         middle = 0.5 * (min(folds) + max(folds))
         try:
             problem = response_problem(params, middle, code)
-            branch = continue_both_ways(problem, lower, upper, PARAMETER, options)
+            with task(progress, None, f"response: breather {code}") as bar:
+                branch = continue_both_ways(problem, lower, upper, PARAMETER, options,
+                                            progress=point_progress(bar))
         except SeedError as exc:
             notes.append(f"breather {code}: no seed at omega_d = {middle:.6g} ({exc})")
             continue

@@ -304,13 +304,13 @@ class Breather:
             rows.append(("gamma", f"{number(float(gamma.min()))}..{number(float(gamma.max()))}"
                                   " (per site)"))
         if params.is_driven:
-            rows.append(("additive drive A, omega_d",
-                         f"{number(params.drive_amplitude)}, {number(params.drive_frequency)} "
-                         f"({params.drive_profile})"))
+            rows.append(("additive drive",
+                         f"A = {number(params.drive_amplitude)}, omega_d = "
+                         f"{number(params.drive_frequency)} ({params.drive_profile})"))
         if params.is_modulated:
-            rows.append(("parametric drive delta, Omega",
-                         f"{number(params.modulation_depth)}, {number(self.Omega)} (wb/Omega "
-                         f"= {self.ratio})"))
+            rows.append(("parametric drive",
+                         f"delta = {number(params.modulation_depth)}, Omega = "
+                         f"{number(self.Omega)}, wb/Omega = {self.ratio}"))
         return rows
 
     def summary(self) -> str:
@@ -322,7 +322,8 @@ class Breather:
         if damped:
             head = [f"breather {self.mode} (damped), wb = {self.wb:g}, T = {self.period:.6g}, "
                     f"N = {self.params.N}",
-                    "  " + "; ".join(f"{k} = {v}" for k, v in damped)]
+                    "  " + "; ".join(f"{k} = {v}" if k == "gamma" else f"{k}: {v}"
+                                     for k, v in damped)]
         else:
             head = [f"breather {self.mode} ({self.family}), wb = {self.wb:g}, wb/Omega = "
                     f"{self.ratio}, Omega = {self.Omega:.6g}, T = {self.period:.6g}, "
@@ -337,8 +338,8 @@ class Breather:
             f"  path: {self.path}",
         ]
         if damped:
-            lines.append("  attractor verdict: floquet_spectrum(breather).dissipation (not "
-                         "computed here)")
+            lines.append("  attractor or not: the spectrum's verdict, "
+                         "floquet_spectrum(breather).dissipation")
         elif bg.is_phonobreather:
             lines.append(f"  phonon background: amplitude {bg.amplitude:.3g} "
                          f"({bg.relative:.2g} of the core), q = {bg.q:.4g}")
