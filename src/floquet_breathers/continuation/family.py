@@ -238,8 +238,18 @@ def _top_sites(problem: BreatherProblem) -> set[int] | None:
     branches = problem.site_branches
     if len(set(branches)) == 1:
         return None
-    highest = max(branches, key="LMH".index)
-    return {i for i, b in enumerate(branches) if b == highest}
+    ranks = [_branch_rank(b) for b in branches]
+    return {i for i, r in enumerate(ranks) if r == max(ranks)}
+
+
+def _branch_rank(branch: str) -> int:
+    """Size order of a site's branch: ``L`` < ``M`` < ``H`` for the additive drive's
+    responses, ``0`` < ``p1``, ``p2`` ... < ``P`` = ``-P`` (the half-period shift, the same
+    amplitude) for the parametric ones."""
+    name = branch.lstrip("-")
+    if name in ("L", "0"):
+        return 0
+    return 2 if name in ("H", "P") else 1
 
 
 class BreatherFamily:
