@@ -30,6 +30,7 @@ from floquet_breathers.continuation.two_parameter import continue_event
 from floquet_breathers.model.params import LatticeParams
 from floquet_breathers.orbits.breather import find_breather
 from floquet_breathers.orbits.problem import BreatherProblem
+from floquet_breathers.orbits.shooting import ShootingOptions
 from floquet_breathers.stability.floquet import floquet_spectrum
 
 KAPPA, WB = 0.02, 0.98  # Omega = 2 wb = 1.96, inside the first tongue
@@ -43,9 +44,10 @@ def problem(gamma: float, kappa: float = KAPPA) -> BreatherProblem:
 
 
 def gamma_branch(step: float, kappa: float = KAPPA, start: float = 0.002,
-                 stop: float = 0.006):
+                 stop: float = 0.006, dt_max: float = 0.05):
     return continue_in_parameter(problem(start, kappa), "damping", stop,
-                                 ContinuationOptions(step=step))
+                                 ContinuationOptions(step=step,
+                                                     shooting=ShootingOptions(dt_max=dt_max)))
 
 
 def ns_events(branch) -> list:
@@ -94,6 +96,9 @@ def test_the_neimark_sacker_point_is_stable_under_step_halving(branch):
     coarse = ns_events(branch)[0].value
     fine = ns_events(gamma_branch(0.0005))[0].value
     assert abs(coarse - fine) < 1e-8
+    # and under halving of the time step of the shooting grid (dt <= 0.05, then 0.025)
+    finer_grid = ns_events(gamma_branch(0.001, dt_max=0.025))[0].value
+    assert abs(coarse - finer_grid) < 1e-8
 
 
 def test_the_damping_at_it_is_twice_the_hamiltonian_growth_rate_over_the_period(branch):
