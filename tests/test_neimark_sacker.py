@@ -124,9 +124,11 @@ def test_the_damping_at_it_is_twice_the_hamiltonian_growth_rate_over_the_period(
 @pytest.mark.slow
 def test_the_neimark_sacker_curve_in_kappa_and_gamma_matches_one_parameter_runs(branch):
     index = branch.events.index(ns_events(branch)[0])
-    curve = continue_event(branch, index, "kappa", values=[0.021, 0.022])
+    curve = continue_event(branch, index, "kappa", values=[KAPPA, 0.021, 0.022])
     assert curve.end["code"] == "end", curve.summary()
-    assert np.all(np.diff(curve.values) > 0)  # stronger coupling, a stronger instability
+    # the first value is the point's own: the event is found again there, at an end
+    assert abs(curve.values[1] - curve.values[0]) < 1e-8
+    assert np.all(np.diff(curve.values[1:]) > 0)  # stronger coupling, a stronger instability
     np.testing.assert_allclose(np.abs(curve.multipliers), 1.0, atol=1e-8)
     again = ns_events(gamma_branch(0.001, kappa=0.022, start=0.004, stop=0.008))
     assert len(again) == 1

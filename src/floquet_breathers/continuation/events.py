@@ -384,13 +384,29 @@ def _crossings(segment: Segment, count_a: int, count_b: int,
         if d_a.size <= level or d_b.size <= level:
             continue
         g_a, g_b = float(d_a[level]), float(d_b[level])
-        if g_a * g_b >= 0:
-            continue
         segment.evaluations = 0
+        if g_a * g_b >= 0:
+            at_end = _crossing_at_end(segment, test, g_a, g_b)
+            if at_end is not None:
+                found.append(at_end)
+            continue
         probe, g = find_root(segment, test, g_a, g_b, segment.options.event_tol)
         if probe is not None:
             found.append((probe, g))
     return found
+
+
+def _crossing_at_end(segment: Segment, test: Callable[[Probe], float | None], g_a: float,
+                     g_b: float) -> tuple[Probe, float] | None:
+    """The crossing when the count changed but the test did not change sign: an end
+    within the count's resolution of the threshold (not counted beyond it) is the event,
+    e.g. the start of :func:`.two_parameter.continue_event` at the located point."""
+    sigma, point, g = (0.0, segment.a, g_a) if abs(g_a) <= abs(g_b) else (1.0, segment.b, g_b)
+    if abs(g) > resolution(point):
+        return None
+    probe = segment.probe(sigma)
+    value = None if probe is None else test(probe)
+    return None if value is None or not math.isfinite(value) else (probe, float(value))
 
 
 def _onset(segment: Segment, count_a: int, count_b: int) -> str:

@@ -316,7 +316,7 @@ def continue_event(branch: Branch, event: BranchEvent | int, second: str,
                        "value": q_last}
                 break
             q = q_last + math.copysign(min(h, remaining), target - q0)
-        if z_prev2 is None:
+        if z_prev2 is None or z_prev[0] == z_prev2[0]:  # (values may start at q0 itself)
             z_pred = z_prev[1].copy()
         else:
             frac = (q - z_prev[0]) / (z_prev[0] - z_prev2[0])
