@@ -121,6 +121,13 @@ def test_the_damping_at_it_is_twice_the_hamiltonian_growth_rate_over_the_period(
     assert abs(gamma_ns - second) < 0.02 * gamma_ns
 
 
+def test_following_the_point_from_its_own_coupling_finds_it_again(branch):
+    event = ns_events(branch)[0]
+    curve = continue_event(branch, branch.events.index(event), "kappa", values=[KAPPA])
+    assert curve.end["code"] == "end" and len(curve) == 2, curve.summary()
+    assert abs(curve.values[1] - event.value) < 1e-8
+
+
 @pytest.mark.slow
 def test_the_neimark_sacker_curve_in_kappa_and_gamma_matches_one_parameter_runs(branch):
     index = branch.events.index(ns_events(branch)[0])
