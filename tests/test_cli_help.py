@@ -14,7 +14,7 @@ import pytest
 
 from floquet_breathers.cli import choices
 from floquet_breathers.cli.main import COMMAND_MODULES, build_parser
-from floquet_breathers.cli.parser import shown_default, shows_default
+from floquet_breathers.cli.parser import shown_default, shows_default, takes_value
 
 #: Modules whose import makes ``--help`` slow; none may load before the arguments parse.
 HEAVY = ("numba", "scipy", "h5py", "matplotlib", "xarray")
@@ -115,6 +115,16 @@ def test_every_value_flag_shows_its_default(name):
                          rf"|(?<![\w.]){value} \(default\)", text):
             wrong.append(f"{action.option_strings[0]} (default {action.default!r}): {text}")
     assert wrong == [], f"{name}:\n" + "\n".join(wrong)
+
+
+@pytest.mark.parametrize("name", sorted(COMMANDS))
+def test_a_value_flag_without_a_default_says_so(name):
+    """A flag that takes a value but defaults to nothing says what happens when it is not
+    given, or at least ``(default: none)``: no value flag is silent about its default."""
+    parser = COMMANDS[name]
+    silent = [a.option_strings[0] for a in _documented(parser)
+              if takes_value(a) and "default" not in _help_of(parser, a)]
+    assert silent == [], f"{name}: value flags that do not say their default: {silent}"
 
 
 def test_traveling_shows_its_own_lattice_defaults():

@@ -72,11 +72,16 @@ def shown_default(value: Any) -> str:
     return str(value)
 
 
+def takes_value(action: argparse.Action) -> bool:
+    """A visible flag that takes a value (not a switch, not hidden)."""
+    return bool(action.option_strings) and action.nargs != 0 and action.help not in (
+        None, argparse.SUPPRESS)
+
+
 def shows_default(action: argparse.Action) -> bool:
     """True for the flags whose help must show a default: those that take a value, have
     a default other than None, and are not hidden."""
-    return bool(action.option_strings) and action.nargs != 0 and action.help not in (
-        None, argparse.SUPPRESS) and action.default not in (None, argparse.SUPPRESS)
+    return takes_value(action) and action.default not in (None, argparse.SUPPRESS)
 
 
 class HelpFormatter(argparse.HelpFormatter):
@@ -85,8 +90,12 @@ class HelpFormatter(argparse.HelpFormatter):
 
     def _get_help_string(self, action: argparse.Action) -> str:
         text = action.help or ""
-        if shows_default(action) and "default" not in text:
+        if "default" in text:
+            return text
+        if shows_default(action):
             text += " (default: %(default)s)"
+        elif takes_value(action) and action.default is None:
+            text += " (default: none)"  # not given: the flag's quantity is not set
         return text
 
     def _expand_help(self, action: argparse.Action) -> str:
@@ -185,4 +194,4 @@ def cli_progress(args: argparse.Namespace) -> Progress:
 
 __all__ = ["CommandError", "HelpFormatter", "NumericalTrouble", "Parser", "add_quiet_arguments",
            "cli_progress", "explicit_dests", "given", "notify", "resolve_command",
-           "show_progress", "shown_default", "shows_default", "warn"]
+           "show_progress", "shown_default", "shows_default", "takes_value", "warn"]
