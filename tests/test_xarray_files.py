@@ -250,6 +250,9 @@ def test_branch_files_have_points_modes_events_and_the_parameter_as_coordinate(t
             np.testing.assert_array_equal(ds.event_value.values, [e.value for e in b.events])
             _described(ds, b.parameter, "wb", "Omega", "max_abs", "multipliers", "event_u0")
             assert len(ds.sizes) <= 12, dict(ds.sizes)  # named, not one per dataset
+        with open_dataset(path) as ds:  # the package's opener gives the labels as text
+            assert list(ds.event_type.values) == [e.type for e in b.events]
+            assert "event_type" in ds.coords
         back = Branch.load(path)
         np.testing.assert_array_equal(back.values, b.values)
         np.testing.assert_array_equal(back.multipliers, b.multipliers)

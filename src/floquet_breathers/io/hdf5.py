@@ -129,7 +129,12 @@ def open_dataset(path: str | os.PathLike[str], **kwargs: Any) -> Any:
         raise ImportError(f"open_dataset needs xarray and h5netcdf ({exc}); install them with "
                           "pip install 'floquet-breathers[xarray]'") from None
     kwargs.setdefault("engine", "h5netcdf")
-    return xarray.open_dataset(path, **kwargs)
+    dataset = xarray.open_dataset(path, **kwargs)
+    # labels are stored as fixed-width bytes (HDF5's portable strings): give them as text
+    labels = [name for name, var in dataset.variables.items() if var.dtype.kind == "S"]
+    for name in labels:
+        dataset[name] = dataset[name].astype(str)
+    return dataset
 
 
 class StoredRows:
