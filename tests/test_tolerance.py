@@ -50,8 +50,12 @@ def test_runs_meet_the_tolerance_and_the_step_follows_the_order(model, scheme):
 
 def test_a_tolerance_beyond_the_step_limit_is_refused_with_the_estimate():
     params, u0, p0 = _problem("linear")
-    with pytest.raises(ValueError, match="higher-order scheme"):
+    with pytest.raises(ValueError, match="higher-order scheme srkn14a"):
         dt_for_tolerance(params, u0, p0, 1e-12, duration=1e5, scheme="leapfrog")
+    # with the highest-order scheme already, the fix does not name it again
+    with pytest.raises(ValueError, match="plan: use a larger tolerance") as refused:
+        dt_for_tolerance(params, u0, p0, 1e-12, duration=1e30, scheme="srkn14a")
+    assert "higher-order" not in str(refused.value)
 
 
 def test_the_command_reports_the_choice_and_warns_when_missed(tmp_path, capsys, monkeypatch):

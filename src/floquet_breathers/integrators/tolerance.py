@@ -166,11 +166,14 @@ def dt_for_tolerance(params: LatticeParams, u0, p0, tol: float = DEFAULT_TOL, t0
         new = min(limit, dt * (SAFETY * tol / error) ** (1.0 / chosen.order))
         needed = (duration if duration is not None else probe_time) / new
         if needed > MAX_STEPS:
+            # name a better scheme only when there is one
+            scheme_fix = ("" if chosen.name == DEFAULT_SCHEME
+                          else f"the higher-order scheme {DEFAULT_SCHEME}, ")
             raise ValueError(
                 f"tol = {tol:g} needs dt ~ {new:.3g} with {chosen.name} (order "
                 f"{chosen.order}; K error {error:.2e} at dt = {dt:.4g}), i.e. {needed:.3g} "
-                f"steps, more than the limit {MAX_STEPS:.0e}: use a higher-order scheme "
-                "(srkn14a), a larger tolerance or a shorter run")
+                f"steps, more than the {MAX_STEPS:.0e} a step choice may plan: use "
+                f"{scheme_fix}a larger tolerance, a shorter run or a fixed --dt")
         if error <= tol and 0.8 <= new / dt <= 1.25:
             break  # the prediction is where the probe already is
         dt = new
