@@ -278,13 +278,17 @@ def run_simulate(args: argparse.Namespace) -> int:
     if args.json:
         print_json(summary)
     else:
-        print(f"integrated {summary['steps']} steps ({summary['scheme']}, dt={summary['dt']:.4g}) "
-              f"to t={summary['t_final']:g} in {summary['wall_time_s']:.3g} s")
+        # a stopped run's figures are those of its last finite sample, and say so
+        done = "integrated" if ok else "stopped: the last finite sample after"
+        print(f"{done} {summary['steps']} steps ({summary['scheme']}, dt={summary['dt']:.4g}) "
+              f"at t={summary['t_final']:g} in {summary['wall_time_s']:.3g} s")
         balance = "" if params.is_hamiltonian else " (the energy balance: E holds the " \
             "damping's loss and the drive's work)"
-        print(f"  max relative error of K = H + E{balance}: "
+        upto = "" if ok else f" up to t = {summary['t_final']:g}"
+        print(f"  max relative error of K = H + E{balance}{upto}: "
               f"{summary['max_relative_K_error']:.3e}")
-        print(f"  H(0) = {summary['H_initial']:.10g}, H(t_final) = {summary['H_final']:.10g}")
+        end = "t_final" if ok else f"t = {summary['t_final']:g}"
+        print(f"  H(0) = {summary['H_initial']:.10g}, H({end}) = {summary['H_final']:.10g}")
         print(f"  status: {status}")
         for key in ("out", "plot"):
             if key in summary:

@@ -74,7 +74,8 @@ def checked_state(params: LatticeParams, u0: np.ndarray, p0: np.ndarray
 
 
 def blow_up_advice(params: LatticeParams) -> str:
-    hint = "try a smaller dt"
+    hint = ("try a smaller dt; if it blows up again, the motion left the potential's well "
+            "(a potential unbounded beyond a barrier): start with less energy")
     if params.Omega > 0:
         n = 2 * params.linear_frequency / params.Omega
         hint += ("; Omega = 2 omega_lin / n with n near "
