@@ -11,6 +11,6 @@ if [ "${1:-}" = "--full" ]; then
        "(many times the quick run; an interrupted run resumes)" >&2
   exec .venv/bin/floquet-breathers reproduce --out results/figures "$@"
 fi
-echo "reproduce: every figure in quick mode into results/quick (about 15 minutes on 2 cores;" \
+echo "reproduce: every figure in quick mode into results/quick (about 10 minutes on 2 cores;" \
      "one line per figure, the report at the end)" >&2
 exec .venv/bin/floquet-breathers reproduce --quick --out results/quick "$@"

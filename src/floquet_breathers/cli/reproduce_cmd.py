@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 from floquet_breathers.cli.common import (
     cli_progress,
@@ -45,4 +46,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"{len(outcomes) - len(failed)} of {len(outcomes)} figures made in {args.out}")
         for outcome in failed:
             print(f"  {outcome.label}: {outcome.status}")
+        page = Path(args.out) / "index.html"
+        if page.exists():
+            print(f"the report: {page} (also REPORT.md and claims.json beside it)")
     return 1 if failed else 0
