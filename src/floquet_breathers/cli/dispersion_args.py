@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 
+from floquet_breathers.cli import dissipation_flags
 from floquet_breathers.cli.choices import (
     INIT_KINDS,
     THERMAL_THEORIES,
@@ -78,6 +79,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                     "Omega 0.05, h 0.5).")
     add_model_arguments(parser, N=120, Omega=0.05)
     parser.set_defaults(kappa=0.1, h=0.5, potential="linear", delta=0.05)
+    dissipation_flags.add_arguments(parser)
+    dissipation_flags.add_chirp_refusal(parser, dissipation_flags.CHIRP_NOT_STATIONARY)
     add_run_arguments(parser, init="random-positions", t_therm=5000.0, t_record=5000.0)
     spec = parser.add_argument_group("spectrum")
     spec.add_argument("--theory", choices=THERMAL_THEORIES, default="first-order",

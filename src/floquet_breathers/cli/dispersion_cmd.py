@@ -7,6 +7,7 @@ import math
 from pathlib import Path
 from typing import Any
 
+from floquet_breathers.cli import dissipation_flags
 from floquet_breathers.cli.common import (
     CommandError,
     NumericalTrouble,
@@ -112,7 +113,8 @@ def require_finite_result(path: Path | None, what: str, value: Any, advice: str)
 def run_dispersion(args: argparse.Namespace) -> int:
     resumed = (resumed_thermal_run(args, args.save_run, flag="--save-run") if args.resume
                else None)
-    params = resumed.params if resumed is not None else params_from_args(args)
+    params = (resumed.params if resumed is not None
+              else dissipation_flags.apply(args, params_from_args(args)))
     setup = setup_from_args(args)
     check_stream_arguments(args, params, target="save_run", plot_energies=False)
     check_thermal_run(args, params, setup, record_held=False)

@@ -60,6 +60,43 @@ def add_damping_arguments(group: Any, lab: bool = False) -> None:
                                else "omega_lin / Q") + " (default: none, gamma is --damping)")
 
 
+#: Why a command that looks for periodic orbits refuses ``--chirp``.
+CHIRP_NO_ORBIT = ("a chirped drive sweeps omega_d, so the lattice has no periodic orbit to "
+                  "find")
+
+#: Why the thermal commands refuse ``--chirp``.
+CHIRP_NOT_STATIONARY = ("a chirped drive sweeps omega_d, so the record is not stationary and "
+                        "its spectrum and energy statistics mean nothing")
+
+
+class _ChirpIsSimulate(argparse.Action):
+    """``--chirp`` on a command other than ``simulate``: refused with the reason (``const``)."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        parser.error(f"--chirp: {self.const}; run the sweep with `floquet-breathers simulate "
+                     "--chirp START:END:RATE`")
+
+
+def add_chirp_refusal(parser: argparse.ArgumentParser, reason: str = CHIRP_NO_ORBIT) -> None:
+    """Declare ``--chirp`` (hidden) on a command that cannot take a chirped drive: given, it
+    is refused at parsing, before any computing, with ``reason`` and ``simulate``."""
+    parser.add_argument("--chirp", action=_ChirpIsSimulate, nargs="?", const=reason,
+                        help=argparse.SUPPRESS)
+
+
+def refuse_dissipation(args: argparse.Namespace, params: LatticeParams, reason: str,
+                       fix: str = "") -> None:
+    """Refuse a damped or driven ``params`` (of :func:`apply`) on a command whose
+    computation needs the Hamiltonian lattice: one line ``FLAG: reason; drop FLAG[, fix]``."""
+    if params.is_hamiltonian:
+        return
+    names = [flag for dest, flag in (("damping", "--damping"), ("Q", "--Q"),
+                                     ("drive_amplitude", "--drive-amplitude"))
+             if given(args, dest)] or ["--damping/--drive-amplitude"]
+    raise CommandError(f"{' '.join(names)}: {reason}; drop {' and '.join(names)}"
+                       + (f", or {fix}" if fix else ""))
+
+
 def damping_of(args: argparse.Namespace, omega_lin: float) -> float:
     """gamma of ``--damping`` or ``--Q`` (``omega_lin / Q``); refuses both at once."""
     if given(args, "damping") and given(args, "Q"):

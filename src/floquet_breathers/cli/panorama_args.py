@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 
+from floquet_breathers.cli import dissipation_flags
 from floquet_breathers.cli.breather_args import MODE_HELP
 from floquet_breathers.cli.choices import (
     BAND_STOPS,
@@ -30,6 +31,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                     "file per (m_m, family) is written to --out as soon as it is done; "
                     "running the command again skips the finished ones.")
     add_model_arguments(parser, N=16, Omega=None)
+    dissipation_flags.add_arguments(parser)
+    dissipation_flags.add_chirp_refusal(parser)
     s = parser.add_argument_group("panorama")
     s.add_argument("--mb", type=COUNT, default=10, help="m_b of the ratios (default 10)")
     s.add_argument("--mm", default="2:30",

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 
+from floquet_breathers.cli import dissipation_flags
 from floquet_breathers.cli.breather_cmd import check_breather_budget
 from floquet_breathers.cli.common import (
     CommandError,
@@ -58,12 +59,23 @@ def parse_families(text: str) -> tuple[str, ...]:
     return fams
 
 
+#: Why ``panorama`` refuses a damped or driven lattice, and what to use instead.
+NOT_DISSIPATIVE = ("each panorama branch starts from the Hamiltonian breather of the "
+                   "uncoupled lattice (kappa = 0) and moves Omega = wb m_m/m_b with wb, but "
+                   "a damped lattice has no breather there without a drive at omega_d = wb, "
+                   "and a fixed omega_d is incommensurate with the moving wb")
+DISSIPATIVE_FIX = ("map a damped driven breather with stability-map --code (wb = omega_d) or "
+                   "continue it with continue --vary drive_frequency")
+
+
 def run_panorama_cmd(args: argparse.Namespace) -> int:
+    params = dissipation_flags.apply(args, params_from_args(args, Omega=0.0))
+    dissipation_flags.refuse_dissipation(args, params, NOT_DISSIPATIVE, DISSIPATIVE_FIX)
     options = ContinuationOptions(step=args.step, stop_at_band=args.stop_at_band,
                                   shooting=ShootingOptions(dt_max=args.dt_max))
     spec = PanoramaSpec(m_b=args.mb, m_m=parse_mm(args.mm), families=parse_families(args.family),
                         wb_seed=args.wb_seed, wb_min=args.wb_min, wb_max=args.wb_max,
-                        mode=args.mode, params=params_from_args(args, Omega=0.0),
+                        mode=args.mode, params=params,
                         options=options)
     require_breathers(spec.params)
     check_scheduler(args.scheduler)

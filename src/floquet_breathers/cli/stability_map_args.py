@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 
+from floquet_breathers.cli import dissipation_flags
 from floquet_breathers.cli.breather_args import add_breather_arguments
 from floquet_breathers.cli.choices import (
     PARAMETERS,
@@ -29,6 +30,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                     "per row is written to --out as soon as it is done; running the command "
                     "again skips the finished rows.")
     add_model_arguments(parser, N=16, Omega=None)
+    dissipation_flags.add_arguments(parser)
+    dissipation_flags.add_chirp_refusal(parser)
     b = parser.add_argument_group("breather")
     add_breather_arguments(b, ratio="1/2", ratio_help="1/2 (default), 1, 10, 10/3")
     g = parser.add_argument_group("grid")

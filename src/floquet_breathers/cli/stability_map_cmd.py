@@ -58,8 +58,13 @@ def run_stability_map_cmd(args: argparse.Namespace) -> int:
     second = parse_grid("--second-values", args.second_values)
     if args.second == args.vary:
         raise CommandError(f"--second {args.second}: must differ from --vary {args.vary}")
-    problem = problem_from_args(args)
+    problem = problem_from_args(args)  # with the damping and drive flags
     require_breathers(problem.params)
+    if problem.params.is_driven and "wb" in (args.vary, args.second):
+        flag = "--vary" if args.vary == "wb" else "--second"
+        raise CommandError(f"{flag} wb: with a drive wb = omega_d x --ratio is fixed by "
+                           "--drive-frequency; vary another parameter (kappa, d2, delta, ...), "
+                           "or continue in omega_d with continue --vary drive_frequency")
     check_scheduler(args.scheduler)
     if args.vary == "wb" and not given(args, "wb"):
         problem = problem.with_(wb=values[len(values) // 2])  # start in the grid's middle

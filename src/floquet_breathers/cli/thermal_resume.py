@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 
+from floquet_breathers.cli import dissipation_flags
 from floquet_breathers.cli.common import CommandError, given, notify, params_from_args
 from floquet_breathers.cli.streaming import check_resumable, refuse_other_value
 from floquet_breathers.model.params import LatticeParams
@@ -58,6 +59,8 @@ def resumed_thermal_run(args: argparse.Namespace, path: Any, flag: str = "--out"
     attrs = checkpoint.file_attrs
     base = LatticeParams.from_dict(json.loads(attrs["parameters_json"]))
     params = params_from_args(args, base=base, source=f"--resume {path}")
+    if hasattr(args, "drive_amplitude"):  # a damping or drive flag contradicting the file
+        params = dissipation_flags.apply(args, params, base=base)
     if params != base:
         raise CommandError(f"--resume: {path} holds another lattice than the flags give (N, "
                            "kappa, ...); resume with the same model flags or none")

@@ -7,6 +7,7 @@ import argparse
 import math
 from pathlib import Path
 
+from floquet_breathers.cli import dissipation_flags
 from floquet_breathers.cli.choices import THERMOSTATS
 from floquet_breathers.cli.dispersion_args import add_run_arguments, add_thermal_outputs
 from floquet_breathers.cli.model_flags import add_model_arguments
@@ -38,6 +39,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                     "N 120, kappa 0.1, delta 0.05, Omega 0, h 2 pi/3).")
     add_model_arguments(parser, N=120, Omega=0.0)
     parser.set_defaults(kappa=0.1, h=2 * math.pi / 3, potential="linear", delta=0.05)
+    dissipation_flags.add_arguments(parser)
+    dissipation_flags.add_chirp_refusal(parser, dissipation_flags.CHIRP_NOT_STATIONARY)
     add_run_arguments(parser, init="random-velocities", t_therm=5000.0, t_record=5000.0)
     run = parser.add_argument_group("thermalization path")
     run.add_argument("--therm-sample-dt", type=POSITIVE, default=1.0,

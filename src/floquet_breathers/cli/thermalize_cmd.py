@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import math
 
+from floquet_breathers.cli import dissipation_flags
 from floquet_breathers.cli.common import (
     CommandError,
     check_seed_state,
@@ -75,6 +76,13 @@ def embedding_lattice(state, embed_n: int):
     return params.with_(N=embed_n, phi=params.phi - params.h * moved)
 
 
+#: Why a damped or driven lattice is refused with the Langevin bath, and the fix.
+NOT_WITH_BATH = ("--thermostat langevin brings its own friction, whose noise balances it at "
+                 "--temperature; a lattice damping without that noise, or a drive, keeps the "
+                 "lattice out of the bath's equilibrium")
+BATH_FIX = "give the bath's friction with --friction"
+
+
 def _bath_fields(args: argparse.Namespace, seed: int) -> dict:
     """The heat-bath fields of the run's ThermalSetup (noise ``seed``), refused before any
     computing when inconsistent."""
@@ -108,15 +116,18 @@ def run_thermalize(args: argparse.Namespace) -> int:
                                f"embedded in --embed-N sites (now {args.embed_N}); drop --N "
                                f"and give --embed-N {args.N} for a lattice of {args.N} sites")
         state = _breather_state(args)
-        params = params_from_args(args, base=embedding_lattice(state, args.embed_N),
-                                  source=f"--breather {args.breather}", N=args.embed_N)
+        base = embedding_lattice(state, args.embed_N)
+        params = dissipation_flags.apply(
+            args, params_from_args(args, base=base, source=f"--breather {args.breather}",
+                                   N=args.embed_N), base=base)
     else:
         if args.init == "random-positions" and args.kinetic_energy is not None:
             raise CommandError("--kinetic-energy applies to random velocities; use --amplitude "
                                "with --init random-positions")
-        params = params_from_args(args)
+        params = dissipation_flags.apply(args, params_from_args(args))
     bath = setup.bath(0)
     if bath is not None:
+        dissipation_flags.refuse_dissipation(args, params, NOT_WITH_BATH, BATH_FIX)
         try:
             bath.check_lattice(params)
         except ParameterError as exc:

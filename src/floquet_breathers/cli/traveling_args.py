@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from floquet_breathers.cli import dissipation_flags
 from floquet_breathers.cli.choices import (
     CENTRE_CHOICES,
 )
@@ -56,6 +57,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     t.add_argument("--centre-at", choices=CENTRE_CHOICES, default="min",
                    help="Melnikov zero to place the breather at: on the modulation's minimum "
                         "or maximum (default min); --modulation-phase is the model's phi")
+    dissipation_flags.add_arguments(parser)  # refused: the damped lattice has no S_s orbit
+    dissipation_flags.add_chirp_refusal(parser)
     s = parser.add_argument_group("search and solver")
     s.add_argument("--search", choices=["auto", "kick"], default="auto",
                    help="auto: kick, then continuation in kappa and d2; kick: kicked seed at "

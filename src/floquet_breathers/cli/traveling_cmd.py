@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
+from floquet_breathers.cli import dissipation_flags
 from floquet_breathers.cli.common import (
     SHOOTING_MATRICES,
     check_memory,
@@ -153,7 +154,19 @@ def _solve(problem: TravelingProblem, args: argparse.Namespace, options: Shootin
     return search.orbit, info
 
 
+#: Why ``traveling`` refuses a damped or driven lattice, and what to use instead.
+NOT_DISSIPATIVE = ("damping (phase space contracts by exp(-gamma T_F) per period) and an "
+                   "additive drive break the symmetry S_s of a traveling breather "
+                   "(u(n + s, t + T_F) = u(n, t)), so none exists")
+DISSIPATIVE_FIX = "study the damped lattice with simulate, breather or continue"
+
+
 def run_traveling(args: argparse.Namespace) -> int:
+    from floquet_breathers.model.params import LatticeParams
+
+    dissipation_flags.refuse_dissipation(
+        args, dissipation_flags.apply(args, LatticeParams(N=args.N)), NOT_DISSIPATIVE,
+        DISSIPATIVE_FIX)
     if args.list_sets:
         return _list_sets(args)
     problem = problem_from_args(args)
