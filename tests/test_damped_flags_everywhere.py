@@ -148,3 +148,47 @@ def test_thermalize_refuses_a_lattice_damping_beside_the_bath(capsys, tmp_path):
                        "langevin", "--temperature", "0.1", "--out", str(path))
     assert_refused(code, err, "--damping", "--thermostat langevin", "--friction")
     assert not path.exists()
+
+
+# -- the multiplier plot of a damped orbit -------------------------------------------------
+def multiplier_axes(params: LatticeParams, wb: float, ratio: str, coding: str):
+    """The Axes of plot_multipliers for the breather of ``params`` and its spectrum."""
+    from floquet_breathers.orbits import BreatherProblem
+    from floquet_breathers.orbits.breather import find_breather
+    from floquet_breathers.plotting.floquet import plot_multipliers
+    from floquet_breathers.stability.floquet import floquet_spectrum
+
+    breather = find_breather(BreatherProblem.create(wb, ratio, mode=coding, params=params))
+    assert breather.converged
+    spectrum = floquet_spectrum(breather)
+    return plot_multipliers(spectrum).axes[0], spectrum
+
+
+def test_damped_multipliers_are_drawn_with_the_circle_they_pair_about(tmp_path):
+    from floquet_breathers.plotting.floquet import PAIRING_CIRCLE_GID
+
+    gamma = 0.05
+    damped = LatticeParams(N=3, kappa=0.01, potential="phi4(beta=1.0)", d2=0.0,
+                           damping=gamma, drive_amplitude=0.1, drive_frequency=1.3)
+    ax, spectrum = multiplier_axes(damped, 1.3, "1", "H,L,L")
+    circles = [line for line in ax.get_lines() if line.get_gid() == PAIRING_CIRCLE_GID]
+    assert len(circles) == 1 and circles[0].get_linestyle() == "--"
+    x, y = circles[0].get_data()
+    radius = np.exp(-gamma * spectrum.period / 2)
+    np.testing.assert_allclose(np.hypot(x, y), radius, rtol=1e-12)
+    assert "gamma" in circles[0].get_label()
+    # the multipliers pair about it: each has a partner with lambda lambda' = r^2
+    lam = np.asarray(spectrum.multipliers)
+    products = np.abs(lam[:, None] * lam[None, :] - radius**2).min(axis=1)
+    assert np.max(products) < 1e-8
+    assert any(t.get_text() == circles[0].get_label() for t in ax.get_legend().get_texts())
+    ax.figure.savefig(tmp_path / "damped.png")
+
+
+def test_a_hamiltonian_orbit_has_only_the_unit_circle():
+    from floquet_breathers.plotting.floquet import PAIRING_CIRCLE_GID
+
+    ax, _ = multiplier_axes(LatticeParams(N=3, kappa=0.01), 0.98, "1", "st")
+    assert not [line for line in ax.get_lines() if line.get_gid() == PAIRING_CIRCLE_GID]
+    radii = [np.hypot(*line.get_data()) for line in ax.get_lines() if len(line.get_xdata()) > 2]
+    assert len(radii) == 1 and np.allclose(radii[0], 1.0)

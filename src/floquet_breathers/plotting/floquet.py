@@ -2,8 +2,11 @@
 
 Blue circles: Krein +1; red (vermillion) diamonds: -1; black squares: 0 (off the unit
 circle or degenerate), as in the paper's figures (fig_floquetextended, fig_O_wdiv10_profile_floq,
-fig_floquetbr_evolution).  Matplotlib is imported here only; no pyplot, so the figures
-work headless (saved through the Agg canvas).
+fig_floquetbr_evolution).  The multipliers of a damped orbit pair about the circle of radius
+``r = exp(-gamma T / 2)`` (``lambda lambda' = exp(-gamma T)``,
+:mod:`floquet_breathers.stability.dissipative`), drawn dashed and labelled beside the unit
+circle.  Matplotlib is imported here only; no pyplot, so the figures work headless (saved
+through the Agg canvas).
 """
 
 from __future__ import annotations
@@ -16,7 +19,25 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from floquet_breathers.plotting.style import KREIN_STYLE, legend_above, styled
+from floquet_breathers.stability.dissipative import pairing_radius
 from floquet_breathers.stability.spectrum import FloquetSpectrum
+
+#: gid of the dashed circle a damped orbit's multipliers pair about.
+PAIRING_CIRCLE_GID = "pairing-circle"
+
+
+def draw_circles(ax: Axes, radius: float | None = None, lw: float = 0.8,
+                 points: int = 2881) -> None:
+    """The unit circle and, for a damped orbit, the dashed circle of ``radius``
+    ``r = exp(-gamma T / 2)`` about which its multipliers pair,
+    ``lambda_i lambda_j = r^2 = exp(-gamma T)`` (labelled for the legend; not drawn when
+    ``radius`` is None or 1, the Hamiltonian orbit)."""
+    theta = np.linspace(0, 2 * math.pi, points)
+    ax.plot(np.cos(theta), np.sin(theta), color="0.6", lw=lw, zorder=0)
+    if radius is not None and radius != 1.0:
+        ax.plot(radius * np.cos(theta), radius * np.sin(theta), color="0.35", lw=lw,
+                ls="--", zorder=0, gid=PAIRING_CIRCLE_GID,
+                label=rf"$e^{{-\gamma T/2}}$ = {radius:.4g}")
 
 
 def _axes(ax: Axes | None, figsize: tuple[float, float]) -> tuple[Figure, Axes]:
@@ -40,7 +61,9 @@ def _scatter_by_krein(ax: Axes, x: np.ndarray, y: np.ndarray, krein: np.ndarray,
 @styled
 def plot_multipliers(spectrum: FloquetSpectrum, ax: Axes | None = None, title: str | None = None,
                      legend: bool = True, size: float = 28.0) -> Figure:
-    """Multipliers in the complex plane with the unit circle, coloured by Krein signature.
+    """Multipliers in the complex plane with the unit circle, coloured by Krein signature;
+    for a damped orbit also the dashed circle ``|lambda| = exp(-gamma T / 2)`` they pair
+    about (:func:`draw_circles`).
 
     Parameters
     ----------
@@ -55,8 +78,9 @@ def plot_multipliers(spectrum: FloquetSpectrum, ax: Axes | None = None, title: s
         Marker area.
     """
     fig, ax = _axes(ax, (4.2, 4.2))
-    theta = np.linspace(0, 2 * np.pi, 721)
-    ax.plot(np.cos(theta), np.sin(theta), color="0.6", lw=0.8, zorder=0)
+    damped = spectrum.params.is_damped
+    draw_circles(ax, pairing_radius(spectrum.params, spectrum.period) if damped else None,
+                 points=721)
     ax.axhline(0, color="0.85", lw=0.6, zorder=0)
     ax.axvline(0, color="0.85", lw=0.6, zorder=0)
     lam = np.asarray(spectrum.multipliers)
@@ -123,8 +147,10 @@ def draw_multipliers(ax: Axes, re: np.ndarray, im: np.ndarray, krein: np.ndarray
                      title: str | None = None, legend: bool = True, size: float = 14.0,
                      limits: tuple[float, float, float, float] | None = None,
                      labels: bool = True, legend_loc: str = "above",
-                     legend_title: str | None = None) -> None:
-    """Multipliers in the complex plane with the unit circle, Krein-coloured.
+                     legend_title: str | None = None, radius: float | None = None) -> None:
+    """Multipliers in the complex plane with the unit circle, Krein-coloured; with
+    ``radius`` (``exp(-gamma T / 2)`` of a damped orbit) also the circle they pair about
+    (:func:`draw_circles`).
 
     ``limits = (x0, x1, y0, y1)`` zooms in (e.g. on +1); default: the whole circle.  The
     legend (with ``legend_title``) sits above the axes (``legend_loc="above"``), where it
@@ -135,8 +161,7 @@ def draw_multipliers(ax: Axes, re: np.ndarray, im: np.ndarray, krein: np.ndarray
     """
     re, im = np.asarray(re, float), np.asarray(im, float)
     krein = np.asarray(krein, dtype=int)
-    theta = np.linspace(0, 2 * math.pi, 2881)
-    ax.plot(np.cos(theta), np.sin(theta), color="0.6", lw=0.6, zorder=0)
+    draw_circles(ax, radius, lw=0.6)
     ax.axhline(0, color="0.85", lw=0.5, zorder=0)
     ax.axvline(0, color="0.85", lw=0.5, zorder=0)
     for sign, style in KREIN_STYLE.items():
