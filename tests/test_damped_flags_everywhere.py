@@ -192,3 +192,17 @@ def test_a_hamiltonian_orbit_has_only_the_unit_circle():
     assert not [line for line in ax.get_lines() if line.get_gid() == PAIRING_CIRCLE_GID]
     radii = [np.hypot(*line.get_data()) for line in ax.get_lines() if len(line.get_xdata()) > 2]
     assert len(radii) == 1 and np.allclose(radii[0], 1.0)
+
+
+@pytest.mark.parametrize("command, flags, fix", [
+    ("thermalize", ("--t-record", "30000", "--damping", "0.01"), "smaller --damping"),
+    ("dispersion", ("--Omega", "0.5", "--t-record", "100", "--Q", "0.1"), "larger --Q")])
+def test_a_thermal_run_damped_beyond_resolution_is_refused(capsys, tmp_path, command, flags,
+                                                             fix):
+    # its energy would fall by exp(-gamma t) below what the participation resolves
+    path = tmp_path / "run.h5"
+    target = "--out" if command == "thermalize" else "--save-run"
+    code, _, err = run(capsys, command, "--N", "16", "--h", "2pi/16", "--t-therm", "0",
+                       *flags, target, str(path), "--quiet")
+    assert_refused(code, err, flags[-2], "exp(-gamma t)", fix)
+    assert not path.exists()

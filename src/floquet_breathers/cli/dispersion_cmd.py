@@ -7,6 +7,8 @@ import math
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from floquet_breathers.cli import dissipation_flags
 from floquet_breathers.cli.common import (
     CommandError,
@@ -49,6 +51,11 @@ def setup_from_args(args: argparse.Namespace, **more: float) -> ThermalSetup:
 #: Bytes per site and record sample of a thermal run (u, p, energies, XTDFT, copies).
 BYTES_PER_SITE_SAMPLE = 8 * 10
 
+#: Largest ``gamma t`` of a damped thermal run: its energy falls as ``exp(-gamma t)``, and
+#: below ``e^-230 ~ 1e-100`` the squared local energies of the participation underflow
+#: towards zero, where P is undefined.
+MAX_DECAY_EXPONENT = 230.0
+
 
 def check_thermal_run(args: argparse.Namespace, params, setup: ThermalSetup,
                       record_held: bool = True) -> None:
@@ -63,9 +70,24 @@ def check_thermal_run(args: argparse.Namespace, params, setup: ThermalSetup,
     check_memory(f"--N {params.N} with {samples:.3g} samples", params.N, samples=samples,
                  bytes_per_site_sample=BYTES_PER_SITE_SAMPLE,
                  fix="use a larger --sample-dt, a shorter --t-record or a smaller --N")
+    check_decay(params, setup.t_therm + setup.t_record)
     seam = seam_warning(params)
     if seam:
         warn(seam)
+
+
+def check_decay(params, duration: float) -> None:
+    """Refuse a damped run whose energy ``H(t) ~ H(0) exp(-gamma t)`` (``gamma`` the mean
+    over the sites) would fall below :data:`MAX_DECAY_EXPONENT` within ``duration``."""
+    gamma = float(np.mean(params.gamma))
+    if gamma * duration > MAX_DECAY_EXPONENT:
+        flag = "--Q" if params.quality_factor is not None else "--damping"
+        raise CommandError(
+            f"{flag}: gamma = {gamma:.4g} over --t-therm + --t-record = {duration:g} "
+            f"damps the energy by exp(-gamma t) = e^-{gamma * duration:.4g}, to below what "
+            f"the participation can resolve; run at most t = {MAX_DECAY_EXPONENT / gamma:.4g} "
+            f"(gamma t <= {MAX_DECAY_EXPONENT:g}) or give a "
+            + ("larger --Q" if flag == "--Q" else "smaller --damping"))
 
 
 def stream_thermal_run(args: argparse.Namespace, path, params, setup: ThermalSetup, u0, p0,
