@@ -206,3 +206,32 @@ def test_a_thermal_run_damped_beyond_resolution_is_refused(capsys, tmp_path, com
                        *flags, target, str(path), "--quiet")
     assert_refused(code, err, flags[-2], "exp(-gamma t)", fix)
     assert not path.exists()
+
+
+def test_a_resumed_damped_run_keeps_its_damping_and_refuses_another(capsys, tmp_path,
+                                                                   monkeypatch):
+    import h5py
+
+    from floquet_breathers.spectral.xtdft import XtdftAccumulator
+
+    path = tmp_path / "run.h5"
+    # interrupted at the record's first sample: the thermalization is its checkpoint
+    argv = ["dispersion", *THERMAL, "--t-therm", "20", "--Omega", "0.5", "--save-run",
+            str(path)]
+
+    def interrupted(self, first, u):
+        raise KeyboardInterrupt
+
+    with monkeypatch.context() as patch:
+        patch.setattr(XtdftAccumulator, "add", interrupted)
+        code, _, err = run(capsys, *argv, "--damping", "0.02")
+    assert code == 130, err
+    with h5py.File(path) as f:
+        assert f.attrs["run_status"].startswith("interrupted")
+    code, _, err = run(capsys, "dispersion", "--resume", "--save-run", str(path), "--damping",
+                       "0.03", "--quiet")
+    assert_refused(code, err, "--resume", "another lattice")
+    code, _, err = run(capsys, "dispersion", "--resume", "--save-run", str(path), "--quiet")
+    assert code == 0, err
+    rate, params = energy_decay_rate(path)
+    assert params.damping == 0.02 and rate == pytest.approx(-0.02, rel=0.05)
