@@ -120,9 +120,10 @@ def test_dispersion_run_loses_energy_at_the_damping_rate(capsys, tmp_path):
     rates = {}
     for damping in (0.0, gamma):
         path = tmp_path / f"run{damping}.h5"
-        code, _, err = run(capsys, "dispersion", *THERMAL, "--Omega", "0.5", "--damping",
-                           str(damping), "--save-run", str(path))
+        code, stdout, err = run(capsys, "dispersion", *THERMAL, "--Omega", "0.5",
+                                "--damping", str(damping), "--save-run", str(path), "--json")
         assert code == 0, err
+        assert json.loads(stdout).get("gamma", 0.0) == damping  # absent when Hamiltonian
         rates[damping], params = energy_decay_rate(path)
         assert params.damping == damping  # the run file records the lattice's damping
     # d<H>/dt = -gamma sum p^2 = -gamma H on average (equipartition of the linear lattice)
@@ -132,10 +133,14 @@ def test_dispersion_run_loses_energy_at_the_damping_rate(capsys, tmp_path):
 
 def test_thermalize_run_is_damped_and_records_the_drive(capsys, tmp_path):
     path = tmp_path / "run.h5"
-    code, _, err = run(capsys, "thermalize", *THERMAL, "--Q", "50", "--drive-amplitude",
-                       "1e-6", "--drive-frequency", "0.7", "--out", str(path))
+    code, stdout, err = run(capsys, "thermalize", *THERMAL, "--Q", "50", "--drive-amplitude",
+                            "1e-6", "--drive-frequency", "0.7", "--out", str(path), "--json")
     assert code == 0, err
     rate, params = energy_decay_rate(path)
+    summary = json.loads(stdout)  # the summary says so, and claims no equilibrium
+    assert summary["gamma"] == pytest.approx(params.linear_frequency / 50, rel=1e-12)
+    assert summary["quality_factor"] == 50 and summary["drive_frequency"] == 0.7
+    assert summary["thermalized"] is False and "relaxes to rest" in summary["message"]
     assert params.quality_factor == 50 and params.drive_amplitude == 1e-6
     assert params.drive_frequency == 0.7
     # gamma = omega_lin / Q; the drive is too weak to hold back the decay

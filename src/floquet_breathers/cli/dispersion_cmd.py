@@ -168,7 +168,7 @@ def run_dispersion(args: argparse.Namespace) -> int:
                                                        "t_therm": setup.t_therm})
     experiment = compare_with_theory(RecordInfo(params, setup, record, k_error, wall), dmap,
                                      args.theory, orders, w_range)
-    summary = experiment.to_dict()
+    summary = {**experiment.to_dict(), **dissipation_flags.summary_of(params)}
     require_finite_result(args.save_run, "the thermal run", {"summary": summary},
                           "use a smaller --dt")
     require_finite_result(args.save_run, "the dispersion map", experiment.map.intensity,
@@ -201,6 +201,8 @@ def run_dispersion(args: argparse.Namespace) -> int:
     print(f"XTDFT of N = {params.N}, t_record = {summary['t_record']:g} "
           f"(resolution {summary['frequency_resolution']:.3g}, Nyquist "
           f"{summary['nyquist']:.3g}), seed {summary['seed']}, run {summary['wall_time_s']:.2f} s")
+    if not params.is_hamiltonian:
+        print(f"  {dissipation_flags.describe(params)}")
     if experiment.agreement is not None:
         a = experiment.agreement
         print(f"  {args.theory} bands m = {-args.orders}..{args.orders}: "

@@ -127,6 +127,33 @@ def check(args: argparse.Namespace) -> None:
                            "and not a file; give one of them or the path of a per-site file")
 
 
+def summary_of(params: LatticeParams) -> dict[str, Any]:
+    """The damping and drive of ``params`` for a command's summary (``--json`` and text):
+    empty for the Hamiltonian lattice; ``gamma`` is the mean over the sites."""
+    if params.is_hamiltonian:
+        return {}
+    out: dict[str, Any] = {"gamma": float(sum(params.gamma) / params.N)}
+    if params.quality_factor is not None:
+        out["quality_factor"] = params.quality_factor
+    if params.is_driven:
+        out.update(drive_amplitude=params.drive_amplitude,
+                   drive_frequency=params.drive_frequency, drive_phase=params.drive_phase,
+                   drive_profile=params.drive_profile)
+    return out
+
+
+def describe(params: LatticeParams) -> str:
+    """One line of the damping and drive of ``params`` ("" for the Hamiltonian lattice)."""
+    fields = summary_of(params)
+    if not fields:
+        return ""
+    text = f"damped: gamma = {fields['gamma']:.6g}"
+    if "drive_amplitude" in fields:
+        text += (f", driven: A = {fields['drive_amplitude']:.6g}, omega_d = "
+                 f"{fields['drive_frequency']:.6g} ({fields['drive_profile']})")
+    return text
+
+
 def read_profile(path: str, n_sites: int) -> tuple[tuple[float, ...], tuple[float, ...] | None]:
     """Weights ``w_n`` and phases ``phi_n`` (or None) of a ``--drive-profile`` FILE."""
     import numpy as np

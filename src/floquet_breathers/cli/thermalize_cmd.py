@@ -161,7 +161,13 @@ def run_thermalize(args: argparse.Namespace) -> int:
         require_finite("the thermal run", {"u": run.u, "p": run.p}, "use a smaller --dt")
     outside = run.has_core
     test = run.exponential_test(outside_core=outside, method=args.test, bins=args.bins)
-    summary = {**run.to_dict(), "test": test.summary()}
+    summary = {**run.to_dict(), "test": test.summary(),
+               **dissipation_flags.summary_of(run.params)}
+    if run.params.is_damped and run.setup.thermostat == "none":
+        # no noise balances the damping: the lattice relaxes to rest, not to equilibrium
+        summary["thermalized"] = False
+        summary["message"] += ("; the lattice is damped without a heat bath: it relaxes to "
+                               "rest, not to equilibrium (a bath: --thermostat langevin)")
     require_finite_result(args.out, "the thermal diagnostics", summary,
                           "use a longer --t-record, more sites or a smaller --kinetic-energy")
     if args.out is not None:
@@ -176,6 +182,8 @@ def run_thermalize(args: argparse.Namespace) -> int:
     print(f"thermal run N = {run.params.N} ({run.initial.kind}, seed {run.initial.seed}), "
           f"t_therm = {setup.t_therm:g}, t_record = {setup.t_record:g}, "
           f"{run.wall_time:.2f} s")
+    if not run.params.is_hamiltonian:
+        print(f"  {dissipation_flags.describe(run.params)}")
     if run.setup.thermostat != "none":
         print(f"  Langevin bath T = {run.setup.temperature:g}, gamma = {run.setup.friction:g}: "
               f"mean energy per site {summary['mean_energy_per_site']:.5g} "
