@@ -52,7 +52,9 @@ def energy_decay_rate(run_file) -> tuple[float, LatticeParams]:
 # -- --chirp belongs to simulate ------------------------------------------------------------
 @pytest.mark.parametrize("command, reason", [
     ("panorama", "no periodic orbit"), ("stability-map", "no periodic orbit"),
-    ("traveling", "no periodic orbit"), ("dispersion", "not stationary"),
+    ("traveling", "no periodic orbit"), ("breather", "no periodic orbit"),
+    ("continue", "no periodic orbit"), ("response", "no periodic orbit"),
+    ("dispersion", "not stationary"),
     ("thermalize", "not stationary")])
 def test_chirp_is_refused_off_simulate(capsys, tmp_path, command, reason):
     out = tmp_path / "out"

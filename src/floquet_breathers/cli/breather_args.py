@@ -70,6 +70,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                     "then its Floquet multipliers, Krein signatures and stability class.")
     add_model_arguments(parser, N=16, Omega=None)
     dissipation_flags.add_arguments(parser)
+    dissipation_flags.add_chirp_refusal(parser)
     b = parser.add_argument_group("breather")
     add_breather_arguments(b, ratio="10", ratio_help="10 (Omega = wb/10), 1/2 (Omega = 2 wb), "
                            "10/3 (default 10)")

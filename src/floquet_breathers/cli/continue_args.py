@@ -42,6 +42,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                     "options stored in it (flags given explicitly override them).")
     add_model_arguments(parser, N=16, Omega=None)
     dissipation_flags.add_arguments(parser)
+    dissipation_flags.add_chirp_refusal(parser)
     b = parser.add_argument_group("breather")
     add_breather_arguments(b, ratio="1", wb_flags=("--wb-start", "--wb"),
                            ratio_help="1 (equal period), 1/2 (period doubled, Omega = 2 wb), "

@@ -33,6 +33,7 @@ def register(subparsers: argparse._SubParsersAction,
                     "of the centre site over one period.")
     add_model_arguments(parser, N=8, Omega=None)
     dissipation_flags.add_arguments(parser)
+    dissipation_flags.add_chirp_refusal(parser)
     r = parser.add_argument_group("response")
     r.add_argument("--vary", default="omega_d", choices=("omega_d", "drive_frequency"),
                    help="the swept parameter: the drive frequency (the only one)")
