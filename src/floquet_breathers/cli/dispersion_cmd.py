@@ -7,6 +7,9 @@ import math
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
+from floquet_breathers.cli import dissipation_flags
 from floquet_breathers.cli.common import (
     CommandError,
     NumericalTrouble,
@@ -48,6 +51,11 @@ def setup_from_args(args: argparse.Namespace, **more: float) -> ThermalSetup:
 #: Bytes per site and record sample of a thermal run (u, p, energies, XTDFT, copies).
 BYTES_PER_SITE_SAMPLE = 8 * 10
 
+#: Largest ``gamma t`` of a damped thermal run: its energy falls as ``exp(-gamma t)``, and
+#: below ``e^-230 ~ 1e-100`` the squared local energies of the participation underflow
+#: towards zero, where P is undefined.
+MAX_DECAY_EXPONENT = 230.0
+
 
 def check_thermal_run(args: argparse.Namespace, params, setup: ThermalSetup,
                       record_held: bool = True) -> None:
@@ -62,9 +70,24 @@ def check_thermal_run(args: argparse.Namespace, params, setup: ThermalSetup,
     check_memory(f"--N {params.N} with {samples:.3g} samples", params.N, samples=samples,
                  bytes_per_site_sample=BYTES_PER_SITE_SAMPLE,
                  fix="use a larger --sample-dt, a shorter --t-record or a smaller --N")
+    check_decay(params, setup.t_therm + setup.t_record)
     seam = seam_warning(params)
     if seam:
         warn(seam)
+
+
+def check_decay(params, duration: float) -> None:
+    """Refuse a damped run whose energy ``H(t) ~ H(0) exp(-gamma t)`` (``gamma`` the mean
+    over the sites) would fall below :data:`MAX_DECAY_EXPONENT` within ``duration``."""
+    gamma = float(np.mean(params.gamma))
+    if gamma * duration > MAX_DECAY_EXPONENT:
+        flag = "--Q" if params.quality_factor is not None else "--damping"
+        raise CommandError(
+            f"{flag}: gamma = {gamma:.4g} over --t-therm + --t-record = {duration:g} "
+            f"damps the energy by exp(-gamma t) = e^-{gamma * duration:.4g}, to below what "
+            f"the participation can resolve; run at most t = {MAX_DECAY_EXPONENT / gamma:.4g} "
+            f"(gamma t <= {MAX_DECAY_EXPONENT:g}) or give a "
+            + ("larger --Q" if flag == "--Q" else "smaller --damping"))
 
 
 def stream_thermal_run(args: argparse.Namespace, path, params, setup: ThermalSetup, u0, p0,
@@ -112,7 +135,8 @@ def require_finite_result(path: Path | None, what: str, value: Any, advice: str)
 def run_dispersion(args: argparse.Namespace) -> int:
     resumed = (resumed_thermal_run(args, args.save_run, flag="--save-run") if args.resume
                else None)
-    params = resumed.params if resumed is not None else params_from_args(args)
+    params = (resumed.params if resumed is not None
+              else dissipation_flags.apply(args, params_from_args(args)))
     setup = setup_from_args(args)
     check_stream_arguments(args, params, target="save_run", plot_energies=False)
     check_thermal_run(args, params, setup, record_held=False)
@@ -144,7 +168,7 @@ def run_dispersion(args: argparse.Namespace) -> int:
                                                        "t_therm": setup.t_therm})
     experiment = compare_with_theory(RecordInfo(params, setup, record, k_error, wall), dmap,
                                      args.theory, orders, w_range)
-    summary = experiment.to_dict()
+    summary = {**experiment.to_dict(), **dissipation_flags.summary_of(params)}
     require_finite_result(args.save_run, "the thermal run", {"summary": summary},
                           "use a smaller --dt")
     require_finite_result(args.save_run, "the dispersion map", experiment.map.intensity,
@@ -177,6 +201,8 @@ def run_dispersion(args: argparse.Namespace) -> int:
     print(f"XTDFT of N = {params.N}, t_record = {summary['t_record']:g} "
           f"(resolution {summary['frequency_resolution']:.3g}, Nyquist "
           f"{summary['nyquist']:.3g}), seed {summary['seed']}, run {summary['wall_time_s']:.2f} s")
+    if not params.is_hamiltonian:
+        print(f"  {dissipation_flags.describe(params)}")
     if experiment.agreement is not None:
         a = experiment.agreement
         print(f"  {args.theory} bands m = {-args.orders}..{args.orders}: "
