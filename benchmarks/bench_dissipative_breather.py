@@ -11,9 +11,10 @@ Case: N = 16, hard phi4 sites (beta = 1), kappa = 0.01, no parametric modulation
   the same wb and ratio (anticontinuous seed, reduced symmetric shooting) and its spectrum,
   timed in the same run.
 
-Times are CPU seconds of this process, best of ``--repeat``.  Prints both times and their ratio (target: < 50 ms for the dissipative breather with its
-spectrum).  Run: ``.venv/bin/python benchmarks/bench_dissipative_breather.py [--json]
-[--repeat 5]`` (a few seconds).
+Times are CPU seconds of this process, best of ``--repeat``.  Prints both times and
+their ratio (target: < 50 ms for the dissipative breather with its spectrum).  Run:
+``.venv/bin/python benchmarks/bench_dissipative_breather.py [--json] [--repeat 5]`` (a few
+seconds).
 """
 
 from __future__ import annotations
