@@ -255,7 +255,7 @@ class BreatherProblem:
                 "(in quadrature, u(0) = 0)")
         branches = parse_branches(self.branches)
         object.__setattr__(self, "branches", branches)
-        if is_parametric(branches):
+        if branches is not None and is_parametric(branches):
             # the core is the sites off the zero state, -P the other sign
             object.__setattr__(self, "coding", tuple(_PARAMETRIC_SIGN[b] for b in branches))
         elif branches is not None:
