@@ -16,7 +16,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
-from floquet_breathers.plotting.style import OKABE_ITO, styled  # noqa: E402
+from floquet_breathers.plotting.style import OKABE_ITO, figure_width, styled  # noqa: E402
 
 
 @styled
@@ -41,7 +41,7 @@ def plot_chirp_run(times: np.ndarray, energies: np.ndarray, drive_frequency: np.
     times = np.asarray(times, dtype=float)
     energies = np.asarray(energies, dtype=float)
     omega = np.asarray(drive_frequency, dtype=float)
-    fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(6.4, 5.2),
+    fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(figure_width("page"), 5.2),
                                       gridspec_kw={"height_ratios": [1, 2.4]},
                                       constrained_layout=True)
     top.plot(times, omega, color=OKABE_ITO["blue"], lw=1.2)
