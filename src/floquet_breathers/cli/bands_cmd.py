@@ -18,6 +18,7 @@ from floquet_breathers.cli.common import (
     require_finite,
 )
 from floquet_breathers.cli.dissipation_flags import damping_of
+from floquet_breathers.cli.json_out import print_written
 from floquet_breathers.model.params import LatticeParams, ParameterError
 from floquet_breathers.progress import task
 from floquet_breathers.spectral.bands import first_order_bands
@@ -167,8 +168,7 @@ def run_bands(args: argparse.Namespace) -> int:
         notify(args, f"{len(records)} band records not printed (with --plot); add --table or "
                      "--json to see them")
     _print_tongues(args, gamma, tongues)
-    for name, path in files.items():
-        print(f"  wrote {name}: {path}")
+    print_written(files)
     return 0
 
 

@@ -25,6 +25,7 @@ from floquet_breathers.cli.common import (
     print_json,
     require_finite,
 )
+from floquet_breathers.cli.json_out import print_written
 from floquet_breathers.continuation import (
     Branch,
     ContinuationOptions,
@@ -298,8 +299,7 @@ def run_continue(args: argparse.Namespace) -> int:
         print_json(report)
     else:
         print(branch.summary())
-        for name, path in files.items():
-            print(f"  wrote {name}: {path}")
+        print_written(files)
     return 0 if len(branch) else 1
 
 

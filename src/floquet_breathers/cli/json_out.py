@@ -75,5 +75,11 @@ def not_computed_as_null(value: Any, keys: Iterable[str]) -> Any:
     return clean(value, False)
 
 
-__all__ = ["nan_to_none", "not_computed_as_null", "print_json",
+def print_written(files: Mapping[str, Any]) -> None:
+    """One ``  wrote NAME: PATH`` line per file a command wrote (its text output's end)."""
+    for name, path in files.items():
+        print(f"  wrote {name}: {path}")
+
+
+__all__ = ["nan_to_none", "not_computed_as_null", "print_json", "print_written",
            "require_finite", "to_jsonable"]

@@ -19,6 +19,7 @@ from floquet_breathers.cli.common import (
     print_json,
     require_finite,
 )
+from floquet_breathers.cli.json_out import print_written
 from floquet_breathers.continuation import ContinuationError, ContinuationOptions
 from floquet_breathers.continuation.response import response_curves, response_problem
 from floquet_breathers.orbits import ShootingOptions
@@ -92,6 +93,5 @@ def run_response(args: argparse.Namespace) -> int:
         print_json(report)
     else:
         print(curve.summary())
-        for name, path in files.items():
-            print(f"  wrote {name}: {path}")
+        print_written(files)
     return 0 if any(b.values.size for b in curve.branches) else 1

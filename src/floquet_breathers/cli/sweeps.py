@@ -13,6 +13,7 @@ from floquet_breathers.cli.common import (
     CommandError,
     print_json,
 )
+from floquet_breathers.cli.json_out import print_written
 
 #: Seconds the reachability probe of ``--scheduler`` waits for a connection.
 SCHEDULER_PROBE_SECONDS = 10.0
@@ -76,8 +77,7 @@ def finish_sweep(args: argparse.Namespace, result: Any, report: Any, table_name:
             print(line)
         if result.missing:
             print(f"  missing (not finished): {', '.join(result.missing)}")
-        for name, path in files.items():
-            print(f"  wrote {name}: {path}")
+        print_written(files)
     return 0 if report.ok else 1
 
 

@@ -16,6 +16,7 @@ from floquet_breathers.cli.common import (
     print_json,
     require_finite,
 )
+from floquet_breathers.cli.json_out import print_written
 from floquet_breathers.cli.main import CommandError
 from floquet_breathers.io import ResultFileError
 from floquet_breathers.orbits import (
@@ -223,8 +224,7 @@ def run_traveling(args: argparse.Namespace) -> int:
         print(orbit.summary())
         if not converged:
             print(f"  target not reached: {info.get('reason', '')}")
-        for name, path in files.items():
-            print(f"  wrote {name}: {path}")
+        print_written(files)
     return 0 if converged else 1
 
 
