@@ -236,11 +236,8 @@ def test_assembly_is_the_same_from_any_cut_of_the_segments(tmp_path):
             stream.ASSEMBLY_CHUNKS = 8
 
 
-@pytest.mark.parametrize(("flag", "value"), [("--t-final", "80"), ("--seed", "3"),
-                                             ("--init", "random-velocities"),
-                                             ("--amplitude", "0.2"), ("--dt", "0.2"),
-                                             ("--sample-every", "4"), ("--scheme", "leapfrog")])
-def test_simulate_resume_refuses_a_flag_that_changes_the_run(tmp_path, flag, value):
+def _stopped_run(tmp_path):
+    """A finished streamed simulate file marked as stopped at t = 40, and its bytes."""
     out = tmp_path / "r.h5"
     code, _, err = run_in_process(["simulate", "--N", "16", "--t-final", "40", "--dt", "0.1",
                                    "--out", str(out), "--quiet"])
@@ -248,6 +245,15 @@ def test_simulate_resume_refuses_a_flag_that_changes_the_run(tmp_path, flag, val
     with h5py.File(out, "r+") as f:  # as if it had been stopped
         f.attrs["run_status"] = "interrupted at t = 40"
     before = out.read_bytes()
+    return out, before
+
+
+@pytest.mark.parametrize(("flag", "value"), [("--t-final", "80"), ("--seed", "3"),
+                                             ("--init", "random-velocities"),
+                                             ("--amplitude", "0.2"), ("--dt", "0.2"),
+                                             ("--sample-every", "4"), ("--scheme", "leapfrog")])
+def test_simulate_resume_refuses_a_flag_that_changes_the_run(tmp_path, flag, value):
+    out, before = _stopped_run(tmp_path)
     code, _, err = run_in_process(["simulate", "--out", str(out), "--resume", flag, value,
                                    "--quiet"])
     assert code == 2 and len(err.strip().splitlines()) == 1, err
@@ -307,13 +313,7 @@ def test_a_full_disk_is_a_clean_error_and_the_journal_resumes(tmp_path, every):
 def test_simulate_resume_refuses_a_tolerance(tmp_path):
     """The step of a streamed run is part of it: ``--tol`` with ``--resume`` is refused
     (it was silently ignored), the file untouched."""
-    out = tmp_path / "r.h5"
-    code, _, err = run_in_process(["simulate", "--N", "16", "--t-final", "40", "--dt", "0.1",
-                                   "--out", str(out), "--quiet"])
-    assert code == 0, err
-    with h5py.File(out, "r+") as f:  # as if it had been stopped
-        f.attrs["run_status"] = "interrupted at t = 40"
-    before = out.read_bytes()
+    out, before = _stopped_run(tmp_path)
     code, _, err = run_in_process(["simulate", "--out", str(out), "--resume", "--tol", "1e-8",
                                    "--quiet"])
     assert code == 2 and len(err.strip().splitlines()) == 1, err
