@@ -28,8 +28,9 @@ EXE = str(Path(sys.executable).with_name("floquet-breathers"))
 
 def _default_sigint() -> None:
     """In the child: Ctrl-C acts, also when the tests run with SIGINT ignored (a
-    background job of a script, whose children inherit the ignored signal)."""
+    background job of a script, whose children inherit the ignored signal) or blocked."""
     signal.signal(signal.SIGINT, signal.SIG_DFL)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
 
 
 def start(argv: list[str], cwd: Path, name: str) -> tuple[subprocess.Popen, Path]:
@@ -141,8 +142,9 @@ def test_ctrl_c_prints_one_line_exits_130_and_keeps_the_branch(tmp_path):
     proc, err = start([*CONTINUE, "--step", "0.0001", "--out", "b.h5"], tmp_path, "b")
     wait_until(lambda: branch_points(tmp_path / "b.h5") >= 3, proc, what="3 points")
     proc.send_signal(signal.SIGINT)
-    assert proc.wait(timeout=FAILSAFE_SECONDS) == 130
+    code = proc.wait(timeout=FAILSAFE_SECONDS)
     text = err.read_text()
+    assert code == 130, text
     assert "Traceback" not in text
     assert text.strip().splitlines()[-1] == "interrupted; kept b.h5"
     assert branch_points(tmp_path / "b.h5") >= 3

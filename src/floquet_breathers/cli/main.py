@@ -20,13 +20,13 @@ import argparse
 import contextlib
 import importlib
 import os
-import signal
 import sys
 import traceback
 from pathlib import Path
 from typing import Any
 
 from floquet_breathers._version import __version__
+from floquet_breathers.cli.interrupt import Terminated, raise_if_requested, stop_requests
 from floquet_breathers.cli.model_flags import check_one_quantity
 from floquet_breathers.cli.numbers import add_threads_argument, apply_threads_argument
 from floquet_breathers.cli.outputs import (
@@ -69,10 +69,6 @@ __all__ = ["CommandError", "NumericalTrouble", "build_parser", "main"]
 EXIT_REFUSED = 2
 EXIT_INTERRUPTED = 130
 EXIT_TERMINATED = 143
-
-
-class Terminated(KeyboardInterrupt):
-    """SIGTERM, turned into an exception so that every ``finally`` runs."""
 
 
 def command_name(module: str) -> str:
@@ -199,10 +195,6 @@ def _numerical_failure(exc: Exception) -> str | None:
             "--dt), less extreme parameters or another seed")
 
 
-def _on_sigterm(signum: int, frame: Any) -> None:
-    raise Terminated()
-
-
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     parser = build_parser(_named_command(argv))
@@ -216,24 +208,30 @@ def main(argv: list[str] | None = None) -> int:
     args.argv = argv
     args.explicit = explicit_dests(args.commands[args.command], argv)
     # the numerics load only now, after parsing: --help and --version stay fast
-    from floquet_breathers.integrators import IntegrationBlowUp, numba_cache, threads
-    from floquet_breathers.io.lock import LockBusy
+    from floquet_breathers.integrators import numba_cache, threads
 
     run = resolve_command(args.func)
     if numba_cache.NOTE:  # a read-only install: where the compiled kernels are kept
         notify(args, numba_cache.NOTE)
     outputs = _Outputs(args)
-    previous = None
-    try:
-        previous = signal.signal(signal.SIGTERM, _on_sigterm)
-    except ValueError:  # not the main thread
-        pass
+    with stop_requests():
+        return _run_guarded(run, args, outputs, threads)
+
+
+def _run_guarded(run: Any, args: argparse.Namespace, outputs: _Outputs, threads: Any) -> int:
+    """Step 2 to 4 of the module docstring: the command, its exit code and its one-line
+    messages, and the clean-up on every exit path."""
+    from floquet_breathers.integrators import IntegrationBlowUp
+    from floquet_breathers.io.lock import LockBusy
+
     try:
         check_one_quantity(args)
         apply_threads_argument(args)
         outputs.check()
         outputs.lock()
-        return int(run(args) or 0)
+        code = int(run(args) or 0)
+        raise_if_requested()  # a Ctrl-C whose exception was lost on the way
+        return code
     except (CommandError, NumericalTrouble, ValueError, LockBusy, IntegrationBlowUp) as exc:
         numerical = _numerical_failure(exc)
         if numerical is not None:
@@ -268,8 +266,6 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     finally:
         outputs.close()
-        if previous is not None:
-            signal.signal(signal.SIGTERM, previous)
         threads.set_threads(None)
 
 

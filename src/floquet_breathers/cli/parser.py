@@ -41,6 +41,7 @@ import sys
 from collections.abc import Callable, Iterable
 from typing import Any
 
+from floquet_breathers.cli.interrupt import Interruptible
 from floquet_breathers.progress import Progress, terminal_progress
 
 
@@ -188,8 +189,9 @@ def show_progress(args: argparse.Namespace) -> bool:
 
 def cli_progress(args: argparse.Namespace) -> Progress:
     """The command's :class:`~floquet_breathers.progress.Progress`: bars on stderr when
-    :func:`show_progress` and stderr is a terminal, nothing otherwise."""
-    return terminal_progress(show_progress(args), sys.stderr)
+    :func:`show_progress` and stderr is a terminal, nothing otherwise; each step it is
+    told of first raises a Ctrl-C whose exception was lost (:mod:`.interrupt`)."""
+    return Interruptible(terminal_progress(show_progress(args), sys.stderr))
 
 
 __all__ = ["CommandError", "HelpFormatter", "NumericalTrouble", "Parser", "add_quiet_arguments",
