@@ -15,6 +15,11 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup-env.sh
+# Python keeps the compiled bytecode (__pycache__/, ignored by git): without it every test
+# worker compiles the test files again and every command a test starts compiles the
+# package again (about 1 s each), a cost an environment with PYTHONDONTWRITEBYTECODE=1
+# would pay hundreds of times
+unset PYTHONDONTWRITEBYTECODE
 
 STAGES=(unit slow faults app threads docs browser auto)
 # --all: these run one after the other; a comma joins stages into one pytest run (one
