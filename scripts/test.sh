@@ -80,7 +80,20 @@ stage() {
   return "$code"
 }
 
+# the kernels into numba's disk cache, its two groups side by side (tests/compile_kernels.py):
+# with a cold cache each test worker would compile them all (half a minute) at the same time
+compile_kernels() {
+  .venv/bin/python tests/compile_kernels.py state & local state=$!
+  local code=0
+  .venv/bin/python tests/compile_kernels.py others || code=$?
+  wait "$state" || code=$?
+  if [ "$code" != 0 ]; then
+    echo "compile_kernels: failed (code $code); the tests compile what they need and show why" >&2
+  fi
+}
+
 main() {
+  compile_kernels
   case "${1:-}" in
     --all)
       shift

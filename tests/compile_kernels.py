@@ -1,0 +1,51 @@
+"""Compile the kernels into numba's disk cache before the tests start (scripts/test.sh).
+
+With a cold cache both test workers would compile the same kernels at the same time,
+each for about half a minute; ``python tests/compile_kernels.py GROUP`` compiles one group
+by calling it once on a small lattice, and scripts/test.sh runs the two groups side by
+side, so each kernel is compiled once and the workers start on a warm cache:
+
+* ``state`` - the state and tangent kernel (``evolve_tangent``, the longest to compile);
+* ``others`` - the sampled energies, the recorded-orbit tangent replay, Langevin BAOAB
+  and its noise.
+
+A kernel already in the cache loads in milliseconds, so on a warm cache this costs the
+imports alone.  The calls' results are not checked here: the tests do that.
+"""
+
+from __future__ import annotations
+
+import sys
+
+import numpy as np
+
+from floquet_breathers.integrators.api import integrate
+from floquet_breathers.integrators.langevin import Thermostat, gaussian_noise
+from floquet_breathers.integrators.lattice_model import sampled_local_energies
+from floquet_breathers.integrators.schemes import get_scheme
+from floquet_breathers.integrators.state import Compiled, run_state
+from floquet_breathers.integrators.tangent import record_orbit
+from floquet_breathers.model import LatticeParams
+
+N = 4
+PARAMS = LatticeParams(N=N)
+U0, P0 = np.full(N, 0.1), np.zeros(N)
+
+
+def compile_state() -> None:
+    integrate(PARAMS, U0, P0, 1.0, 0.1)
+
+
+def compile_others() -> None:
+    sampled_local_energies(PARAMS, np.zeros(1), U0[None, :], P0[None, :])
+    record_orbit(PARAMS, U0, P0, 0.0, 1.0, 10).apply(np.eye(2 * N))
+    bath = Compiled.build(PARAMS, get_scheme("leapfrog"), Thermostat(0.01, 0.1))
+    run_state(U0.copy(), P0.copy(), np.zeros(1), 0.0, 0.1, 10, bath, 1)
+    gaussian_noise(0, 0, 0, N)
+
+
+GROUPS = {"state": compile_state, "others": compile_others}
+
+if __name__ == "__main__":
+    for name in sys.argv[1:]:
+        GROUPS[name]()
