@@ -6,8 +6,8 @@ by calling it once on a small lattice, and scripts/test.sh runs the two groups s
 side, so each kernel is compiled once and the workers start on a warm cache:
 
 * ``state`` - the state and tangent kernel (``evolve_tangent``, the longest to compile);
-* ``others`` - the sampled energies, the recorded-orbit tangent replay, Langevin BAOAB
-  and its noise.
+* ``others`` - the sampled energies (serial and threaded), the recorded-orbit tangent
+  replay, Langevin BAOAB and its noise.
 
 A kernel already in the cache loads in milliseconds, so on a warm cache this costs the
 imports alone.  The calls' results are not checked here: the tests do that.
@@ -25,6 +25,7 @@ from floquet_breathers.integrators.lattice_model import sampled_local_energies
 from floquet_breathers.integrators.schemes import get_scheme
 from floquet_breathers.integrators.state import Compiled, run_state
 from floquet_breathers.integrators.tangent import record_orbit
+from floquet_breathers.integrators.threads import MIN_SITES_PER_THREAD
 from floquet_breathers.model import LatticeParams
 
 N = 4
@@ -37,7 +38,10 @@ def compile_state() -> None:
 
 
 def compile_others() -> None:
-    sampled_local_energies(PARAMS, np.zeros(1), U0[None, :], P0[None, :])
+    samples = 2 * MIN_SITES_PER_THREAD // N  # enough for two threads
+    for threads in (1, 2):
+        sampled_local_energies(PARAMS, np.zeros(samples), np.zeros((samples, N)),
+                               np.zeros((samples, N)), threads=threads)
     record_orbit(PARAMS, U0, P0, 0.0, 1.0, 10).apply(np.eye(2 * N))
     bath = Compiled.build(PARAMS, get_scheme("leapfrog"), Thermostat(0.01, 0.1))
     run_state(U0.copy(), P0.copy(), np.zeros(1), 0.0, 0.1, 10, bath, 1)
