@@ -19,8 +19,11 @@ Every test but those marked ``threads`` runs its kernels on one thread
 workers do not fight over two cores; a value set by the user is kept.
 
 The report tests (and the browser test) read a small synthetic results folder, made in a
-few seconds by :mod:`synthetic_results`; the one real quick reproduction is the
-``app``-marked test in ``test_report.py``.
+few seconds by :mod:`synthetic_results`; the one real quick reproduction
+(:func:`quick_reproduction`, minutes) is checked by the ``app``-marked test in
+``test_report.py`` and is the uninterrupted reference of the ``reproduce`` kill drills in
+``test_cli_faults.py``; the tests that use it are in the xdist group
+``quick-reproduction``, so one worker makes it once.
 """
 
 from __future__ import annotations
@@ -128,6 +131,22 @@ def _pendulum_potential(specialize: bool):
 
     return UserPotential(njit(_pendulum), njit(_pendulum_slope), njit(_pendulum_curvature),
                          label="pendulum", specialize=specialize)
+
+
+@pytest.fixture(scope="session")
+def quick_reproduction(tmp_path_factory) -> tuple[Path, list]:
+    """``(folder, outcomes)`` of one whole ``reproduce(folder, quick=True)``, run on one
+    kernel thread as the tests are (a session fixture is made before the per-test
+    setting); tests must not change the folder.  Its tests are marked
+    ``xdist_group("quick-reproduction")``: one worker makes it, once."""
+    from floquet_breathers.paper.reproduce import reproduce
+
+    folder = tmp_path_factory.mktemp("quick_reproduction")
+    with pytest.MonkeyPatch.context() as patch:
+        if USER_THREADS is None:
+            patch.setenv(THREADS_VARIABLE, "1")
+        outcomes = reproduce(folder, quick=True)
+    return folder, outcomes
 
 
 @pytest.fixture(scope="session")

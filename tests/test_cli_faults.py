@@ -197,9 +197,10 @@ def test_panorama_killed_and_terminated_keeps_every_finished_branch(tmp_path):
 FIGURES = "fig_initial,fig_timemod,fig_mod_spt,fig_phononL3"
 
 
-def test_reproduce_killed_then_rerun_reuses_what_was_finished(tmp_path):
+@pytest.mark.xdist_group("quick-reproduction")  # its reference: the whole quick reproduction
+def test_reproduce_killed_then_rerun_reuses_what_was_finished(tmp_path, quick_reproduction):
     args = ["reproduce", "--quick", "--only", FIGURES]
-    assert run([*args, "--out", "ref"], tmp_path).returncode == 0
+    reference, _ = quick_reproduction
     proc, _ = start([*args, "--out", "cut"], tmp_path, "cut")
     wait_until(lambda: (tmp_path / "cut" / "fig_initial.png").exists(), proc,
                what="the first figure")
@@ -213,7 +214,7 @@ def test_reproduce_killed_then_rerun_reuses_what_was_finished(tmp_path):
     assert {label for label, s in status.items() if s == "reused"} == finished
     for label in FIGURES.split(","):
         ours, theirs = datasets(tmp_path / "cut" / f"{label}.h5"), datasets(
-            tmp_path / "ref" / f"{label}.h5")
+            reference / f"{label}.h5")
         assert ours.keys() == theirs.keys()
         for key in ours:
             np.testing.assert_array_equal(ours[key], theirs[key])
@@ -222,7 +223,9 @@ def test_reproduce_killed_then_rerun_reuses_what_was_finished(tmp_path):
 
 
 @pytest.mark.slow
-def test_reproduce_killed_inside_the_panorama_resumes_its_branches(tmp_path):
+@pytest.mark.xdist_group("quick-reproduction")  # its reference: the whole quick reproduction
+def test_reproduce_killed_inside_the_panorama_resumes_its_branches(tmp_path,
+                                                                   quick_reproduction):
     args = ["reproduce", "--quick", "--only", "fig_phonon_band_breathers"]
     work = tmp_path / "cut" / "fig_phonon_band_breathers" / "quick"
     proc, _ = start([*args, "--out", "cut"], tmp_path, "cut")
@@ -234,9 +237,9 @@ def test_reproduce_killed_inside_the_panorama_resumes_its_branches(tmp_path):
     done = run([*args, "--out", "cut"], tmp_path, timeout=600)
     assert done.returncode == 0, done.stderr
     assert {k: (work / k).stat().st_mtime_ns for k in finished} == finished
-    assert run([*args, "--out", "ref"], tmp_path, timeout=600).returncode == 0
     ours = datasets(tmp_path / "cut" / "fig_phonon_band_breathers.h5")
-    theirs = datasets(tmp_path / "ref" / "fig_phonon_band_breathers.h5")
+    theirs = datasets(quick_reproduction[0] / "fig_phonon_band_breathers.h5")
+    assert ours.keys() == theirs.keys()
     for key in ours:
         np.testing.assert_array_equal(ours[key], theirs[key])
     assert leftovers(tmp_path) == []

@@ -123,7 +123,3 @@ def test_panorama_figure_contract(tmp_path, monkeypatch):
     np.testing.assert_allclose(data["wb"] / data["Omega"], 10 / data["m_m"], rtol=1e-14)
 
 
-@pytest.mark.app  # the paper's panorama figure in quick mode (its speed: benchmarks/)
-def test_panorama_figure_quick_run(tmp_path):
-    outcome = make_figure(figure_specs()["fig_phonon_band_breathers"], tmp_path, quick=True)
-    assert outcome.status == "made" and outcome.image_path.exists()

@@ -131,12 +131,11 @@ def test_claims_numbers_come_from_the_lab_values(synthetic_results):
 
 
 @pytest.mark.app
-def test_quick_reproduction_is_complete_and_agrees(tmp_path):
+@pytest.mark.xdist_group("quick-reproduction")  # one worker makes the fixture
+def test_quick_reproduction_is_complete_and_agrees(quick_reproduction):
     """The one real quick reproduction (several minutes): every figure, the claims data
     and the report; every verdict computed; the symmetric families as found."""
-    from floquet_breathers.paper.reproduce import reproduce
-
-    outcomes = reproduce(tmp_path, quick=True)
+    tmp_path, outcomes = quick_reproduction
     assert [o.label for o in outcomes] == [*figure_specs(), "claims"]
     assert all(o.status == "made" for o in outcomes), [o for o in outcomes if o.status != "made"]
     report = json.loads((tmp_path / "claims.json").read_text())
