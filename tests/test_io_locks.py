@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 import multiprocessing
 import os
+import signal
 import stat
 import subprocess
 import sys
@@ -41,31 +42,46 @@ def _wait_for_lock(path: Path, proc: subprocess.Popen,
 
 @pytest.mark.faults  # the real command in subprocesses, held locks
 def test_second_writer_refuses_with_the_holders_pid_and_a_waiting_one_loses_nothing(tmp_path):
-    # a long first run (finer steps) so that it still holds the lock while the others start
-    first = subprocess.Popen([EXE, *CONTINUE[:-3], "--step", "0.0001", "--no-progress",
-                              "--out", "b.h5"], cwd=tmp_path,
+    first = subprocess.Popen([EXE, *CONTINUE, "--out", "b.h5"], cwd=tmp_path,
                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     holder = _wait_for_lock(tmp_path / "b.h5.lock", first)
     assert holder["host"] and "continue" in holder["command"]
-    third = subprocess.Popen([EXE, "continue", "--resume", "--out", "b.h5", "--wait-lock",
-                              "--json"], cwd=tmp_path, stdout=subprocess.PIPE,
-                             stderr=subprocess.PIPE, text=True)
-    second = subprocess.run([EXE, *CONTINUE, "--out", "b.h5"], cwd=tmp_path,
-                            capture_output=True, text=True, timeout=FAILSAFE_SECONDS)
-    assert first.poll() is None, "the first writer ended too early for this test"
-    assert second.returncode == 2
-    assert f"PID {first.pid}" in second.stderr and "--wait-lock" in second.stderr
-    assert second.stderr.count("\n") == 1
+    # the first writer is held still while the others meet its lock: no race with its end
+    first.send_signal(signal.SIGSTOP)
+    try:
+        second = subprocess.run([EXE, *CONTINUE, "--out", "b.h5"], cwd=tmp_path,
+                                capture_output=True, text=True, timeout=FAILSAFE_SECONDS)
+        assert second.returncode == 2
+        assert f"PID {first.pid}" in second.stderr and "--wait-lock" in second.stderr
+        assert second.stderr.count("\n") == 1
+        err = tmp_path / "third.err"
+        with open(err, "w") as errf:
+            third = subprocess.Popen([EXE, "continue", "--resume", "--out", "b.h5",
+                                      "--wait-lock", "--json"], cwd=tmp_path,
+                                     stdout=subprocess.PIPE, stderr=errf, text=True)
+        _wait_for_text(err, f"waiting for PID {first.pid}", third)
+    finally:
+        first.send_signal(signal.SIGCONT)
     assert first.wait(timeout=FAILSAFE_SECONDS) == 0
-    out, err = third.communicate(timeout=FAILSAFE_SECONDS)
-    third = subprocess.CompletedProcess(third.args, third.returncode, out, err)
-    assert third.returncode == 0, third.stderr
-    assert f"waiting for PID {first.pid}" in third.stderr
+    out, _ = third.communicate(timeout=FAILSAFE_SECONDS)
+    assert third.returncode == 0, err.read_text()
     branch = Branch.load(tmp_path / "b.h5")
-    assert json.loads(third.stdout)["points"] == len(branch)
+    assert json.loads(out)["points"] == len(branch)
     assert [e.side for e in branch.ends] == ["down", "up"] and branch.pending_targets == ()
     assert branch.values[0] == 0.955 and len(set(branch.values)) == len(branch)
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["b.h5"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["b.h5", "third.err"]
+
+
+def _wait_for_text(path: Path, text: str, proc: subprocess.Popen,
+                   timeout: float = FAILSAFE_SECONDS) -> None:
+    """Wait until the file ``path`` (a command's stderr) holds ``text``."""
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if text in path.read_text():
+            return
+        assert proc.poll() is None, f"the command ended before saying {text!r}"
+        time.sleep(0.02)
+    pytest.fail(f"no {text!r} in {path}")
 
 
 @pytest.mark.faults  # the real command in subprocesses, held locks
