@@ -57,6 +57,9 @@ stage() {
     [ "$workers" = 0 ] || expression="($expression) and not (threads or browser or auto)"
     select=(-m "$expression")
   fi
+  if [[ ",$name," == *,threads,* ]]; then
+    compile_kernels threaded-state threaded-tangent
+  fi
   if [[ ",$name," == *,browser,* ]]; then
     bash scripts/setup-browser.sh  # headless Chromium for the report's browser test
   fi
@@ -80,20 +83,22 @@ stage() {
   return "$code"
 }
 
-# the kernels into numba's disk cache, its two groups side by side (tests/compile_kernels.py):
-# with a cold cache each test worker would compile them all (half a minute) at the same time
+# compile_kernels GROUP GROUP: two groups of kernels into numba's disk cache side by side
+# (tests/compile_kernels.py): with a cold cache each test worker would compile them all
+# (half a minute) at the same time, and the one worker of the threads stage both threaded
+# kernels one after the other
 compile_kernels() {
-  .venv/bin/python tests/compile_kernels.py state & local state=$!
+  .venv/bin/python tests/compile_kernels.py "$1" & local first=$!
   local code=0
-  .venv/bin/python tests/compile_kernels.py others || code=$?
-  wait "$state" || code=$?
+  .venv/bin/python tests/compile_kernels.py "$2" || code=$?
+  wait "$first" || code=$?
   if [ "$code" != 0 ]; then
     echo "compile_kernels: failed (code $code); the tests compile what they need and show why" >&2
   fi
 }
 
 main() {
-  compile_kernels
+  compile_kernels state others
   case "${1:-}" in
     --all)
       shift
