@@ -30,9 +30,9 @@ from record import add_record_arguments, row, write_record
 from scipy.integrate import solve_ivp
 
 from floquet_breathers.integrators import evolve, integrate
-from floquet_breathers.integrators.kernels import warm_up
 from floquet_breathers.integrators.schemes import get_scheme
 from floquet_breathers.integrators.threads import machine_busy
+from floquet_breathers.integrators.warm_up import warm_up
 from floquet_breathers.model import LatticeParams, force, hamiltonian, hamiltonian_time_derivative
 from floquet_breathers.model.energy import site_phases
 from floquet_breathers.model.potentials import UserPotential

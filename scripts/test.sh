@@ -84,13 +84,13 @@ stage() {
 }
 
 # compile_kernels GROUP GROUP: two groups of kernels into numba's disk cache side by side
-# (tests/compile_kernels.py): with a cold cache each test worker would compile them all
-# (half a minute) at the same time, and the one worker of the threads stage both threaded
-# kernels one after the other
+# (floquet_breathers.integrators.warm_up): with a cold cache each test worker would compile
+# them all (half a minute) at the same time, and the one worker of the threads stage both
+# threaded kernels one after the other
 compile_kernels() {
-  .venv/bin/python tests/compile_kernels.py "$1" & local first=$!
+  .venv/bin/python -m floquet_breathers.integrators.warm_up "$1" & local first=$!
   local code=0
-  .venv/bin/python tests/compile_kernels.py "$2" || code=$?
+  .venv/bin/python -m floquet_breathers.integrators.warm_up "$2" || code=$?
   wait "$first" || code=$?
   if [ "$code" != 0 ]; then
     echo "compile_kernels: failed (code $code); the tests compile what they need and show why" >&2

@@ -214,12 +214,13 @@ def test_a_sweep_after_threaded_kernels_spawns_its_workers(tmp_path):
 
     script = f"""
 import numpy as np
-from floquet_breathers.integrators import kernels, threads
+from floquet_breathers.integrators import threads
+from floquet_breathers.integrators.warm_up import GROUPS, warm_up
 from floquet_breathers.sweeps import Job, run_sweep
 from floquet_breathers.sweeps.jobs import load_dict_result
 from tests.test_threads import _threads_dict
 
-kernels.warm_up(threaded=True)
+warm_up(GROUPS)  # threaded runs too: OpenMP has started
 assert not threads.fork_is_safe()
 jobs = [Job(key=f"j{{i}}", function=_threads_dict, kwargs={{"i": i}}) for i in range(2)]
 report = run_sweep(jobs, {str(tmp_path)!r}, workers=2, progress=False)

@@ -933,41 +933,13 @@ def replay_tangent(curvatures, du, dp, dt, n_steps, kick, drift, fsal, kappa, bo
 
 
 def test_model(n_sites: int = 3, kind: int = KIND_CANTILEVER) -> tuple:
-    """A small valid ``model`` tuple (for compiling the kernels and for tests; the
-    ``user`` tuple of its built-in shape is :data:`NO_USER`)."""
+    """A small valid ``model`` tuple (for tests; the ``user`` tuple of its built-in shape
+    is :data:`NO_USER`)."""
     ones = np.ones(n_sites)
     zeros = np.zeros(n_sites)
     return (kind, np.array([4.0, 0.5]), 1.0, 0.0, 1.0, 0.5, 0.1, ones, zeros, 0.1, 0.0, 0.0,
             0.0, PERIODIC, np.ones(n_sites + 1), np.zeros(n_sites + 1), np.empty(0),
             np.empty(0), np.empty(0), 0.0, np.empty(0))
-
-
-def warm_up(threaded: bool = False) -> None:
-    """Compile (or load from cache) the kernels on a tiny problem (``threaded``: the
-    threaded twins too)."""
-    u = np.zeros(3)
-    p = np.zeros(3)
-    e = np.zeros(1)
-    k = np.array([0.5, 0.5])
-    d = np.array([1.0, 0.0])
-    c = np.array([0.0, 1.0])
-    model = test_model()
-    none = np.empty((3, 0))
-    row = np.empty(0)
-    out = np.zeros((1, 3))
-    scheme = (k, d, c, True)
-    steps = (0.0, 0.1, 1, 0)
-    evolve_tangent((u, p, e), (none, none, row, row, False), steps, scheme, model, NO_USER,
-                   (1, out, out.copy(), np.zeros(1)))
-    evolve_tangent((u, p, e), (np.eye(3), np.zeros((3, 3)), np.zeros(3), np.zeros(3), True),
-                   steps, scheme, model, NO_USER, NO_SAMPLING)
-    sample_energies(out, out, np.zeros(1), model, NO_USER, out.copy(), True)
-    if threaded:
-        evolve_tangent_threaded((u, p, e), (none, none, row, row, False), steps, scheme, model,
-                                NO_USER, NO_SAMPLING)
-        sample_energies_threaded(out, out, np.zeros(1), model, NO_USER, out.copy(), True)
-        evolve_tangent_blocks((u, p, e), (np.eye(3), np.zeros((3, 3)), np.zeros(3),
-                                          np.zeros(3), True), steps, scheme, model, NO_USER, 2)
 
 
 def _uncached_kernels() -> types.SimpleNamespace:
