@@ -88,12 +88,15 @@ stage() {
 # them all (half a minute) at the same time, and the one worker of the threads stage both
 # threaded kernels one after the other
 compile_kernels() {
+  local start=$SECONDS code=0
+  echo "test: the kernels $1 and $2 into numba's cache (20-40 s the first time, then instant)" >&2
   .venv/bin/python -m floquet_breathers.integrators.warm_up "$1" & local first=$!
-  local code=0
   .venv/bin/python -m floquet_breathers.integrators.warm_up "$2" || code=$?
   wait "$first" || code=$?
   if [ "$code" != 0 ]; then
-    echo "compile_kernels: failed (code $code); the tests compile what they need and show why" >&2
+    echo "test: compiling the kernels failed (code $code); the tests compile what they need and show why" >&2
+  else
+    echo "test: kernels ready in $((SECONDS - start)) s" >&2
   fi
 }
 
