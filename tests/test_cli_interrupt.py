@@ -26,6 +26,16 @@ def _lose(number: int = signal.SIGINT) -> None:
     assert ref() is None
 
 
+@pytest.fixture(autouse=True)
+def _ctrl_c_acts():
+    """Python's own SIGINT handler for the test, as in a terminal: a test run that is a
+    background job of a script inherits SIGINT ignored, and the command keeps an ignored
+    SIGINT ignored."""
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, previous)
+
+
 def assert_one_line_stop(err: str, first_words: str) -> None:
     """The stop is said in one line, without the report of the dropped exception."""
     assert err.strip().splitlines()[-1].startswith(first_words), err
