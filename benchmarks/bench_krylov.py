@@ -14,8 +14,8 @@ wb/Omega = 10, paper parameters) embedded in rings of N sites.  Measured for eac
 
 The dense path is measured up to ``--dense-max`` sites and fitted with ``a N^b`` on its
 largest sizes to say what it would cost at the Krylov sizes (2000 by default); the
-figure ``--plot`` (default ``docs/figures/cost_growth.png``, shown in the README) draws
-time against N for the four.  At the sizes both run, the Krylov multipliers are checked
+figure ``--plot`` (default ``docs/figures/cost_growth.png``, or beside a ``--record-dir``
+of its own) draws time against N for the four.  At the sizes both run, the Krylov multipliers are checked
 against the dense ones (largest |lambda| equal to 1e-10 or the dense resolution).
 
 Run: ``.venv/bin/python benchmarks/bench_krylov.py [--json] [--quick]`` (about 45 minutes on
@@ -34,7 +34,7 @@ from pathlib import Path
 import numpy as np
 import scipy.linalg
 from bench_monodromy import breather_state
-from record import add_record_arguments, write_record
+from record import RECORDS, add_record_arguments, write_record
 from record import row as table_row
 
 from floquet_breathers.integrators import evolve, monodromy
@@ -115,11 +115,16 @@ def main() -> None:
     parser.add_argument("--quick", action="store_true")
     parser.add_argument("--dense-max", type=int, default=512)
     parser.add_argument("--krylov-sizes", default="64,128,256,512,2000")
-    parser.add_argument("--plot", type=Path,
-                        default=Path(__file__).resolve().parents[1] / "docs" / "figures"
-                        / "cost_growth.png")
+    parser.add_argument("--plot", type=Path, default=None,
+                        help="the figure (default: docs/figures/cost_growth.png beside the "
+                             "committed records; cost_growth.png in --record-dir when that is "
+                             "another folder, so a partial run leaves the docs alone)")
     add_record_arguments(parser)
     args = parser.parse_args()
+    if args.plot is None:
+        docs_figure = Path(__file__).resolve().parents[1] / "docs" / "figures"
+        elsewhere = Path(args.record_dir).resolve() != RECORDS.resolve()
+        args.plot = (Path(args.record_dir) if elsewhere else docs_figure) / "cost_growth.png"
     krylov_sizes = [int(x) for x in args.krylov_sizes.split(",")]
     if args.quick:
         krylov_sizes = [n for n in krylov_sizes if n <= 512]
