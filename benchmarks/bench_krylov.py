@@ -15,8 +15,9 @@ wb/Omega = 10, paper parameters) embedded in rings of N sites.  Measured for eac
 The dense path is measured up to ``--dense-max`` sites and fitted with ``a N^b`` on its
 largest sizes to say what it would cost at the Krylov sizes (2000 by default); the
 figure ``--plot`` (default ``docs/figures/cost_growth.png``, or beside a ``--record-dir``
-of its own) draws time against N for the four.  At the sizes both run, the Krylov multipliers are checked
-against the dense ones (largest |lambda| equal to 1e-10 or the dense resolution).
+of its own) draws time against N for the four.  At the sizes both run, the Krylov
+multipliers are checked against the dense ones (largest |lambda| equal to 1e-10 or the
+dense resolution).
 
 Run: ``.venv/bin/python benchmarks/bench_krylov.py [--json] [--quick]`` (about 45 minutes on
 one core, most of it the Krylov spectrum at N = 2000; ``--quick``: N up to 512, a few
