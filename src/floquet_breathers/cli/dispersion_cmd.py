@@ -7,8 +7,6 @@ import math
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from floquet_breathers.cli import dissipation_flags
 from floquet_breathers.cli.common import (
     CommandError,
@@ -79,7 +77,7 @@ def check_thermal_run(args: argparse.Namespace, params, setup: ThermalSetup,
 def check_decay(params, duration: float) -> None:
     """Refuse a damped run whose energy ``H(t) ~ H(0) exp(-gamma t)`` (``gamma`` the mean
     over the sites) would fall below :data:`MAX_DECAY_EXPONENT` within ``duration``."""
-    gamma = float(np.mean(params.gamma))
+    gamma = params.mean_gamma
     if gamma * duration > MAX_DECAY_EXPONENT:
         flag = "--Q" if params.quality_factor is not None else "--damping"
         raise CommandError(

@@ -132,7 +132,7 @@ def summary_of(params: LatticeParams) -> dict[str, Any]:
     empty for the Hamiltonian lattice; ``gamma`` is the mean over the sites."""
     if params.is_hamiltonian:
         return {}
-    out: dict[str, Any] = {"gamma": float(sum(params.gamma) / params.N)}
+    out: dict[str, Any] = {"gamma": params.mean_gamma}
     if params.quality_factor is not None:
         out["quality_factor"] = params.quality_factor
     if params.is_driven:

@@ -446,6 +446,13 @@ class LatticeParams:
         return np.broadcast_to(np.asarray(self.damping, dtype=np.float64), (self.N,)).copy()
 
     @property
+    def mean_gamma(self) -> float:
+        """The damping averaged over the sites, ``sum_n gamma_n / N`` (the ``gamma`` of
+        summaries, titles and the pairing radius ``exp(-gamma T / 2)``; exact for one
+        damping at every site)."""
+        return float(np.mean(self.gamma))
+
+    @property
     def is_damped(self) -> bool:
         """Some site is damped (gamma_n > 0)."""
         return self.quality_factor is not None or bool(np.any(np.asarray(self.damping)))

@@ -129,7 +129,7 @@ def pairing_radius(params: LatticeParams, period: float) -> float:
     """``exp(-gamma T / 2)`` (mean ``gamma`` with per-site damping; 1 undamped): ``M / r``
     is symplectic for one ``gamma``, so its symplecticity error measures the accuracy of a
     damped monodromy as ``M``'s does for the Hamiltonian one."""
-    return math.exp(-0.5 * float(np.mean(params.gamma)) * float(period))
+    return math.exp(-0.5 * params.mean_gamma * float(period))
 
 
 def as_stability_verdict(verdict: DissipativeVerdict, multipliers: ArrayLike

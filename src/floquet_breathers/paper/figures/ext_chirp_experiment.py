@@ -79,7 +79,7 @@ def compute(quick: bool, progress: Progress | None = None) -> dict[str, Any]:
             "jump_up": float(omega[up]), "jump_up_time": float(run.times[up]),
             "jump_down": float(omega[down]), "jump_down_time": float(run.times[down]),
             "rate": rate, "N": params.N, "kappa": params.kappa,
-            "gamma": float(np.mean(params.gamma)), "A": params.drive_amplitude,
+            "gamma": params.mean_gamma, "A": params.drive_amplitude,
             "omega_start": START, "omega_end": END, "noise": NOISE, "dt": DT}
 
 

@@ -18,8 +18,6 @@ from __future__ import annotations
 import json
 from typing import Any
 
-import numpy as np
-
 from floquet_breathers.continuation import ContinuationOptions
 from floquet_breathers.continuation.response import ResponseCurve, response_curves
 from floquet_breathers.model.params import LatticeParams
@@ -57,7 +55,7 @@ def compute(quick: bool, progress: Progress | None = None) -> dict[str, Any]:
     arrays, attrs = curve.to_arrays()
     p = curve.params
     out: dict[str, Any] = {**arrays, **attrs, "params_json": json.dumps(p.to_dict())}
-    out.update({"N": p.N, "kappa": p.kappa, "gamma": float(np.mean(p.gamma)),
+    out.update({"N": p.N, "kappa": p.kappa, "gamma": p.mean_gamma,
                 "A": p.drive_amplitude, "step": options.step})
     return out
 
