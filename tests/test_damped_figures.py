@@ -16,11 +16,8 @@ from scipy.integrate import solve_ivp
 from floquet_breathers.continuation.response import ResponseCurve, response_curves
 from floquet_breathers.model.params import LatticeParams
 from floquet_breathers.paper.claims import AGREES
-from floquet_breathers.plotting.response import (
-    parametric_tongue,
-    plot_response,
-    tongue_intervals,
-)
+from floquet_breathers.plotting.response import plot_response
+from floquet_breathers.spectral.response_tongues import parametric_tongue, tongue_intervals
 
 GAMMA = 0.05
 

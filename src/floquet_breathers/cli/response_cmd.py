@@ -65,11 +65,17 @@ def run_response(args: argparse.Namespace) -> int:
                             progress=cli_progress(args))
     tongue = None
     if params.is_modulated:
-        from floquet_breathers.plotting.response import parametric_tongue, tongue_intervals
+        from floquet_breathers.spectral.response_tongues import (
+            inside_intervals,
+            tongue_intervals,
+        )
 
         spans, note = tongue_intervals(params, args.lower, args.upper)
         curve = replace(curve, notes=(*curve.notes, note))
-        tongue = parametric_tongue if spans else None
+        if spans:  # the plot shades the ranges found here, not computed again
+
+            def tongue(_params: Any, omegas: Any) -> Any:
+                return inside_intervals(spans, omegas)
     require_finite("the response curves", {b.label: {"amplitude": b.amplitude,
                                                      "max_abs": b.max_abs}
                                            for b in curve.branches},

@@ -23,7 +23,7 @@ With a parametric modulation, ``Omega`` is tied to the drive by the ratio
 :data:`RATIO` (``omega_d / Omega = wb / Omega``), so the zero state's parametric
 instability tongues of the damped Hill problem map onto ranges of ``omega_d``; they are
 shaded by :func:`floquet_breathers.plotting.response.plot_response` (its ``tongue``:
-:func:`floquet_breathers.plotting.response.parametric_tongue`).  Without a modulation the
+:func:`floquet_breathers.spectral.response_tongues.parametric_tongue`).  Without a modulation the
 curve's notes say that there is no tongue.
 """
 

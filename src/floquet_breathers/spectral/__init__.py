@@ -10,6 +10,8 @@
   too (``u = exp(-gamma t/2) v``);
 * :mod:`.damped_tongues` - the damped zero state's tongue boundaries ``delta_c(Omega)``
   and damping thresholds (:func:`~.damped_tongues.damped_tongues`);
+* :mod:`.response_tongues` - those tongues on the drive-frequency axis of a frequency
+  response (:func:`~.response_tongues.tongue_intervals`);
 * :mod:`.space_modulation` - the static ``L``-band Bloch problem (``Omega = 0``,
   ``h = 2 pi j / L``) and the paper's degenerate perturbation theory (split points,
   ``a``, ``b(q)``);
